@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+# C must be enabled: ITK's configuration checks HDF5 with the C compiler.
+project(ColorVol VERSION 0.1.0 DESCRIPTION "ITK filters for volume rendering photographic color volumes" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COLORVOL_BUILD_TESTING "Build the GoogleTest suites" ON)
+option(COLORVOL_BUILD_EXAMPLES "Build the example programs" ON)
+
+# The ITK modules the toolkit and its examples use. The IO modules listed here are the ones
+# whose factories UseITK registers, so every reader/writer in this project can open them.
+set(COLORVOL_ITK_COMPONENTS
+  ITKCommon
+  ITKImageFilterBase
+  ITKImageIntensity
+  ITKImageGrid
+  ITKImageCompose
+  ITKTestKernel
+  ITKIOImageBase
+  ITKIOPNG
+  ITKIOJPEG
+  ITKIOTIFF
+  ITKIOMeta
+  ITKIONRRD
+  ITKIONIFTI
+)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${COLORVOL_ITK_COMPONENTS})
+# Must come before add_subdirectory: it generates the IO factory registration that every
+# reader and writer relies on (without it: "no registered IO factories" at run time).
+include(${ITK_USE_FILE})
+
+add_subdirectory(Modules/ColorVolume)
+add_subdirectory(Modules/VolumeRender)
+
+if(COLORVOL_BUILD_EXAMPLES)
+  add_subdirectory(Examples)
+endif()
+
+if(COLORVOL_BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(Testing)
+endif()
+
+# ---- install: headers + an exported CMake package (find_package(ColorVol)) ----
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(COLORVOL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/ColorVol)
+install(EXPORT ColorVolTargets NAMESPACE ColorVol:: DESTINATION ${COLORVOL_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/ColorVolConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfig.cmake
+  INSTALL_DESTINATION ${COLORVOL_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfigVersion.cmake
+  DESTINATION ${COLORVOL_INSTALL_CMAKEDIR})

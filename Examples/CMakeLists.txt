@@ -1,0 +1,2 @@
+add_executable(ColorVolumeSliceExample ColorVolumeSliceExample.cxx)
+target_link_libraries(ColorVolumeSliceExample PRIVATE ColorVol::ColorVolume)

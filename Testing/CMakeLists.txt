@@ -1,0 +1,19 @@
+# GoogleTest suites: one executable per filter family, each test registered with CTest.
+set(COLORVOL_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Folder with the shared Visible Human data (tests that need it skip when it is absent)")
+set(COLORVOL_TEST_OUTPUT_DIR "${CMAKE_CURRENT_BINARY_DIR}/Temporary")
+file(MAKE_DIRECTORY ${COLORVOL_TEST_OUTPUT_DIR})
+
+function(colorvol_add_gtest name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ColorVol::ColorVolume GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ColorVolume)
+  target_compile_definitions(${name} PRIVATE
+    COLORVOL_SHARED_DATA_DIR="${COLORVOL_SHARED_DATA_DIR}"
+    COLORVOL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline"
+    COLORVOL_TEST_OUTPUT_DIR="${COLORVOL_TEST_OUTPUT_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(ColorVolume)
+add_subdirectory(Install)

@@ -1,0 +1,1 @@
+colorvol_add_gtest(itkRGBToLuvImageFilterGTest itkRGBToLuvImageFilterGTest.cxx)

@@ -1,0 +1,10 @@
+# Installs this build into a prefix inside the build folder, then configures, builds and runs a
+# tiny consumer project against it with find_package(ColorVol).
+add_test(NAME ColorVolInstallConsumer
+  COMMAND ${CMAKE_COMMAND}
+    -DCOLORVOL_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+    -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunConsumer.cmake)
+set_tests_properties(ColorVolInstallConsumer PROPERTIES TIMEOUT 600)
