@@ -1,0 +1,120 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkColorDistanceGradientFilter_h
+#define itkColorDistanceGradientFilter_h
+
+#include "itkImageToImageFilter.h"
+#include "itkDefaultConvertPixelTraits.h"
+#include "itkFixedArray.h"
+#include "itkPixelTraits.h"
+#include "itkVector.h"
+
+namespace itk
+{
+/** \class ColorDistanceGradientFilter
+ * \brief The color distance gradient (Ebert et al. 2002, section 5, eq. 10-12).
+ *
+ * For each axis k the output's component k is the Euclidean color distance between the two
+ * neighbours of the pixel along that axis:
+ *
+ *   grad_k(x) = sqrt( sum_c (w_c (C_c(x + e_k) - C_c(x - e_k)))^2 ) * s_k        (eq. 10)
+ *
+ * with C the input pixel's components. RGB input gives the paper's RGB variant (eq. 12), L*u*v*
+ * input (RGBToLuvImageFilter) the Luv variant (eq. 11, the CIE 1976 color difference). Any
+ * fixed-length pixel (RGBPixel, Vector, ...) or a scalar pixel works, in any dimension. The
+ * magnitude (eq. 14/15) is ITK's VectorMagnitudeImageFilter applied to this output.
+ *
+ * Parameters:
+ * - ChannelWeights w_c (default 1): each channel's difference is multiplied by its weight before
+ *   the distance is taken, i.e. the color space's axes are scaled. Weights (1, 0, 0) on L*u*v*
+ *   give the achromatic distance |dL*|, (0, 1, 1) the chromatic one (section 4.1).
+ * - UseImageSpacing (default off, as in the paper): s_k = 1 / (2 spacing_k), a central-difference
+ *   derivative per millimetre; off, s_k = 1, the raw distance of eq. 10.
+ *
+ * Boundaries: zero-flux Neumann, i.e. a neighbour beyond the image is the pixel itself, so a
+ * size-1 axis gives 0 on that axis.
+ *
+ * The input is read in place (no float copy of the volume): each thread walks its region's
+ * interior with raw pointer offsets and handles the boundary faces with clamped indices, so the
+ * output is bit-identical for any number of threads and stream divisions. Differences are taken
+ * in the output's component type.
+ *
+ * \ingroup ColorVolume
+ */
+template <typename TInputImage,
+          typename TOutputImage = Image<Vector<float, TInputImage::ImageDimension>, TInputImage::ImageDimension>>
+class ITK_TEMPLATE_EXPORT ColorDistanceGradientFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ColorDistanceGradientFilter);
+
+  using Self = ColorDistanceGradientFilter;
+  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(ColorDistanceGradientFilter, ImageToImageFilter);
+
+  using InputImageType = TInputImage;
+  using OutputImageType = TOutputImage;
+  using InputPixelType = typename InputImageType::PixelType;
+  using OutputPixelType = typename OutputImageType::PixelType;
+  using OutputImageRegionType = typename OutputImageType::RegionType;
+  using RealType = typename PixelTraits<OutputPixelType>::ValueType;
+
+  static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
+  static constexpr unsigned int NumberOfComponents = PixelTraits<InputPixelType>::Dimension;
+
+  static_assert(TOutputImage::ImageDimension == ImageDimension, "input and output dimensions differ");
+  static_assert(PixelTraits<OutputPixelType>::Dimension == ImageDimension,
+                "output pixel needs one component per image axis");
+  static_assert(std::is_floating_point<RealType>::value, "output components are float or double");
+
+  using WeightsType = FixedArray<double, NumberOfComponents>;
+
+  /** Per-channel weights (default all 1). */
+  itkSetMacro(ChannelWeights, WeightsType);
+  itkGetConstReferenceMacro(ChannelWeights, WeightsType);
+
+  /** Divide each axis' distance by 2 x spacing (default off, as in the paper). */
+  itkSetMacro(UseImageSpacing, bool);
+  itkGetConstMacro(UseImageSpacing, bool);
+  itkBooleanMacro(UseImageSpacing);
+
+protected:
+  ColorDistanceGradientFilter();
+  ~ColorDistanceGradientFilter() override = default;
+
+  /** Pads the requested region by one pixel along every axis, cropped to the largest region. */
+  void
+  GenerateInputRequestedRegion() override;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+
+  /** Checks the input spacing when UseImageSpacing is on (after the input's information is known). */
+  void
+  VerifyInputInformation() ITKv5_CONST override;
+
+  void
+  DynamicThreadedGenerateData(const OutputImageRegionType & outputRegionForThread) override;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  WeightsType m_ChannelWeights{ WeightsType::Filled(1.0) };
+  bool        m_UseImageSpacing{ false };
+};
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkColorDistanceGradientFilter.hxx"
+#endif
+
+#endif

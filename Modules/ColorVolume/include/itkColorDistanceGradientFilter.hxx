@@ -1,0 +1,203 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkColorDistanceGradientFilter_hxx
+#define itkColorDistanceGradientFilter_hxx
+
+#include "itkColorDistanceGradientFilter.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkImageScanlineIterator.h"
+#include "itkNeighborhoodAlgorithm.h"
+#include "itkTotalProgressReporter.h"
+
+#include <cmath>
+#include <type_traits>
+
+namespace itk
+{
+namespace ColorVolumeDetail
+{
+/** Component c of a pixel, as \a TReal: FixedArray-like pixels are indexed, scalars are themselves. */
+template <typename TReal, typename TPixel>
+inline TReal
+Component(const TPixel & p, unsigned int c)
+{
+  if constexpr (std::is_arithmetic<TPixel>::value)
+  {
+    (void)c;
+    return static_cast<TReal>(p);
+  }
+  else
+  {
+    return static_cast<TReal>(p[c]);
+  }
+}
+} // namespace ColorVolumeDetail
+
+template <typename TInputImage, typename TOutputImage>
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::ColorDistanceGradientFilter()
+{
+  this->DynamicMultiThreadingOn();
+  this->ThreaderUpdateProgressOff();
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  for (unsigned int c = 0; c < NumberOfComponents; ++c)
+  {
+    if (!std::isfinite(m_ChannelWeights[c]))
+    {
+      itkExceptionMacro(<< "ChannelWeights[" << c << "] must be finite, got " << m_ChannelWeights[c]);
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::VerifyInputInformation() ITKv5_CONST
+{
+  Superclass::VerifyInputInformation();
+  if (m_UseImageSpacing)
+  {
+    const auto & spacing = this->GetInput()->GetSpacing();
+    for (unsigned int k = 0; k < ImageDimension; ++k)
+    {
+      if (!(std::isfinite(spacing[k]) && spacing[k] > 0.0))
+      {
+        itkExceptionMacro(<< "UseImageSpacing needs a finite, positive input spacing; spacing[" << k
+                          << "] = " << spacing[k]);
+      }
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  auto * input = const_cast<InputImageType *>(this->GetInput());
+  if (input == nullptr)
+  {
+    return;
+  }
+  typename InputImageType::RegionType requested = this->GetOutput()->GetRequestedRegion();
+  requested.PadByRadius(1);
+  // Cropping to the largest region: beyond it the Neumann condition supplies the neighbours.
+  requested.Crop(input->GetLargestPossibleRegion());
+  input->SetRequestedRegion(requested);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
+  const OutputImageRegionType & outputRegionForThread)
+{
+  const InputImageType * input = this->GetInput();
+  OutputImageType *      output = this->GetOutput();
+  if (outputRegionForThread.GetNumberOfPixels() == 0)
+  {
+    return;
+  }
+  TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
+
+  RealType weights[NumberOfComponents];
+  for (unsigned int c = 0; c < NumberOfComponents; ++c)
+  {
+    weights[c] = static_cast<RealType>(m_ChannelWeights[c]);
+  }
+  RealType scale[ImageDimension];
+  for (unsigned int k = 0; k < ImageDimension; ++k)
+  {
+    scale[k] = m_UseImageSpacing ? static_cast<RealType>(1.0 / (2.0 * input->GetSpacing()[k])) : RealType(1);
+  }
+  const auto distance = [&weights](const InputPixelType & a, const InputPixelType & b) {
+    RealType acc = 0;
+    for (unsigned int c = 0; c < NumberOfComponents; ++c)
+    {
+      const RealType d = (ColorVolumeDetail::Component<RealType>(a, c) - ColorVolumeDetail::Component<RealType>(b, c)) *
+                         weights[c];
+      acc += d * d;
+    }
+    return std::sqrt(acc);
+  };
+
+  using FaceCalculatorType = NeighborhoodAlgorithm::ImageBoundaryFacesCalculator<InputImageType>;
+  typename InputImageType::SizeType radius;
+  radius.Fill(1);
+  const auto faces = FaceCalculatorType::Compute(*input, outputRegionForThread, radius);
+
+  // Interior: every neighbour is buffered, walk scanlines with raw offsets.
+  const OutputImageRegionType & interior = faces.GetNonBoundaryRegion();
+  if (interior.GetNumberOfPixels() > 0)
+  {
+    const auto &           offsetTable = input->GetOffsetTable();
+    OffsetValueType        strides[ImageDimension];
+    const InputPixelType * inBuffer = input->GetBufferPointer();
+    OutputPixelType *      outBuffer = output->GetBufferPointer();
+    for (unsigned int k = 0; k < ImageDimension; ++k)
+    {
+      strides[k] = offsetTable[k];
+    }
+    const SizeValueType                    n = interior.GetSize(0);
+    ImageScanlineIterator<OutputImageType> it(output, interior);
+    while (!it.IsAtEnd())
+    {
+      const typename OutputImageType::IndexType index = it.GetIndex();
+      const InputPixelType *                    in = inBuffer + input->ComputeOffset(index);
+      OutputPixelType *                         out = outBuffer + output->ComputeOffset(index);
+      for (SizeValueType i = 0; i < n; ++i)
+      {
+        for (unsigned int k = 0; k < ImageDimension; ++k)
+        {
+          out[i][k] = distance(in[OffsetValueType(i) + strides[k]], in[OffsetValueType(i) - strides[k]]) * scale[k];
+        }
+      }
+      it.NextLine();
+      progress.Completed(n);
+    }
+  }
+
+  // Faces: neighbours outside the buffered region are clamped to it (zero-flux Neumann; the
+  // buffered region reaches the largest region wherever a face lies on the image boundary).
+  const auto & buffered = input->GetBufferedRegion();
+  for (const auto & face : faces.GetBoundaryFaces())
+  {
+    ImageRegionIteratorWithIndex<OutputImageType> it(output, face);
+    for (; !it.IsAtEnd(); ++it)
+    {
+      const typename OutputImageType::IndexType index = it.GetIndex();
+      OutputPixelType                           value;
+      for (unsigned int k = 0; k < ImageDimension; ++k)
+      {
+        typename InputImageType::IndexType lo = index, hi = index;
+        const IndexValueType               first = buffered.GetIndex(k);
+        const IndexValueType               last = first + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
+        lo[k] = std::max(index[k] - 1, first);
+        hi[k] = std::min(index[k] + 1, last);
+        value[k] = distance(input->GetPixel(hi), input->GetPixel(lo)) * scale[k];
+      }
+      it.Set(value);
+    }
+    progress.Completed(face.GetNumberOfPixels());
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "ChannelWeights: " << m_ChannelWeights << std::endl;
+  os << indent << "UseImageSpacing: " << (m_UseImageSpacing ? "On" : "Off") << std::endl;
+}
+
+} // end namespace itk
+
+#endif
