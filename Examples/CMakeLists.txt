@@ -1,2 +1,3 @@
 add_executable(ColorVolumeSliceExample ColorVolumeSliceExample.cxx)
 target_link_libraries(ColorVolumeSliceExample PRIVATE ColorVol::ColorVolume)
+target_include_directories(ColorVolumeSliceExample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

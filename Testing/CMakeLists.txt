@@ -10,7 +10,7 @@ function(colorvol_add_gtest name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ColorVolume)
   target_compile_definitions(${name} PRIVATE
     COLORVOL_SHARED_DATA_DIR="${COLORVOL_SHARED_DATA_DIR}"
-    COLORVOL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline"
+    COLORVOL_BASELINE_DIR="${PROJECT_SOURCE_DIR}/Testing/Data/Baseline"
     COLORVOL_TEST_OUTPUT_DIR="${COLORVOL_TEST_OUTPUT_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
