@@ -11,6 +11,7 @@ endif()
 
 option(COLORVOL_BUILD_TESTING "Build the GoogleTest suites" ON)
 option(COLORVOL_BUILD_EXAMPLES "Build the example programs" ON)
+option(COLORVOL_BUILD_BENCHMARKS "Build the Google Benchmark programs (Testing/Benchmarks)" OFF)
 
 # The ITK modules the toolkit and its examples use. The IO modules listed here are the ones
 # whose factories UseITK registers, so every reader/writer in this project can open them.
@@ -34,6 +35,7 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ${COLORVOL_ITK_COMPONENTS})
 # reader and writer relies on (without it: "no registered IO factories" at run time).
 include(${ITK_USE_FILE})
 
+include(GNUInstallDirs)
 add_subdirectory(Modules/ColorVolume)
 add_subdirectory(Modules/VolumeRender)
 
@@ -44,12 +46,27 @@ endif()
 if(COLORVOL_BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
+  # OpenImageIO compares color baselines channel by channel (ITK's comparison reads luminance).
+  find_package(OpenImageIO 2.4 CONFIG REQUIRED)
+  # Debian's OpenImageIO 2.4 target lists /usr/include/opencv4 even when OpenCV is not installed,
+  # which CMake rejects at generate time: keep only the include folders that exist.
+  get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+  set(_oiio_existing)
+  foreach(_dir IN LISTS _oiio_includes)
+    if(EXISTS "${_dir}")
+      list(APPEND _oiio_existing "${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
   include(GoogleTest)
   add_subdirectory(Testing)
 endif()
 
+if(COLORVOL_BUILD_BENCHMARKS)
+  add_subdirectory(Testing/Benchmarks)
+endif()
+
 # ---- install: headers + an exported CMake package (find_package(ColorVol)) ----
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(COLORVOL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/ColorVol)
 install(EXPORT ColorVolTargets NAMESPACE ColorVol:: DESTINATION ${COLORVOL_INSTALL_CMAKEDIR})

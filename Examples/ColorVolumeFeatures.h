@@ -25,14 +25,14 @@ namespace ColorVolumeFeatures
 template <unsigned int D>
 struct Feature
 {
-  std::string                       name;
-  std::string                       description;
-  double                            windowMaximum; // display window is [0, windowMaximum]
+  std::string name;
+  std::string description;
+  double windowMaximum; // display window is [0, windowMaximum]
   typename itk::Image<float, D>::Pointer image;
 };
 
 /** The fixed display windows of the features (documented in the README). */
-constexpr double ComponentWindow = 1.0;    // component opacities are already in [0, 1]
+constexpr double ComponentWindow = 1.0;     // component opacities are already in [0, 1]
 constexpr double RGBGradientWindow = 256.0; // 8-bit RGB distance; larger gradients saturate
 constexpr double LuvGradientWindow = 128.0; // dE*uv; larger gradients saturate
 
@@ -42,7 +42,7 @@ constexpr double LuvGradientWindow = 128.0; // dE*uv; larger gradients saturate
 template <unsigned int D>
 std::vector<Feature<D>>
 Compute(const itk::Image<itk::RGBPixel<unsigned char>, D> * rgb,
-        const itk::ColorProfile &                           profile = itk::ColorProfile::SRGB())
+        const itk::ColorProfile & profile = itk::ColorProfile::SRGB())
 {
   using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, D>;
   using LuvImage = itk::Image<itk::Vector<float, 3>, D>;
@@ -54,8 +54,8 @@ Compute(const itk::Image<itk::RGBPixel<unsigned char>, D> * rgb,
   luv->SetProfile(profile);
 
   std::vector<Feature<D>> features;
-  const char *            names[3] = { "L", "u", "v" };
-  const char *            descriptions[3] = { "L* component, window [0, 100] (Fig. 2b)",
+  const char * names[3] = { "L", "u", "v" };
+  const char * descriptions[3] = { "L* component, window [0, 100] (Fig. 2b)",
                                    "u* component, window = profile gamut (Fig. 2c)",
                                    "v* component, window = profile gamut (Fig. 2d)" };
   for (unsigned int k = 0; k < 3; ++k)

@@ -32,8 +32,8 @@ void
 WriteAtomically(const TImage * image, const std::string & path)
 {
   const std::string::size_type dot = path.find_last_of('.');
-  const std::string            temporary = path.substr(0, dot) + ".partial" + path.substr(dot);
-  auto                         writer = itk::ImageFileWriter<TImage>::New();
+  const std::string temporary = path.substr(0, dot) + ".partial" + path.substr(dot);
+  auto writer = itk::ImageFileWriter<TImage>::New();
   writer->SetInput(image);
   writer->SetFileName(temporary);
   writer->SetUseCompression(true);

@@ -17,3 +17,13 @@ endfunction()
 
 add_subdirectory(ColorVolume)
 add_subdirectory(Install)
+
+# Style: every C++ source is formatted with the repository's .clang-format (ITK 5.2's settings).
+find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format clang-format-14)
+if(CLANG_FORMAT_EXECUTABLE)
+  file(GLOB_RECURSE COLORVOL_FORMATTED_SOURCES CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/Modules/*.h ${PROJECT_SOURCE_DIR}/Modules/*.hxx
+    ${PROJECT_SOURCE_DIR}/Examples/*.h ${PROJECT_SOURCE_DIR}/Examples/*.cxx
+    ${PROJECT_SOURCE_DIR}/Testing/*.h ${PROJECT_SOURCE_DIR}/Testing/*.cxx)
+  add_test(NAME ClangFormat COMMAND ${CLANG_FORMAT_EXECUTABLE} --dry-run -Werror ${COLORVOL_FORMATTED_SOURCES})
+endif()

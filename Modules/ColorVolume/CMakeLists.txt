@@ -6,7 +6,10 @@ target_include_directories(ColorVolume INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ColorVol>)
 target_link_libraries(ColorVolume INTERFACE ${ITK_LIBRARIES})
 target_compile_features(ColorVolume INTERFACE cxx_std_17)
+# GCC if-converts (and so vectorises) the L*u*v* conversion loop only when it may assume that
+# floating-point operations do not trap. Value-safe: IEEE results are unchanged (unlike
+# -ffast-math); it only drops the preservation of FP exception side effects nobody reads.
+target_compile_options(ColorVolume INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-trapping-math>)
 
-include(GNUInstallDirs)
 install(TARGETS ColorVolume EXPORT ColorVolTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ColorVol FILES_MATCHING PATTERN "*.h" PATTERN "*.hxx")

@@ -6,6 +6,5 @@ target_include_directories(VolumeRender INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ColorVol>)
 target_link_libraries(VolumeRender INTERFACE ColorVolume)
 
-include(GNUInstallDirs)
 install(TARGETS VolumeRender EXPORT ColorVolTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ColorVol FILES_MATCHING PATTERN "*.h" PATTERN "*.hxx")

@@ -17,6 +17,7 @@
 #include "itkExtractImageFilter.h"
 
 #include "ColorVolumeTestHelpers.h"
+#include "ColorVolumeImageCompare.h"
 
 #include <cstdlib>
 #include <map>
@@ -116,15 +117,15 @@ TEST(ColorVolumeRegression, VisibleWomanHeadSlice2D)
   COLORVOL_REQUIRE_DATA(path, "visible-woman/VisibleWomanHeadSlice.png");
   using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
   using Image16 = itk::Image<unsigned short, 2>;
-  auto                 rgb = ColorVolumeTest::ReadImage<RGBImage>(path);
-  const Features2      features = ColorVolumeFeatures::Compute<2>(rgb);
-  auto                 variants = Variants<2>(rgb);
-  constexpr double     tolerance = 2.0; // 16-bit codes: 3e-5 of each window
+  auto rgb = ColorVolumeTest::ReadImage<RGBImage>(path);
+  const Features2 features = ColorVolumeFeatures::Compute<2>(rgb);
+  auto variants = Variants<2>(rgb);
+  constexpr double tolerance = 2.0; // 16-bit codes: 3e-5 of each window
   ASSERT_EQ(features.size(), 6u);
   for (const auto & f : features)
   {
     const std::string name = "VisibleWomanHeadSlice_" + f.name + ".png";
-    auto              actual = ColorVolumeFeatures::Quantize<unsigned short, 2>(f);
+    auto actual = ColorVolumeFeatures::Quantize<unsigned short, 2>(f);
     ColorVolumeTest::WriteImage(actual.GetPointer(), ColorVolumeTest::OutputDir() + "/" + name);
     const std::string baselinePath = ColorVolumeTest::BaselineDir() + "/" + name;
     if (Regenerating())
@@ -140,7 +141,7 @@ TEST(ColorVolumeRegression, VisibleWomanHeadSlice2D)
     auto perturbed = PerturbOnePixel(actual.GetPointer(), 3 * tolerance);
     EXPECT_EQ(CountDifferences(baseline.GetPointer(), perturbed.GetPointer(), tolerance), 1u) << name;
     ColorVolumeFeatures::Feature<2> variant{ f.name, "", f.windowMaximum, variants.at(f.name) };
-    auto                            other = ColorVolumeFeatures::Quantize<unsigned short, 2>(variant);
+    auto other = ColorVolumeFeatures::Quantize<unsigned short, 2>(variant);
     EXPECT_GT(CountDifferences(baseline.GetPointer(), other.GetPointer(), tolerance), 100u)
       << name << ": the variant passed the comparison";
   }
@@ -151,14 +152,14 @@ TEST(ColorVolumeRegression, VHFColorVolume3D)
   COLORVOL_REQUIRE_DATA(path, "vhf-orbit/VHFColor.mhd");
   using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
   using FloatImage = itk::Image<float, 3>;
-  auto            rgb = ColorVolumeTest::ReadImage<RGBImage>(path);
+  auto rgb = ColorVolumeTest::ReadImage<RGBImage>(path);
   const Features3 features = ColorVolumeFeatures::Compute<3>(rgb);
-  auto            variants = Variants<3>(rgb);
+  auto variants = Variants<3>(rgb);
   ASSERT_EQ(features.size(), 6u);
   for (const auto & f : features)
   {
     const std::string name = "VHFColor_" + f.name + ".mha";
-    const double      tolerance = 1e-4 * f.windowMaximum;
+    const double tolerance = 1e-4 * f.windowMaximum;
     ColorVolumeTest::WriteImage(f.image.GetPointer(), ColorVolumeTest::OutputDir() + "/" + name);
     // A preview of the middle slice, for looking at.
     {
@@ -189,4 +190,35 @@ TEST(ColorVolumeRegression, VHFColorVolume3D)
     EXPECT_GT(CountDifferences(baseline.GetPointer(), variants.at(f.name).GetPointer(), tolerance), 100u)
       << name << ": the variant passed the comparison";
   }
+}
+
+TEST(ColorVolumeRegression, PerChannelComparisonSeesWhatLuminanceMisses)
+{
+  // Pure blue and a dark red of the same luminance: ITK's luminance reading cannot tell them
+  // apart, the per-channel comparison used for color baselines must.
+  using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+  const unsigned char blue[3] = { 0, 0, 255 }, darkRed[3] = { 87, 0, 0 };
+  auto make = [](const unsigned char c[3]) {
+    auto image = RGBImage::New();
+    image->SetRegions(RGBImage::SizeType{ { 8, 8 } });
+    image->Allocate();
+    image->FillBuffer(itk::RGBPixel<unsigned char>(c));
+    return image;
+  };
+  const std::string a = ColorVolumeTest::OutputDir() + "/compare_blue.png";
+  const std::string b = ColorVolumeTest::OutputDir() + "/compare_darkred.png";
+  ColorVolumeTest::WriteImage(make(blue).GetPointer(), a);
+  ColorVolumeTest::WriteImage(make(darkRed).GetPointer(), b);
+  // The trap: read as luminance, both are the same gray (within one code).
+  auto la = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 2>>(a);
+  auto lb = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 2>>(b);
+  EXPECT_LE(std::abs(int(la->GetPixel({ { 3, 3 } })) - int(lb->GetPixel({ { 3, 3 } }))), 1);
+  // Per channel: the same file passes, the other color fails on every pixel.
+  const auto same = ColorVolumeTest::CompareChannels(a, a, 1.0 / 255);
+  EXPECT_TRUE(same.ok) << same.error;
+  const auto different = ColorVolumeTest::CompareChannels(a, b, 1.0 / 255);
+  EXPECT_FALSE(different.ok);
+  EXPECT_TRUE(different.error.empty()) << different.error;
+  EXPECT_EQ(different.failures, 64u);
+  EXPECT_NEAR(different.maxError, 1.0, 1e-6);
 }

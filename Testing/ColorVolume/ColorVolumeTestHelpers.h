@@ -61,11 +61,11 @@ BaselineDir()
   return COLORVOL_BASELINE_DIR;
 }
 
-#define COLORVOL_REQUIRE_DATA(var, relative)                                                                          \
-  const std::string var = ColorVolumeTest::DataFile(relative);                                                        \
+#define COLORVOL_REQUIRE_DATA(var, relative)                                                                           \
+  const std::string var = ColorVolumeTest::DataFile(relative);                                                         \
   if (var.empty())                                                                                                     \
   {                                                                                                                    \
-    GTEST_SKIP() << "shared data file " << relative << " not found under " << ColorVolumeTest::DataDir();             \
+    GTEST_SKIP() << "shared data file " << relative << " not found under " << ColorVolumeTest::DataDir();              \
   }
 
 template <typename TImage>
@@ -155,7 +155,7 @@ ExpectThreadAndStreamInvariance(TFilter * filter, unsigned int divisions = 7)
 }
 
 /** Expects \a setter to bump the filter's MTime. */
-#define COLORVOL_EXPECT_MTIME_BUMP(filter, setterCall)                                                                \
+#define COLORVOL_EXPECT_MTIME_BUMP(filter, setterCall)                                                                 \
   {                                                                                                                    \
     const itk::ModifiedTimeType before = (filter)->GetMTime();                                                         \
     (filter)->setterCall;                                                                                              \
@@ -164,7 +164,7 @@ ExpectThreadAndStreamInvariance(TFilter * filter, unsigned int divisions = 7)
 
 /** Expects \a statement to throw an itk::ExceptionObject whose description contains each of the
  * given substrings. */
-#define COLORVOL_EXPECT_ITK_EXCEPTION(statement, ...)                                                                 \
+#define COLORVOL_EXPECT_ITK_EXCEPTION(statement, ...)                                                                  \
   {                                                                                                                    \
     bool thrown = false;                                                                                               \
     try                                                                                                                \
@@ -177,7 +177,7 @@ ExpectThreadAndStreamInvariance(TFilter * filter, unsigned int divisions = 7)
       const std::string what = e.GetDescription();                                                                     \
       for (const char * part : { __VA_ARGS__ })                                                                        \
       {                                                                                                                \
-        EXPECT_NE(what.find(part), std::string::npos) << "message \"" << what << "\" lacks \"" << part << "\"";       \
+        EXPECT_NE(what.find(part), std::string::npos) << "message \"" << what << "\" lacks \"" << part << "\"";        \
       }                                                                                                                \
     }                                                                                                                  \
     EXPECT_TRUE(thrown) << #statement " did not throw";                                                                \

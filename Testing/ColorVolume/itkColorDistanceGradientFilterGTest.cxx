@@ -80,7 +80,7 @@ CheckStep(const itk::Size<D> & size, unsigned int axis, itk::IndexValueType s)
     const auto i = it.GetIndex();
     for (unsigned int k = 0; k < D; ++k)
     {
-      const bool  beside = (k == axis) && (i[k] == s - 1 || i[k] == s);
+      const bool beside = (k == axis) && (i[k] == s - 1 || i[k] == s);
       const float expected = beside ? dE : 0.0f;
       ASSERT_FLOAT_EQ(it.Get()[k], expected) << "axis " << axis << " pixel " << i << " component " << k;
     }
@@ -110,7 +110,7 @@ TEST(ColorDistanceGradientFilter, RGBVariantIsEuclideanRGBDistance)
   // eq. 12 on the raw 8-bit values: red | blue step gives 255 sqrt(2).
   using ImageType = itk::Image<RGB8, 2>;
   const unsigned char red[3] = { 255, 0, 0 }, blue[3] = { 0, 0, 255 };
-  auto                image =
+  auto image =
     MakeImage<RGB8, 2>(itk::Size<2>{ { 6, 4 } }, [&](const itk::Index<2> & i) { return RGB8(i[0] < 3 ? red : blue); });
   auto filter = itk::ColorDistanceGradientFilter<ImageType>::New();
   filter->SetInput(image);
@@ -159,11 +159,11 @@ TEST(ColorDistanceGradientFilter, ChannelWeights)
     double expected;
   };
   const Case cases[] = {
-    { { 1, 0, 0 }, std::abs(dL) },                                           // achromatic
-    { { 0, 1, 1 }, std::sqrt(du * du + dv * dv) },                           // chromatic
-    { { 2, 0, 1 }, std::sqrt(4 * dL * dL + dv * dv) },                       // weighted
-    { { 0.5, 3, 0 }, std::sqrt(0.25 * dL * dL + 9 * du * du) },              // weighted
-    { { 1, 1, 1 }, std::sqrt(dL * dL + du * du + dv * dv) },                  // plain eq. 11
+    { { 1, 0, 0 }, std::abs(dL) },                              // achromatic
+    { { 0, 1, 1 }, std::sqrt(du * du + dv * dv) },              // chromatic
+    { { 2, 0, 1 }, std::sqrt(4 * dL * dL + dv * dv) },          // weighted
+    { { 0.5, 3, 0 }, std::sqrt(0.25 * dL * dL + 9 * du * du) }, // weighted
+    { { 1, 1, 1 }, std::sqrt(dL * dL + du * du + dv * dv) },    // plain eq. 11
   };
   for (const auto & c : cases)
   {
@@ -211,7 +211,8 @@ TEST(ColorDistanceGradientFilter, OneVoxelThickImages)
     v[2] = float(7 - x);
     return v;
   };
-  auto vol = MakeImage<LuvF, 3>(itk::Size<3>{ { 5, 4, 1 } }, [&](const itk::Index<3> & i) { return color(i[0], i[1]); });
+  auto vol =
+    MakeImage<LuvF, 3>(itk::Size<3>{ { 5, 4, 1 } }, [&](const itk::Index<3> & i) { return color(i[0], i[1]); });
   auto img = MakeImage<LuvF, 2>(itk::Size<2>{ { 5, 4 } }, [&](const itk::Index<2> & i) { return color(i[0], i[1]); });
   auto f3 = itk::ColorDistanceGradientFilter<Image3>::New();
   f3->SetInput(vol);

@@ -80,8 +80,8 @@ TEST(GradientDotOpacityFilter, PlanarInterface)
 {
   // A planar step at x = 4: the two layers beside it share the gradient (dE, 0, 0). Along the plane
   // eq. 16 and 17 are 0 and eq. 18 is |g| = dE; uniform regions are 0 in every mode.
-  auto colors = MakeImage<LuvF, 3>(itk::Size<3>{ { 8, 6, 5 } },
-                                   [](const itk::Index<3> & i) { return i[0] < 4 ? colorA : colorB; });
+  auto colors =
+    MakeImage<LuvF, 3>(itk::Size<3>{ { 8, 6, 5 } }, [](const itk::Index<3> & i) { return i[0] < 4 ? colorA : colorB; });
   auto eq16 = DotOpacity(colors, Mode::AngularDifference);
   auto eq17 = DotOpacity(colors, Mode::WeightedAngularDifference);
   auto eq18 = DotOpacity(colors, Mode::WeightedAlignment);
@@ -110,9 +110,9 @@ TEST(GradientDotOpacityFilter, Corner)
   // (dE, dE, 0), its neighbour (1, 2) has (0, dE, 0): cos = 1/sqrt(2).
   auto colors = MakeImage<LuvF, 3>(itk::Size<3>{ { 6, 6, 4 } },
                                    [](const itk::Index<3> & i) { return (i[0] < 3 && i[1] < 3) ? colorA : colorB; });
-  auto         eq16 = DotOpacity(colors, Mode::AngularDifference);
-  auto         eq17 = DotOpacity(colors, Mode::WeightedAngularDifference);
-  auto         eq18 = DotOpacity(colors, Mode::WeightedAlignment);
+  auto eq16 = DotOpacity(colors, Mode::AngularDifference);
+  auto eq17 = DotOpacity(colors, Mode::WeightedAngularDifference);
+  auto eq18 = DotOpacity(colors, Mode::WeightedAlignment);
   const double c = 1.0 / std::sqrt(2.0);
   const double norm = std::sqrt(2.0) * DeltaE();
   const itk::Index<3> corner{ { 2, 2, 1 } };
@@ -166,9 +166,9 @@ TEST(GradientDotOpacityFilter, SizeOneAxisChangesNothing)
 {
   // Neighbours outside the image do not exist: a 2-D slice and the same slice as a one-slice
   // volume give the same opacity.
-  std::mt19937                          rng(7);
+  std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(0.0f, 5.0f);
-  std::vector<float>                    values(6 * 5 * 2);
+  std::vector<float> values(6 * 5 * 2);
   for (auto & v : values)
   {
     v = u(rng) < 1.0f ? 0.0f : u(rng);
@@ -210,7 +210,7 @@ TEST(GradientDotOpacityFilter, SizeOneAxisChangesNothing)
 TEST(GradientDotOpacityFilter, NeverNaNAndInRange)
 {
   // Random gradients, zeros, NaN, Inf and huge components: output finite, >= 0, eq. 16 <= 2.
-  std::mt19937                          rng(11);
+  std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-4.0f, 4.0f);
   const float special[] = { 0.0f,
                             std::numeric_limits<float>::quiet_NaN(),
@@ -219,7 +219,7 @@ TEST(GradientDotOpacityFilter, NeverNaNAndInRange)
                             std::numeric_limits<float>::max(),
                             std::numeric_limits<float>::denorm_min(),
                             1e-30f };
-  auto        grad = MakeImage<Grad3, 3>(itk::Size<3>{ { 9, 8, 7 } }, [&](const itk::Index<3> &) {
+  auto grad = MakeImage<Grad3, 3>(itk::Size<3>{ { 9, 8, 7 } }, [&](const itk::Index<3> &) {
     Grad3 g;
     for (int c = 0; c < 3; ++c)
     {

@@ -50,8 +50,8 @@ OnePixel(const TPixel & p)
 TEST(OpacityTransferImageFilter, Equation13)
 {
   EXPECT_FLOAT_EQ(Transfer(0.3f, 1.0, 1.0), 0.3f);
-  EXPECT_FLOAT_EQ(Transfer(0.25f, 2.0, 2.0), 0.25f);                                // (0.5)^2
-  EXPECT_FLOAT_EQ(Transfer(0.1f, 2.5, 0.5), static_cast<float>(std::sqrt(0.25)));   // (0.25)^0.5
+  EXPECT_FLOAT_EQ(Transfer(0.25f, 2.0, 2.0), 0.25f);                                 // (0.5)^2
+  EXPECT_FLOAT_EQ(Transfer(0.1f, 2.5, 0.5), static_cast<float>(std::sqrt(0.25)));    // (0.25)^0.5
   EXPECT_FLOAT_EQ(Transfer(0.2f, 1.0, 1.2), static_cast<float>(std::pow(0.2, 1.2))); // Fig. 11a's exponent
   EXPECT_FLOAT_EQ(Transfer(30.0f, 0.01, 0.7), static_cast<float>(std::pow(0.3, 0.7)));
   // Larger exponent, sharper fall-off: below 1 the opacity drops.

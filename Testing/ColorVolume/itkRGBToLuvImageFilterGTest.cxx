@@ -28,7 +28,7 @@ struct Reference
 {
   long double M[3][3];
   long double white[3];
-  int         transfer; // 0 sRGB, 1 gamma, 2 linear
+  int transfer; // 0 sRGB, 1 gamma, 2 linear
   long double gamma;
 
   Reference(long double xr,
@@ -39,13 +39,12 @@ struct Reference
             long double yb,
             long double xw,
             long double yw,
-            int         tr,
+            int tr,
             long double g)
-    : transfer(tr)
-    , gamma(g)
+    : transfer(tr), gamma(g)
   {
     const long double x[3] = { xr, xg, xb }, y[3] = { yr, yg, yb };
-    long double       P[3][3];
+    long double P[3][3];
     for (int c = 0; c < 3; ++c)
     {
       P[0][c] = x[c] / y[c];
@@ -60,7 +59,7 @@ struct Reference
              a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
     };
     const long double D = det3(P);
-    long double       S[3];
+    long double S[3];
     for (int c = 0; c < 3; ++c)
     {
       long double Q[3][3];
@@ -197,7 +196,8 @@ TEST(ColorProfile, InvalidProfilesAreReported)
 {
   std::string why;
   // Collinear primaries.
-  auto p = itk::ColorProfile::FromPrimaries(0.3, 0.3, 0.4, 0.4, 0.5, 0.5, 0.33, 0.33, itk::ColorProfileEnums::Transfer::Linear);
+  auto p = itk::ColorProfile::FromPrimaries(
+    0.3, 0.3, 0.4, 0.4, 0.5, 0.5, 0.33, 0.33, itk::ColorProfileEnums::Transfer::Linear);
   EXPECT_FALSE(p.IsValid(&why));
   EXPECT_FALSE(why.empty());
   auto g = itk::ColorProfile::NTSC1953(-1.0);
@@ -210,10 +210,10 @@ TEST(ColorProfile, GamutWindowContainsEveryEightBitColor)
   // The u*/v* windows used to normalise component opacities must hold every 8-bit color and be
   // tight to within the documented outward rounding (2 units).
   const itk::ColorProfile p = itk::ColorProfile::SRGB();
-  double                  ur[2], vr[2];
+  double ur[2], vr[2];
   p.ComputeLuvGamutRange(ur, vr);
   const Reference ref = Reference::SRGB();
-  long double     umin = 0, umax = 0, vmin = 0, vmax = 0;
+  long double umin = 0, umax = 0, vmin = 0, vmax = 0;
   for (int r = 0; r < 256; r += 5)
   {
     for (int g = 0; g < 256; g += 5)
@@ -275,7 +275,7 @@ TEST(RGBToLuvImageFilter, PrimariesAndSecondaries)
   // Published sRGB/D65 values (rounded to 0.01) and the independent long-double reference.
   struct Named
   {
-    RGB8   rgb;
+    RGB8 rgb;
     double L, u, v;
   };
   const Named named[] = {
@@ -303,7 +303,7 @@ TEST(RGBToLuvImageFilter, PrimariesAndSecondaries)
       const unsigned char c[3] = { static_cast<unsigned char>((code & 1) ? 255 : 0),
                                    static_cast<unsigned char>((code & 2) ? 255 : 0),
                                    static_cast<unsigned char>((code & 4) ? 255 : 0) };
-      long double         expected[3];
+      long double expected[3];
       ref.Luv(c[0] / 255.0L, c[1] / 255.0L, c[2] / 255.0L, expected);
       const LuvD d = Convert<RGB8, LuvD>(RGB8(c), profile);
       const LuvF f = Convert<RGB8, LuvF>(RGB8(c), profile);
@@ -320,8 +320,8 @@ TEST(RGBToLuvImageFilter, LightnessContinuousAtEpsilon)
 {
   // Linear input makes Y/Yn = the gray level exactly, so the threshold can be straddled.
   const itk::ColorProfile linear = itk::ColorProfile::NTSC1953Linear();
-  const double            eps = 216.0 / 24389.0;
-  double                  previous = -1.0;
+  const double eps = 216.0 / 24389.0;
+  double previous = -1.0;
   for (const double t : { eps * (1 - 1e-6), eps * (1 - 1e-12), eps, eps * (1 + 1e-12), eps * (1 + 1e-6) })
   {
     const LuvD luv = Convert<RGBD, LuvD>(RGBD(t), linear);
@@ -340,7 +340,7 @@ TEST(RGBToLuvImageFilter, LightnessContinuousAtEpsilon)
 TEST(RGBToLuvImageFilter, OutOfRangeFloatInputIsNotClamped)
 {
   const Reference ref = Reference::SRGB();
-  const double    cases[][3] = { { -0.1, 0.5, 1.2 }, { 1.5, 1.5, 1.5 }, { -0.02, -0.02, -0.02 }, { 2.0, -0.3, 0.7 } };
+  const double cases[][3] = { { -0.1, 0.5, 1.2 }, { 1.5, 1.5, 1.5 }, { -0.02, -0.02, -0.02 }, { 2.0, -0.3, 0.7 } };
   for (const auto & c : cases)
   {
     long double expected[3];
@@ -363,11 +363,11 @@ TEST(RGBToLuvImageFilter, OutOfRangeFloatInputIsNotClamped)
 
 TEST(RGBToLuvImageFilter, DenormalAndExtremeInputStayFinite)
 {
-  const float  fmin = std::numeric_limits<float>::denorm_min();
-  const float  fmax = std::numeric_limits<float>::max();
-  const float  inf = std::numeric_limits<float>::infinity();
-  const float  nan = std::numeric_limits<float>::quiet_NaN();
-  const float  values[] = { 0.0f, -0.0f, fmin, -fmin, 1e-40f, 1e-30f, 1e30f, -1e30f, fmax, -fmax, inf, -inf, nan };
+  const float fmin = std::numeric_limits<float>::denorm_min();
+  const float fmax = std::numeric_limits<float>::max();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float values[] = { 0.0f, -0.0f, fmin, -fmin, 1e-40f, 1e-30f, 1e30f, -1e30f, fmax, -fmax, inf, -inf, nan };
   const size_t n = sizeof(values) / sizeof(values[0]);
   for (const itk::ColorProfile & p :
        { itk::ColorProfile::SRGB(), itk::ColorProfile::NTSC1953(), itk::ColorProfile::NTSC1953Linear() })
@@ -379,10 +379,10 @@ TEST(RGBToLuvImageFilter, DenormalAndExtremeInputStayFinite)
         for (size_t k = 0; k < n; k += 2)
         {
           const float v[3] = { values[i], values[j], values[k] };
-          const LuvF  f = Convert<RGBF, LuvF>(RGBF(v), p);
+          const LuvF f = Convert<RGBF, LuvF>(RGBF(v), p);
           ASSERT_TRUE(AllFinite(f)) << p.GetName() << " " << RGBF(v) << " -> " << f;
           const double dv[3] = { v[0], v[1], v[2] };
-          const LuvD   d = Convert<RGBD, LuvD>(RGBD(dv), p);
+          const LuvD d = Convert<RGBD, LuvD>(RGBD(dv), p);
           ASSERT_TRUE(AllFinite(d)) << p.GetName() << " " << RGBD(dv) << " -> " << d;
         }
       }
@@ -406,15 +406,15 @@ TEST(RGBToLuvImageFilter, ZeroChromaticityDenominator)
 {
   // Out-of-gamut linear RGB with X + 15Y + 3Z = 0 but Y != 0: u* = v* = 0, L* from Y.
   const itk::ColorProfile p = itk::ColorProfile::NTSC1953Linear();
-  const auto &            m = p.GetRGBToXYZMatrix();
-  double                  d[3];
+  const auto & m = p.GetRGBToXYZMatrix();
+  double d[3];
   for (int c = 0; c < 3; ++c)
   {
     d[c] = m(0, c) + 15 * m(1, c) + 3 * m(2, c);
   }
   // Choose r = 1, g = 0 and b so that d == 0 exactly in double arithmetic if possible.
   const double rgb[3] = { 1.0, 0.0, -d[0] / d[2] };
-  const LuvD   out = Convert<RGBD, LuvD>(RGBD(rgb), p);
+  const LuvD out = Convert<RGBD, LuvD>(RGBD(rgb), p);
   EXPECT_TRUE(AllFinite(out));
   const double Y = m(1, 0) * rgb[0] + m(1, 2) * rgb[2];
   const double expectedL = Y > 216.0 / 24389.0 ? 116 * std::cbrt(Y) - 16 : 24389.0 / 27.0 * Y;
@@ -426,14 +426,14 @@ TEST(RGBToLuvImageFilter, InputPixelTypesAgree)
 {
   // RGBPixel and Vector input, 8-bit, 16-bit and float give the same L*u*v* for the same color.
   const unsigned char c8[3] = { 200, 120, 40 };
-  const LuvD          a = Convert<RGB8, LuvD>(RGB8(c8));
-  const LuvD          b = Convert<itk::Vector<unsigned char, 3>, LuvD>(itk::Vector<unsigned char, 3>(c8));
+  const LuvD a = Convert<RGB8, LuvD>(RGB8(c8));
+  const LuvD b = Convert<itk::Vector<unsigned char, 3>, LuvD>(itk::Vector<unsigned char, 3>(c8));
   const unsigned short c16[3] = { 200 * 257, 120 * 257, 40 * 257 };
-  const LuvD           c = Convert<RGB16, LuvD>(RGB16(c16));
-  const double         cf[3] = { 200 / 255.0, 120 / 255.0, 40 / 255.0 };
-  const LuvD           d = Convert<RGBD, LuvD>(RGBD(cf));
-  const float          cff[3] = { 200 / 255.0f, 120 / 255.0f, 40 / 255.0f };
-  const LuvD           e = Convert<itk::Vector<float, 3>, LuvD>(itk::Vector<float, 3>(cff));
+  const LuvD c = Convert<RGB16, LuvD>(RGB16(c16));
+  const double cf[3] = { 200 / 255.0, 120 / 255.0, 40 / 255.0 };
+  const LuvD d = Convert<RGBD, LuvD>(RGBD(cf));
+  const float cff[3] = { 200 / 255.0f, 120 / 255.0f, 40 / 255.0f };
+  const LuvD e = Convert<itk::Vector<float, 3>, LuvD>(itk::Vector<float, 3>(cff));
   for (int k = 0; k < 3; ++k)
   {
     EXPECT_EQ(a[k], b[k]);
@@ -443,8 +443,8 @@ TEST(RGBToLuvImageFilter, InputPixelTypesAgree)
   }
   // A user matrix equal to sRGB's gives sRGB's result.
   const itk::ColorProfile s = itk::ColorProfile::SRGB();
-  const itk::ColorProfile user = itk::ColorProfile::FromMatrix(
-    s.GetRGBToXYZMatrix(), s.GetWhiteXYZ(), itk::ColorProfileEnums::Transfer::SRGB);
+  const itk::ColorProfile user =
+    itk::ColorProfile::FromMatrix(s.GetRGBToXYZMatrix(), s.GetWhiteXYZ(), itk::ColorProfileEnums::Transfer::SRGB);
   const LuvD u = Convert<RGB8, LuvD>(RGB8(c8), user);
   for (int k = 0; k < 3; ++k)
   {
@@ -481,8 +481,8 @@ TEST(RGBToLuvImageFilter, EverySixteenBitGrayAndRamp)
   filter->SetInput(image);
   filter->Update();
   const Reference ref = Reference::SRGB();
-  double          worst = 0;
-  const LuvD *    o = filter->GetOutput()->GetBufferPointer();
+  double worst = 0;
+  const LuvD * o = filter->GetOutput()->GetBufferPointer();
   for (unsigned int i = 0; i < 65536; ++i)
   {
     long double e[3];
@@ -521,17 +521,17 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
   const LuvD * od = fd->GetOutput()->GetBufferPointer();
 
   const Reference ref = Reference::SRGB();
-  long double     lin[256];
+  long double lin[256];
   for (int c = 0; c < 256; ++c)
   {
     lin[c] = ref.Linear(c / 255.0L);
   }
-  double       worstF = 0, worstD = 0;
+  double worstF = 0, worstD = 0;
   unsigned int worstFIndex = 0;
   for (unsigned int i = 0; i < (1u << 24); ++i)
   {
     const long double rgb[3] = { lin[i & 255], lin[(i >> 8) & 255], lin[i >> 16] };
-    long double       e[3];
+    long double e[3];
     ref.LuvFromLinear(rgb, e);
     const double dEf = DeltaE(of[i], e);
     if (dEf > worstF)
@@ -592,7 +592,7 @@ TEST(LuvToRGBImageFilter, InverseOfNamedColorsAndProfiles)
        { itk::ColorProfile::SRGB(), itk::ColorProfile::NTSC1953(), itk::ColorProfile::NTSC1953Linear() })
   {
     const double rgb[3] = { 0.8, 0.25, 0.6 };
-    const LuvD   luv = Convert<RGBD, LuvD>(RGBD(rgb), p);
+    const LuvD luv = Convert<RGBD, LuvD>(RGBD(rgb), p);
     using LI = itk::Image<LuvD, 2>;
     auto image = LI::New();
     image->SetRegions(LI::SizeType{ { 1, 1 } });
@@ -661,7 +661,7 @@ TEST(RGBToLuvImageFilter, ThreadAndStreamInvariance2D)
   // Same values as the per-pixel functor.
   const auto & functor = filter->GetFunctor();
   itk::ImageRegionConstIterator<InImage> it(image, image->GetBufferedRegion());
-  const LuvF *                           o = out->GetBufferPointer();
+  const LuvF * o = out->GetBufferPointer();
   for (size_t i = 0; !it.IsAtEnd(); ++it, ++i)
   {
     ASSERT_EQ(functor(it.Get()), o[i]);

@@ -109,7 +109,7 @@ protected:
 
 private:
   WeightsType m_ChannelWeights{ WeightsType::Filled(1.0) };
-  bool        m_UseImageSpacing{ false };
+  bool m_UseImageSpacing{ false };
 };
 } // end namespace itk
 

@@ -100,7 +100,7 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   const OutputImageRegionType & outputRegionForThread)
 {
   const InputImageType * input = this->GetInput();
-  OutputImageType *      output = this->GetOutput();
+  OutputImageType * output = this->GetOutput();
   if (outputRegionForThread.GetNumberOfPixels() == 0)
   {
     return;
@@ -121,8 +121,8 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     RealType acc = 0;
     for (unsigned int c = 0; c < NumberOfComponents; ++c)
     {
-      const RealType d = (ColorVolumeDetail::Component<RealType>(a, c) - ColorVolumeDetail::Component<RealType>(b, c)) *
-                         weights[c];
+      const RealType d =
+        (ColorVolumeDetail::Component<RealType>(a, c) - ColorVolumeDetail::Component<RealType>(b, c)) * weights[c];
       acc += d * d;
     }
     return std::sqrt(acc);
@@ -137,21 +137,21 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   const OutputImageRegionType & interior = faces.GetNonBoundaryRegion();
   if (interior.GetNumberOfPixels() > 0)
   {
-    const auto &           offsetTable = input->GetOffsetTable();
-    OffsetValueType        strides[ImageDimension];
+    const auto & offsetTable = input->GetOffsetTable();
+    OffsetValueType strides[ImageDimension];
     const InputPixelType * inBuffer = input->GetBufferPointer();
-    OutputPixelType *      outBuffer = output->GetBufferPointer();
+    OutputPixelType * outBuffer = output->GetBufferPointer();
     for (unsigned int k = 0; k < ImageDimension; ++k)
     {
       strides[k] = offsetTable[k];
     }
-    const SizeValueType                    n = interior.GetSize(0);
+    const SizeValueType n = interior.GetSize(0);
     ImageScanlineIterator<OutputImageType> it(output, interior);
     while (!it.IsAtEnd())
     {
       const typename OutputImageType::IndexType index = it.GetIndex();
-      const InputPixelType *                    in = inBuffer + input->ComputeOffset(index);
-      OutputPixelType *                         out = outBuffer + output->ComputeOffset(index);
+      const InputPixelType * in = inBuffer + input->ComputeOffset(index);
+      OutputPixelType * out = outBuffer + output->ComputeOffset(index);
       for (SizeValueType i = 0; i < n; ++i)
       {
         for (unsigned int k = 0; k < ImageDimension; ++k)
@@ -173,12 +173,12 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     for (; !it.IsAtEnd(); ++it)
     {
       const typename OutputImageType::IndexType index = it.GetIndex();
-      OutputPixelType                           value;
+      OutputPixelType value;
       for (unsigned int k = 0; k < ImageDimension; ++k)
       {
         typename InputImageType::IndexType lo = index, hi = index;
-        const IndexValueType               first = buffered.GetIndex(k);
-        const IndexValueType               last = first + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
+        const IndexValueType first = buffered.GetIndex(k);
+        const IndexValueType last = first + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
         lo[k] = std::max(index[k] - 1, first);
         hi[k] = std::min(index[k] + 1, last);
         value[k] = distance(input->GetPixel(hi), input->GetPixel(lo)) * scale[k];

@@ -106,8 +106,17 @@ public:
   static ColorProfile
   NTSC1953Linear()
   {
-    return FromPrimaries(
-      0.67, 0.33, 0.21, 0.71, 0.14, 0.08, 0.3101, 0.3162, TransferEnum::Linear, 1.0, "NTSC 1953 (Illuminant C), linear");
+    return FromPrimaries(0.67,
+                         0.33,
+                         0.21,
+                         0.71,
+                         0.14,
+                         0.08,
+                         0.3101,
+                         0.3162,
+                         TransferEnum::Linear,
+                         1.0,
+                         "NTSC 1953 (Illuminant C), linear");
   }
 
   /** Build the profile from primaries' and white's xy chromaticities. Degenerate input (collinear
@@ -142,8 +151,7 @@ public:
     p.m_White[1] = 1.0;
     p.m_White[2] = (1.0 - xw - yw) / yw;
     double det = Determinant(primaries);
-    if (!(std::isfinite(det) && std::abs(det) > 1e-12) || !std::isfinite(p.m_White[0]) ||
-        !std::isfinite(p.m_White[2]))
+    if (!(std::isfinite(det) && std::abs(det) > 1e-12) || !std::isfinite(p.m_White[0]) || !std::isfinite(p.m_White[2]))
     {
       p.m_Matrix.Fill(std::numeric_limits<double>::quiet_NaN());
       return p;
@@ -397,11 +405,11 @@ public:
 private:
   explicit ColorProfile(int) {}
 
-  MatrixType   m_Matrix{};
-  XYZType      m_White{};
+  MatrixType m_Matrix{};
+  XYZType m_White{};
   TransferEnum m_Transfer{ TransferEnum::SRGB };
-  double       m_Gamma{ 2.4 };
-  std::string  m_Name;
+  double m_Gamma{ 2.4 };
+  std::string m_Name;
 };
 
 inline std::ostream &
@@ -413,9 +421,9 @@ operator<<(std::ostream & os, const ColorProfile & p)
     os << " " << p.GetGamma();
   }
   const ColorProfile::MatrixType & m = p.GetRGBToXYZMatrix();
-  os << ", RGB->XYZ ((" << m(0, 0) << ", " << m(0, 1) << ", " << m(0, 2) << "), (" << m(1, 0) << ", " << m(1, 1)
-     << ", " << m(1, 2) << "), (" << m(2, 0) << ", " << m(2, 1) << ", " << m(2, 2) << ")), white XYZ ("
-     << p.GetWhiteXYZ()[0] << ", " << p.GetWhiteXYZ()[1] << ", " << p.GetWhiteXYZ()[2] << ")]";
+  os << ", RGB->XYZ ((" << m(0, 0) << ", " << m(0, 1) << ", " << m(0, 2) << "), (" << m(1, 0) << ", " << m(1, 1) << ", "
+     << m(1, 2) << "), (" << m(2, 0) << ", " << m(2, 1) << ", " << m(2, 2) << ")), white XYZ (" << p.GetWhiteXYZ()[0]
+     << ", " << p.GetWhiteXYZ()[1] << ", " << p.GetWhiteXYZ()[2] << ")]";
   return os;
 }
 

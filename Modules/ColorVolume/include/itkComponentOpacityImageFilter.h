@@ -154,9 +154,9 @@ protected:
   }
 
 private:
-  unsigned int                        m_Component{ 0 };
-  double                              m_WindowMinimum{ 0.0 };
-  double                              m_WindowMaximum{ 100.0 };
+  unsigned int m_Component{ 0 };
+  double m_WindowMinimum{ 0.0 };
+  double m_WindowMaximum{ 100.0 };
   typename SelectFilterType::Pointer m_Select;
   typename WindowFilterType::Pointer m_Window;
 };

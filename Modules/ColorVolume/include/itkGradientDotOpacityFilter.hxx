@@ -46,19 +46,19 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
   const OutputImageRegionType & outputRegionForThread)
 {
   const InputImageType * input = this->GetInput();
-  OutputImageType *      output = this->GetOutput();
+  OutputImageType * output = this->GetOutput();
   if (outputRegionForThread.GetNumberOfPixels() == 0)
   {
     return;
   }
   TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
 
-  const auto &           largest = input->GetLargestPossibleRegion();
-  const auto &           offsetTable = input->GetOffsetTable();
+  const auto & largest = input->GetLargestPossibleRegion();
+  const auto & offsetTable = input->GetOffsetTable();
   const InputPixelType * inBuffer = input->GetBufferPointer();
-  OutputPixelType *      outBuffer = output->GetBufferPointer();
-  const ModeEnum         mode = m_Mode;
-  const RealType         huge = std::numeric_limits<RealType>::max();
+  OutputPixelType * outBuffer = output->GetBufferPointer();
+  const ModeEnum mode = m_Mode;
+  const RealType huge = std::numeric_limits<RealType>::max();
 
   const auto dot = [](const InputPixelType & a, const InputPixelType & b) {
     RealType acc = 0;
@@ -69,19 +69,19 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
     return acc;
   };
 
-  const SizeValueType                    n = outputRegionForThread.GetSize(0);
-  const IndexValueType                   first0 = largest.GetIndex(0);
-  const IndexValueType                   last0 = first0 + static_cast<IndexValueType>(largest.GetSize(0)) - 1;
+  const SizeValueType n = outputRegionForThread.GetSize(0);
+  const IndexValueType first0 = largest.GetIndex(0);
+  const IndexValueType last0 = first0 + static_cast<IndexValueType>(largest.GetSize(0)) - 1;
   ImageScanlineIterator<OutputImageType> it(output, outputRegionForThread);
   while (!it.IsAtEnd())
   {
     const typename OutputImageType::IndexType index = it.GetIndex();
-    const InputPixelType *                    in = inBuffer + input->ComputeOffset(index);
-    OutputPixelType *                         out = outBuffer + output->ComputeOffset(index);
+    const InputPixelType * in = inBuffer + input->ComputeOffset(index);
+    OutputPixelType * out = outBuffer + output->ComputeOffset(index);
 
     // Neighbour lines along axes 1..N-1 exist or not for the whole scanline.
     OffsetValueType lineOffsets[2 * ImageDimension];
-    unsigned int    numberOfLineNeighbours = 0;
+    unsigned int numberOfLineNeighbours = 0;
     for (unsigned int k = 1; k < ImageDimension; ++k)
     {
       const IndexValueType first = largest.GetIndex(k);
@@ -99,16 +99,16 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
     for (SizeValueType i = 0; i < n; ++i)
     {
       const InputPixelType & g = in[i];
-      const RealType         n2 = dot(g, g);
+      const RealType n2 = dot(g, g);
       if (!(n2 > RealType(0) && n2 <= huge))
       {
         out[i] = OutputPixelType(0); // no direction (or non-finite): no opacity
         continue;
       }
       const RealType norm = std::sqrt(n2);
-      RealType       minCos = RealType(2);
-      RealType       maxCos = RealType(-2);
-      const auto     consider = [&](const InputPixelType & h) {
+      RealType minCos = RealType(2);
+      RealType maxCos = RealType(-2);
+      const auto consider = [&](const InputPixelType & h) {
         const RealType m2 = dot(h, h);
         if (m2 > RealType(0) && m2 <= huge)
         {

@@ -74,7 +74,7 @@ public:
     const double L = static_cast<double>(in[0]);
     const double u = static_cast<double>(in[1]);
     const double v = static_cast<double>(in[2]);
-    double       xyz[3] = { 0.0, 0.0, 0.0 };
+    double xyz[3] = { 0.0, 0.0, 0.0 };
     if (L != 0.0 && std::isfinite(L))
     {
       const double f = (L + 16.0) / 116.0;
@@ -92,7 +92,7 @@ public:
     for (unsigned int c = 0; c < 3; ++c)
     {
       const double lin = m_Inverse(c, 0) * xyz[0] + m_Inverse(c, 1) * xyz[1] + m_Inverse(c, 2) * xyz[2];
-      double       e = m_Profile.FromLinear(lin);
+      double e = m_Profile.FromLinear(lin);
       e = std::isfinite(e) ? e : 0.0;
       if constexpr (OutputIsInteger)
       {
@@ -109,11 +109,11 @@ public:
   }
 
 private:
-  ColorProfile             m_Profile;
+  ColorProfile m_Profile;
   ColorProfile::MatrixType m_Inverse;
-  double                   m_Un{ 0 };
-  double                   m_Vn{ 0 };
-  double                   m_Yn{ 1 };
+  double m_Un{ 0 };
+  double m_Vn{ 0 };
+  double m_Yn{ 1 };
 };
 } // end namespace Functor
 

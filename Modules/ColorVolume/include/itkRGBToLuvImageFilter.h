@@ -78,9 +78,9 @@ public:
   {
     m_Profile = profile;
     const ColorProfile::MatrixType & m = profile.GetRGBToXYZMatrix();
-    const double                     yn = profile.GetWhiteXYZ()[1];
-    const double                     un = profile.GetWhiteUPrime();
-    const double                     vn = profile.GetWhiteVPrime();
+    const double yn = profile.GetWhiteXYZ()[1];
+    const double un = profile.GetWhiteUPrime();
+    const double vn = profile.GetWhiteVPrime();
     for (unsigned int c = 0; c < 3; ++c)
     {
       const double dc = m(0, c) + 15.0 * m(1, c) + 3.0 * m(2, c);
@@ -92,7 +92,7 @@ public:
     if constexpr (InputIsInteger)
     {
       constexpr size_t maxValue = std::numeric_limits<InputComponentType>::max();
-      auto             table = std::make_shared<std::vector<RealType>>(maxValue + 1);
+      auto table = std::make_shared<std::vector<RealType>>(maxValue + 1);
       for (size_t i = 0; i <= maxValue; ++i)
       {
         (*table)[i] = static_cast<RealType>(profile.ToLinear(static_cast<double>(i) / static_cast<double>(maxValue)));
@@ -142,24 +142,33 @@ public:
     RealType r[1] = { Linearize(in[0]) };
     RealType g[1] = { Linearize(in[1]) };
     RealType b[1] = { Linearize(in[2]) };
-    TOutput  out;
-    LinearToLuv(r, g, b, reinterpret_cast<RealType *>(&out), 1);
+    RealType L[1], u[1], v[1];
+    LinearToLuv(r, g, b, L, u, v, 1);
+    TOutput out;
+    out[0] = L[0];
+    out[1] = u[0];
+    out[2] = v[0];
     return out;
   }
 
-  /** A contiguous run of \a n pixels, in blocks: first the transfer curve into three planar
-   * arrays (a table gather for integer input), then a plain loop that vectorises. */
+  /** A contiguous run of \a n pixels, in blocks: the transfer curve into three planar arrays (a
+   * table gather for integer input), the conversion as a plain planar loop that vectorises with
+   * the x86-64 baseline's SSE2 (interleaved stores of 3 would need SSSE3 shuffles), then the
+   * interleaving into the output pixels. */
   void
   Convert(const TInput * in, TOutput * out, size_t n) const
   {
-    constexpr size_t Block = 512;
+    constexpr size_t Block = 256;
     alignas(64) RealType r[Block];
     alignas(64) RealType g[Block];
     alignas(64) RealType b[Block];
-    RealType *           o = reinterpret_cast<RealType *>(out);
+    alignas(64) RealType L[Block];
+    alignas(64) RealType u[Block];
+    alignas(64) RealType v[Block];
+    RealType * o = reinterpret_cast<RealType *>(out);
     for (size_t start = 0; start < n; start += Block)
     {
-      const size_t   m = std::min(Block, n - start);
+      const size_t m = std::min(Block, n - start);
       const TInput * p = in + start;
       if constexpr (InputIsInteger)
       {
@@ -180,25 +189,34 @@ public:
           b[i] = Linearize(p[i][2]);
         }
       }
-      LinearToLuv(r, g, b, o + 3 * start, m);
+      LinearToLuv(r, g, b, L, u, v, m);
+      RealType * q = o + 3 * start;
+      for (size_t i = 0; i < m; ++i)
+      {
+        q[3 * i] = L[i];
+        q[3 * i + 1] = u[i];
+        q[3 * i + 2] = v[i];
+      }
     }
   }
 
-  /** Linear RGB (planar) -> L*u*v* (interleaved). */
+  /** Linear RGB -> L*u*v*, planar in and out. */
   inline void
   LinearToLuv(const RealType * __restrict r,
               const RealType * __restrict g,
               const RealType * __restrict b,
-              RealType * __restrict o,
+              RealType * __restrict Lout,
+              RealType * __restrict uout,
+              RealType * __restrict vout,
               size_t n) const
   {
     constexpr RealType eps = static_cast<RealType>(ColorVolumeMath::CIEEpsilon);
     constexpr RealType kappa = static_cast<RealType>(ColorVolumeMath::CIEKappa);
     constexpr RealType qmax = static_cast<RealType>(ChromaticitySaturation);
-    const RealType     t0 = m_T[0], t1 = m_T[1], t2 = m_T[2];
-    const RealType     d0 = m_D[0], d1 = m_D[1], d2 = m_D[2];
-    const RealType     u0 = m_NU[0], u1 = m_NU[1], u2 = m_NU[2];
-    const RealType     v0 = m_NV[0], v1 = m_NV[1], v2 = m_NV[2];
+    const RealType t0 = m_T[0], t1 = m_T[1], t2 = m_T[2];
+    const RealType d0 = m_D[0], d1 = m_D[1], d2 = m_D[2];
+    const RealType u0 = m_NU[0], u1 = m_NU[1], u2 = m_NU[2];
+    const RealType v0 = m_NV[0], v1 = m_NV[1], v2 = m_NV[2];
     for (size_t i = 0; i < n; ++i)
     {
       const RealType R = r[i], G = g[i], B = b[i];
@@ -206,26 +224,29 @@ public:
       const RealType d = d0 * R + d1 * G + d2 * B;
       const RealType nu = u0 * R + u1 * G + u2 * B;
       const RealType nv = v0 * R + v1 * G + v2 * B;
+      // Plain selects on computed values. GCC if-converts (and so vectorises) this loop only
+      // with -fno-trapping-math, which the ColorVolume target adds: IEEE results are unchanged.
       const RealType c = ColorVolumeMath::FastCbrt(t > eps ? t : eps);
       const RealType L = t > eps ? RealType(116) * c - RealType(16) : kappa * t;
       // Two divisions rather than a reciprocal: 1/d overflows for denormal d, nu/d does not.
       const bool zero = d == RealType(0);
-      RealType   qu = zero ? RealType(0) : nu / (zero ? RealType(1) : d);
-      RealType   qv = zero ? RealType(0) : nv / (zero ? RealType(1) : d);
+      const RealType divisor = zero ? RealType(1) : d;
+      RealType qu = zero ? RealType(0) : nu / divisor;
+      RealType qv = zero ? RealType(0) : nv / divisor;
       qu = qu < -qmax ? -qmax : (qu > qmax ? qmax : qu);
       qv = qv < -qmax ? -qmax : (qv > qmax ? qmax : qv);
-      o[3 * i] = L;
-      o[3 * i + 1] = RealType(13) * L * qu;
-      o[3 * i + 2] = RealType(13) * L * qv;
+      Lout[i] = L;
+      uout[i] = RealType(13) * L * qu;
+      vout[i] = RealType(13) * L * qv;
     }
   }
 
 private:
-  ColorProfile                                m_Profile;
-  RealType                                    m_T[3]{};
-  RealType                                    m_D[3]{};
-  RealType                                    m_NU[3]{};
-  RealType                                    m_NV[3]{};
+  ColorProfile m_Profile;
+  RealType m_T[3]{};
+  RealType m_D[3]{};
+  RealType m_NU[3]{};
+  RealType m_NV[3]{};
   std::shared_ptr<const std::vector<RealType>> m_Table;
 };
 } // end namespace Functor
@@ -316,7 +337,7 @@ protected:
 
 private:
   ColorProfile m_Profile{ ColorProfile::SRGB() };
-  FunctorType  m_Functor;
+  FunctorType m_Functor;
 };
 } // end namespace itk
 

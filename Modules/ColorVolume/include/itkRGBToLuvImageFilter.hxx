@@ -54,11 +54,11 @@ RGBToLuvImageFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
     return;
   }
   const InputImageType * input = this->GetInput();
-  OutputImageType *      output = this->GetOutput();
-  TotalProgressReporter  progress(this, output->GetRequestedRegion().GetNumberOfPixels());
+  OutputImageType * output = this->GetOutput();
+  TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
 
   const InputPixelType * inBuffer = input->GetBufferPointer();
-  OutputPixelType *      outBuffer = output->GetBufferPointer();
+  OutputPixelType * outBuffer = output->GetBufferPointer();
 
   ImageScanlineIterator<OutputImageType> it(output, outputRegionForThread);
   while (!it.IsAtEnd())

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the toolkit, its tests and its examples need. Idempotent: when
+# every package is already installed it does nothing (no apt-get update).
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libinsighttoolkit5-dev      # ITK 5.2: pipeline, filters, image IO
+  libopenimageio-dev          # OpenImageIO 2.4: per-channel color comparison, more formats
+  openimageio-tools           # oiiotool / idiff
+  libgtest-dev                # GoogleTest 1.12
+  clang-format                # style check (ITK 5.2 settings)
+)
+PACKAGES+=("$@")
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+$SUDO apt-get update -q
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
