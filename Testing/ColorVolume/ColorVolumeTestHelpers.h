@@ -14,6 +14,7 @@
 #include "itkCastImageFilter.h"
 #include "itkStreamingImageFilter.h"
 #include "itkImageRegionConstIterator.h"
+#include "itkCommand.h"
 
 #include <cstdlib>
 #include <cstring>
@@ -152,6 +153,49 @@ ExpectThreadAndStreamInvariance(TFilter * filter, unsigned int divisions = 7)
     << "1 vs " << divisions << " stream divisions differ";
   filter->SetNumberOfWorkUnits(itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads());
   return single;
+}
+
+/** Records the progress a filter reports: the number of progress events and the largest value. */
+class ProgressRecorder : public itk::Command
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ProgressRecorder);
+  using Self = ProgressRecorder;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  float largest{ 0.0f };
+  unsigned int events{ 0 };
+  void
+  Execute(itk::Object * caller, const itk::EventObject & event) override
+  {
+    Execute(static_cast<const itk::Object *>(caller), event);
+  }
+  void
+  Execute(const itk::Object * caller, const itk::EventObject & event) override
+  {
+    if (itk::ProgressEvent().CheckEvent(&event))
+    {
+      largest = std::max(largest, static_cast<const itk::ProcessObject *>(caller)->GetProgress());
+      ++events;
+    }
+  }
+
+protected:
+  ProgressRecorder() = default;
+};
+
+/** Expects \a filter to report progress events that reach 1 during an update of its whole output. */
+template <typename TFilter>
+void
+ExpectProgressReported(TFilter * filter)
+{
+  auto recorder = ProgressRecorder::New();
+  const unsigned long tag = filter->AddObserver(itk::ProgressEvent(), recorder);
+  filter->Modified();
+  filter->UpdateLargestPossibleRegion();
+  filter->RemoveObserver(tag);
+  EXPECT_GE(recorder->events, 2u) << filter->GetNameOfClass();
+  EXPECT_FLOAT_EQ(recorder->largest, 1.0f) << filter->GetNameOfClass();
 }
 
 /** Expects \a setter to bump the filter's MTime. */

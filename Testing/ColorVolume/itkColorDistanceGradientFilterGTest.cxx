@@ -283,6 +283,7 @@ TEST(ColorDistanceGradientFilter, RequestsOnlyThePaddedRegion)
   const itk::ImageRegion<3> expected({ { 4, 0, 2 } }, { { 6, 10, 4 } });
   EXPECT_EQ(source->GetOutput()->GetRequestedRegion(), expected);
   EXPECT_EQ(source->GetOutput()->GetBufferedRegion(), expected);
+  ColorVolumeTest::ExpectProgressReported(filter.GetPointer());
 }
 
 TEST(ColorDistanceGradientFilter, ObjectBasicsAndBadParameters)

@@ -299,3 +299,23 @@ TEST(GradientDotOpacityFilter, ThreadAndStreamInvariance3D)
     ColorVolumeTest::ExpectThreadAndStreamInvariance(dot.GetPointer(), 5);
   }
 }
+
+TEST(GradientDotOpacityFilter, RequestsOnlyThePaddedRegionAndReportsProgress)
+{
+  auto grad = MakeImage<Grad3, 3>(itk::Size<3>{ { 12, 9, 7 } }, [](const itk::Index<3> & i) {
+    Grad3 g;
+    g[0] = float(i[0] % 3);
+    g[1] = 1.0f;
+    g[2] = float(i[2]);
+    return g;
+  });
+  auto source = ColorVolumeTest::MakeStreamingSource(grad.GetPointer());
+  auto dot = DotFilter3::New();
+  dot->SetInput(source->GetOutput());
+  dot->UpdateOutputInformation();
+  dot->GetOutput()->SetRequestedRegion(itk::ImageRegion<3>({ { 0, 3, 6 } }, { { 5, 2, 1 } }));
+  dot->Update();
+  const itk::ImageRegion<3> expected({ { 0, 2, 5 } }, { { 6, 4, 2 } });
+  EXPECT_EQ(source->GetOutput()->GetRequestedRegion(), expected);
+  ColorVolumeTest::ExpectProgressReported(dot.GetPointer());
+}

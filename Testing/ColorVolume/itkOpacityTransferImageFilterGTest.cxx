@@ -221,4 +221,10 @@ TEST(OpacityFilters, ThreadAndStreamInvariance3D)
   transfer->SetInput(component->GetOutput());
   transfer->SetExponent(1.3);
   ColorVolumeTest::ExpectThreadAndStreamInvariance(transfer.GetPointer(), 3);
+  ColorVolumeTest::ExpectProgressReported(transfer.GetPointer());
+  // A composite runs its internal ITK filters only when its input or parameters change: a fresh
+  // one reports its internal filters' progress.
+  auto fresh = itk::ComponentOpacityImageFilter<LuvImage>::New();
+  fresh->SetInput(luv->GetOutput());
+  ColorVolumeTest::ExpectProgressReported(fresh.GetPointer());
 }

@@ -678,4 +678,5 @@ TEST(RGBToLuvImageFilter, ThreadAndStreamInvariance3D)
   filter->SetInput(source->GetOutput());
   filter->SetProfileToNTSC1953();
   ColorVolumeTest::ExpectThreadAndStreamInvariance(filter.GetPointer());
+  ColorVolumeTest::ExpectProgressReported(filter.GetPointer());
 }

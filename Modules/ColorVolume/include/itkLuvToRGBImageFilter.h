@@ -175,6 +175,14 @@ protected:
     }
   }
 
+  /** Reports progress 1 from the calling thread (worker threads' reports may not reach observers). */
+  void
+  AfterThreadedGenerateData() override
+  {
+    Superclass::AfterThreadedGenerateData();
+    this->UpdateProgress(1.0f);
+  }
+
   void
   PrintSelf(std::ostream & os, Indent indent) const override
   {

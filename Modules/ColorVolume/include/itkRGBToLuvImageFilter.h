@@ -332,6 +332,13 @@ protected:
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & outputRegionForThread) override;
 
+  /** Reports progress 1 from the calling thread (worker threads' reports may not reach observers). */
+  void
+  AfterThreadedGenerateData() override
+  {
+    this->UpdateProgress(1.0f);
+  }
+
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
