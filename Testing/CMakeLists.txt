@@ -7,7 +7,7 @@ file(MAKE_DIRECTORY ${COLORVOL_TEST_OUTPUT_DIR})
 function(colorvol_add_gtest name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ColorVol::ColorVolume GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ColorVolume)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/Testing/ColorVolume)
   target_compile_definitions(${name} PRIVATE
     COLORVOL_SHARED_DATA_DIR="${COLORVOL_SHARED_DATA_DIR}"
     COLORVOL_BASELINE_DIR="${PROJECT_SOURCE_DIR}/Testing/Data/Baseline"
@@ -16,6 +16,7 @@ function(colorvol_add_gtest name)
 endfunction()
 
 add_subdirectory(ColorVolume)
+add_subdirectory(VolumeRender)
 add_subdirectory(Install)
 
 # Style: every C++ source is formatted with the repository's .clang-format (ITK 5.2's settings).

@@ -1,0 +1,434 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkColorVolumeRayCastImageFilter_h
+#define itkColorVolumeRayCastImageFilter_h
+
+#include "itkImageToImageFilter.h"
+#include "itkImage.h"
+#include "itkPoint.h"
+#include "itkRGBAPixel.h"
+#include "itkRGBPixel.h"
+#include "itkVector.h"
+#include "itkContinuousIndex.h"
+
+#include <cstdint>
+#include <ostream>
+#include <vector>
+
+namespace itk
+{
+/** \class ColorVolumeRayCastImageFilterEnums
+ * \brief Enums for ColorVolumeRayCastImageFilter.
+ * \ingroup VolumeRender
+ */
+class ColorVolumeRayCastImageFilterEnums
+{
+public:
+  /** Projection of the camera. */
+  enum class Projection : uint8_t
+  {
+    Orthographic,
+    Perspective
+  };
+  /** The six anatomical views, in ITK's LPS physical space: the camera looks at the patient from
+   * the named side (Anterior: from the front, looking toward posterior; Superior: from above). */
+  enum class View : uint8_t
+  {
+    Anterior,
+    Posterior,
+    Left,
+    Right,
+    Superior,
+    Inferior
+  };
+};
+
+inline std::ostream &
+operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::Projection value)
+{
+  return out << (value == ColorVolumeRayCastImageFilterEnums::Projection::Orthographic
+                   ? "itk::ColorVolumeRayCastImageFilterEnums::Projection::Orthographic"
+                   : "itk::ColorVolumeRayCastImageFilterEnums::Projection::Perspective");
+}
+
+inline std::ostream &
+operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View value)
+{
+  const char * names[] = { "Anterior", "Posterior", "Left", "Right", "Superior", "Inferior" };
+  const auto i = static_cast<unsigned int>(value);
+  return out << "itk::ColorVolumeRayCastImageFilterEnums::View::" << (i < 6 ? names[i] : "INVALID");
+}
+
+/** \class ColorVolumeRayCastImageFilter
+ * \brief Ray-casts a photographic color volume with a derived opacity volume into a 2-D RGBA
+ * image (Ebert et al. 2002, sections 6-7: accumulation, attenuation, illumination, shadowing).
+ *
+ * Inputs: the color volume (input 0, SetInput / SetColorImage; RGBPixel<unsigned char>, read as
+ * c/255, or RGBPixel<float>) and the opacity volume (SetOpacityImage; float in [0, 1], values
+ * outside are clamped and NaN reads as 0) on the same grid: a size, spacing, origin or direction
+ * mismatch throws, naming both values. Output: a 2-D RGBAPixel<unsigned char> or
+ * RGBAPixel<float> image; RGB is the ray's color composited over Background, A the accumulated
+ * opacity.
+ *
+ * Camera (physical space, honouring the inputs' spacing, origin and direction): ViewDirection
+ * (the direction the camera looks) and ViewUp, or SetView() with an anatomical preset; FocalPoint
+ * (default: the centre of the volume); Orthographic (default) or Perspective projection
+ * (ViewAngle, degrees, vertical); OutputSize; Zoom. The default framing fits the whole volume into
+ * the image with 5% margin (a crop or cut-away keeps the same camera); CameraDistance (default:
+ * just outside the volume's bounding sphere) places the eye, which may also lie inside the volume.
+ *
+ * Sampling: rays are marched at SampleDistance (mm) on a grid anchored at the eye (t_k = k d),
+ * each sample standing for the part of its segment inside the volume, so thin ends are weighted
+ * by their length. Color and opacity are interpolated trilinearly, color weighted by opacity (so a
+ * transparent voxel's color never bleeds). Opacity is given per OpacityUnitDistance d0 (default:
+ * the smallest spacing) and corrected for the segment length l: a = 1 - (1 - alpha)^(l / d0),
+ * computed as -expm1((l / d0) log1p(-alpha)). Compositing is front to back and stops when the
+ * accumulated opacity reaches EarlyRayTerminationThreshold (default 0.99; 1 turns it off).
+ *
+ * Illumination (ShadingOn, default on): ambient + Lambert diffuse (+ Blinn-Phong specular when
+ * SpecularCoefficient > 0) with normals from the opacity gradient in physical space (pointing to
+ * decreasing opacity); where the gradient vanishes the sample is lit as if facing the light. One
+ * directional light, a headlight by default (SetLightDirection() gives the direction the light
+ * travels). ShadowsOn attenuates the light by the opacity between the sample and the light. With
+ * shading off the result is plain emission-absorption.
+ *
+ * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
+ * lies inside is rendered, as if the outside had opacity 0) and up to 6 clip planes (each keeps
+ * the half-space its normal points into).
+ *
+ * Only what the scene needs is computed: the inputs' requested region is the crop region; blocks
+ * of 8^3 voxels whose opacity is all 0 are skipped (EmptySpaceSkipping, default on) with output
+ * bit-identical to not skipping; rays that miss the box cost one intersection test. Every pixel is
+ * computed independently in double precision, so the output is bit-identical for any number of
+ * threads, and no input produces NaN.
+ *
+ * \ingroup VolumeRender
+ */
+template <typename TColorImage,
+          typename TOpacityImage = Image<float, 3>,
+          typename TOutputImage = Image<RGBAPixel<unsigned char>, 2>>
+class ITK_TEMPLATE_EXPORT ColorVolumeRayCastImageFilter : public ImageToImageFilter<TColorImage, TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ColorVolumeRayCastImageFilter);
+
+  using Self = ColorVolumeRayCastImageFilter;
+  using Superclass = ImageToImageFilter<TColorImage, TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(ColorVolumeRayCastImageFilter, ImageToImageFilter);
+
+  using ColorImageType = TColorImage;
+  using OpacityImageType = TOpacityImage;
+  using OutputImageType = TOutputImage;
+  using ColorPixelType = typename ColorImageType::PixelType;
+  using OutputPixelType = typename OutputImageType::PixelType;
+  using OutputImageRegionType = typename OutputImageType::RegionType;
+  using ColorComponentType = typename ColorPixelType::ValueType;
+  using OutputComponentType = typename OutputPixelType::ValueType;
+  using ProjectionEnum = ColorVolumeRayCastImageFilterEnums::Projection;
+  using ViewEnum = ColorVolumeRayCastImageFilterEnums::View;
+  using VectorType = Vector<double, 3>;
+  using PointType = Point<double, 3>;
+  using RegionType = typename ColorImageType::RegionType;
+  using SizeType = Size<2>;
+  using BackgroundType = FixedArray<double, 4>;
+
+  static_assert(TColorImage::ImageDimension == 3 && TOpacityImage::ImageDimension == 3, "3-D inputs");
+  static_assert(TOutputImage::ImageDimension == 2, "2-D output");
+  static constexpr unsigned int MaximumNumberOfClipPlanes = 6;
+
+  /** The color volume (input 0). */
+  void
+  SetColorImage(const ColorImageType * image)
+  {
+    this->SetInput(image);
+  }
+  const ColorImageType *
+  GetColorImage() const
+  {
+    return this->GetInput();
+  }
+  /** The opacity volume (required input "OpacityImage"). */
+  itkSetInputMacro(OpacityImage, OpacityImageType);
+  itkGetInputMacro(OpacityImage, OpacityImageType);
+
+  // Camera.
+  itkSetMacro(ViewDirection, VectorType);
+  itkGetConstMacro(ViewDirection, VectorType);
+  itkSetMacro(ViewUp, VectorType);
+  itkGetConstMacro(ViewUp, VectorType);
+  /** Sets ViewDirection and ViewUp for an anatomical view (LPS): view-up is superior for the
+   * anterior, posterior, left and right views, anterior for the superior and inferior views. */
+  void
+  SetView(ViewEnum view);
+  itkSetEnumMacro(Projection, ProjectionEnum);
+  itkGetEnumMacro(Projection, ProjectionEnum);
+  void
+  SetFocalPoint(const PointType & p)
+  {
+    if (!m_UseFocalPoint || p != m_FocalPoint)
+    {
+      m_FocalPoint = p;
+      m_UseFocalPoint = true;
+      this->Modified();
+    }
+  }
+  itkGetConstMacro(FocalPoint, PointType);
+  /** Back to the default focal point, the centre of the volume. */
+  void
+  SetFocalPointToCenter()
+  {
+    if (m_UseFocalPoint)
+    {
+      m_UseFocalPoint = false;
+      this->Modified();
+    }
+  }
+  /** Distance from the focal point to the eye (mm); 0 (default) places the eye just outside the
+   * volume's bounding sphere (orthographic) or where that sphere fills the view angle (perspective). */
+  itkSetMacro(CameraDistance, double);
+  itkGetConstMacro(CameraDistance, double);
+  itkSetMacro(ViewAngle, double);
+  itkGetConstMacro(ViewAngle, double);
+  itkSetMacro(Zoom, double);
+  itkGetConstMacro(Zoom, double);
+  itkSetMacro(OutputSize, SizeType);
+  itkGetConstReferenceMacro(OutputSize, SizeType);
+
+  // Sampling and compositing.
+  itkSetMacro(SampleDistance, double);
+  itkGetConstMacro(SampleDistance, double);
+  /** The distance over which the opacity values are defined (mm); 0 (default) = smallest spacing. */
+  itkSetMacro(OpacityUnitDistance, double);
+  itkGetConstMacro(OpacityUnitDistance, double);
+  itkSetMacro(EarlyRayTerminationThreshold, double);
+  itkGetConstMacro(EarlyRayTerminationThreshold, double);
+  itkSetMacro(EmptySpaceSkipping, bool);
+  itkGetConstMacro(EmptySpaceSkipping, bool);
+  itkBooleanMacro(EmptySpaceSkipping);
+  /** RGBA in [0, 1] (for 8-bit output) shown where rays do not reach full opacity. */
+  itkSetMacro(Background, BackgroundType);
+  itkGetConstReferenceMacro(Background, BackgroundType);
+
+  // Illumination.
+  itkSetMacro(Shading, bool);
+  itkGetConstMacro(Shading, bool);
+  itkBooleanMacro(Shading);
+  itkSetMacro(Shadows, bool);
+  itkGetConstMacro(Shadows, bool);
+  itkBooleanMacro(Shadows);
+  itkSetMacro(AmbientCoefficient, double);
+  itkGetConstMacro(AmbientCoefficient, double);
+  itkSetMacro(DiffuseCoefficient, double);
+  itkGetConstMacro(DiffuseCoefficient, double);
+  itkSetMacro(SpecularCoefficient, double);
+  itkGetConstMacro(SpecularCoefficient, double);
+  itkSetMacro(SpecularPower, double);
+  itkGetConstMacro(SpecularPower, double);
+  /** The direction the light travels (physical space); turns the headlight off. */
+  void
+  SetLightDirection(const VectorType & d)
+  {
+    if (m_Headlight || d != m_LightDirection)
+    {
+      m_LightDirection = d;
+      m_Headlight = false;
+      this->Modified();
+    }
+  }
+  itkGetConstMacro(LightDirection, VectorType);
+  itkSetMacro(Headlight, bool);
+  itkGetConstMacro(Headlight, bool);
+  itkBooleanMacro(Headlight);
+
+  // Cut-aways.
+  /** Crop to an index region of the inputs (intersected with the largest region). */
+  void
+  SetCropRegion(const RegionType & region)
+  {
+    if (!m_UseCropRegion || region != m_CropRegion)
+    {
+      m_CropRegion = region;
+      m_UseCropRegion = true;
+      this->Modified();
+    }
+  }
+  itkGetConstReferenceMacro(CropRegion, RegionType);
+  itkGetConstMacro(UseCropRegion, bool);
+  /** Crop to the voxels whose centres lie in the physical box spanned by two corners (converted
+   * to an index region with the inputs' geometry at Update()). */
+  void
+  SetCropBox(const PointType & corner0, const PointType & corner1)
+  {
+    m_CropBoxCorners[0] = corner0;
+    m_CropBoxCorners[1] = corner1;
+    m_UseCropBox = true;
+    m_UseCropRegion = false;
+    this->Modified();
+  }
+  void
+  RemoveCrop()
+  {
+    if (m_UseCropRegion || m_UseCropBox)
+    {
+      m_UseCropRegion = false;
+      m_UseCropBox = false;
+      this->Modified();
+    }
+  }
+  /** Adds a clip plane through \a point keeping the half-space \a normal points into. */
+  void
+  AddClipPlane(const PointType & point, const VectorType & normal)
+  {
+    m_ClipPlanes.push_back({ point, normal });
+    this->Modified();
+  }
+  void
+  RemoveAllClipPlanes()
+  {
+    if (!m_ClipPlanes.empty())
+    {
+      m_ClipPlanes.clear();
+      this->Modified();
+    }
+  }
+  unsigned int
+  GetNumberOfClipPlanes() const
+  {
+    return static_cast<unsigned int>(m_ClipPlanes.size());
+  }
+
+  /** Where a physical point projects in the output image (continuous pixel index), with the
+   * camera of the last UpdateOutputInformation(); false when it lies behind the eye. */
+  bool
+  TransformPhysicalPointToImage(const PointType & point, ContinuousIndex<double, 2> & pixel) const;
+
+  /** The index region rendered (crop region, or the largest region), after UpdateOutputInformation(). */
+  itkGetConstReferenceMacro(RenderRegion, RegionType);
+
+protected:
+  ColorVolumeRayCastImageFilter();
+  ~ColorVolumeRayCastImageFilter() override = default;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+  /** Checks that color and opacity share their grid (own message, naming both values). */
+  void
+  VerifyInputInformation() ITKv5_CONST override;
+  void
+  GenerateOutputInformation() override;
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  BeforeThreadedGenerateData() override;
+  void
+  DynamicThreadedGenerateData(const OutputImageRegionType & outputRegionForThread) override;
+  void
+  AfterThreadedGenerateData() override
+  {
+    this->UpdateProgress(1.0f);
+  }
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  struct ClipPlane
+  {
+    PointType point;
+    VectorType normal;
+  };
+
+  /** The camera frame and the image plane, computed from the parameters and the inputs. */
+  void
+  ComputeCamera();
+  RegionType
+  ComputeRenderRegion() const;
+  /** Opacity at a continuous index, 0 outside the render region (trilinear). */
+  double
+  OpacityAt(const double p[3]) const;
+  /** Opacity-weighted trilinear color and opacity at a continuous index. */
+  double
+  SampleAt(const double p[3], double rgb[3]) const;
+  /** Transmittance from continuous index \a p toward the light. */
+  double
+  ShadowTransmittance(const double p[3]) const;
+  bool
+  InsideClipPlanes(const double p[3]) const;
+  /** Renders one pixel. */
+  void
+  RenderPixel(const Index<2> & pixel, double rgba[4]) const;
+
+  // Parameters.
+  VectorType m_ViewDirection{ MakeVector(0.0, 1.0, 0.0) }; // anterior view
+  VectorType m_ViewUp{ MakeVector(0.0, 0.0, 1.0) };
+  ProjectionEnum m_Projection{ ProjectionEnum::Orthographic };
+  PointType m_FocalPoint{};
+  bool m_UseFocalPoint{ false };
+  double m_CameraDistance{ 0.0 };
+  double m_ViewAngle{ 30.0 };
+  double m_Zoom{ 1.0 };
+  SizeType m_OutputSize{ { 512, 512 } };
+  double m_SampleDistance{ 0.0 }; // 0: the smallest spacing (one sample per voxel)
+  double m_OpacityUnitDistance{ 0.0 };
+  double m_EarlyRayTerminationThreshold{ 0.99 };
+  bool m_EmptySpaceSkipping{ true };
+  BackgroundType m_Background{ BackgroundType::Filled(0.0) };
+  bool m_Shading{ true };
+  bool m_Shadows{ false };
+  double m_AmbientCoefficient{ 0.3 };
+  double m_DiffuseCoefficient{ 0.7 };
+  double m_SpecularCoefficient{ 0.0 };
+  double m_SpecularPower{ 20.0 };
+  VectorType m_LightDirection{ MakeVector(0.0, 1.0, 0.0) };
+  bool m_Headlight{ true };
+  RegionType m_CropRegion{};
+  bool m_UseCropRegion{ false };
+  PointType m_CropBoxCorners[2]{};
+  bool m_UseCropBox{ false };
+  std::vector<ClipPlane> m_ClipPlanes;
+
+  // Derived at GenerateOutputInformation / BeforeThreadedGenerateData.
+  RegionType m_RenderRegion{};
+  double m_IndexToPhysical[3][3]{}; // direction * spacing
+  double m_PhysicalToIndex[3][3]{};
+  double m_Origin[3]{};
+  double m_Right[3]{}, m_Up[3]{}, m_Forward[3]{};
+  double m_Eye[3]{};
+  double m_PixelSize{ 1.0 }; // mm (orthographic) or tan-units (perspective) per pixel
+  double m_Step{ 1.0 };
+  double m_UnitDistance{ 1.0 };
+  double m_LightTowards[3]{}; // unit vector toward the light, physical
+  double m_LightIndexStep[3]{};
+  long m_Lo[3]{}, m_Hi[3]{}; // render region, inclusive index bounds
+  long m_VolumeHi[3]{};
+  double m_IndexPlanes[MaximumNumberOfClipPlanes][4]{}; // n . p + c >= 0 in index space
+  unsigned int m_NumberOfIndexPlanes{ 0 };
+  std::vector<float> m_Alpha;           // render region, sanitised
+  std::vector<float> m_WeightedColor;   // render region, alpha * rgb
+  std::vector<uint8_t> m_BlockOccupied; // 8^3 blocks with an apron of one voxel
+  long m_BlockCount[3]{};
+
+  static VectorType
+  MakeVector(double x, double y, double z)
+  {
+    VectorType v;
+    v[0] = x;
+    v[1] = y;
+    v[2] = z;
+    return v;
+  }
+};
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkColorVolumeRayCastImageFilter.hxx"
+#endif
+
+#endif

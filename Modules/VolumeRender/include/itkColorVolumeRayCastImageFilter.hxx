@@ -1,0 +1,949 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkColorVolumeRayCastImageFilter_hxx
+#define itkColorVolumeRayCastImageFilter_hxx
+
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageScanlineIterator.h"
+#include "itkTotalProgressReporter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+namespace itk
+{
+namespace RayCastDetail
+{
+inline double
+Dot(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline void
+Cross(const double a[3], const double b[3], double c[3])
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+inline double
+Normalize(double a[3])
+{
+  const double n = std::sqrt(Dot(a, a));
+  if (n > 0.0)
+  {
+    a[0] /= n;
+    a[1] /= n;
+    a[2] /= n;
+  }
+  return n;
+}
+inline void
+MatVec(const double m[3][3], const double v[3], double out[3])
+{
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = m[r][0] * v[0] + m[r][1] * v[1] + m[r][2] * v[2];
+  }
+}
+/** Clips [t0, t1] to the slab lo <= o + t d <= hi of one axis; false when empty. Axis-parallel rays
+ * (d = 0) are inside or outside as a whole: no division by zero. */
+inline bool
+ClipSlab(double o, double d, double lo, double hi, double & t0, double & t1)
+{
+  if (d == 0.0)
+  {
+    return o >= lo && o <= hi;
+  }
+  double a = (lo - o) / d;
+  double b = (hi - o) / d;
+  if (a > b)
+  {
+    std::swap(a, b);
+  }
+  t0 = std::max(t0, a);
+  t1 = std::min(t1, b);
+  return t0 <= t1;
+}
+/** Opacity for a segment of length l: 1 - (1 - alpha)^(l / d0), stably. */
+inline double
+CorrectOpacity(double alpha, double lengthOverUnit)
+{
+  if (alpha >= 1.0)
+  {
+    return 1.0;
+  }
+  return -std::expm1(lengthOverUnit * std::log1p(-alpha));
+}
+} // namespace RayCastDetail
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ColorVolumeRayCastImageFilter()
+{
+  this->AddRequiredInputName("OpacityImage", 1);
+  this->DynamicMultiThreadingOn();
+  this->ThreaderUpdateProgressOff();
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::SetView(ViewEnum view)
+{
+  VectorType d, u;
+  switch (view)
+  {
+    case ViewEnum::Anterior:
+      d = MakeVector(0, 1, 0), u = MakeVector(0, 0, 1);
+      break;
+    case ViewEnum::Posterior:
+      d = MakeVector(0, -1, 0), u = MakeVector(0, 0, 1);
+      break;
+    case ViewEnum::Left: // the camera at the patient's left (+x), looking toward the right
+      d = MakeVector(-1, 0, 0), u = MakeVector(0, 0, 1);
+      break;
+    case ViewEnum::Right:
+      d = MakeVector(1, 0, 0), u = MakeVector(0, 0, 1);
+      break;
+    case ViewEnum::Superior:
+      d = MakeVector(0, 0, -1), u = MakeVector(0, -1, 0);
+      break;
+    case ViewEnum::Inferior:
+      d = MakeVector(0, 0, 1), u = MakeVector(0, -1, 0);
+      break;
+  }
+  this->SetViewDirection(d);
+  this->SetViewUp(u);
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  const auto finite3 = [](const VectorType & v) {
+    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+  };
+  const double dn = m_ViewDirection.GetNorm();
+  if (!finite3(m_ViewDirection) || !(dn > 0.0))
+  {
+    itkExceptionMacro(<< "ViewDirection must be a finite, non-zero vector, got " << m_ViewDirection);
+  }
+  const double un = m_ViewUp.GetNorm();
+  if (!finite3(m_ViewUp) || !(un > 0.0) || std::abs(m_ViewDirection * m_ViewUp) >= (1.0 - 1e-9) * dn * un)
+  {
+    itkExceptionMacro(<< "ViewUp must be finite, non-zero and not parallel to ViewDirection " << m_ViewDirection
+                      << ", got " << m_ViewUp);
+  }
+  if (!m_Headlight && (!finite3(m_LightDirection) || !(m_LightDirection.GetNorm() > 0.0)))
+  {
+    itkExceptionMacro(<< "LightDirection must be a finite, non-zero vector, got " << m_LightDirection);
+  }
+  const auto check = [this](const char * name, double value, bool ok) {
+    if (!ok)
+    {
+      itkExceptionMacro(<< name << " is out of range: " << value);
+    }
+  };
+  check("SampleDistance (mm, > 0, or 0 for the smallest spacing)",
+        m_SampleDistance,
+        std::isfinite(m_SampleDistance) && m_SampleDistance >= 0.0);
+  check("OpacityUnitDistance (mm, > 0, or 0 for the smallest spacing)",
+        m_OpacityUnitDistance,
+        std::isfinite(m_OpacityUnitDistance) && m_OpacityUnitDistance >= 0.0);
+  check("EarlyRayTerminationThreshold (in (0, 1])",
+        m_EarlyRayTerminationThreshold,
+        m_EarlyRayTerminationThreshold > 0.0 && m_EarlyRayTerminationThreshold <= 1.0);
+  check("Zoom (> 0)", m_Zoom, std::isfinite(m_Zoom) && m_Zoom > 0.0);
+  check("ViewAngle (degrees, in (0, 180))", m_ViewAngle, m_ViewAngle > 0.0 && m_ViewAngle < 180.0);
+  check("CameraDistance (mm, >= 0)", m_CameraDistance, std::isfinite(m_CameraDistance) && m_CameraDistance >= 0.0);
+  check("AmbientCoefficient", m_AmbientCoefficient, std::isfinite(m_AmbientCoefficient));
+  check("DiffuseCoefficient", m_DiffuseCoefficient, std::isfinite(m_DiffuseCoefficient));
+  check("SpecularCoefficient", m_SpecularCoefficient, std::isfinite(m_SpecularCoefficient));
+  check("SpecularPower (>= 0)", m_SpecularPower, std::isfinite(m_SpecularPower) && m_SpecularPower >= 0.0);
+  for (unsigned int c = 0; c < 4; ++c)
+  {
+    check("Background component", m_Background[c], std::isfinite(m_Background[c]));
+  }
+  if (m_OutputSize[0] == 0 || m_OutputSize[1] == 0)
+  {
+    itkExceptionMacro(<< "OutputSize must be non-zero, got " << m_OutputSize);
+  }
+  if (m_ClipPlanes.size() > MaximumNumberOfClipPlanes)
+  {
+    itkExceptionMacro(<< "at most " << MaximumNumberOfClipPlanes << " clip planes, got " << m_ClipPlanes.size());
+  }
+  for (const auto & plane : m_ClipPlanes)
+  {
+    if (!finite3(plane.normal) || !(plane.normal.GetNorm() > 0.0))
+    {
+      itkExceptionMacro(<< "a clip plane's normal must be finite and non-zero, got " << plane.normal);
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::VerifyInputInformation() ITKv5_CONST
+{
+  const ColorImageType * color = this->GetInput();
+  const OpacityImageType * opacity = this->GetOpacityImage();
+  if (color->GetLargestPossibleRegion().GetSize() != opacity->GetLargestPossibleRegion().GetSize())
+  {
+    itkExceptionMacro(<< "color image size " << color->GetLargestPossibleRegion().GetSize()
+                      << " differs from OpacityImage size " << opacity->GetLargestPossibleRegion().GetSize());
+  }
+  if (color->GetLargestPossibleRegion().GetIndex() != opacity->GetLargestPossibleRegion().GetIndex())
+  {
+    itkExceptionMacro(<< "color image start index " << color->GetLargestPossibleRegion().GetIndex()
+                      << " differs from OpacityImage start index " << opacity->GetLargestPossibleRegion().GetIndex());
+  }
+  const double tolerance = 1e-6;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    const double s = color->GetSpacing()[k];
+    if (!(std::abs(s - opacity->GetSpacing()[k]) <= tolerance * std::abs(s)))
+    {
+      itkExceptionMacro(<< "color image spacing " << color->GetSpacing() << " differs from OpacityImage spacing "
+                        << opacity->GetSpacing());
+    }
+    if (!(s > 0.0) || !std::isfinite(s))
+    {
+      itkExceptionMacro(<< "spacing must be finite and positive, got " << color->GetSpacing());
+    }
+    if (!(std::abs(color->GetOrigin()[k] - opacity->GetOrigin()[k]) <= tolerance * std::max(1.0, s)))
+    {
+      itkExceptionMacro(<< "color image origin " << color->GetOrigin() << " differs from OpacityImage origin "
+                        << opacity->GetOrigin());
+    }
+    for (unsigned int j = 0; j < 3; ++j)
+    {
+      if (!(std::abs(color->GetDirection()(k, j) - opacity->GetDirection()(k, j)) <= tolerance))
+      {
+        itkExceptionMacro(<< "color image direction " << color->GetDirection()
+                          << " differs from OpacityImage direction " << opacity->GetDirection());
+      }
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ComputeRenderRegion() const -> RegionType
+{
+  const ColorImageType * color = this->GetInput();
+  const RegionType largest = color->GetLargestPossibleRegion();
+  RegionType region = largest;
+  if (m_UseCropRegion)
+  {
+    region = m_CropRegion;
+    if (!region.Crop(largest))
+    {
+      itkExceptionMacro(<< "CropRegion " << m_CropRegion << " does not overlap the volume " << largest);
+    }
+  }
+  else if (m_UseCropBox)
+  {
+    ContinuousIndex<double, 3> a, b;
+    color->TransformPhysicalPointToContinuousIndex(m_CropBoxCorners[0], a);
+    color->TransformPhysicalPointToContinuousIndex(m_CropBoxCorners[1], b);
+    typename RegionType::IndexType lo, hi;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      lo[k] = static_cast<IndexValueType>(std::ceil(std::min(a[k], b[k]) - 1e-9));
+      hi[k] = static_cast<IndexValueType>(std::floor(std::max(a[k], b[k]) + 1e-9));
+      const IndexValueType first = largest.GetIndex(k);
+      const IndexValueType last = first + static_cast<IndexValueType>(largest.GetSize(k)) - 1;
+      lo[k] = std::max(lo[k], first);
+      hi[k] = std::min(hi[k], last);
+      if (hi[k] < lo[k])
+      {
+        itkExceptionMacro(<< "crop box from " << m_CropBoxCorners[0] << " to " << m_CropBoxCorners[1]
+                          << " misses the volume (axis " << k << ")");
+      }
+    }
+    region.SetIndex(lo);
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      region.SetSize(k, static_cast<SizeValueType>(hi[k] - lo[k] + 1));
+    }
+  }
+  return region;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ComputeCamera()
+{
+  using namespace RayCastDetail;
+  const ColorImageType * color = this->GetInput();
+  const RegionType largest = color->GetLargestPossibleRegion();
+  m_RenderRegion = this->ComputeRenderRegion();
+
+  // Continuous index, relative to the largest region's start, to physical: origin + D S p.
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      m_IndexToPhysical[r][c] = color->GetDirection()(r, c) * color->GetSpacing()[c];
+    }
+  }
+  typename ColorImageType::PointType origin;
+  color->TransformIndexToPhysicalPoint(largest.GetIndex(), origin);
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    m_Origin[k] = origin[k];
+  }
+  const auto & inv = color->GetInverseDirection();
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      m_PhysicalToIndex[r][c] = inv(r, c) / color->GetSpacing()[r];
+    }
+  }
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    m_Lo[k] = m_RenderRegion.GetIndex(k) - largest.GetIndex(k);
+    m_Hi[k] = m_Lo[k] + static_cast<long>(m_RenderRegion.GetSize(k)) - 1;
+    m_VolumeHi[k] = static_cast<long>(largest.GetSize(k)) - 1;
+  }
+
+  // Camera frame: forward, right = forward x up, up = right x forward.
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    m_Forward[k] = m_ViewDirection[k];
+    m_Up[k] = m_ViewUp[k];
+  }
+  Normalize(m_Forward);
+  Cross(m_Forward, m_Up, m_Right);
+  Normalize(m_Right);
+  Cross(m_Right, m_Forward, m_Up);
+
+  // The framed box: the whole volume's voxel centres (a crop or a cut-away keeps the camera), and
+  // its bounding sphere.
+  double corners[8][3];
+  double center[3] = { 0, 0, 0 };
+  for (int c = 0; c < 8; ++c)
+  {
+    const double p[3] = { double((c & 1) ? m_VolumeHi[0] : 0),
+                          double((c & 2) ? m_VolumeHi[1] : 0),
+                          double((c & 4) ? m_VolumeHi[2] : 0) };
+    MatVec(m_IndexToPhysical, p, corners[c]);
+    for (int k = 0; k < 3; ++k)
+    {
+      corners[c][k] += m_Origin[k];
+      center[k] += corners[c][k] / 8.0;
+    }
+  }
+  double focal[3] = { center[0], center[1], center[2] };
+  if (m_UseFocalPoint)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      focal[k] = m_FocalPoint[k];
+    }
+  }
+  double radius = 0, hx = 0, hy = 0;
+  for (int c = 0; c < 8; ++c)
+  {
+    const double rel[3] = { corners[c][0] - focal[0], corners[c][1] - focal[1], corners[c][2] - focal[2] };
+    radius = std::max(radius, std::sqrt(Dot(rel, rel)));
+    hx = std::max(hx, std::abs(Dot(rel, m_Right)));
+    hy = std::max(hy, std::abs(Dot(rel, m_Up)));
+  }
+  radius = std::max(radius, 1e-6);
+  const double W = double(m_OutputSize[0]), H = double(m_OutputSize[1]);
+  double distance = m_CameraDistance;
+  if (m_Projection == ProjectionEnum::Orthographic)
+  {
+    if (!(distance > 0.0))
+    {
+      distance = 1.01 * radius + 1e-3;
+    }
+    m_PixelSize = 1.05 * std::max({ 2.0 * hx / W, 2.0 * hy / H, 1e-9 }) / m_Zoom;
+  }
+  else
+  {
+    const double half = 0.5 * m_ViewAngle * itk::Math::pi / 180.0;
+    if (!(distance > 0.0))
+    {
+      distance = 1.05 * radius / std::sin(half);
+    }
+    m_PixelSize = 2.0 * std::tan(half) / H / m_Zoom;
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    m_Eye[k] = focal[k] - distance * m_Forward[k];
+  }
+
+  // Sampling.
+  double smallest = std::min({ color->GetSpacing()[0], color->GetSpacing()[1], color->GetSpacing()[2] });
+  m_Step = m_SampleDistance > 0.0 ? m_SampleDistance : smallest;
+  m_UnitDistance = m_OpacityUnitDistance > 0.0 ? m_OpacityUnitDistance : smallest;
+
+  // Light.
+  if (m_Headlight)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      m_LightTowards[k] = -m_Forward[k];
+    }
+  }
+  else
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      m_LightTowards[k] = -m_LightDirection[k];
+    }
+    Normalize(m_LightTowards);
+  }
+  const double lightStep[3] = { m_LightTowards[0] * m_Step, m_LightTowards[1] * m_Step, m_LightTowards[2] * m_Step };
+  MatVec(m_PhysicalToIndex, lightStep, m_LightIndexStep);
+
+  // Clip planes in index space: n . (M p + o - q) >= 0  <=>  (M^T n) . p + n . (o - q) >= 0.
+  m_NumberOfIndexPlanes = static_cast<unsigned int>(m_ClipPlanes.size());
+  for (unsigned int i = 0; i < m_NumberOfIndexPlanes; ++i)
+  {
+    const ClipPlane & plane = m_ClipPlanes[i];
+    double n[3] = { plane.normal[0], plane.normal[1], plane.normal[2] };
+    Normalize(n);
+    for (int c = 0; c < 3; ++c)
+    {
+      m_IndexPlanes[i][c] =
+        m_IndexToPhysical[0][c] * n[0] + m_IndexToPhysical[1][c] * n[1] + m_IndexToPhysical[2][c] * n[2];
+    }
+    m_IndexPlanes[i][3] = n[0] * (m_Origin[0] - plane.point[0]) + n[1] * (m_Origin[1] - plane.point[1]) +
+                          n[2] * (m_Origin[2] - plane.point[2]);
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GenerateOutputInformation()
+{
+  // No call to the superclass: the 2-D output geometry is the camera's image plane.
+  OutputImageType * output = this->GetOutput();
+  this->ComputeCamera();
+  typename OutputImageType::RegionType region;
+  region.SetSize(m_OutputSize);
+  output->SetLargestPossibleRegion(region);
+  typename OutputImageType::SpacingType spacing;
+  spacing.Fill(m_PixelSize);
+  output->SetSpacing(spacing);
+  typename OutputImageType::PointType origin;
+  origin[0] = -0.5 * (double(m_OutputSize[0]) - 1.0) * m_PixelSize;
+  origin[1] = -0.5 * (double(m_OutputSize[1]) - 1.0) * m_PixelSize;
+  output->SetOrigin(origin);
+  output->SetNumberOfComponentsPerPixel(4);
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GenerateInputRequestedRegion()
+{
+  // Only the rendered region of either input is read (rays need nothing else).
+  auto * color = const_cast<ColorImageType *>(this->GetInput());
+  auto * opacity = const_cast<OpacityImageType *>(this->GetOpacityImage());
+  const RegionType region = this->ComputeRenderRegion();
+  if (color)
+  {
+    color->SetRequestedRegion(region);
+  }
+  if (opacity)
+  {
+    opacity->SetRequestedRegion(region);
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeThreadedGenerateData()
+{
+  this->ComputeCamera();
+  const ColorImageType * color = this->GetInput();
+  const OpacityImageType * opacity = this->GetOpacityImage();
+  const size_t n = m_RenderRegion.GetNumberOfPixels();
+  m_Alpha.assign(n, 0.0f);
+  m_WeightedColor.assign(3 * n, 0.0f);
+  constexpr bool integerColor = std::is_integral<ColorComponentType>::value;
+  const double colorScale = integerColor ? 1.0 / double(std::numeric_limits<ColorComponentType>::max()) : 1.0;
+
+  ImageRegionConstIteratorWithIndex<ColorImageType> cit(color, m_RenderRegion);
+  ImageRegionConstIteratorWithIndex<OpacityImageType> oit(opacity, m_RenderRegion);
+  for (size_t i = 0; !cit.IsAtEnd(); ++cit, ++oit, ++i)
+  {
+    double a = static_cast<double>(oit.Get());
+    a = (a > 0.0) ? std::min(a, 1.0) : 0.0; // NaN and negatives: transparent
+    m_Alpha[i] = static_cast<float>(a);
+    const ColorPixelType c = cit.Get();
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      double v = static_cast<double>(c[k]) * colorScale;
+      v = std::isfinite(v) ? v : 0.0;
+      m_WeightedColor[3 * i + k] = static_cast<float>(a * v);
+    }
+  }
+
+  // Empty-space skipping: a block of 8^3 cells is empty when every voxel it touches (its 8^3 voxels
+  // and the next one along each axis, the trilinear support) has opacity 0.
+  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1, sz = m_Hi[2] - m_Lo[2] + 1;
+  m_BlockCount[0] = (sx + 7) / 8;
+  m_BlockCount[1] = (sy + 7) / 8;
+  m_BlockCount[2] = (sz + 7) / 8;
+  m_BlockOccupied.assign(size_t(m_BlockCount[0] * m_BlockCount[1] * m_BlockCount[2]), 0);
+  for (long z = 0; z < sz; ++z)
+  {
+    for (long y = 0; y < sy; ++y)
+    {
+      for (long x = 0; x < sx; ++x)
+      {
+        if (m_Alpha[size_t((z * sy + y) * sx + x)] > 0.0f)
+        {
+          // The voxel belongs to its own block and, on a block's first row, to the previous one.
+          for (long bz = (z - 1) / 8; bz <= z / 8; ++bz)
+          {
+            for (long by = (y - 1) / 8; by <= y / 8; ++by)
+            {
+              for (long bx = (x - 1) / 8; bx <= x / 8; ++bx)
+              {
+                if (bx >= 0 && by >= 0 && bz >= 0 && bx < m_BlockCount[0] && by < m_BlockCount[1] &&
+                    bz < m_BlockCount[2])
+                {
+                  m_BlockOccupied[size_t((bz * m_BlockCount[1] + by) * m_BlockCount[0] + bx)] = 1;
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+double
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::OpacityAt(const double p[3]) const
+{
+  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1;
+  long i[3];
+  double f[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double fl = std::floor(p[k]);
+    i[k] = static_cast<long>(fl) - m_Lo[k];
+    f[k] = p[k] - fl;
+  }
+  const long ex = m_Hi[0] - m_Lo[0], ey = m_Hi[1] - m_Lo[1], ez = m_Hi[2] - m_Lo[2];
+  double sum = 0.0;
+  for (int c = 0; c < 8; ++c)
+  {
+    const long x = i[0] + (c & 1), y = i[1] + ((c >> 1) & 1), z = i[2] + ((c >> 2) & 1);
+    if (x < 0 || y < 0 || z < 0 || x > ex || y > ey || z > ez)
+    {
+      continue; // outside the render region: opacity 0
+    }
+    const double w =
+      ((c & 1) ? f[0] : 1.0 - f[0]) * (((c >> 1) & 1) ? f[1] : 1.0 - f[1]) * (((c >> 2) & 1) ? f[2] : 1.0 - f[2]);
+    sum += w * m_Alpha[size_t((z * sy + y) * sx + x)];
+  }
+  return sum;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+double
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::SampleAt(const double p[3],
+                                                                                  double rgb[3]) const
+{
+  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1;
+  long i[3];
+  double f[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double fl = std::floor(p[k]);
+    i[k] = static_cast<long>(fl) - m_Lo[k];
+    f[k] = p[k] - fl;
+  }
+  const long ex = m_Hi[0] - m_Lo[0], ey = m_Hi[1] - m_Lo[1], ez = m_Hi[2] - m_Lo[2];
+  double alpha = 0.0, ac[3] = { 0.0, 0.0, 0.0 };
+  for (int c = 0; c < 8; ++c)
+  {
+    const long x = i[0] + (c & 1), y = i[1] + ((c >> 1) & 1), z = i[2] + ((c >> 2) & 1);
+    if (x < 0 || y < 0 || z < 0 || x > ex || y > ey || z > ez)
+    {
+      continue;
+    }
+    const double w =
+      ((c & 1) ? f[0] : 1.0 - f[0]) * (((c >> 1) & 1) ? f[1] : 1.0 - f[1]) * (((c >> 2) & 1) ? f[2] : 1.0 - f[2]);
+    const size_t v = size_t((z * sy + y) * sx + x);
+    alpha += w * m_Alpha[v];
+    ac[0] += w * m_WeightedColor[3 * v];
+    ac[1] += w * m_WeightedColor[3 * v + 1];
+    ac[2] += w * m_WeightedColor[3 * v + 2];
+  }
+  if (alpha > 0.0)
+  {
+    rgb[0] = ac[0] / alpha;
+    rgb[1] = ac[1] / alpha;
+    rgb[2] = ac[2] / alpha;
+  }
+  return alpha;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+bool
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::InsideClipPlanes(const double p[3]) const
+{
+  for (unsigned int i = 0; i < m_NumberOfIndexPlanes; ++i)
+  {
+    const double * q = m_IndexPlanes[i];
+    if (q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] < 0.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+double
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowTransmittance(const double p[3]) const
+{
+  double transmittance = 1.0;
+  const double stepOverUnit = m_Step / m_UnitDistance;
+  for (int k = 1;; ++k)
+  {
+    const double q[3] = { p[0] + k * m_LightIndexStep[0],
+                          p[1] + k * m_LightIndexStep[1],
+                          p[2] + k * m_LightIndexStep[2] };
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      inside = inside && q[a] >= double(m_Lo[a] - 1) && q[a] <= double(m_Hi[a] + 1) && q[a] >= 0.0 &&
+               q[a] <= double(m_VolumeHi[a]);
+    }
+    if (!inside)
+    {
+      break;
+    }
+    if (!InsideClipPlanes(q))
+    {
+      continue; // cut away: casts no shadow
+    }
+    const double alpha = OpacityAt(q);
+    if (alpha > 0.0)
+    {
+      transmittance *= 1.0 - RayCastDetail::CorrectOpacity(alpha, stepOverUnit);
+      if (transmittance < 1e-4)
+      {
+        return 0.0;
+      }
+    }
+  }
+  return transmittance;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderPixel(const Index<2> & pixel,
+                                                                                     double rgba[4]) const
+{
+  using namespace RayCastDetail;
+  rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0;
+  const double x = (double(pixel[0]) - 0.5 * (double(m_OutputSize[0]) - 1.0)) * m_PixelSize;
+  const double y = (0.5 * (double(m_OutputSize[1]) - 1.0) - double(pixel[1])) * m_PixelSize;
+  double origin[3], dir[3];
+  if (m_Projection == ProjectionEnum::Orthographic)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      origin[k] = m_Eye[k] + x * m_Right[k] + y * m_Up[k];
+      dir[k] = m_Forward[k];
+    }
+  }
+  else
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      origin[k] = m_Eye[k];
+      dir[k] = m_Forward[k] + x * m_Right[k] + y * m_Up[k];
+    }
+    Normalize(dir);
+  }
+  // The ray in continuous index space: p(t) = o + t d, t in mm along the ray.
+  double o[3], d[3];
+  const double rel[3] = { origin[0] - m_Origin[0], origin[1] - m_Origin[1], origin[2] - m_Origin[2] };
+  MatVec(m_PhysicalToIndex, rel, o);
+  MatVec(m_PhysicalToIndex, dir, d);
+
+  // D: the ray inside the volume, in front of the eye and inside every clip plane.
+  double t0 = 0.0, t1 = std::numeric_limits<double>::max();
+  for (int k = 0; k < 3; ++k)
+  {
+    if (!ClipSlab(o[k], d[k], 0.0, double(m_VolumeHi[k]), t0, t1))
+    {
+      return;
+    }
+  }
+  for (unsigned int i = 0; i < m_NumberOfIndexPlanes; ++i)
+  {
+    const double * q = m_IndexPlanes[i];
+    const double a = q[0] * o[0] + q[1] * o[1] + q[2] * o[2] + q[3];
+    const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
+    if (b == 0.0)
+    {
+      if (a < 0.0)
+      {
+        return;
+      }
+    }
+    else if (b > 0.0)
+    {
+      t0 = std::max(t0, -a / b);
+    }
+    else
+    {
+      t1 = std::min(t1, -a / b);
+    }
+  }
+  if (!(t0 < t1))
+  {
+    return;
+  }
+  // R: where opacity can be non-zero (the render region and its one-voxel trilinear apron).
+  double r0 = t0, r1 = t1;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (!ClipSlab(o[k], d[k], double(m_Lo[k] - 1), double(m_Hi[k] + 1), r0, r1))
+    {
+      return;
+    }
+  }
+
+  const double step = m_Step;
+  const double threshold = m_EarlyRayTerminationThreshold;
+  const bool terminate = threshold < 1.0;
+  double view[3] = { -dir[0], -dir[1], -dir[2] };
+  double half[3] = { m_LightTowards[0] + view[0], m_LightTowards[1] + view[1], m_LightTowards[2] + view[2] };
+  Normalize(half);
+  double C[3] = { 0.0, 0.0, 0.0 };
+  double A = 0.0;
+  const long kFirst = static_cast<long>(std::floor(r0 / step));
+  const long kLast = static_cast<long>(std::floor(r1 / step));
+  for (long k = kFirst; k <= kLast; ++k)
+  {
+    // Segment [k step, (k + 1) step] clipped to D; its sample sits at the middle of what remains.
+    const double s0 = std::max(double(k) * step, t0);
+    const double s1 = std::min(double(k + 1) * step, t1);
+    const double length = s1 - s0;
+    if (!(length > 0.0))
+    {
+      continue;
+    }
+    const double t = 0.5 * (s0 + s1);
+    const double p[3] = { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] };
+
+    if (m_EmptySpaceSkipping)
+    {
+      const long bx = static_cast<long>(std::floor(p[0])) - m_Lo[0];
+      const long by = static_cast<long>(std::floor(p[1])) - m_Lo[1];
+      const long bz = static_cast<long>(std::floor(p[2])) - m_Lo[2];
+      if (bx >= 0 && by >= 0 && bz >= 0 && bx / 8 < m_BlockCount[0] && by / 8 < m_BlockCount[1] &&
+          bz / 8 < m_BlockCount[2] &&
+          !m_BlockOccupied[size_t(((bz / 8) * m_BlockCount[1] + by / 8) * m_BlockCount[0] + bx / 8)])
+      {
+        // Leave the block: every sample before its exit has opacity exactly 0.
+        const long b[3] = { bx / 8, by / 8, bz / 8 };
+        double exit = std::numeric_limits<double>::max();
+        for (int a = 0; a < 3; ++a)
+        {
+          if (d[a] > 0.0)
+          {
+            exit = std::min(exit, (double(m_Lo[a] + 8 * (b[a] + 1)) - o[a]) / d[a]);
+          }
+          else if (d[a] < 0.0)
+          {
+            exit = std::min(exit, (double(m_Lo[a] + 8 * b[a]) - o[a]) / d[a]);
+          }
+        }
+        const long next = static_cast<long>(std::floor(exit / step)) - 1; // one step of margin
+        if (next > k)
+        {
+          k = next - 1; // the loop's ++k lands on next
+        }
+        continue;
+      }
+    }
+
+    double rgb[3] = { 0.0, 0.0, 0.0 };
+    const double alpha = SampleAt(p, rgb);
+    if (!(alpha > 0.0))
+    {
+      continue;
+    }
+    const double a = CorrectOpacity(alpha, length / m_UnitDistance);
+    if (m_Shading)
+    {
+      // Normal: minus the opacity gradient, central differences in index space, to physical.
+      double g[3];
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        double pp[3] = { p[0], p[1], p[2] }, pm[3] = { p[0], p[1], p[2] };
+        pp[axis] += 1.0;
+        pm[axis] -= 1.0;
+        g[axis] = 0.5 * (OpacityAt(pp) - OpacityAt(pm));
+      }
+      double n[3];
+      for (int r = 0; r < 3; ++r)
+      {
+        n[r] = -(m_PhysicalToIndex[0][r] * g[0] + m_PhysicalToIndex[1][r] * g[1] + m_PhysicalToIndex[2][r] * g[2]);
+      }
+      const double norm = Normalize(n);
+      const double shadow = m_Shadows ? ShadowTransmittance(p) : 1.0;
+      double diffuse = 1.0, specular = 0.0;
+      if (norm > 1e-6 / m_UnitDistance)
+      {
+        diffuse = std::max(0.0, Dot(n, m_LightTowards));
+        if (m_SpecularCoefficient != 0.0)
+        {
+          specular = std::pow(std::max(0.0, Dot(n, half)), m_SpecularPower);
+        }
+      }
+      const double lit = m_AmbientCoefficient + m_DiffuseCoefficient * diffuse * shadow;
+      for (int c = 0; c < 3; ++c)
+      {
+        rgb[c] = rgb[c] * lit + m_SpecularCoefficient * specular * shadow;
+      }
+    }
+    const double w = (1.0 - A) * a;
+    C[0] += w * rgb[0];
+    C[1] += w * rgb[1];
+    C[2] += w * rgb[2];
+    A += w;
+    if (terminate && A >= threshold)
+    {
+      break;
+    }
+  }
+  rgba[0] = C[0];
+  rgba[1] = C[1];
+  rgba[2] = C[2];
+  rgba[3] = A;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::DynamicThreadedGenerateData(
+  const OutputImageRegionType & outputRegionForThread)
+{
+  OutputImageType * output = this->GetOutput();
+  TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
+  constexpr bool integerOutput = std::is_integral<OutputComponentType>::value;
+  const double bgAlpha = m_Background[3];
+  ImageScanlineIterator<OutputImageType> it(output, outputRegionForThread);
+  while (!it.IsAtEnd())
+  {
+    while (!it.IsAtEndOfLine())
+    {
+      double rgba[4];
+      this->RenderPixel(it.GetIndex(), rgba);
+      // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
+      const double rest = 1.0 - rgba[3];
+      double out[4] = { rgba[0] + rest * bgAlpha * m_Background[0],
+                        rgba[1] + rest * bgAlpha * m_Background[1],
+                        rgba[2] + rest * bgAlpha * m_Background[2],
+                        rgba[3] + rest * bgAlpha };
+      OutputPixelType value;
+      for (unsigned int c = 0; c < 4; ++c)
+      {
+        double v = std::isfinite(out[c]) ? out[c] : 0.0;
+        if constexpr (integerOutput)
+        {
+          v = std::min(std::max(v, 0.0), 1.0);
+          value[c] =
+            static_cast<OutputComponentType>(std::lround(v * double(std::numeric_limits<OutputComponentType>::max())));
+        }
+        else
+        {
+          value[c] = static_cast<OutputComponentType>(v);
+        }
+      }
+      it.Set(value);
+      ++it;
+    }
+    progress.Completed(outputRegionForThread.GetSize(0));
+    it.NextLine();
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+bool
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::TransformPhysicalPointToImage(
+  const PointType & point,
+  ContinuousIndex<double, 2> & pixel) const
+{
+  using namespace RayCastDetail;
+  const double rel[3] = { point[0] - m_Eye[0], point[1] - m_Eye[1], point[2] - m_Eye[2] };
+  const double depth = Dot(rel, m_Forward);
+  double x = Dot(rel, m_Right), y = Dot(rel, m_Up);
+  if (m_Projection == ProjectionEnum::Perspective)
+  {
+    if (!(depth > 0.0))
+    {
+      return false;
+    }
+    x /= depth;
+    y /= depth;
+  }
+  pixel[0] = x / m_PixelSize + 0.5 * (double(m_OutputSize[0]) - 1.0);
+  pixel[1] = 0.5 * (double(m_OutputSize[1]) - 1.0) - y / m_PixelSize;
+  return depth > 0.0 || m_Projection == ProjectionEnum::Orthographic;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PrintSelf(std::ostream & os,
+                                                                                   Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "ViewDirection: " << m_ViewDirection << std::endl;
+  os << indent << "ViewUp: " << m_ViewUp << std::endl;
+  os << indent << "Projection: " << m_Projection << std::endl;
+  os << indent << "FocalPoint: " << m_FocalPoint << (m_UseFocalPoint ? "" : " (unused: centre of the box)")
+     << std::endl;
+  os << indent << "CameraDistance: " << m_CameraDistance << std::endl;
+  os << indent << "ViewAngle: " << m_ViewAngle << std::endl;
+  os << indent << "Zoom: " << m_Zoom << std::endl;
+  os << indent << "OutputSize: " << m_OutputSize << std::endl;
+  os << indent << "SampleDistance: " << m_SampleDistance << std::endl;
+  os << indent << "OpacityUnitDistance: " << m_OpacityUnitDistance << std::endl;
+  os << indent << "EarlyRayTerminationThreshold: " << m_EarlyRayTerminationThreshold << std::endl;
+  os << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "On" : "Off") << std::endl;
+  os << indent << "Background: " << m_Background << std::endl;
+  os << indent << "Shading: " << (m_Shading ? "On" : "Off") << std::endl;
+  os << indent << "Shadows: " << (m_Shadows ? "On" : "Off") << std::endl;
+  os << indent << "AmbientCoefficient: " << m_AmbientCoefficient << std::endl;
+  os << indent << "DiffuseCoefficient: " << m_DiffuseCoefficient << std::endl;
+  os << indent << "SpecularCoefficient: " << m_SpecularCoefficient << std::endl;
+  os << indent << "SpecularPower: " << m_SpecularPower << std::endl;
+  os << indent << "Headlight: " << (m_Headlight ? "On" : "Off") << std::endl;
+  os << indent << "LightDirection: " << m_LightDirection << std::endl;
+  os << indent << "CropRegion: " << (m_UseCropRegion ? "" : "(unused) ") << m_CropRegion << std::endl;
+  os << indent << "CropBox: " << (m_UseCropBox ? "" : "(unused) ") << m_CropBoxCorners[0] << " - "
+     << m_CropBoxCorners[1] << std::endl;
+  os << indent << "ClipPlanes: " << m_ClipPlanes.size() << std::endl;
+  for (const auto & plane : m_ClipPlanes)
+  {
+    os << indent.GetNextIndent() << "point " << plane.point << " normal " << plane.normal << std::endl;
+  }
+}
+
+} // end namespace itk
+
+#endif

@@ -1,0 +1,2 @@
+colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest itkColorVolumeRayCastImageFilterGTest.cxx)
+target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender)

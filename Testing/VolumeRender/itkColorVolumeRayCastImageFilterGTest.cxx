@@ -1,0 +1,570 @@
+/*=========================================================================
+ *
+ *  Tests of ColorVolumeRayCastImageFilter: Beer-Lambert, geometry, shading, shadows, cut-aways,
+ *  convergence, invariance.
+ *
+ *=========================================================================*/
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkImageRegionIteratorWithIndex.h"
+
+#include "ColorVolumeTestHelpers.h"
+
+#include <cmath>
+#include <functional>
+
+namespace
+{
+using ColorF = itk::RGBPixel<float>;
+using ColorImage = itk::Image<ColorF, 3>;
+using AlphaImage = itk::Image<float, 3>;
+using RGBAF = itk::RGBAPixel<float>;
+using OutImage = itk::Image<RGBAF, 2>;
+using Caster = itk::ColorVolumeRayCastImageFilter<ColorImage, AlphaImage, OutImage>;
+using View = itk::ColorVolumeRayCastImageFilterEnums::View;
+using Projection = itk::ColorVolumeRayCastImageFilterEnums::Projection;
+using Vec = itk::Vector<double, 3>;
+
+Vec
+V(double x, double y, double z)
+{
+  Vec v;
+  v[0] = x;
+  v[1] = y;
+  v[2] = z;
+  return v;
+}
+
+struct Phantom
+{
+  ColorImage::Pointer color;
+  AlphaImage::Pointer alpha;
+};
+
+Phantom
+MakePhantom(const itk::Size<3> & size,
+            const Vec & spacing,
+            const std::function<void(const itk::Index<3> &, ColorF &, float &)> & f)
+{
+  Phantom p;
+  p.color = ColorImage::New();
+  p.alpha = AlphaImage::New();
+  for (auto * image : { static_cast<itk::ImageBase<3> *>(p.color.GetPointer()),
+                        static_cast<itk::ImageBase<3> *>(p.alpha.GetPointer()) })
+  {
+    image->SetRegions(size);
+    double s[3] = { spacing[0], spacing[1], spacing[2] };
+    image->SetSpacing(s);
+  }
+  p.color->Allocate();
+  p.alpha->Allocate();
+  itk::ImageRegionIteratorWithIndex<ColorImage> c(p.color, p.color->GetBufferedRegion());
+  itk::ImageRegionIteratorWithIndex<AlphaImage> a(p.alpha, p.alpha->GetBufferedRegion());
+  for (; !c.IsAtEnd(); ++c, ++a)
+  {
+    ColorF col;
+    float al = 0;
+    f(c.GetIndex(), col, al);
+    c.Set(col);
+    a.Set(al);
+  }
+  return p;
+}
+
+ColorF
+Color(float r, float g, float b)
+{
+  ColorF c;
+  c[0] = r;
+  c[1] = g;
+  c[2] = b;
+  return c;
+}
+
+Caster::Pointer
+MakeCaster(const Phantom & p, unsigned int size = 33)
+{
+  auto caster = Caster::New();
+  caster->SetColorImage(p.color);
+  caster->SetOpacityImage(p.alpha);
+  caster->SetOutputSize({ { size, size } });
+  caster->SetEarlyRayTerminationThreshold(1.0);
+  return caster;
+}
+
+/** Length of the ray through the centre of a box [0, extent] along unit direction \a d. */
+double
+PathThroughBox(const double extent[3], const Vec & d)
+{
+  double t = std::numeric_limits<double>::max();
+  for (int k = 0; k < 3; ++k)
+  {
+    if (d[k] != 0.0)
+    {
+      t = std::min(t, 0.5 * extent[k] / std::abs(d[k]));
+    }
+  }
+  return 2.0 * t;
+}
+
+RGBAF
+Center(const OutImage * image)
+{
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  return image->GetPixel({ { itk::IndexValueType(size[0] / 2), itk::IndexValueType(size[1] / 2) } });
+}
+
+bool
+AllFinite(const OutImage * image)
+{
+  const RGBAF * p = image->GetBufferPointer();
+  for (size_t i = 0; i < image->GetBufferedRegion().GetNumberOfPixels(); ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      if (!std::isfinite(p[i][c]))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+} // namespace
+
+TEST(ColorVolumeRayCastImageFilter, BeerLambertAlongAxesAndObliquely)
+{
+  // A homogeneous volume of color c and opacity alpha per unit distance d0 = 1 mm: the centre
+  // pixel is c (1 - (1 - alpha)^(L / d0)) for the ray's path length L, for any sample distance.
+  const Vec spacing = V(0.5, 0.75, 1.0);
+  const ColorF c = Color(0.8f, 0.4f, 0.2f);
+  const double alpha = 0.05;
+  const Phantom p = MakePhantom({ { 41, 33, 25 } }, spacing, [&](const itk::Index<3> &, ColorF & col, float & a) {
+    col = c;
+    a = float(alpha);
+  });
+  const double extent[3] = { 40 * 0.5, 32 * 0.75, 24 * 1.0 };
+  auto caster = MakeCaster(p);
+  caster->ShadingOff();
+  caster->SetOpacityUnitDistance(1.0);
+  const Vec directions[] = { V(1, 0, 0), V(0, -1, 0), V(0, 0, 1), V(1, 1, 0), V(1, -1, 1), V(0.3, 0.5, -0.8) };
+  for (const Vec & raw : directions)
+  {
+    Vec d = raw;
+    d.Normalize();
+    const double L = PathThroughBox(extent, d);
+    const double expected = 1.0 - std::pow(1.0 - alpha, L / 1.0);
+    caster->SetViewDirection(d);
+    caster->SetViewUp(std::abs(d[2]) < 0.9 ? V(0, 0, 1) : V(0, 1, 0));
+    for (const double step : { 0.3, 1.0, 2.7 })
+    {
+      caster->SetSampleDistance(step);
+      caster->Update();
+      const RGBAF px = Center(caster->GetOutput());
+      EXPECT_NEAR(px[3], expected, 1e-4) << "direction " << d << " step " << step;
+      for (int k = 0; k < 3; ++k)
+      {
+        EXPECT_NEAR(px[k], c[k] * expected, 1e-4) << "direction " << d << " step " << step;
+      }
+      ASSERT_TRUE(AllFinite(caster->GetOutput()));
+    }
+  }
+}
+
+TEST(ColorVolumeRayCastImageFilter, MissedRaysGiveTheBackground)
+{
+  const Phantom p = MakePhantom({ { 9, 9, 9 } }, V(1, 1, 1), [](const itk::Index<3> &, ColorF & col, float & a) {
+    col = Color(1, 1, 1);
+    a = 0.5f;
+  });
+  auto caster = MakeCaster(p, 21);
+  itk::FixedArray<double, 4> background;
+  background[0] = 0.2;
+  background[1] = 0.3;
+  background[2] = 0.4;
+  background[3] = 1.0;
+  caster->SetBackground(background);
+  caster->SetView(View::Anterior);
+  caster->Update();
+  // The image corner lies outside the projected box (5% margin, and a 45-degree-off corner).
+  caster->SetViewDirection(V(1, 1, 1));
+  caster->Update();
+  const RGBAF corner = caster->GetOutput()->GetPixel({ { 0, 0 } });
+  EXPECT_FLOAT_EQ(corner[0], 0.2f);
+  EXPECT_FLOAT_EQ(corner[1], 0.3f);
+  EXPECT_FLOAT_EQ(corner[2], 0.4f);
+  EXPECT_FLOAT_EQ(corner[3], 1.0f);
+  // A focal point far to the side, zoomed in on it: the whole image is background.
+  itk::Point<double, 3> far;
+  far[0] = 1000.0;
+  far[1] = -1000.0;
+  far[2] = 0.0;
+  caster->SetFocalPoint(far);
+  caster->SetZoom(100.0);
+  caster->Update();
+  const RGBAF * px = caster->GetOutput()->GetBufferPointer();
+  for (size_t i = 0; i < 21 * 21; ++i)
+  {
+    ASSERT_FLOAT_EQ(px[i][2], 0.4f);
+    ASSERT_FLOAT_EQ(px[i][3], 1.0f);
+  }
+}
+
+TEST(ColorVolumeRayCastImageFilter, AxisParallelDiagonalAndInsideCamera)
+{
+  // Rays exactly on voxel planes, along axes and diagonals, and a perspective eye inside the volume:
+  // no NaN, and Beer-Lambert with the right path length.
+  const double alpha = 0.1;
+  const Phantom p = MakePhantom({ { 17, 17, 17 } }, V(1, 1, 1), [&](const itk::Index<3> &, ColorF & col, float & a) {
+    col = Color(0.5f, 1.0f, 0.25f);
+    a = float(alpha);
+  });
+  auto caster = MakeCaster(p, 17); // pixel centres of the odd-sized image fall on voxel planes
+  caster->ShadingOn();             // gradients vanish in a homogeneous volume: lit as facing the light
+  caster->SetAmbientCoefficient(0.0);
+  caster->SetDiffuseCoefficient(1.0);
+  for (const Vec & d : { V(1, 0, 0), V(0, 0, -1), V(1, 1, 0), V(1, 1, 1), V(-1, 1, -1) })
+  {
+    Vec u = d;
+    u.Normalize();
+    caster->SetViewDirection(u);
+    caster->SetViewUp(std::abs(u[2]) < 0.9 ? V(0, 0, 1) : V(0, 1, 0));
+    caster->Update();
+    ASSERT_TRUE(AllFinite(caster->GetOutput())) << d;
+    const double extent[3] = { 16, 16, 16 };
+    const double expected = 1.0 - std::pow(1.0 - alpha, PathThroughBox(extent, u));
+    EXPECT_NEAR(Center(caster->GetOutput())[3], expected, 1e-4) << d;
+  }
+  // Eye at the centre of the volume looking along +x: the centre ray crosses half the volume.
+  caster->SetProjection(Projection::Perspective);
+  caster->SetViewDirection(V(1, 0, 0));
+  caster->SetViewUp(V(0, 0, 1));
+  caster->SetCameraDistance(1e-3);
+  caster->Update();
+  ASSERT_TRUE(AllFinite(caster->GetOutput()));
+  EXPECT_NEAR(Center(caster->GetOutput())[3], 1.0 - std::pow(1.0 - alpha, 8.0 + 1e-3), 1e-4);
+  // Every pixel sees some of the volume from inside.
+  const RGBAF * px = caster->GetOutput()->GetBufferPointer();
+  for (size_t i = 0; i < 17 * 17; ++i)
+  {
+    ASSERT_GT(px[i][3], 0.1f);
+  }
+}
+
+TEST(ColorVolumeRayCastImageFilter, MirrorSymmetricPhantom)
+{
+  // Symmetric under x -> -x (about the volume centre): the left and right views are mirror images.
+  const Phantom p = MakePhantom({ { 21, 19, 17 } }, V(1, 1.5, 2), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double x = std::abs(i[0] - 10.0), y = i[1] - 6.0, z = i[2] - 9.0;
+    const double r = std::sqrt(x * x + y * y + z * z);
+    a = float(std::max(0.0, std::min(1.0, (6.0 - r) / 2.0)) + (i[1] > 14 && x < 4 ? 0.3 : 0.0));
+    a = std::min(a, 1.0f);
+    col = Color(float(0.3 + 0.05 * x), float(0.1 * (i[1] % 3)), float(0.05 * i[2]));
+  });
+  auto left = MakeCaster(p, 31);
+  left->SetView(View::Left);
+  left->Update();
+  auto right = MakeCaster(p, 31);
+  right->SetView(View::Right);
+  right->Update();
+  for (itk::IndexValueType j = 0; j < 31; ++j)
+  {
+    for (itk::IndexValueType i = 0; i < 31; ++i)
+    {
+      const RGBAF a = left->GetOutput()->GetPixel({ { i, j } });
+      const RGBAF b = right->GetOutput()->GetPixel({ { 30 - i, j } });
+      for (int c = 0; c < 4; ++c)
+      {
+        ASSERT_NEAR(a[c], b[c], 1e-5) << i << " " << j;
+      }
+    }
+  }
+  // And the views are not trivially blank.
+  EXPECT_GT(Center(left->GetOutput())[3], 0.5f);
+}
+
+TEST(ColorVolumeRayCastImageFilter, LambertShadingLitFromPlusX)
+{
+  // A constant-color sphere lit from +x, seen from the front: its +x half (image right) is brighter.
+  const Phantom p = MakePhantom({ { 33, 33, 33 } }, V(1, 1, 1), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r = std::sqrt(std::pow(i[0] - 16.0, 2) + std::pow(i[1] - 16.0, 2) + std::pow(i[2] - 16.0, 2));
+    a = float(std::max(0.0, std::min(1.0, (12.0 - r) / 1.5)));
+    col = Color(0.9f, 0.6f, 0.3f);
+  });
+  auto caster = MakeCaster(p, 41);
+  caster->SetView(View::Anterior); // image right = +x (patient left)
+  caster->SetLightDirection(V(-1, 0, 0));
+  caster->Update();
+  double leftSum = 0, rightSum = 0;
+  for (itk::IndexValueType j = 0; j < 41; ++j)
+  {
+    for (itk::IndexValueType i = 0; i < 20; ++i)
+    {
+      leftSum += caster->GetOutput()->GetPixel({ { i, j } })[0];
+      rightSum += caster->GetOutput()->GetPixel({ { 40 - i, j } })[0];
+    }
+  }
+  EXPECT_GT(rightSum, 1.5 * leftSum);
+  // The right limb is lit (diffuse), the left limb gets ambient only.
+  const float lit = caster->GetOutput()->GetPixel({ { 31, 20 } })[0];
+  const float dark = caster->GetOutput()->GetPixel({ { 9, 20 } })[0];
+  EXPECT_GT(lit, dark + 0.2f);
+  // Shading off: emission-absorption, symmetric.
+  caster->ShadingOff();
+  caster->Update();
+  EXPECT_NEAR(caster->GetOutput()->GetPixel({ { 31, 20 } })[0], caster->GetOutput()->GetPixel({ { 9, 20 } })[0], 1e-5);
+}
+
+TEST(ColorVolumeRayCastImageFilter, ShadowsOfAnOccluder)
+{
+  // An opaque box above a plate, lit from above. Seen obliquely, the plate under the box is in its
+  // shadow: with shadows on it gets ambient light only (the box lets no light through), with
+  // shadows off it is as bright as the rest of the plate.
+  const Phantom p = MakePhantom({ { 40, 32, 20 } }, V(1, 1, 1), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    a = 0.0f;
+    col = Color(0.8f, 0.8f, 0.8f);
+    if (i[2] <= 2)
+    {
+      a = 1.0f; // plate
+    }
+    if (i[0] >= 24 && i[0] <= 32 && i[1] >= 12 && i[1] <= 20 && i[2] >= 14 && i[2] <= 16)
+    {
+      a = 1.0f; // occluder above (28, 16, 2)
+    }
+  });
+  auto caster = MakeCaster(p, 81);
+  Vec d = V(-1, 0, -1);
+  d.Normalize();
+  caster->SetViewDirection(d); // from the +x, +z side: the line of sight to the shadow misses the box
+  caster->SetViewUp(V(0, 1, 0));
+  caster->SetLightDirection(V(0, 0, -1)); // the light travels down
+  caster->SetAmbientCoefficient(0.3);
+  caster->SetDiffuseCoefficient(0.7);
+  caster->UpdateOutputInformation();
+  itk::ContinuousIndex<double, 2> spot, away;
+  itk::Point<double, 3> spotPoint, awayPoint;
+  spotPoint[0] = 28;
+  spotPoint[1] = 16;
+  spotPoint[2] = 2;
+  awayPoint = spotPoint;
+  awayPoint[0] = 8;
+  ASSERT_TRUE(caster->TransformPhysicalPointToImage(spotPoint, spot));
+  ASSERT_TRUE(caster->TransformPhysicalPointToImage(awayPoint, away));
+  const itk::Index<2> s = { { itk::IndexValueType(std::lround(spot[0])), itk::IndexValueType(std::lround(spot[1])) } };
+  const itk::Index<2> w = { { itk::IndexValueType(std::lround(away[0])), itk::IndexValueType(std::lround(away[1])) } };
+
+  caster->ShadowsOff();
+  caster->Update();
+  const float offSpot = caster->GetOutput()->GetPixel(s)[0];
+  const float offAway = caster->GetOutput()->GetPixel(w)[0];
+  EXPECT_NEAR(offSpot, offAway, 1e-4) << "without shadows the plate is uniform";
+  caster->ShadowsOn();
+  caster->Update();
+  const float onSpot = caster->GetOutput()->GetPixel(s)[0];
+  const float onAway = caster->GetOutput()->GetPixel(w)[0];
+  EXPECT_NEAR(offSpot, 0.8 * (0.3 + 0.7), 1e-3) << "without shadows: ambient + full diffuse";
+  EXPECT_NEAR(onSpot, 0.8 * 0.3, 1e-3) << "in the box's shadow only ambient light is left";
+  // Away from the box only the plate's own top layer shadows its deeper samples: a little darker.
+  EXPECT_LE(onAway, offAway + 1e-6);
+  EXPECT_GT(onAway, offAway - 0.1f);
+  EXPECT_GT(onAway - onSpot, 0.4f) << "the box's shadow darkens the plate by a measured amount";
+}
+
+TEST(ColorVolumeRayCastImageFilter, CropBoxEqualsZeroOutsideAndRequestsOnlyIt)
+{
+  const auto texture = [](const itk::Index<3> & i, ColorF & col, float & a) {
+    a = float(0.05 + 0.04 * ((i[0] * 7 + i[1] * 3 + i[2] * 5) % 11) / 10.0);
+    col = Color(float(i[0] % 5) / 4.0f, float(i[1] % 7) / 6.0f, float(i[2] % 3) / 2.0f);
+  };
+  const itk::Size<3> size = { { 24, 20, 16 } };
+  const Phantom full = MakePhantom(size, V(1, 1.25, 1.5), texture);
+  const itk::ImageRegion<3> crop({ { 5, 3, 4 } }, { { 12, 10, 9 } });
+  const Phantom zeroed = MakePhantom(size, V(1, 1.25, 1.5), [&](const itk::Index<3> & i, ColorF & col, float & a) {
+    texture(i, col, a);
+    if (!crop.IsInside(i))
+    {
+      a = 0.0f;
+    }
+  });
+  auto colorSource = ColorVolumeTest::MakeStreamingSource(full.color.GetPointer());
+  auto alphaSource = ColorVolumeTest::MakeStreamingSource(full.alpha.GetPointer());
+  auto cropped = Caster::New();
+  cropped->SetColorImage(colorSource->GetOutput());
+  cropped->SetOpacityImage(alphaSource->GetOutput());
+  cropped->SetCropRegion(crop);
+  auto reference = MakeCaster(zeroed, 48);
+  for (auto * c : { cropped.GetPointer(), reference.GetPointer() })
+  {
+    c->SetOutputSize({ { 48, 48 } });
+    c->SetViewDirection(V(0.4, 0.7, -0.6));
+    c->SetViewUp(V(0, 0, 1));
+    c->SetFocalPoint(itk::Point<double, 3>(10.0));
+    c->SetZoom(0.5);
+    c->SetEarlyRayTerminationThreshold(1.0);
+  }
+  cropped->Update();
+  reference->Update();
+  EXPECT_EQ(colorSource->GetOutput()->GetRequestedRegion(), crop);
+  EXPECT_EQ(alphaSource->GetOutput()->GetRequestedRegion(), crop);
+  EXPECT_EQ(alphaSource->GetOutput()->GetBufferedRegion(), crop);
+  double worst = 0, sum = 0;
+  for (size_t i = 0; i < 48 * 48; ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      worst = std::max(worst,
+                       double(std::abs(cropped->GetOutput()->GetBufferPointer()[i][c] -
+                                       reference->GetOutput()->GetBufferPointer()[i][c])));
+      sum += reference->GetOutput()->GetBufferPointer()[i][3];
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(sum, 100.0) << "the crop region must be in view";
+  // The physical crop box gives the same region.
+  auto boxed = MakeCaster(full, 48);
+  itk::Point<double, 3> a, b;
+  full.color->TransformIndexToPhysicalPoint(crop.GetIndex(), a);
+  full.color->TransformIndexToPhysicalPoint(crop.GetUpperIndex(), b);
+  boxed->SetCropBox(b, a);
+  boxed->UpdateOutputInformation();
+  EXPECT_EQ(boxed->GetRenderRegion(), crop);
+}
+
+TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
+{
+  // A sparse scene: two blobs in a large empty volume, shading and shadows on.
+  const Phantom p = MakePhantom({ { 64, 48, 40 } }, V(1, 1, 1), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r1 = std::sqrt(std::pow(i[0] - 15.0, 2) + std::pow(i[1] - 20.0, 2) + std::pow(i[2] - 12.0, 2));
+    const double r2 = std::sqrt(std::pow(i[0] - 45.0, 2) + std::pow(i[1] - 30.0, 2) + std::pow(i[2] - 25.0, 2));
+    a = float(std::max(0.0, std::min(1.0, (6.0 - std::min(r1, r2)) / 3.0)));
+    col = Color(0.2f + 0.01f * i[0], 0.5f, 0.9f - 0.01f * i[2]);
+  });
+  auto caster = MakeCaster(p, 64);
+  caster->SetViewDirection(V(0.3, 1, -0.4));
+  caster->ShadowsOn();
+  caster->SetLightDirection(V(1, 0.5, -1));
+  caster->SetSpecularCoefficient(0.2);
+  caster->EmptySpaceSkippingOff();
+  auto reference = ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 3);
+  caster->EmptySpaceSkippingOn();
+  caster->UpdateLargestPossibleRegion();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(reference.GetPointer(), caster->GetOutput()));
+  caster->SetEarlyRayTerminationThreshold(0.95);
+  ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 4);
+  ColorVolumeTest::ExpectProgressReported(caster.GetPointer());
+}
+
+TEST(ColorVolumeRayCastImageFilter, ConvergesAsTheStepShrinks)
+{
+  // A smooth blob with a color ramp; the error against a 1/16-voxel reference falls with the step.
+  const Phantom p = MakePhantom({ { 24, 24, 24 } }, V(1, 1, 1), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r2 = std::pow(i[0] - 11.5, 2) + std::pow(i[1] - 11.5, 2) + std::pow(i[2] - 11.5, 2);
+    a = float(0.35 * std::exp(-r2 / 30.0));
+    col = Color(float(i[0]) / 23.0f, float(i[1]) / 23.0f, 1.0f - float(i[2]) / 23.0f);
+  });
+  auto caster = MakeCaster(p, 32);
+  caster->SetViewDirection(V(0.2, 1, 0.3));
+  caster->SetSampleDistance(1.0 / 16);
+  caster->Update();
+  auto fine = ColorVolumeTest::DeepCopy(caster->GetOutput());
+  double previous = std::numeric_limits<double>::max();
+  for (const double step : { 2.0, 1.0, 0.5, 0.25 })
+  {
+    caster->SetSampleDistance(step);
+    caster->Update();
+    double sq = 0;
+    for (size_t i = 0; i < 32 * 32; ++i)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        sq += std::pow(double(caster->GetOutput()->GetBufferPointer()[i][c] - fine->GetBufferPointer()[i][c]), 2);
+      }
+    }
+    const double rmse = std::sqrt(sq / (32 * 32 * 4));
+    EXPECT_LT(rmse, previous) << "step " << step;
+    previous = rmse;
+  }
+  EXPECT_LT(previous, 2e-3);
+}
+
+TEST(ColorVolumeRayCastImageFilter, ClipPlanesCutAway)
+{
+  // A clip plane keeps the half its normal points into: cutting the front half of a homogeneous
+  // cube halves the path length of the centre ray.
+  const double alpha = 0.1;
+  const Phantom p = MakePhantom({ { 17, 17, 17 } }, V(1, 1, 1), [&](const itk::Index<3> &, ColorF & col, float & a) {
+    col = Color(1, 1, 1);
+    a = float(alpha);
+  });
+  auto caster = MakeCaster(p, 17);
+  caster->ShadingOff();
+  caster->SetViewDirection(V(0, 1, 0));
+  caster->AddClipPlane(itk::Point<double, 3>(8.0), V(0, 1, 0)); // keep y >= 8
+  caster->Update();
+  EXPECT_NEAR(Center(caster->GetOutput())[3], 1.0 - std::pow(1.0 - alpha, 8.0), 1e-4);
+  EXPECT_EQ(caster->GetNumberOfClipPlanes(), 1u);
+  caster->RemoveAllClipPlanes();
+  caster->Update();
+  EXPECT_NEAR(Center(caster->GetOutput())[3], 1.0 - std::pow(1.0 - alpha, 16.0), 1e-4);
+}
+
+TEST(ColorVolumeRayCastImageFilter, BadInputAndParameters)
+{
+  const Phantom p = MakePhantom({ { 5, 5, 5 } }, V(1, 1, 1), [](const itk::Index<3> &, ColorF & col, float & a) {
+    col = Color(1, 1, 1);
+    a = 0.5f;
+  });
+  auto caster = MakeCaster(p, 8);
+  EXPECT_STREQ(caster->GetNameOfClass(), "ColorVolumeRayCastImageFilter");
+  COLORVOL_EXPECT_MTIME_BUMP(caster, SetSampleDistance(0.5));
+  COLORVOL_EXPECT_MTIME_BUMP(caster, SetView(View::Superior));
+  COLORVOL_EXPECT_MTIME_BUMP(caster, ShadowsOn());
+  COLORVOL_EXPECT_MTIME_BUMP(caster, SetLightDirection(V(1, 0, 0)));
+  COLORVOL_EXPECT_MTIME_BUMP(caster, SetZoom(2.0));
+  COLORVOL_EXPECT_MTIME_BUMP(caster, SetProjection(Projection::Perspective));
+  COLORVOL_EXPECT_MTIME_BUMP(caster, SetCropRegion(itk::ImageRegion<3>({ { 1, 1, 1 } }, { { 2, 2, 2 } })));
+  COLORVOL_EXPECT_MTIME_BUMP(caster, RemoveCrop());
+  std::ostringstream os;
+  caster->Print(os);
+  EXPECT_NE(os.str().find("Shadows: On"), std::string::npos);
+  EXPECT_NE(os.str().find("Projection: itk::ColorVolumeRayCastImageFilterEnums::Projection::Perspective"),
+            std::string::npos);
+
+  caster->SetViewDirection(V(0, 0, 0));
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "ColorVolumeRayCastImageFilter", "ViewDirection");
+  caster->SetViewDirection(V(0, 0, 1));
+  caster->SetViewUp(V(0, 0, 2));
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "ViewUp", "parallel");
+  caster->SetViewUp(V(0, 1, 0));
+  caster->SetSampleDistance(-1.0);
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "SampleDistance", "-1");
+  caster->SetSampleDistance(0.5);
+  caster->SetCropRegion(itk::ImageRegion<3>({ { 10, 10, 10 } }, { { 2, 2, 2 } }));
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "CropRegion", "does not overlap");
+  caster->RemoveCrop();
+  // Mismatched grids name both values.
+  auto other = AlphaImage::New();
+  other->SetRegions(itk::Size<3>{ { 5, 5, 5 } });
+  double spacing[3] = { 1, 1, 2 };
+  other->SetSpacing(spacing);
+  other->Allocate();
+  other->FillBuffer(0.5f);
+  caster->SetOpacityImage(other);
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "spacing [1, 1, 1]", "OpacityImage spacing [1, 1, 2]");
+  auto smaller = AlphaImage::New();
+  smaller->SetRegions(itk::Size<3>{ { 5, 4, 5 } });
+  smaller->Allocate();
+  caster->SetOpacityImage(smaller);
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "size [5, 5, 5]", "OpacityImage size [5, 4, 5]");
+  // NaN and out-of-range opacity, NaN color: no NaN out.
+  auto weird = ColorVolumeTest::DeepCopy(p.alpha.GetPointer());
+  weird->SetPixel({ { 2, 2, 2 } }, std::numeric_limits<float>::quiet_NaN());
+  weird->SetPixel({ { 1, 2, 2 } }, 7.0f);
+  weird->SetPixel({ { 3, 2, 2 } }, -3.0f);
+  auto weirdColor = ColorVolumeTest::DeepCopy(p.color.GetPointer());
+  weirdColor->SetPixel({ { 2, 3, 2 } }, Color(std::numeric_limits<float>::quiet_NaN(), 1, 1));
+  caster->SetOpacityImage(weird);
+  caster->SetColorImage(weirdColor);
+  caster->SetProjection(Projection::Orthographic);
+  caster->Update();
+  EXPECT_TRUE(AllFinite(caster->GetOutput()));
+}
