@@ -1,3 +1,7 @@
 add_executable(ColorVolumeSliceExample ColorVolumeSliceExample.cxx)
 target_link_libraries(ColorVolumeSliceExample PRIVATE ColorVol::ColorVolume)
 target_include_directories(ColorVolumeSliceExample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(ColorVolumeRenderExample ColorVolumeRenderExample.cxx)
+target_link_libraries(ColorVolumeRenderExample PRIVATE ColorVol::VolumeRender)
+target_include_directories(ColorVolumeRenderExample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,2 +1,5 @@
-colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest itkColorVolumeRayCastImageFilterGTest.cxx)
-target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender)
+colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest
+  itkColorVolumeRayCastImageFilterGTest.cxx
+  ColorVolumeRenderRegressionGTest.cxx)
+target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender OpenImageIO::OpenImageIO)
+target_include_directories(itkColorVolumeRayCastImageFilterGTest PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
