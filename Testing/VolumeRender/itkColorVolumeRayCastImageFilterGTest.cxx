@@ -568,3 +568,55 @@ TEST(ColorVolumeRayCastImageFilter, BadInputAndParameters)
   caster->Update();
   EXPECT_TRUE(AllFinite(caster->GetOutput()));
 }
+
+TEST(ColorVolumeRayCastImageFilter, HonoursImageDirectionAndOrigin)
+{
+  // The same physical object stored two ways: identity direction, and flipped y and z axes with
+  // the origin moved accordingly. Both render the same image.
+  const itk::Size<3> size = { { 14, 12, 10 } };
+  const auto f = [](const itk::Index<3> & i, ColorF & col, float & a) {
+    a = float(std::max(0.0, 0.6 - 0.03 * (std::abs(i[0] - 5.0) + std::abs(i[1] - 4.0) + std::abs(i[2] - 6.0))));
+    col = Color(float(i[0]) / 13.0f, float(i[1]) / 11.0f, float(i[2]) / 9.0f);
+  };
+  const Vec spacing = V(1.0, 1.5, 2.0);
+  const Phantom plain = MakePhantom(size, spacing, f);
+  const Phantom flipped = MakePhantom(size, spacing, [&](const itk::Index<3> & i, ColorF & col, float & a) {
+    f({ { i[0], 11 - i[1], 9 - i[2] } }, col, a);
+  });
+  ColorImage::DirectionType direction;
+  direction.SetIdentity();
+  direction(1, 1) = -1.0;
+  direction(2, 2) = -1.0;
+  const double origin[3] = { 0.0, 11 * 1.5, 9 * 2.0 };
+  for (auto * image : { static_cast<itk::ImageBase<3> *>(flipped.color.GetPointer()),
+                        static_cast<itk::ImageBase<3> *>(flipped.alpha.GetPointer()) })
+  {
+    image->SetDirection(direction);
+    image->SetOrigin(origin);
+  }
+  auto a = MakeCaster(plain, 25);
+  auto b = MakeCaster(flipped, 25);
+  for (auto * c : { a.GetPointer(), b.GetPointer() })
+  {
+    c->SetViewDirection(V(0.5, 1, -0.3));
+    c->SetViewUp(V(0, 0, 1));
+    c->Update();
+  }
+  double worst = 0;
+  for (size_t i = 0; i < 25 * 25; ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      worst = std::max(
+        worst, double(std::abs(a->GetOutput()->GetBufferPointer()[i][c] - b->GetOutput()->GetBufferPointer()[i][c])));
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_GT(Center(a->GetOutput())[3], 0.3f);
+  // At most six clip planes.
+  for (int k = 0; k < 7; ++k)
+  {
+    a->AddClipPlane(itk::Point<double, 3>(0.0), V(1, 0, 0));
+  }
+  COLORVOL_EXPECT_ITK_EXCEPTION(a->Update(), "at most 6 clip planes", "7");
+}
