@@ -5,6 +5,7 @@ add_test(NAME ColorVolInstallConsumer
     -DCOLORVOL_BINARY_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+    -DREADME=${PROJECT_SOURCE_DIR}/README.md
     -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunConsumer.cmake)
 set_tests_properties(ColorVolInstallConsumer PROPERTIES TIMEOUT 600)

@@ -10,7 +10,35 @@ endif()
 if(NOT EXISTS ${prefix}/include/ColorVol/itkRGBToLuvImageFilter.h)
   message(FATAL_ERROR "headers were not installed under ${prefix}/include/ColorVol")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build
+# The consumer's sources, plus the README's "pipeline in ten lines" wrapped in main(): the README's
+# code must compile against the installed package.
+file(COPY ${CONSUMER_SOURCE_DIR}/ DESTINATION ${WORK_DIR}/src)
+file(READ ${README} readme)
+string(FIND "${readme}" "## The pipeline in ten lines" start)
+if(start EQUAL -1)
+  message(FATAL_ERROR "README.md has no 'The pipeline in ten lines' section")
+endif()
+string(SUBSTRING "${readme}" ${start} -1 section)
+string(FIND "${section}" "```cpp\n" open)
+math(EXPR open "${open} + 7")
+string(SUBSTRING "${section}" ${open} -1 section)
+string(FIND "${section}" "```" close)
+string(SUBSTRING "${section}" 0 ${close} snippet)
+file(WRITE ${WORK_DIR}/src/readme_snippet.cxx
+"#include \"itkColorDistanceGradientFilter.h\"
+#include \"itkColorVolumeRayCastImageFilter.h\"
+#include \"itkGradientDotOpacityFilter.h\"
+#include \"itkImageFileReader.h\"
+#include \"itkImageFileWriter.h\"
+#include \"itkOpacityTransferImageFilter.h\"
+#include \"itkRGBToLuvImageFilter.h\"
+int main()
+{
+${snippet}
+  return 0;
+}
+")
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
   RESULT_VARIABLE rc)
 if(rc)
