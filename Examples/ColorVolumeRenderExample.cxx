@@ -9,6 +9,7 @@
  *  Exit codes: 0 ok, 1 failure, 2 usage.
  *
  *=========================================================================*/
+#include "ColorVolumeIO.h"
 #include "ColorVolumeRendering.h"
 
 #include "itkImageFileWriter.h"
@@ -51,16 +52,7 @@ main(int argc, char * argv[])
           const std::string name =
             std::string("head_") + R::Name(kind) + (top ? "_top" : "_side") + (cut ? "_cut" : "");
           const std::string path = outdir + "/" + name + ".png";
-          const std::string temporary = outdir + "/" + name + ".partial.png";
-          auto writer = itk::ImageFileWriter<R::RenderImage>::New();
-          writer->SetInput(R::Render(head, opacity, top, cut, size));
-          writer->SetFileName(temporary);
-          writer->Update();
-          if (std::rename(temporary.c_str(), path.c_str()) != 0)
-          {
-            std::remove(temporary.c_str());
-            throw std::runtime_error("cannot rename " + temporary + " to " + path);
-          }
+          ColorVolumeIO::WriteAtomically(R::Render(head, opacity, top, cut, size).GetPointer(), path);
           std::cout << path << "\n";
         }
       }

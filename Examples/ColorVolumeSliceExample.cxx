@@ -12,6 +12,7 @@
  *
  *=========================================================================*/
 #include "ColorVolumeFeatures.h"
+#include "ColorVolumeIO.h"
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
@@ -24,34 +25,7 @@
 namespace
 {
 using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
-
-/** Writes to a temporary name in the destination folder, then renames: a failure never leaves a
- * partial file behind nor destroys a previous one. */
-template <typename TImage>
-void
-WriteAtomically(const TImage * image, const std::string & path)
-{
-  const std::string::size_type dot = path.find_last_of('.');
-  const std::string temporary = path.substr(0, dot) + ".partial" + path.substr(dot);
-  auto writer = itk::ImageFileWriter<TImage>::New();
-  writer->SetInput(image);
-  writer->SetFileName(temporary);
-  writer->SetUseCompression(true);
-  try
-  {
-    writer->Update();
-  }
-  catch (...)
-  {
-    std::remove(temporary.c_str());
-    throw;
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-  {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot rename " + temporary + " to " + path);
-  }
-}
+using ColorVolumeIO::WriteAtomically;
 } // namespace
 
 int

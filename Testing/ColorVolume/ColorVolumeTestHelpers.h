@@ -14,6 +14,9 @@
 #include "itkCastImageFilter.h"
 #include "itkStreamingImageFilter.h"
 #include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
+
+#include <functional>
 #include "itkCommand.h"
 
 #include <cstdlib>
@@ -100,6 +103,23 @@ DeepCopy(const TImage * image)
   dup->SetInputImage(image);
   dup->Update();
   return dup->GetOutput();
+}
+
+/** An image of \a size whose pixels are f(index). */
+template <typename TPixel, unsigned int D>
+typename itk::Image<TPixel, D>::Pointer
+MakeImage(const itk::Size<D> & size, const std::function<TPixel(const itk::Index<D> &)> & f)
+{
+  using ImageType = itk::Image<TPixel, D>;
+  auto image = ImageType::New();
+  image->SetRegions(size);
+  image->Allocate();
+  itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetBufferedRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    it.Set(f(it.GetIndex()));
+  }
+  return image;
 }
 
 /** True when both images have the same buffered region and identical bytes. */

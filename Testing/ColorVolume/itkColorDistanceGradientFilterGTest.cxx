@@ -19,21 +19,7 @@ namespace
 using LuvF = itk::Vector<float, 3>;
 using RGB8 = itk::RGBPixel<unsigned char>;
 
-template <typename TPixel, unsigned int D>
-typename itk::Image<TPixel, D>::Pointer
-MakeImage(const itk::Size<D> & size, const std::function<TPixel(const itk::Index<D> &)> & f)
-{
-  using ImageType = itk::Image<TPixel, D>;
-  auto image = ImageType::New();
-  image->SetRegions(size);
-  image->Allocate();
-  itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetBufferedRegion());
-  for (; !it.IsAtEnd(); ++it)
-  {
-    it.Set(f(it.GetIndex()));
-  }
-  return image;
-}
+using ColorVolumeTest::MakeImage;
 
 double
 LuvDistance(const LuvF & a, const LuvF & b)

@@ -44,21 +44,7 @@ DeltaE()
   return static_cast<float>(std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]));
 }
 
-template <typename TPixel, unsigned int D>
-typename itk::Image<TPixel, D>::Pointer
-MakeImage(const itk::Size<D> & size, const std::function<TPixel(const itk::Index<D> &)> & f)
-{
-  using ImageType = itk::Image<TPixel, D>;
-  auto image = ImageType::New();
-  image->SetRegions(size);
-  image->Allocate();
-  itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetBufferedRegion());
-  for (; !it.IsAtEnd(); ++it)
-  {
-    it.Set(f(it.GetIndex()));
-  }
-  return image;
-}
+using ColorVolumeTest::MakeImage;
 
 /** Color volume -> color distance gradient -> dot opacity, in one mode. */
 itk::Image<float, 3>::Pointer

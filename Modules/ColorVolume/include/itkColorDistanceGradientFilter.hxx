@@ -8,6 +8,7 @@
 #define itkColorDistanceGradientFilter_hxx
 
 #include "itkColorDistanceGradientFilter.h"
+#include "itkColorVolumeMath.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageScanlineIterator.h"
 #include "itkNeighborhoodAlgorithm.h"
@@ -82,16 +83,8 @@ void
 ColorDistanceGradientFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
 {
   Superclass::GenerateInputRequestedRegion();
-  auto * input = const_cast<InputImageType *>(this->GetInput());
-  if (input == nullptr)
-  {
-    return;
-  }
-  typename InputImageType::RegionType requested = this->GetOutput()->GetRequestedRegion();
-  requested.PadByRadius(1);
-  // Cropping to the largest region: beyond it the Neumann condition supplies the neighbours.
-  requested.Crop(input->GetLargestPossibleRegion());
-  input->SetRequestedRegion(requested);
+  ColorVolumeDetail::PadAndCropRequestedRegion(
+    const_cast<InputImageType *>(this->GetInput()), this->GetOutput()->GetRequestedRegion(), 1);
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -53,6 +53,26 @@ FastCbrt(double x)
 }
 
 } // end namespace ColorVolumeMath
+
+/** Helpers shared by the ColorVolume neighbourhood filters. \ingroup ColorVolume */
+namespace ColorVolumeDetail
+{
+/** Sets \a input's requested region to \a outputRequested padded by \a radius along every axis and
+ * cropped to the input's largest region (beyond it the filters' boundary rules apply). */
+template <typename TInputImage, typename TRegion>
+void
+PadAndCropRequestedRegion(TInputImage * input, const TRegion & outputRequested, unsigned int radius)
+{
+  if (input == nullptr)
+  {
+    return;
+  }
+  typename TInputImage::RegionType requested = outputRequested;
+  requested.PadByRadius(radius);
+  requested.Crop(input->GetLargestPossibleRegion());
+  input->SetRequestedRegion(requested);
+}
+} // end namespace ColorVolumeDetail
 } // end namespace itk
 
 #endif

@@ -8,6 +8,7 @@
 #define itkGradientDotOpacityFilter_hxx
 
 #include "itkGradientDotOpacityFilter.h"
+#include "itkColorVolumeMath.h"
 #include "itkImageScanlineIterator.h"
 #include "itkTotalProgressReporter.h"
 
@@ -29,15 +30,8 @@ void
 GradientDotOpacityFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
 {
   Superclass::GenerateInputRequestedRegion();
-  auto * input = const_cast<InputImageType *>(this->GetInput());
-  if (input == nullptr)
-  {
-    return;
-  }
-  typename InputImageType::RegionType requested = this->GetOutput()->GetRequestedRegion();
-  requested.PadByRadius(1);
-  requested.Crop(input->GetLargestPossibleRegion());
-  input->SetRequestedRegion(requested);
+  ColorVolumeDetail::PadAndCropRequestedRegion(
+    const_cast<InputImageType *>(this->GetInput()), this->GetOutput()->GetRequestedRegion(), 1);
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -350,12 +350,11 @@ private:
   ComputeCamera();
   RegionType
   ComputeRenderRegion() const;
-  /** Opacity at a continuous index, 0 outside the render region (trilinear). */
+  /** Trilinear opacity at a continuous index (0 outside the render region) and, WithColor, the
+   * opacity-weighted color into \a rgb. */
+  template <bool WithColor>
   double
-  OpacityAt(const double p[3]) const;
-  /** Opacity-weighted trilinear color and opacity at a continuous index. */
-  double
-  SampleAt(const double p[3], double rgb[3]) const;
+  Interpolate(const double p[3], double rgb[3]) const;
   /** Transmittance from continuous index \a p toward the light. */
   double
   ShadowTransmittance(const double p[3]) const;

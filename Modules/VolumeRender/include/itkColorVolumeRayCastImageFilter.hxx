@@ -528,10 +528,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool WithColor>
 double
-ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::OpacityAt(const double p[3]) const
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpolate(const double p[3],
+                                                                                     double rgb[3]) const
 {
+  // Trilinear over the 8 corners; corners outside the render region have opacity 0.
   const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1;
+  const long ex = sx - 1, ey = sy - 1, ez = m_Hi[2] - m_Lo[2];
   long i[3];
   double f[3];
   for (int k = 0; k < 3; ++k)
@@ -540,37 +544,6 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Opacity
     i[k] = static_cast<long>(fl) - m_Lo[k];
     f[k] = p[k] - fl;
   }
-  const long ex = m_Hi[0] - m_Lo[0], ey = m_Hi[1] - m_Lo[1], ez = m_Hi[2] - m_Lo[2];
-  double sum = 0.0;
-  for (int c = 0; c < 8; ++c)
-  {
-    const long x = i[0] + (c & 1), y = i[1] + ((c >> 1) & 1), z = i[2] + ((c >> 2) & 1);
-    if (x < 0 || y < 0 || z < 0 || x > ex || y > ey || z > ez)
-    {
-      continue; // outside the render region: opacity 0
-    }
-    const double w =
-      ((c & 1) ? f[0] : 1.0 - f[0]) * (((c >> 1) & 1) ? f[1] : 1.0 - f[1]) * (((c >> 2) & 1) ? f[2] : 1.0 - f[2]);
-    sum += w * m_Alpha[size_t((z * sy + y) * sx + x)];
-  }
-  return sum;
-}
-
-template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
-double
-ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::SampleAt(const double p[3],
-                                                                                  double rgb[3]) const
-{
-  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1;
-  long i[3];
-  double f[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    const double fl = std::floor(p[k]);
-    i[k] = static_cast<long>(fl) - m_Lo[k];
-    f[k] = p[k] - fl;
-  }
-  const long ex = m_Hi[0] - m_Lo[0], ey = m_Hi[1] - m_Lo[1], ez = m_Hi[2] - m_Lo[2];
   double alpha = 0.0, ac[3] = { 0.0, 0.0, 0.0 };
   for (int c = 0; c < 8; ++c)
   {
@@ -583,15 +556,21 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::SampleA
       ((c & 1) ? f[0] : 1.0 - f[0]) * (((c >> 1) & 1) ? f[1] : 1.0 - f[1]) * (((c >> 2) & 1) ? f[2] : 1.0 - f[2]);
     const size_t v = size_t((z * sy + y) * sx + x);
     alpha += w * m_Alpha[v];
-    ac[0] += w * m_WeightedColor[3 * v];
-    ac[1] += w * m_WeightedColor[3 * v + 1];
-    ac[2] += w * m_WeightedColor[3 * v + 2];
+    if constexpr (WithColor)
+    {
+      ac[0] += w * m_WeightedColor[3 * v];
+      ac[1] += w * m_WeightedColor[3 * v + 1];
+      ac[2] += w * m_WeightedColor[3 * v + 2];
+    }
   }
-  if (alpha > 0.0)
+  if constexpr (WithColor)
   {
-    rgb[0] = ac[0] / alpha;
-    rgb[1] = ac[1] / alpha;
-    rgb[2] = ac[2] / alpha;
+    if (alpha > 0.0)
+    {
+      rgb[0] = ac[0] / alpha;
+      rgb[1] = ac[1] / alpha;
+      rgb[2] = ac[2] / alpha;
+    }
   }
   return alpha;
 }
@@ -636,7 +615,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
     {
       continue; // cut away: casts no shadow
     }
-    const double alpha = OpacityAt(q);
+    const double alpha = Interpolate<false>(q, nullptr);
     if (alpha > 0.0)
     {
       transmittance *= 1.0 - RayCastDetail::CorrectOpacity(alpha, stepOverUnit);
@@ -782,7 +761,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     }
 
     double rgb[3] = { 0.0, 0.0, 0.0 };
-    const double alpha = SampleAt(p, rgb);
+    const double alpha = Interpolate<true>(p, rgb);
     if (!(alpha > 0.0))
     {
       continue;
@@ -797,7 +776,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         double pp[3] = { p[0], p[1], p[2] }, pm[3] = { p[0], p[1], p[2] };
         pp[axis] += 1.0;
         pm[axis] -= 1.0;
-        g[axis] = 0.5 * (OpacityAt(pp) - OpacityAt(pm));
+        g[axis] = 0.5 * (Interpolate<false>(pp, nullptr) - Interpolate<false>(pm, nullptr));
       }
       double n[3];
       for (int r = 0; r < 3; ++r)
