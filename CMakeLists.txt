@@ -35,8 +35,13 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ${COLORVOL_ITK_COMPONENTS})
 # reader and writer relies on (without it: "no registered IO factories" at run time).
 include(${ITK_USE_FILE})
 
+# OpenImageIO: the ColorVolumeIO module's ImageIO, and per-channel comparison of color baselines
+# (ITK's comparison reads RGB as luminance).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/ColorVolOpenImageIO.cmake)
+
 include(GNUInstallDirs)
 add_subdirectory(Modules/ColorVolume)
+add_subdirectory(Modules/ColorVolumeIO)
 add_subdirectory(Modules/VolumeRender)
 
 if(COLORVOL_BUILD_EXAMPLES)
@@ -46,18 +51,7 @@ endif()
 if(COLORVOL_BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
-  # OpenImageIO compares color baselines channel by channel (ITK's comparison reads luminance).
-  find_package(OpenImageIO 2.4 CONFIG REQUIRED)
-  # Debian's OpenImageIO 2.4 target lists /usr/include/opencv4 even when OpenCV is not installed,
-  # which CMake rejects at generate time: keep only the include folders that exist.
-  get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-  set(_oiio_existing)
-  foreach(_dir IN LISTS _oiio_includes)
-    if(EXISTS "${_dir}")
-      list(APPEND _oiio_existing "${_dir}")
-    endif()
-  endforeach()
-  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+
   include(GoogleTest)
   add_subdirectory(Testing)
 endif()
@@ -76,6 +70,7 @@ configure_package_config_file(cmake/ColorVolConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfigVersion.cmake
   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES
+  cmake/ColorVolOpenImageIO.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfigVersion.cmake
   DESTINATION ${COLORVOL_INSTALL_CMAKEDIR})

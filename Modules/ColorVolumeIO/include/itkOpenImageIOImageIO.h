@@ -1,0 +1,359 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkOpenImageIOImageIO_h
+#define itkOpenImageIOImageIO_h
+
+#include "itkImageIOBase.h"
+#include "itkObjectFactoryBase.h"
+#include "itkVersion.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+namespace itk
+{
+/** \class OpenImageIOImageIO
+ * \brief Reads and writes 2-D images through OpenImageIO: JPEG, PNG (palette PNGs are expanded to
+ * RGB), 8/16-bit and float TIFF, half/float OpenEXR, and every other format OpenImageIO has a
+ * plugin for.
+ *
+ * Pixels: 1 channel -> scalar, 3 -> RGB, 4 -> RGBA, other counts -> vector; components keep their
+ * type (uint8, uint16, int16, uint32, int32, float, double; half is read as float).
+ *
+ * Geometry, where the format has it: spacing from the resolution (XResolution/YResolution with
+ * ResolutionUnit inch or cm: spacing in mm = 25.4 / dpi or 10 / dpcm) and written back the same
+ * way; OpenEXR (which keeps arbitrary attributes) also carries the exact spacing and origin in
+ * "itk:spacing" and "itk:origin". Without them spacing is 1 and origin 0, as with ITK's own IOs.
+ *
+ * Only the first subimage is read; 3-D and multi-page stacks are read with ImageSeriesReader. An
+ * unreadable or corrupt file throws an ExceptionObject naming the file and OpenImageIO's reason.
+ *
+ * Register it for every reader and writer with OpenImageIOImageIOFactory::RegisterOneFactory().
+ * \ingroup ColorVolumeIO
+ */
+class OpenImageIOImageIO : public ImageIOBase
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(OpenImageIOImageIO);
+
+  using Self = OpenImageIOImageIO;
+  using Superclass = ImageIOBase;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(OpenImageIOImageIO, ImageIOBase);
+
+  bool
+  SupportsDimension(unsigned long dimension) override
+  {
+    return dimension == 2;
+  }
+
+  bool
+  CanReadFile(const char * filename) override
+  {
+    if (filename == nullptr || *filename == '\0')
+    {
+      return false;
+    }
+    auto in = OIIO::ImageInput::open(filename);
+    if (!in)
+    {
+      OIIO::geterror(); // clear OpenImageIO's global error
+      return false;
+    }
+    const bool ok = in->spec().depth <= 1 && in->spec().width > 0 && in->spec().height > 0;
+    in->close();
+    return ok;
+  }
+
+  void
+  ReadImageInformation() override
+  {
+    auto in = OpenInput();
+    const OIIO::ImageSpec & spec = in->spec();
+    this->SetNumberOfDimensions(2);
+    this->SetDimensions(0, static_cast<unsigned int>(spec.width));
+    this->SetDimensions(1, static_cast<unsigned int>(spec.height));
+    double spacing[2] = { 1.0, 1.0 };
+    double origin[2] = { 0.0, 0.0 };
+    ReadGeometry(spec, spacing, origin);
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      this->SetSpacing(k, spacing[k]);
+      this->SetOrigin(k, origin[k]);
+    }
+    this->SetNumberOfComponents(static_cast<unsigned int>(spec.nchannels));
+    this->SetPixelType(spec.nchannels == 1   ? IOPixelEnum::SCALAR
+                       : spec.nchannels == 3 ? IOPixelEnum::RGB
+                       : spec.nchannels == 4 ? IOPixelEnum::RGBA
+                                             : IOPixelEnum::VECTOR);
+    this->SetComponentType(ComponentFromOIIO(spec.format));
+    in->close();
+  }
+
+  void
+  Read(void * buffer) override
+  {
+    auto in = OpenInput();
+    const auto & spec = in->spec();
+    if (!in->read_image(0, 0, 0, spec.nchannels, ComponentToOIIO(this->GetComponentType()), buffer))
+    {
+      const std::string why = in->geterror();
+      itkExceptionMacro(<< "cannot read the pixels of " << this->GetFileName() << ": " << why);
+    }
+    in->close();
+  }
+
+  bool
+  CanWriteFile(const char * filename) override
+  {
+    if (filename == nullptr || *filename == '\0')
+    {
+      return false;
+    }
+    auto out = OIIO::ImageOutput::create(filename);
+    OIIO::geterror();
+    return out != nullptr;
+  }
+
+  void
+  WriteImageInformation() override
+  {}
+
+  void
+  Write(const void * buffer) override
+  {
+    if (this->GetNumberOfDimensions() != 2)
+    {
+      itkExceptionMacro(<< "OpenImageIO writes 2-D images; " << this->GetFileName() << " has "
+                        << this->GetNumberOfDimensions() << " dimensions");
+    }
+    auto out = OIIO::ImageOutput::create(this->GetFileName());
+    if (!out)
+    {
+      itkExceptionMacro(<< "no OpenImageIO writer for " << this->GetFileName() << ": " << OIIO::geterror());
+    }
+    const OIIO::TypeDesc type = ComponentToOIIO(this->GetComponentType());
+    OIIO::ImageSpec spec(static_cast<int>(this->GetDimensions(0)),
+                         static_cast<int>(this->GetDimensions(1)),
+                         static_cast<int>(this->GetNumberOfComponents()),
+                         type);
+    // Resolution in pixels per cm from the spacing in mm; EXR also keeps the exact geometry.
+    spec.attribute("ResolutionUnit", "cm");
+    spec.attribute("XResolution", static_cast<float>(10.0 / this->GetSpacing(0)));
+    spec.attribute("YResolution", static_cast<float>(10.0 / this->GetSpacing(1)));
+    // OpenImageIO's TIFF plugin derives YResolution = XResolution * PixelAspectRatio.
+    spec.attribute("PixelAspectRatio", static_cast<float>(this->GetSpacing(0) / this->GetSpacing(1)));
+    const float spacing[2] = { static_cast<float>(this->GetSpacing(0)), static_cast<float>(this->GetSpacing(1)) };
+    const float origin[2] = { static_cast<float>(this->GetOrigin(0)), static_cast<float>(this->GetOrigin(1)) };
+    spec.attribute("itk:spacing", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 2), spacing);
+    spec.attribute("itk:origin", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 2), origin);
+    if (this->GetUseCompression())
+    {
+      spec.attribute("compression", "zip");
+    }
+    if (!out->open(this->GetFileName(), spec) || !out->write_image(type, buffer) || !out->close())
+    {
+      const std::string why = out->geterror();
+      itkExceptionMacro(<< "cannot write " << this->GetFileName() << ": " << why);
+    }
+  }
+
+protected:
+  OpenImageIOImageIO()
+  {
+    for (const char * e : { ".jpg", ".jpeg", ".png", ".tif", ".tiff", ".exr", ".bmp", ".tga", ".pnm", ".ppm", ".hdr" })
+    {
+      this->AddSupportedReadExtension(e);
+      this->AddSupportedWriteExtension(e);
+    }
+  }
+  ~OpenImageIOImageIO() override = default;
+
+private:
+  std::unique_ptr<OIIO::ImageInput>
+  OpenInput() const
+  {
+    auto in = OIIO::ImageInput::open(this->GetFileName());
+    if (!in)
+    {
+      itkExceptionMacro(<< "cannot read " << this->GetFileName() << ": " << OIIO::geterror());
+    }
+    if (in->spec().depth > 1)
+    {
+      itkExceptionMacro(<< this->GetFileName() << " is a volume image; read it with ImageSeriesReader");
+    }
+    return in;
+  }
+
+  static void
+  ReadGeometry(const OIIO::ImageSpec & spec, double spacing[2], double origin[2])
+  {
+    // Exact geometry (OpenEXR keeps it, as a float[2] or V2f attribute).
+    const auto pair = [&spec](const char * name) -> const float * {
+      const OIIO::ParamValue * p = spec.find_attribute(name);
+      return (p && p->type().basetype == OIIO::TypeDesc::FLOAT && p->type().basevalues() == 2)
+               ? static_cast<const float *>(p->data())
+               : nullptr;
+    };
+    const float * s = pair("itk:spacing");
+    const float * o = pair("itk:origin");
+    if (s && o)
+    {
+      const float * sv = s;
+      const float * ov = o;
+      if (sv[0] > 0 && sv[1] > 0 && std::isfinite(sv[0]) && std::isfinite(sv[1]))
+      {
+        spacing[0] = sv[0];
+        spacing[1] = sv[1];
+      }
+      if (std::isfinite(ov[0]) && std::isfinite(ov[1]))
+      {
+        origin[0] = ov[0];
+        origin[1] = ov[1];
+      }
+      return;
+    }
+    const std::string unit = spec.get_string_attribute("ResolutionUnit");
+    const double x = spec.get_float_attribute("XResolution", 0.0f);
+    const double y = spec.get_float_attribute("YResolution", 0.0f);
+    double mmPerUnit = 0.0;
+    if (unit == "in" || unit == "inch")
+    {
+      mmPerUnit = 25.4;
+    }
+    else if (unit == "cm")
+    {
+      mmPerUnit = 10.0;
+    }
+    else if (unit == "m" || unit == "meter")
+    {
+      mmPerUnit = 1000.0;
+    }
+    if (mmPerUnit > 0.0 && x > 0.0 && y > 0.0 && std::isfinite(x) && std::isfinite(y))
+    {
+      spacing[0] = mmPerUnit / x;
+      spacing[1] = mmPerUnit / y;
+    }
+  }
+
+  static IOComponentEnum
+  ComponentFromOIIO(const OIIO::TypeDesc & t)
+  {
+    switch (t.basetype)
+    {
+      case OIIO::TypeDesc::UINT8:
+        return IOComponentEnum::UCHAR;
+      case OIIO::TypeDesc::INT8:
+        return IOComponentEnum::CHAR;
+      case OIIO::TypeDesc::UINT16:
+        return IOComponentEnum::USHORT;
+      case OIIO::TypeDesc::INT16:
+        return IOComponentEnum::SHORT;
+      case OIIO::TypeDesc::UINT32:
+        return IOComponentEnum::UINT;
+      case OIIO::TypeDesc::INT32:
+        return IOComponentEnum::INT;
+      case OIIO::TypeDesc::DOUBLE:
+        return IOComponentEnum::DOUBLE;
+      default: // half and float
+        return IOComponentEnum::FLOAT;
+    }
+  }
+
+  OIIO::TypeDesc
+  ComponentToOIIO(IOComponentEnum c) const
+  {
+    switch (c)
+    {
+      case IOComponentEnum::UCHAR:
+        return OIIO::TypeDesc::UINT8;
+      case IOComponentEnum::CHAR:
+        return OIIO::TypeDesc::INT8;
+      case IOComponentEnum::USHORT:
+        return OIIO::TypeDesc::UINT16;
+      case IOComponentEnum::SHORT:
+        return OIIO::TypeDesc::INT16;
+      case IOComponentEnum::UINT:
+        return OIIO::TypeDesc::UINT32;
+      case IOComponentEnum::INT:
+        return OIIO::TypeDesc::INT32;
+      case IOComponentEnum::FLOAT:
+        return OIIO::TypeDesc::FLOAT;
+      case IOComponentEnum::DOUBLE:
+        return OIIO::TypeDesc::DOUBLE;
+      default:
+        itkExceptionMacro(<< "component type " << c << " cannot be stored by OpenImageIO (" << this->GetFileName()
+                          << ")");
+    }
+  }
+};
+
+/** \class OpenImageIOImageIOFactory
+ * \brief Creates OpenImageIOImageIO for ITK's image readers and writers.
+ * \ingroup ColorVolumeIO
+ */
+class OpenImageIOImageIOFactory : public ObjectFactoryBase
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(OpenImageIOImageIOFactory);
+  using Self = OpenImageIOImageIOFactory;
+  using Superclass = ObjectFactoryBase;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  const char *
+  GetITKSourceVersion() const override
+  {
+    return ITK_SOURCE_VERSION;
+  }
+  const char *
+  GetDescription() const override
+  {
+    return "OpenImageIO ImageIO Factory, allows the loading of any image OpenImageIO reads into ITK";
+  }
+  itkFactorylessNewMacro(Self);
+  itkTypeMacro(OpenImageIOImageIOFactory, ObjectFactoryBase);
+
+  /** Registers the factory once. \a first puts it before ITK's own IOs (so JPEG, PNG and TIFF go
+   * through OpenImageIO too); by default it comes after them and adds the formats ITK lacks. */
+  static void
+  RegisterOneFactory(bool first = false)
+  {
+    for (auto * f : ObjectFactoryBase::GetRegisteredFactories())
+    {
+      if (dynamic_cast<OpenImageIOImageIOFactory *>(f))
+      {
+        return;
+      }
+    }
+    auto factory = OpenImageIOImageIOFactory::New();
+    ObjectFactoryBase::RegisterFactory(factory,
+                                       first ? ObjectFactoryEnums::InsertionPosition::INSERT_AT_FRONT
+                                             : ObjectFactoryEnums::InsertionPosition::INSERT_AT_BACK);
+  }
+
+protected:
+  OpenImageIOImageIOFactory()
+  {
+    this->RegisterOverride("itkImageIOBase",
+                           "itkOpenImageIOImageIO",
+                           "OpenImageIO Image IO",
+                           true,
+                           CreateObjectFunction<OpenImageIOImageIO>::New());
+  }
+  ~OpenImageIOImageIOFactory() override = default;
+};
+} // end namespace itk
+
+#endif

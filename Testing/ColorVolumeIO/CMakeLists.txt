@@ -1,0 +1,2 @@
+colorvol_add_gtest(itkOpenImageIOImageIOGTest itkOpenImageIOImageIOGTest.cxx)
+target_link_libraries(itkOpenImageIOImageIOGTest PRIVATE ColorVol::ColorVolumeIO)
