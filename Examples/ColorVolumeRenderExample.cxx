@@ -40,11 +40,13 @@ main(int argc, char * argv[])
   try
   {
     namespace R = ColorVolumeRendering;
-    auto stack = folder == "--phantom" ? R::MakeBuiltInPhantom() : R::ReadHeadStack(folder);
-    auto head = R::Extract(stack, R::ForegroundRegion(stack));
+    const bool phantom = folder == "--phantom";
+    auto stack = phantom ? R::MakeBuiltInPhantom() : R::ReadHeadStack(folder);
+    const auto background = phantom ? R::PhantomBackground() : R::White();
+    auto head = R::Extract(stack, R::ForegroundRegion(stack, background));
     for (const auto kind : { R::OpacityKind::LuvGradientMagnitude, R::OpacityKind::LuvDotEq18 })
     {
-      const auto opacity = R::Opacity(head, kind, 1.0 / 40.0, 1.0);
+      const auto opacity = R::Opacity(head, kind, 1.0 / 40.0, 1.0, background);
       for (const bool top : { false, true })
       {
         for (const bool cut : { false, true })

@@ -15,6 +15,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageSeriesReader.h"
 #include "itkOpacityTransferImageFilter.h"
+#include "itkPhotographicPhantomImageSource.h"
 #include "itkRegionOfInterestImageFilter.h"
 #include "itkRGBToLuvImageFilter.h"
 #include "itkVectorMagnitudeImageFilter.h"
@@ -58,41 +59,45 @@ ReadHeadStack(const std::string & folder, int first = 1020, int last = 1160, int
   return image;
 }
 
-/** A small built-in stand-in for a photographic volume, used where the shared data is absent: a
- * head-sized ellipsoid (skin-colored shell, pale fat, red muscle, off-white bone ring) on the
- * white background of the real stack, 1.32 x 1.32 x 5 mm voxels, LPS. */
+/** The built-in stand-in where the shared data is absent: the photographic phantom (skin, fat,
+ * muscles with fibres, bone, an organ in blue embedding medium), head-sized, 1.32 x 1.32 x 5 mm. */
 inline RGBImage::Pointer
 MakeBuiltInPhantom()
 {
-  auto image = RGBImage::New();
-  image->SetRegions(itk::Size<3>{ { 128, 160, 30 } });
-  const double spacing[3] = { 1.32, 1.32, 5.0 };
-  image->SetSpacing(spacing);
-  image->Allocate();
-  itk::ImageRegionIteratorWithIndex<RGBImage> it(image, image->GetBufferedRegion());
-  for (; !it.IsAtEnd(); ++it)
-  {
-    const auto i = it.GetIndex();
-    const double x = (i[0] - 63.5) / 55.0, y = (i[1] - 79.5) / 70.0, z = (i[2] - 14.5) / 14.0;
-    const double r = std::sqrt(x * x + y * y + z * z);
-    unsigned char c[3] = { 255, 255, 255 };
-    if (r < 1.0)
-    {
-      const bool stripe = ((i[0] + 2 * i[1]) / 4) % 2 == 0; // oriented fibre texture
-      const unsigned char skin[3] = { 196, 150, 120 }, fat[3] = { 232, 214, 150 }, bone[3] = { 236, 230, 214 },
-                          muscle[3] = { 150, 40, 35 }, muscle2[3] = { 120, 30, 30 };
-      const unsigned char * m = r > 0.94 ? skin : r > 0.85 ? fat : r > 0.75 ? bone : stripe ? muscle : muscle2;
-      c[0] = m[0], c[1] = m[1], c[2] = m[2];
-    }
-    it.Set(itk::RGBPixel<unsigned char>(c));
-  }
+  auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  source->SetSize({ { 160, 128, 30 } });
+  itk::PhotographicPhantomImageSource<RGBImage>::SpacingType spacing;
+  spacing[0] = 1.32;
+  spacing[1] = 1.32;
+  spacing[2] = 5.0;
+  source->SetSpacing(spacing);
+  source->Update();
+  RGBImage::Pointer image = source->GetOutput();
+  image->DisconnectPipeline();
   return image;
 }
 
-/** The bounding box of the voxels that are not background (any channel below \a level of white),
- * padded by \a margin: the head without the white frame around it. */
+/** The phantom's embedding medium, its background. */
+inline itk::RGBPixel<unsigned char>
+PhantomBackground()
+{
+  const unsigned char c[3] = { 40, 80, 185 };
+  return itk::RGBPixel<unsigned char>(c);
+}
+
+inline itk::RGBPixel<unsigned char>
+White()
+{
+  return itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255));
+}
+
+/** The bounding box of the voxels farther than \a tolerance (per channel) from the background
+ * color, padded by \a margin: the head without the frame around it. */
 inline RGBImage::RegionType
-ForegroundRegion(const RGBImage * image, unsigned char level = 235, int margin = 3)
+ForegroundRegion(const RGBImage * image,
+                 const itk::RGBPixel<unsigned char> & background = White(),
+                 int tolerance = 20,
+                 int margin = 3)
 {
   const auto largest = image->GetLargestPossibleRegion();
   itk::Index<3> lo = largest.GetUpperIndex(), hi = largest.GetIndex();
@@ -100,7 +105,8 @@ ForegroundRegion(const RGBImage * image, unsigned char level = 235, int margin =
   for (; !it.IsAtEnd(); ++it)
   {
     const auto p = it.Get();
-    if (p[0] < level || p[1] < level || p[2] < level)
+    if (std::abs(int(p[0]) - int(background[0])) > tolerance || std::abs(int(p[1]) - int(background[1])) > tolerance ||
+        std::abs(int(p[2]) - int(background[2])) > tolerance)
     {
       for (unsigned int k = 0; k < 3; ++k)
       {
@@ -150,10 +156,17 @@ Name(OpacityKind kind)
 }
 
 /** Opacity for rendering: the L*u*v* feature through eq. 13 (scale, exponent), made transparent
- * where the color is within \a backgroundTolerance dE*uv of the white background. */
+ * where the color is within \a backgroundTolerance dE*uv of the background color. */
 inline FloatImage::Pointer
-Opacity(const RGBImage * rgb, OpacityKind kind, double scale, double exponent, double backgroundTolerance = 12.0)
+Opacity(const RGBImage * rgb,
+        OpacityKind kind,
+        double scale,
+        double exponent,
+        const itk::RGBPixel<unsigned char> & backgroundColor = White(),
+        double backgroundTolerance = 12.0)
 {
+  const auto backgroundLuv =
+    itk::Functor::RGBToLuv<itk::RGBPixel<unsigned char>, itk::Vector<float, 3>>()(backgroundColor);
   auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
   luv->SetInput(rgb);
   auto gradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
@@ -175,12 +188,13 @@ Opacity(const RGBImage * rgb, OpacityKind kind, double scale, double exponent, d
   transfer->SetInput(feature->GetOutput());
   transfer->SetScale(scale);
   transfer->SetExponent(exponent);
-  // The white background becomes transparent (the photograph has no opacity of its own).
+  // The background becomes transparent (the photograph has no opacity of its own).
   using MaskFilter = itk::BinaryGeneratorImageFilter<LuvImage, FloatImage, FloatImage>;
   auto mask = MaskFilter::New();
   const double tol2 = backgroundTolerance * backgroundTolerance;
-  mask->SetFunctor([tol2](const itk::Vector<float, 3> & c, const float & a) -> float {
-    const double dL = double(c[0]) - 100.0, du = c[1], dv = c[2];
+  mask->SetFunctor([tol2, backgroundLuv](const itk::Vector<float, 3> & c, const float & a) -> float {
+    const double dL = double(c[0]) - backgroundLuv[0], du = double(c[1]) - backgroundLuv[1],
+                 dv = double(c[2]) - backgroundLuv[2];
     return (dL * dL + du * du + dv * dv) < tol2 ? 0.0f : a;
   });
   mask->SetInput1(luv->GetOutput());
