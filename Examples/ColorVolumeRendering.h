@@ -10,6 +10,7 @@
 #include "itkBinaryGeneratorImageFilter.h"
 #include "itkColorDistanceGradientFilter.h"
 #include "itkColorVolumeRayCastImageFilter.h"
+#include "itkComponentOpacityImageFilter.h"
 #include "itkGradientDotOpacityFilter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
@@ -20,6 +21,8 @@
 #include "itkRGBToLuvImageFilter.h"
 #include "itkVectorMagnitudeImageFilter.h"
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -155,8 +158,136 @@ Name(OpacityKind kind)
   return kind == OpacityKind::LuvGradientMagnitude ? "luv_gradient" : "luv_dot_eq18";
 }
 
-/** Opacity for rendering: the L*u*v* feature through eq. 13 (scale, exponent), made transparent
- * where the color is within \a backgroundTolerance dE*uv of the background color. */
+/** The transfer functions of the paper by name: "L", "u", "v" (component opacities, section 6.1,
+ * fixed windows), "rgb-grad", "luv-grad" (eq. 14, 15), "rgb-dot16", "rgb-dot17", "rgb-dot18",
+ * "luv-dot16", "luv-dot17", "luv-dot18" (eq. 16-18 on the RGB or L*u*v* color distance gradient). */
+inline const std::vector<std::string> &
+TransferFunctionNames()
+{
+  static const std::vector<std::string> names = { "L",         "u",         "v",         "rgb-grad",
+                                                  "luv-grad",  "rgb-dot16", "rgb-dot17", "rgb-dot18",
+                                                  "luv-dot16", "luv-dot17", "luv-dot18" };
+  return names;
+}
+
+/** The eq. 13 scale that maps a transfer function's typical range to [0, 1] (components are
+ * already in [0, 1]; dE*uv gradients of tissue reach about 40, 8-bit RGB ones about 120). */
+inline double
+DefaultScale(const std::string & tf)
+{
+  if (tf == "L" || tf == "u" || tf == "v" || tf == "rgb-dot16" || tf == "luv-dot16")
+  {
+    return 1.0;
+  }
+  return tf.rfind("rgb", 0) == 0 ? 1.0 / 120.0 : 1.0 / 40.0;
+}
+
+struct OpacityOptions
+{
+  double scale{ 1.0 / 40.0 };
+  double exponent{ 1.0 };
+  bool suppressBackground{ true };
+  itk::RGBPixel<unsigned char> background{ static_cast<unsigned char>(255) };
+  double backgroundTolerance{ 12.0 }; // dE*uv
+};
+
+/** Opacity for rendering: the named transfer function's feature through eq. 13 (scale, exponent),
+ * made transparent where the color is within backgroundTolerance dE*uv of the background color.
+ * \a gradient, when given, receives the color distance gradient the feature was computed from. */
+inline FloatImage::Pointer
+TransferFunctionOpacity(const RGBImage * rgb,
+                        const std::string & tf,
+                        const OpacityOptions & options,
+                        GradientImage::Pointer * gradientOut = nullptr)
+{
+  const auto names = TransferFunctionNames();
+  if (std::find(names.begin(), names.end(), tf) == names.end())
+  {
+    throw std::invalid_argument("unknown transfer function '" + tf + "'");
+  }
+  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
+  luv->SetInput(rgb);
+  itk::ImageSource<FloatImage>::Pointer feature;
+  itk::ImageSource<GradientImage>::Pointer gradient;
+  if (tf == "L" || tf == "u" || tf == "v")
+  {
+    auto component = itk::ComponentOpacityImageFilter<LuvImage, FloatImage>::New();
+    component->SetInput(luv->GetOutput());
+    component->SetComponent(tf == "L" ? 0 : tf == "u" ? 1 : 2);
+    component->SetWindowToProfileGamut();
+    feature = component;
+  }
+  else
+  {
+    if (tf.rfind("rgb", 0) == 0)
+    {
+      auto g = itk::ColorDistanceGradientFilter<RGBImage, GradientImage>::New();
+      g->SetInput(rgb);
+      gradient = g;
+    }
+    else
+    {
+      auto g = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
+      g->SetInput(luv->GetOutput());
+      gradient = g;
+    }
+    if (tf.find("-grad") != std::string::npos)
+    {
+      auto magnitude = itk::VectorMagnitudeImageFilter<GradientImage, FloatImage>::New();
+      magnitude->SetInput(gradient->GetOutput());
+      feature = magnitude;
+    }
+    else
+    {
+      using Mode = itk::GradientDotOpacityFilterEnums::Mode;
+      auto dot = itk::GradientDotOpacityFilter<GradientImage, FloatImage>::New();
+      dot->SetInput(gradient->GetOutput());
+      const char eq = tf.back();
+      dot->SetMode(eq == '6'   ? Mode::AngularDifference
+                   : eq == '7' ? Mode::WeightedAngularDifference
+                               : Mode::WeightedAlignment);
+      feature = dot;
+    }
+  }
+  auto transfer = itk::OpacityTransferImageFilter<FloatImage>::New();
+  transfer->SetInput(feature->GetOutput());
+  transfer->SetScale(options.scale);
+  transfer->SetExponent(options.exponent);
+  FloatImage::Pointer out;
+  if (options.suppressBackground)
+  {
+    // The background becomes transparent (the photograph has no opacity of its own).
+    const auto backgroundLuv =
+      itk::Functor::RGBToLuv<itk::RGBPixel<unsigned char>, itk::Vector<float, 3>>()(options.background);
+    using MaskFilter = itk::BinaryGeneratorImageFilter<LuvImage, FloatImage, FloatImage>;
+    auto mask = MaskFilter::New();
+    const double tol2 = options.backgroundTolerance * options.backgroundTolerance;
+    mask->SetFunctor([tol2, backgroundLuv](const itk::Vector<float, 3> & c, const float & a) -> float {
+      const double dL = double(c[0]) - backgroundLuv[0], du = double(c[1]) - backgroundLuv[1],
+                   dv = double(c[2]) - backgroundLuv[2];
+      return (dL * dL + du * du + dv * dv) < tol2 ? 0.0f : a;
+    });
+    mask->SetInput1(luv->GetOutput());
+    mask->SetInput2(transfer->GetOutput());
+    mask->Update();
+    out = mask->GetOutput();
+  }
+  else
+  {
+    transfer->Update();
+    out = transfer->GetOutput();
+  }
+  out->DisconnectPipeline();
+  if (gradientOut && gradient)
+  {
+    gradient->Update();
+    *gradientOut = gradient->GetOutput();
+    (*gradientOut)->DisconnectPipeline();
+  }
+  return out;
+}
+
+/** The two opacities of the head renderings (L*u*v* gradient magnitude, eq. 18). */
 inline FloatImage::Pointer
 Opacity(const RGBImage * rgb,
         OpacityKind kind,
@@ -165,44 +296,46 @@ Opacity(const RGBImage * rgb,
         const itk::RGBPixel<unsigned char> & backgroundColor = White(),
         double backgroundTolerance = 12.0)
 {
-  const auto backgroundLuv =
-    itk::Functor::RGBToLuv<itk::RGBPixel<unsigned char>, itk::Vector<float, 3>>()(backgroundColor);
-  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
-  luv->SetInput(rgb);
-  auto gradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
-  gradient->SetInput(luv->GetOutput());
-  itk::ImageSource<FloatImage>::Pointer feature;
-  if (kind == OpacityKind::LuvGradientMagnitude)
+  OpacityOptions options;
+  options.scale = scale;
+  options.exponent = exponent;
+  options.background = backgroundColor;
+  options.backgroundTolerance = backgroundTolerance;
+  return TransferFunctionOpacity(rgb, kind == OpacityKind::LuvGradientMagnitude ? "luv-grad" : "luv-dot18", options);
+}
+
+/** The mean color of the volume's outer faces: the background of a photographic stack. */
+inline itk::RGBPixel<unsigned char>
+EstimateBackground(const RGBImage * image)
+{
+  const auto region = image->GetLargestPossibleRegion();
+  double sum[3] = { 0, 0, 0 };
+  double n = 0;
+  itk::ImageRegionConstIteratorWithIndex<RGBImage> it(image, region);
+  for (; !it.IsAtEnd(); ++it)
   {
-    auto magnitude = itk::VectorMagnitudeImageFilter<GradientImage, FloatImage>::New();
-    magnitude->SetInput(gradient->GetOutput());
-    feature = magnitude;
+    const auto & i = it.GetIndex();
+    bool face = false;
+    for (unsigned int k = 0; k < 2; ++k) // the in-plane border of every slice
+    {
+      face = face || i[k] == region.GetIndex(k) ||
+             i[k] == region.GetIndex(k) + static_cast<itk::IndexValueType>(region.GetSize(k)) - 1;
+    }
+    if (face)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        sum[c] += it.Get()[c];
+      }
+      n += 1;
+    }
   }
-  else
+  unsigned char c[3];
+  for (int k = 0; k < 3; ++k)
   {
-    auto dot = itk::GradientDotOpacityFilter<GradientImage, FloatImage>::New();
-    dot->SetInput(gradient->GetOutput());
-    feature = dot;
+    c[k] = static_cast<unsigned char>(std::lround(n > 0 ? sum[k] / n : 255.0));
   }
-  auto transfer = itk::OpacityTransferImageFilter<FloatImage>::New();
-  transfer->SetInput(feature->GetOutput());
-  transfer->SetScale(scale);
-  transfer->SetExponent(exponent);
-  // The background becomes transparent (the photograph has no opacity of its own).
-  using MaskFilter = itk::BinaryGeneratorImageFilter<LuvImage, FloatImage, FloatImage>;
-  auto mask = MaskFilter::New();
-  const double tol2 = backgroundTolerance * backgroundTolerance;
-  mask->SetFunctor([tol2, backgroundLuv](const itk::Vector<float, 3> & c, const float & a) -> float {
-    const double dL = double(c[0]) - backgroundLuv[0], du = double(c[1]) - backgroundLuv[1],
-                 dv = double(c[2]) - backgroundLuv[2];
-    return (dL * dL + du * du + dv * dv) < tol2 ? 0.0f : a;
-  });
-  mask->SetInput1(luv->GetOutput());
-  mask->SetInput2(transfer->GetOutput());
-  mask->Update();
-  FloatImage::Pointer out = mask->GetOutput();
-  out->DisconnectPipeline();
-  return out;
+  return itk::RGBPixel<unsigned char>(c);
 }
 
 /** One of the paper's head renderings: side (from the patient's left) or top view, optionally cut

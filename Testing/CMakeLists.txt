@@ -18,6 +18,7 @@ endfunction()
 add_subdirectory(ColorVolume)
 add_subdirectory(VolumeRender)
 add_subdirectory(ColorVolumeIO)
+add_subdirectory(CLI)
 add_subdirectory(Install)
 
 # Style: every C++ source is formatted with the repository's .clang-format (ITK 5.2's settings).

@@ -1,0 +1,957 @@
+/*=========================================================================
+ *
+ *  colorvol: the command-line tool. Render a photographic color volume with any of the paper's
+ *  opacity transfer functions, write opacity / gradient volumes for segmentation work, or write
+ *  the photographic phantom.
+ *
+ *  Exit codes: 0 ok, 1 failure (a file, a parameter, what was expected), 2 usage.
+ *
+ *=========================================================================*/
+#include "ColorVolumeIO.h"
+#include "ColorVolumeRendering.h"
+
+#include "itkCommand.h"
+#include "itkImageFileReader.h"
+#include "itkImageSeriesReader.h"
+#include "itkOpenImageIOImageIO.h"
+#include "itkPhotographicPhantomImageSource.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <dirent.h>
+#include <glob.h>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <vector>
+
+namespace
+{
+namespace R = ColorVolumeRendering;
+using RGBImage = R::RGBImage;
+
+/** A usage error: exit code 2. */
+struct UsageError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+/** A failure (file, data, parameter value): exit code 1. */
+struct Failure : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+const char * const MainHelp = R"(colorvol: volume rendering of photographic color volumes (Ebert et al. 2002)
+
+usage: colorvol COMMAND [options]
+
+commands:
+  render IN -o OUT.png     ray-cast IN with an opacity transfer function
+  opacity IN -o OUT.mha    write the opacity volume (and --gradient G.mha) for segmentation work
+  phantom -o OUT.mha       write the photographic phantom (and --labels L.mha)
+  help [COMMAND]           this text, or a command's options
+
+IN is any volume or image ITK reads (MetaImage, NRRD, NIfTI, TIFF, PNG, JPEG, EXR, ...), a folder
+of numbered slices, a glob ('slices/*.png') or a printf pattern ('vm%04d.png') of slices, stacked
+in numeric order. Exit codes: 0 ok, 1 failure, 2 usage.
+)";
+
+const char * const InputHelp = R"(input options:
+  --spacing SX,SY,SZ       voxel spacing in mm (overrides the file's)
+  --direction DX,DY,DZ     axis signs: +1 or -1 per axis, so that physical space is LPS (the
+                           Visible Human stacks: columns to the left, rows to anterior, slice
+                           numbers to inferior: --direction 1,-1,-1). Default 1,1,1
+  --region X,Y,W,H         in-plane sub-volume; --region center:WxH for a centred one; --region
+                           auto for the box around everything that is not --background
+  --slices A-B             slice numbers A to B (stacks: the numbers in the file names; volumes: z)
+  --background COLOR       white, blue, none, auto (mean of the slices' borders) or R,G,B: voxels
+                           within --background-tolerance dE*uv (default 12) become transparent
+)";
+
+const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options]
+
+  --tf NAME                L, u, v, rgb-grad, luv-grad, rgb-dot16|17|18, luv-dot16|17|18
+                           (default luv-grad)
+  --scale S --exponent E   eq. 13: opacity = clamp((alpha * S)^E); default scale per --tf, E = 1
+  --view V                 left, right, anterior, posterior, superior, inferior or X,Y,Z
+  --up X,Y,Z               view-up (default: superior, or anterior for superior/inferior views)
+  --size N | WxH           output size (default 512)
+  --zoom Z                 default 1 (the whole volume fits)
+  --perspective            perspective projection (default orthographic)
+  --sample-distance MM     default: the smallest spacing
+  --shading on|off         ambient + diffuse shading (default on)
+  --shadows on|off         shadows (default off)
+  --crop X0,Y0,Z0,X1,Y1,Z1 render only this index box
+  --clip PX,PY,PZ,NX,NY,NZ keep the half-space the normal points into (up to 6)
+  --quiet                  no progress bar
+)";
+
+const char * const OpacityHelp = R"(usage: colorvol opacity IN -o OUT.mha [options]
+
+  --tf NAME --scale S --exponent E   as for render
+  --gradient G.mha                   also write the color distance gradient (Vector<float, 3>)
+)";
+
+const char * const PhantomHelp = R"(usage: colorvol phantom -o OUT.mha [options]
+
+  --labels L.mha           also write the label image
+  --size X,Y,Z             default 128,128,32
+  --spacing SX,SY,SZ       default 1,1,1 mm
+  --seed N                 noise seed (default 1)
+)";
+
+/** The options of one command: name -> value (flags get "1"); repeatable ones accumulate. */
+struct Arguments
+{
+  std::vector<std::string> positional;
+  std::map<std::string, std::vector<std::string>> values;
+
+  bool
+  Has(const std::string & name) const
+  {
+    return values.count(name) > 0;
+  }
+  std::string
+  Get(const std::string & name, const std::string & fallback = "") const
+  {
+    const auto it = values.find(name);
+    return it == values.end() ? fallback : it->second.back();
+  }
+};
+
+Arguments
+Parse(int argc,
+      char * argv[],
+      int first,
+      const std::vector<std::string> & withValue,
+      const std::vector<std::string> & flags)
+{
+  Arguments a;
+  for (int i = first; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg == "-o")
+    {
+      if (i + 1 >= argc)
+      {
+        throw UsageError("-o needs a file name");
+      }
+      a.values["-o"].push_back(argv[++i]);
+    }
+    else if (arg.rfind("--", 0) == 0)
+    {
+      std::string name = arg, value;
+      const auto eq = arg.find('=');
+      if (eq != std::string::npos)
+      {
+        name = arg.substr(0, eq);
+        value = arg.substr(eq + 1);
+      }
+      if (std::find(flags.begin(), flags.end(), name) != flags.end())
+      {
+        a.values[name].push_back("1");
+      }
+      else if (std::find(withValue.begin(), withValue.end(), name) != withValue.end())
+      {
+        if (eq == std::string::npos)
+        {
+          if (i + 1 >= argc)
+          {
+            throw UsageError(name + " needs a value");
+          }
+          value = argv[++i];
+        }
+        a.values[name].push_back(value);
+      }
+      else
+      {
+        throw UsageError("unknown option " + name);
+      }
+    }
+    else
+    {
+      a.positional.push_back(arg);
+    }
+  }
+  return a;
+}
+
+std::vector<double>
+Numbers(const std::string & option, const std::string & text, size_t count)
+{
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+  {
+    char * end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(x))
+    {
+      throw UsageError(option + " expects " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+    }
+    v.push_back(x);
+  }
+  if (v.size() != count)
+  {
+    throw UsageError(option + " expects " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  }
+  return v;
+}
+
+double
+Number(const std::string & option, const std::string & text)
+{
+  return Numbers(option, text, 1)[0];
+}
+
+bool
+OnOff(const std::string & option, const std::string & text)
+{
+  if (text == "on" || text == "1" || text == "yes")
+  {
+    return true;
+  }
+  if (text == "off" || text == "0" || text == "no")
+  {
+    return false;
+  }
+  throw UsageError(option + " expects on or off, got '" + text + "'");
+}
+
+bool
+IsDirectory(const std::string & path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+bool
+IsFile(const std::string & path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/** The last run of digits in a file name (its slice number), or -1. */
+long
+SliceNumber(const std::string & path)
+{
+  const std::string name = path.substr(path.find_last_of('/') + 1);
+  long number = -1;
+  for (size_t i = 0; i < name.size();)
+  {
+    if (std::isdigit(static_cast<unsigned char>(name[i])))
+    {
+      size_t j = i;
+      while (j < name.size() && std::isdigit(static_cast<unsigned char>(name[j])))
+      {
+        ++j;
+      }
+      number = std::stol(name.substr(i, std::min<size_t>(j - i, 15)));
+      i = j;
+    }
+    else
+    {
+      ++i;
+    }
+  }
+  return number;
+}
+
+bool
+IsSliceFile(const std::string & name)
+{
+  std::string lower = name;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (const char * e : { ".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".exr", ".ppm" })
+  {
+    const std::string ext = e;
+    if (lower.size() > ext.size() && lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+struct InputOptions
+{
+  bool useSlices{ false };
+  long sliceFirst{ 0 }, sliceLast{ 0 };
+  std::vector<double> spacing;
+  std::vector<double> direction;
+  std::string region;
+};
+
+InputOptions
+ReadInputOptions(const Arguments & a)
+{
+  InputOptions o;
+  if (a.Has("--slices"))
+  {
+    const std::string s = a.Get("--slices");
+    const auto dash = s.find('-', 1);
+    char * e1 = nullptr;
+    char * e2 = nullptr;
+    if (dash == std::string::npos)
+    {
+      throw UsageError("--slices expects a range A-B, got '" + s + "'");
+    }
+    const std::string first = s.substr(0, dash), last = s.substr(dash + 1);
+    o.sliceFirst = std::strtol(first.c_str(), &e1, 10);
+    o.sliceLast = std::strtol(last.c_str(), &e2, 10);
+    if (first.empty() || last.empty() || *e1 || *e2 || o.sliceLast < o.sliceFirst)
+    {
+      throw UsageError("--slices expects a range A-B with A <= B, got '" + s + "'");
+    }
+    o.useSlices = true;
+  }
+  if (a.Has("--spacing"))
+  {
+    o.spacing = Numbers("--spacing", a.Get("--spacing"), 3);
+    for (const double s : o.spacing)
+    {
+      if (!(s > 0.0))
+      {
+        throw UsageError("--spacing expects positive numbers, got '" + a.Get("--spacing") + "'");
+      }
+    }
+  }
+  if (a.Has("--direction"))
+  {
+    o.direction = Numbers("--direction", a.Get("--direction"), 3);
+    for (const double d : o.direction)
+    {
+      if (d != 1.0 && d != -1.0)
+      {
+        throw UsageError("--direction expects three signs (1 or -1), got '" + a.Get("--direction") + "'");
+      }
+    }
+  }
+  o.region = a.Get("--region");
+  return o;
+}
+
+/** The slice files of a folder, glob or printf pattern, in numeric order. */
+std::vector<std::string>
+SliceFiles(const std::string & in, const InputOptions & o)
+{
+  std::vector<std::string> files;
+  if (IsDirectory(in))
+  {
+    if (DIR * dir = ::opendir(in.c_str()))
+    {
+      while (const dirent * e = ::readdir(dir))
+      {
+        const std::string name = e->d_name;
+        if (IsSliceFile(name))
+        {
+          files.push_back(in + "/" + name);
+        }
+      }
+      ::closedir(dir);
+    }
+  }
+  else if (in.find_first_of("*?[") != std::string::npos)
+  {
+    glob_t g;
+    if (::glob(in.c_str(), 0, nullptr, &g) == 0)
+    {
+      for (size_t i = 0; i < g.gl_pathc; ++i)
+      {
+        files.push_back(g.gl_pathv[i]);
+      }
+    }
+    ::globfree(&g);
+  }
+  else if (in.find('%') != std::string::npos)
+  {
+    const long first = o.useSlices ? o.sliceFirst : 0, last = o.useSlices ? o.sliceLast : 99999;
+    for (long n = first; n <= last; ++n)
+    {
+      char name[4096];
+      std::snprintf(name, sizeof(name), in.c_str(), int(n));
+      if (IsFile(name))
+      {
+        files.push_back(name);
+      }
+    }
+  }
+  std::sort(files.begin(), files.end(), [](const std::string & a, const std::string & b) {
+    const long na = SliceNumber(a), nb = SliceNumber(b);
+    return na != nb ? na < nb : a < b;
+  });
+  if (o.useSlices)
+  {
+    files.erase(std::remove_if(files.begin(),
+                               files.end(),
+                               [&o](const std::string & f) {
+                                 const long n = SliceNumber(f);
+                                 return n < o.sliceFirst || n > o.sliceLast;
+                               }),
+                files.end());
+  }
+  return files;
+}
+
+RGBImage::Pointer
+ReadInput(const std::string & in, const InputOptions & o)
+{
+  RGBImage::Pointer image;
+  const bool stack = IsDirectory(in) || in.find_first_of("*?[%") != std::string::npos;
+  try
+  {
+    if (stack)
+    {
+      const auto files = SliceFiles(in, o);
+      if (files.empty())
+      {
+        throw Failure("no slice files match '" + in + "'" + (o.useSlices ? " within --slices" : ""));
+      }
+      auto reader = itk::ImageSeriesReader<RGBImage>::New();
+      reader->SetFileNames(files);
+      reader->Update();
+      image = reader->GetOutput();
+    }
+    else
+    {
+      if (!IsFile(in))
+      {
+        throw Failure("input '" + in + "' does not exist");
+      }
+      auto reader = itk::ImageFileReader<RGBImage>::New();
+      reader->SetFileName(in);
+      reader->Update();
+      image = reader->GetOutput();
+      if (o.useSlices)
+      {
+        auto region = image->GetLargestPossibleRegion();
+        if (o.sliceFirst < region.GetIndex(2) ||
+            o.sliceLast >= region.GetIndex(2) + static_cast<long>(region.GetSize(2)))
+        {
+          throw Failure("--slices " + std::to_string(o.sliceFirst) + "-" + std::to_string(o.sliceLast) +
+                        " is outside the volume's " + std::to_string(region.GetSize(2)) + " slices");
+        }
+        region.SetIndex(2, o.sliceFirst);
+        region.SetSize(2, static_cast<itk::SizeValueType>(o.sliceLast - o.sliceFirst + 1));
+        image = R::Extract(image, region);
+      }
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure("cannot read '" + in + "': " + e.GetDescription());
+  }
+  image->DisconnectPipeline();
+  if (!o.spacing.empty())
+  {
+    const double s[3] = { o.spacing[0], o.spacing[1], o.spacing[2] };
+    image->SetSpacing(s);
+  }
+  if (!o.direction.empty())
+  {
+    RGBImage::DirectionType d;
+    d.SetIdentity();
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      d(k, k) = o.direction[k];
+    }
+    image->SetDirection(d);
+  }
+  if (!o.region.empty() && o.region != "auto")
+  {
+    auto region = image->GetLargestPossibleRegion();
+    const std::string r = o.region;
+    long x = 0, y = 0, w = 0, h = 0;
+    if (r.rfind("center:", 0) == 0)
+    {
+      const auto xpos = r.find('x', 7);
+      if (xpos == std::string::npos)
+      {
+        throw UsageError("--region center: expects center:WxH, got '" + r + "'");
+      }
+      w = std::lround(Number("--region", r.substr(7, xpos - 7)));
+      h = std::lround(Number("--region", r.substr(xpos + 1)));
+      x = region.GetIndex(0) + (static_cast<long>(region.GetSize(0)) - w) / 2;
+      y = region.GetIndex(1) + (static_cast<long>(region.GetSize(1)) - h) / 2;
+    }
+    else
+    {
+      const auto v = Numbers("--region", r, 4);
+      x = std::lround(v[0]), y = std::lround(v[1]), w = std::lround(v[2]), h = std::lround(v[3]);
+    }
+    itk::ImageRegion<3> wanted = region;
+    wanted.SetIndex(0, x);
+    wanted.SetIndex(1, y);
+    wanted.SetSize(0, static_cast<itk::SizeValueType>(std::max(w, 0L)));
+    wanted.SetSize(1, static_cast<itk::SizeValueType>(std::max(h, 0L)));
+    if (w <= 0 || h <= 0 || !region.IsInside(wanted))
+    {
+      std::ostringstream os;
+      os << "--region " << r << " is not inside the " << region.GetSize(0) << "x" << region.GetSize(1) << " slices";
+      throw Failure(os.str());
+    }
+    image = R::Extract(image, wanted);
+  }
+  return image;
+}
+
+itk::RGBPixel<unsigned char>
+BackgroundColor(const std::string & text, const RGBImage * image, bool & suppress)
+{
+  suppress = true;
+  if (text == "none")
+  {
+    suppress = false;
+    return R::White();
+  }
+  if (text.empty() || text == "auto")
+  {
+    return R::EstimateBackground(image);
+  }
+  if (text == "white")
+  {
+    return R::White();
+  }
+  if (text == "blue")
+  {
+    return R::PhantomBackground();
+  }
+  const auto v = Numbers("--background", text, 3);
+  unsigned char c[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    if (v[k] < 0 || v[k] > 255)
+    {
+      throw UsageError("--background R,G,B expects values in 0..255, got '" + text + "'");
+    }
+    c[k] = static_cast<unsigned char>(std::lround(v[k]));
+  }
+  return itk::RGBPixel<unsigned char>(c);
+}
+
+/** --region auto: the box around everything farther than 20 codes from the background. */
+RGBImage::Pointer
+AutoRegion(const Arguments & a, RGBImage::Pointer image)
+{
+  if (a.Get("--region") != "auto")
+  {
+    return image;
+  }
+  bool suppress = true;
+  const auto background = BackgroundColor(a.Get("--background", "auto"), image, suppress);
+  return R::Extract(image, R::ForegroundRegion(image, background));
+}
+
+R::OpacityOptions
+ReadOpacityOptions(const Arguments & a, const RGBImage * image, std::string & tf)
+{
+  tf = a.Get("--tf", "luv-grad");
+  const auto & names = R::TransferFunctionNames();
+  if (std::find(names.begin(), names.end(), tf) == names.end())
+  {
+    std::string list;
+    for (const auto & n : names)
+    {
+      list += (list.empty() ? "" : ", ") + n;
+    }
+    throw UsageError("--tf expects one of " + list + ", got '" + tf + "'");
+  }
+  R::OpacityOptions o;
+  o.scale = a.Has("--scale") ? Number("--scale", a.Get("--scale")) : R::DefaultScale(tf);
+  o.exponent = a.Has("--exponent") ? Number("--exponent", a.Get("--exponent")) : 1.0;
+  if (!(o.scale >= 0.0))
+  {
+    throw UsageError("--scale expects a number >= 0, got '" + a.Get("--scale") + "'");
+  }
+  if (!(o.exponent > 0.0))
+  {
+    throw UsageError("--exponent expects a number > 0, got '" + a.Get("--exponent") + "'");
+  }
+  if (a.Has("--background-tolerance"))
+  {
+    o.backgroundTolerance = Number("--background-tolerance", a.Get("--background-tolerance"));
+  }
+  o.background = BackgroundColor(a.Get("--background", "auto"), image, o.suppressBackground);
+  return o;
+}
+
+/** Output path: required, not one of the inputs, in a folder that exists. */
+std::string
+OutputPath(const Arguments & a, const std::string & input = "")
+{
+  if (!a.Has("-o"))
+  {
+    throw UsageError("-o OUT is required");
+  }
+  const std::string out = a.Get("-o");
+  const auto slash = out.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : out.substr(0, std::max<size_t>(slash, 1));
+  if (!IsDirectory(folder))
+  {
+    throw Failure("output folder '" + folder + "' does not exist");
+  }
+  if (::access(folder.c_str(), W_OK) != 0)
+  {
+    throw Failure("output folder '" + folder + "' is not writable");
+  }
+  char resolvedOut[PATH_MAX], resolvedIn[PATH_MAX];
+  if (!input.empty() && ::realpath(input.c_str(), resolvedIn) && ::realpath(out.c_str(), resolvedOut) &&
+      std::string(resolvedIn) == resolvedOut)
+  {
+    throw Failure("output '" + out + "' is the input; refusing to overwrite it");
+  }
+  return out;
+}
+
+/** A progress bar on stderr from ITK progress events. */
+class ProgressBar : public itk::Command
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ProgressBar);
+  using Self = ProgressBar;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  std::string label;
+  void
+  Execute(itk::Object * caller, const itk::EventObject & event) override
+  {
+    Execute(static_cast<const itk::Object *>(caller), event);
+  }
+  void
+  Execute(const itk::Object * caller, const itk::EventObject & event) override
+  {
+    if (itk::ProgressEvent().CheckEvent(&event))
+    {
+      const int percent = int(100.0f * static_cast<const itk::ProcessObject *>(caller)->GetProgress());
+      if (percent != m_Last)
+      {
+        m_Last = percent;
+        std::cerr << "\r" << label << " [" << std::string(percent / 5, '#') << std::string(20 - percent / 5, ' ')
+                  << "] " << percent << "%" << (percent >= 100 ? "\n" : "") << std::flush;
+      }
+    }
+  }
+
+protected:
+  ProgressBar() = default;
+
+private:
+  int m_Last{ -1 };
+};
+
+int
+Render(int argc, char * argv[])
+{
+  const Arguments a = Parse(argc,
+                            argv,
+                            2,
+                            { "--tf",
+                              "--scale",
+                              "--exponent",
+                              "--view",
+                              "--up",
+                              "--size",
+                              "--zoom",
+                              "--sample-distance",
+                              "--shading",
+                              "--shadows",
+                              "--crop",
+                              "--clip",
+                              "--spacing",
+                              "--direction",
+                              "--region",
+                              "--slices",
+                              "--background",
+                              "--background-tolerance" },
+                            { "--perspective", "--quiet", "--help" });
+  if (a.Has("--help"))
+  {
+    std::cout << RenderHelp << InputHelp;
+    return 0;
+  }
+  if (a.positional.size() != 1)
+  {
+    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
+  }
+  const std::string out = OutputPath(a, a.positional[0]);
+  auto image = AutoRegion(a, ReadInput(a.positional[0], ReadInputOptions(a)));
+  std::string tf;
+  const auto options = ReadOpacityOptions(a, image, tf);
+
+  auto caster = R::Caster::New();
+  caster->SetColorImage(image);
+  const std::string view = a.Get("--view", "left");
+  const std::map<std::string, R::Caster::ViewEnum> presets = {
+    { "left", R::Caster::ViewEnum::Left },         { "right", R::Caster::ViewEnum::Right },
+    { "anterior", R::Caster::ViewEnum::Anterior }, { "posterior", R::Caster::ViewEnum::Posterior },
+    { "superior", R::Caster::ViewEnum::Superior }, { "inferior", R::Caster::ViewEnum::Inferior },
+    { "top", R::Caster::ViewEnum::Superior },      { "side", R::Caster::ViewEnum::Left }
+  };
+  if (presets.count(view))
+  {
+    caster->SetView(presets.at(view));
+  }
+  else
+  {
+    const auto v = Numbers("--view", view, 3);
+    caster->SetViewDirection(itk::Vector<double, 3>(v.data()));
+    caster->SetViewUp(std::abs(v[2]) > 0.9 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                        ? R::Caster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()))
+                        : R::Caster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, 0, 1 }.data())));
+  }
+  if (a.Has("--up"))
+  {
+    caster->SetViewUp(itk::Vector<double, 3>(Numbers("--up", a.Get("--up"), 3).data()));
+  }
+  const std::string size = a.Get("--size", "512");
+  const auto xpos = size.find('x');
+  const double w = Number("--size", xpos == std::string::npos ? size : size.substr(0, xpos));
+  const double h = xpos == std::string::npos ? w : Number("--size", size.substr(xpos + 1));
+  if (!(w >= 1 && h >= 1 && w <= 16384 && h <= 16384))
+  {
+    throw UsageError("--size expects N or WxH between 1 and 16384, got '" + size + "'");
+  }
+  caster->SetOutputSize({ { itk::SizeValueType(w), itk::SizeValueType(h) } });
+  if (a.Has("--zoom"))
+  {
+    caster->SetZoom(Number("--zoom", a.Get("--zoom")));
+  }
+  if (a.Has("--perspective"))
+  {
+    caster->SetProjection(R::Caster::ProjectionEnum::Perspective);
+  }
+  if (a.Has("--sample-distance"))
+  {
+    caster->SetSampleDistance(Number("--sample-distance", a.Get("--sample-distance")));
+  }
+  caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
+  caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
+  if (a.Has("--crop"))
+  {
+    const auto c = Numbers("--crop", a.Get("--crop"), 6);
+    itk::ImageRegion<3> crop;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const long lo = std::lround(std::min(c[k], c[k + 3])), hi = std::lround(std::max(c[k], c[k + 3]));
+      crop.SetIndex(k, lo);
+      crop.SetSize(k, static_cast<itk::SizeValueType>(hi - lo + 1));
+    }
+    caster->SetCropRegion(crop);
+  }
+  if (a.values.count("--clip"))
+  {
+    for (const auto & text : a.values.at("--clip"))
+    {
+      const auto c = Numbers("--clip", text, 6);
+      itk::Point<double, 3> p;
+      p[0] = c[0], p[1] = c[1], p[2] = c[2];
+      caster->AddClipPlane(p, itk::Vector<double, 3>(std::vector<double>{ c[3], c[4], c[5] }.data()));
+    }
+  }
+  itk::FixedArray<double, 4> background;
+  background.Fill(0.0);
+  caster->SetBackground(background);
+
+  auto opacity = R::TransferFunctionOpacity(image, tf, options);
+  caster->SetOpacityImage(opacity);
+  if (!a.Has("--quiet"))
+  {
+    auto bar = ProgressBar::New();
+    bar->label = "colorvol render";
+    caster->AddObserver(itk::ProgressEvent(), bar);
+  }
+  try
+  {
+    caster->Update();
+    ColorVolumeIO::WriteAtomically(caster->GetOutput(), out);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(e.GetDescription());
+  }
+  std::cout << out << "\n";
+  return 0;
+}
+
+int
+Opacity(int argc, char * argv[])
+{
+  const Arguments a = Parse(argc,
+                            argv,
+                            2,
+                            { "--tf",
+                              "--scale",
+                              "--exponent",
+                              "--gradient",
+                              "--spacing",
+                              "--direction",
+                              "--region",
+                              "--slices",
+                              "--background",
+                              "--background-tolerance" },
+                            { "--help" });
+  if (a.Has("--help"))
+  {
+    std::cout << OpacityHelp << InputHelp;
+    return 0;
+  }
+  if (a.positional.size() != 1)
+  {
+    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
+  }
+  const std::string out = OutputPath(a, a.positional[0]);
+  auto image = AutoRegion(a, ReadInput(a.positional[0], ReadInputOptions(a)));
+  std::string tf;
+  const auto options = ReadOpacityOptions(a, image, tf);
+  R::GradientImage::Pointer gradient;
+  try
+  {
+    auto opacity = R::TransferFunctionOpacity(image, tf, options, a.Has("--gradient") ? &gradient : nullptr);
+    ColorVolumeIO::WriteAtomically(opacity.GetPointer(), out);
+    std::cout << out << "\n";
+    if (a.Has("--gradient"))
+    {
+      if (!gradient)
+      {
+        throw UsageError("--gradient needs a gradient transfer function (rgb-*, luv-*), not --tf " + tf);
+      }
+      Arguments g;
+      g.values["-o"].push_back(a.Get("--gradient"));
+      const std::string gpath = OutputPath(g, a.positional[0]);
+      ColorVolumeIO::WriteAtomically(gradient.GetPointer(), gpath);
+      std::cout << gpath << "\n";
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(e.GetDescription());
+  }
+  return 0;
+}
+
+int
+Phantom(int argc, char * argv[])
+{
+  const Arguments a = Parse(argc, argv, 2, { "--labels", "--size", "--spacing", "--seed" }, { "--help" });
+  if (a.Has("--help"))
+  {
+    std::cout << PhantomHelp;
+    return 0;
+  }
+  if (!a.positional.empty())
+  {
+    throw UsageError("takes no input, got '" + a.positional[0] + "'");
+  }
+  const std::string out = OutputPath(a);
+  using Source = itk::PhotographicPhantomImageSource<RGBImage>;
+  auto source = Source::New();
+  const auto size = Numbers("--size", a.Get("--size", "128,128,32"), 3);
+  const auto spacing = Numbers("--spacing", a.Get("--spacing", "1,1,1"), 3);
+  double voxels = 1.0;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    if (!(size[k] >= 1 && size[k] <= 100000 && size[k] == std::floor(size[k])))
+    {
+      throw UsageError("--size expects three whole numbers in 1..100000, got '" + a.Get("--size") + "'");
+    }
+    if (!(spacing[k] > 0))
+    {
+      throw UsageError("--spacing expects positive numbers, got '" + a.Get("--spacing") + "'");
+    }
+    voxels *= size[k];
+  }
+  if (voxels > 4e9)
+  {
+    throw Failure("--size " + a.Get("--size") + " is " + std::to_string(voxels) +
+                  " voxels; write volumes that large through a streaming pipeline");
+  }
+  source->SetSize({ { itk::SizeValueType(size[0]), itk::SizeValueType(size[1]), itk::SizeValueType(size[2]) } });
+  Source::SpacingType s;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    s[k] = spacing[k];
+  }
+  source->SetSpacing(s);
+  if (a.Has("--seed"))
+  {
+    source->SetSeed(static_cast<uint32_t>(Number("--seed", a.Get("--seed"))));
+  }
+  try
+  {
+    source->Update();
+    ColorVolumeIO::WriteAtomically(source->GetOutput(), out);
+    std::cout << out << "\n";
+    if (a.Has("--labels"))
+    {
+      Arguments l;
+      l.values["-o"].push_back(a.Get("--labels"));
+      const std::string lpath = OutputPath(l);
+      ColorVolumeIO::WriteAtomically(source->GetLabelOutput(), lpath);
+      std::cout << lpath << "\n";
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(e.GetDescription());
+  }
+  return 0;
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  // OpenImageIO serves the formats ITK's own IOs lack (OpenEXR, ...).
+  itk::OpenImageIOImageIOFactory::RegisterOneFactory();
+  const std::string command = argc > 1 ? argv[1] : "";
+  try
+  {
+    if (command == "render")
+    {
+      return Render(argc, argv);
+    }
+    if (command == "opacity")
+    {
+      return Opacity(argc, argv);
+    }
+    if (command == "phantom")
+    {
+      return Phantom(argc, argv);
+    }
+    if (command == "help" || command == "--help" || command == "-h")
+    {
+      const std::string what = argc > 2 ? argv[2] : "";
+      std::cout << (what == "render"    ? std::string(RenderHelp) + InputHelp
+                    : what == "opacity" ? std::string(OpacityHelp) + InputHelp
+                    : what == "phantom" ? std::string(PhantomHelp)
+                                        : std::string(MainHelp));
+      return 0;
+    }
+    std::cerr << "colorvol: " << (command.empty() ? "no command" : "unknown command '" + command + "'")
+              << "; see colorvol --help\n";
+    return 2;
+  }
+  catch (const UsageError & e)
+  {
+    std::cerr << "colorvol " << command << ": " << e.what() << "; see colorvol " << command << " --help\n";
+    return 2;
+  }
+  catch (const Failure & e)
+  {
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::cerr << "colorvol " << command << ": " << what << "\n";
+    return 1;
+  }
+  catch (const std::exception & e)
+  {
+    std::cerr << "colorvol " << command << ": " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,5 @@
+if(TARGET colorvol)
+  colorvol_add_gtest(colorvolGTest colorvolGTest.cxx)
+  target_compile_definitions(colorvolGTest PRIVATE COLORVOL_CLI="$<TARGET_FILE:colorvol>")
+  add_dependencies(colorvolGTest colorvol)
+endif()

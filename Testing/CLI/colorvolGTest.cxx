@@ -1,0 +1,243 @@
+/*=========================================================================
+ *
+ *  Tests of the colorvol command-line tool: each subcommand's happy path on small inputs, slice
+ *  stacks from a folder, a glob and a printf pattern, and the bad inputs with their exit codes and
+ *  one-line messages (nothing written on failure).
+ *
+ *=========================================================================*/
+#include "itkRGBAPixel.h"
+#include "itkRGBPixel.h"
+
+#include "ColorVolumeTestHelpers.h"
+
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace
+{
+struct Result
+{
+  int code{ -1 };
+  std::string out, err;
+};
+
+std::string
+Slurp(const std::string & path)
+{
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/** Runs colorvol with \a args (a shell-quoted string) in the test output folder. */
+Result
+RunColorvol(const std::string & args)
+{
+  const std::string dir = ColorVolumeTest::OutputDir();
+  const std::string cmd = "cd '" + dir + "' && '" + COLORVOL_CLI + "' " + args + " > cli.out 2> cli.err";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = Slurp(dir + "/cli.out");
+  r.err = Slurp(dir + "/cli.err");
+  return r;
+}
+
+std::string
+Out(const std::string & name)
+{
+  return ColorVolumeTest::OutputDir() + "/" + name;
+}
+
+void
+ExpectFailure(const std::string & args, int code, const std::string & message, const std::string & noFile = "")
+{
+  if (!noFile.empty())
+  {
+    std::remove(Out(noFile).c_str());
+  }
+  const Result r = RunColorvol(args);
+  EXPECT_EQ(r.code, code) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << args << ": stderr was '" << r.err << "'";
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  if (!noFile.empty())
+  {
+    EXPECT_FALSE(ColorVolumeTest::FileExists(Out(noFile))) << noFile << " written despite the failure";
+  }
+}
+
+/** A small phantom volume (written once) for the commands to read. */
+const std::string &
+PhantomFile()
+{
+  static const std::string path = [] {
+    const Result r = RunColorvol("phantom -o cli_phantom.mha --labels cli_labels.mha --size 48,40,12 --spacing 1,1,2");
+    EXPECT_EQ(r.code, 0) << r.err;
+    return Out("cli_phantom.mha");
+  }();
+  return path;
+}
+} // namespace
+
+TEST(colorvol, HelpAndUsage)
+{
+  EXPECT_EQ(RunColorvol("--help").code, 0);
+  EXPECT_NE(RunColorvol("--help").out.find("render IN -o OUT.png"), std::string::npos);
+  for (const char * cmd : { "render", "opacity", "phantom" })
+  {
+    const Result r = RunColorvol(std::string(cmd) + " --help");
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.out.find("usage: colorvol " + std::string(cmd)), std::string::npos) << r.out;
+  }
+  EXPECT_NE(RunColorvol("render --help").out.find("--tf NAME"), std::string::npos);
+  ExpectFailure("", 2, "no command");
+  ExpectFailure("frobnicate", 2, "unknown command 'frobnicate'");
+}
+
+TEST(colorvol, PhantomWritesVolumeAndLabels)
+{
+  PhantomFile();
+  auto image = ColorVolumeTest::ReadImage<itk::Image<itk::RGBPixel<unsigned char>, 3>>(Out("cli_phantom.mha"));
+  EXPECT_EQ(image->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 48, 40, 12 } }));
+  EXPECT_DOUBLE_EQ(image->GetSpacing()[2], 2.0);
+  auto labels = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 3>>(Out("cli_labels.mha"));
+  EXPECT_EQ(labels->GetPixel({ { 0, 0, 0 } }), 0); // embedding medium
+}
+
+TEST(colorvol, RenderEveryTransferFunction)
+{
+  const std::string in = PhantomFile();
+  for (const char * tf : { "L",
+                           "u",
+                           "v",
+                           "rgb-grad",
+                           "luv-grad",
+                           "rgb-dot16",
+                           "rgb-dot17",
+                           "rgb-dot18",
+                           "luv-dot16",
+                           "luv-dot17",
+                           "luv-dot18" })
+  {
+    const std::string name = std::string("cli_render_") + tf + ".png";
+    const Result r =
+      RunColorvol("render '" + in + "' -o " + name + " --tf " + tf + " --size 40x32 --quiet --background blue");
+    ASSERT_EQ(r.code, 0) << tf << ": " << r.err;
+    auto png = ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out(name));
+    EXPECT_EQ(png->GetLargestPossibleRegion().GetSize(), (itk::Size<2>{ { 40, 32 } }));
+    EXPECT_GT(png->GetPixel({ { 20, 16 } })[3], 0) << tf << ": the body is visible";
+    EXPECT_EQ(png->GetPixel({ { 0, 0 } })[3], 0) << tf << ": the medium is transparent";
+  }
+  // View, shading, shadows, crop, clip, perspective and the progress bar.
+  const Result r =
+    RunColorvol("render '" + in +
+                "' -o cli_render_options.png --view 1,1,-1 --up 0,0,1 --shading off --shadows on --crop 0,0,0,40,30,11"
+                " --clip 24,20,12,-1,0,0 --perspective --sample-distance 0.7 --zoom 1.5 --scale 0.05 --exponent 1.3"
+                " --size 24");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("100%"), std::string::npos) << "progress bar on stderr: " << r.err;
+}
+
+TEST(colorvol, OpacityWritesFeatureVolumes)
+{
+  const std::string in = PhantomFile();
+  const Result r = RunColorvol("opacity '" + in + "' -o cli_opacity.mha --gradient cli_gradient.mha --tf luv-dot18");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto opacity = ColorVolumeTest::ReadImage<itk::Image<float, 3>>(Out("cli_opacity.mha"));
+  auto gradient = ColorVolumeTest::ReadImage<itk::Image<itk::Vector<float, 3>, 3>>(Out("cli_gradient.mha"));
+  EXPECT_EQ(opacity->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 48, 40, 12 } }));
+  EXPECT_EQ(gradient->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 48, 40, 12 } }));
+  float largest = 0;
+  for (size_t i = 0; i < 48 * 40 * 12; ++i)
+  {
+    largest = std::max(largest, opacity->GetBufferPointer()[i]);
+  }
+  EXPECT_GT(largest, 0.1f);
+  EXPECT_LE(largest, 1.0f);
+  ExpectFailure("opacity '" + in + "' -o cli_op2.mha --tf u --gradient cli_g2.mha", 2, "--gradient needs a gradient");
+}
+
+TEST(colorvol, SliceStacksFromFolderGlobAndPattern)
+{
+  // Three numbered slices of the phantom as PNGs, in a folder of their own (numbers 8, 9, 10 so
+  // that numeric order differs from string order).
+  const std::string dir = Out("cli_slices");
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  auto volume = ColorVolumeTest::ReadImage<itk::Image<itk::RGBPixel<unsigned char>, 3>>(PhantomFile());
+  for (int z = 0; z < 3; ++z)
+  {
+    auto slice = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>(
+      itk::Size<2>{ { 48, 40 } }, [&](const itk::Index<2> & i) {
+        return volume->GetPixel({ { i[0], i[1], 4 + z } });
+      });
+    char name[64];
+    std::snprintf(name, sizeof(name), "/s%03d.png", 8 + z);
+    ColorVolumeTest::WriteImage(slice.GetPointer(), dir + name);
+  }
+  for (const std::string in : { dir, dir + "/s*.png", dir + "/s%03d.png" })
+  {
+    const Result r = RunColorvol("opacity '" + in + "' -o cli_stack.mha --spacing 1,1,2 --tf luv-grad");
+    ASSERT_EQ(r.code, 0) << in << ": " << r.err;
+    auto op = ColorVolumeTest::ReadImage<itk::Image<float, 3>>(Out("cli_stack.mha"));
+    EXPECT_EQ(op->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 48, 40, 3 } })) << in;
+    EXPECT_DOUBLE_EQ(op->GetSpacing()[2], 2.0);
+  }
+  const Result sub = RunColorvol("opacity '" + dir + "' -o cli_stack.mha --slices 9-10 --region 4,5,20,10");
+  ASSERT_EQ(sub.code, 0) << sub.err;
+  using FloatVolume = itk::Image<float, 3>;
+  const auto subSize =
+    ColorVolumeTest::ReadImage<FloatVolume>(Out("cli_stack.mha"))->GetLargestPossibleRegion().GetSize();
+  EXPECT_EQ(subSize, (itk::Size<3>{ { 20, 10, 2 } }));
+  const Result centre = RunColorvol("opacity '" + dir + "' -o cli_stack.mha --region center:16x8");
+  ASSERT_EQ(centre.code, 0) << centre.err;
+}
+
+TEST(colorvol, RealHeadStack)
+{
+  COLORVOL_REQUIRE_DATA(folder, "vhp-head");
+  const Result r =
+    RunColorvol("render '" + folder +
+                "' -o cli_head.png --spacing 1.32,1.32,5 --direction 1,-1,-1 --region auto --slices 1100-1160"
+                " --background white --size 64 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto png = ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out("cli_head.png"));
+  EXPECT_GT(png->GetPixel({ { 32, 32 } })[3], 200);
+}
+
+TEST(colorvol, BadInputsExitWithAMessage)
+{
+  const std::string in = PhantomFile();
+  ExpectFailure("render missing.mha -o cli_bad.png", 1, "input 'missing.mha' does not exist", "cli_bad.png");
+  ExpectFailure(
+    "render '" + in + "' -o /nonexistent-folder/x.png", 1, "output folder '/nonexistent-folder' does not exist");
+  ExpectFailure("render '" + in + "' -o '" + in + "'", 1, "is the input; refusing to overwrite it");
+  ExpectFailure("render '" + in + "'", 2, "-o OUT is required");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --frob", 2, "unknown option --frob", "cli_bad.png");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --tf bogus", 2, "--tf expects one of", "cli_bad.png");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --size 0", 2, "--size expects", "cli_bad.png");
+  ExpectFailure(
+    "render '" + in + "' -o cli_bad.png --exponent -1", 2, "--exponent expects a number > 0", "cli_bad.png");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --shading maybe", 2, "--shading expects on or off", "cli_bad.png");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --view 0,0,0", 1, "ViewDirection", "cli_bad.png");
+  ExpectFailure("render 'nomatch_*.png' -o cli_bad.png", 1, "no slice files match 'nomatch_*.png'", "cli_bad.png");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --slices 5-2", 2, "--slices expects a range A-B", "cli_bad.png");
+  ExpectFailure("render '" + in + "' -o cli_bad.png --region 40,30,20,20", 1, "is not inside", "cli_bad.png");
+  ExpectFailure(
+    "render '" + in + "' -o cli_bad.png --crop 100,100,100,120,120,120", 1, "does not overlap", "cli_bad.png");
+  ExpectFailure("phantom -o cli_huge.mha --size 100000,100000,100000", 1, "voxels", "cli_huge.mha");
+  ExpectFailure("phantom -o cli_bad.mha --size 10,x,3", 2, "--size expects", "cli_bad.mha");
+  // A corrupt file: bytes that no reader recognises. (A truncated MetaImage is read with only a
+  // warning by ITK 5.2's MetaIO; detecting truncation is left to the bad-input issue.)
+  {
+    std::ofstream f(Out("cli_corrupt.mha"));
+    f << "this is not an image\n\x01\x02";
+  }
+  ExpectFailure("render cli_corrupt.mha -o cli_bad.png", 1, "cannot read 'cli_corrupt.mha'", "cli_bad.png");
+  // The previous output survives a failed run.
+  ASSERT_EQ(RunColorvol("render '" + in + "' -o cli_keep.png --size 16 --quiet").code, 0);
+  const std::string before = Slurp(Out("cli_keep.png"));
+  ExpectFailure("render '" + in + "' -o cli_keep.png --size 16 --tf bogus", 2, "--tf expects");
+  EXPECT_EQ(Slurp(Out("cli_keep.png")), before);
+}
