@@ -31,17 +31,22 @@ Slurp(const std::string & path)
   return ss.str();
 }
 
-/** Runs colorvol with \a args (a shell-quoted string) in the test output folder. */
+/** Runs colorvol with \a args (a shell-quoted string) in the test output folder. Its stdout and
+ * stderr go to files named after the running test, so that CTest may run the tests in parallel. */
 Result
 RunColorvol(const std::string & args)
 {
+  static int counter = 0;
+  const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string tag = std::string(info ? info->name() : "global") + "_" + std::to_string(counter++);
   const std::string dir = ColorVolumeTest::OutputDir();
-  const std::string cmd = "cd '" + dir + "' && '" + COLORVOL_CLI + "' " + args + " > cli.out 2> cli.err";
+  const std::string cmd =
+    "cd '" + dir + "' && '" + COLORVOL_CLI + "' " + args + " > cli_" + tag + ".out 2> cli_" + tag + ".err";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = Slurp(dir + "/cli.out");
-  r.err = Slurp(dir + "/cli.err");
+  r.out = Slurp(dir + "/cli_" + tag + ".out");
+  r.err = Slurp(dir + "/cli_" + tag + ".err");
   return r;
 }
 
@@ -72,10 +77,14 @@ ExpectFailure(const std::string & args, int code, const std::string & message, c
 const std::string &
 PhantomFile()
 {
+  // One per test process (CTest runs each test in its own process, possibly in parallel).
   static const std::string path = [] {
-    const Result r = RunColorvol("phantom -o cli_phantom.mha --labels cli_labels.mha --size 48,40,12 --spacing 1,1,2");
+    const std::string name =
+      std::string("cli_phantom_") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const Result r =
+      RunColorvol("phantom -o " + name + ".mha --labels " + name + "_labels.mha --size 48,40,12 --spacing 1,1,2");
     EXPECT_EQ(r.code, 0) << r.err;
-    return Out("cli_phantom.mha");
+    return Out(name + ".mha");
   }();
   return path;
 }
@@ -99,10 +108,11 @@ TEST(colorvol, HelpAndUsage)
 TEST(colorvol, PhantomWritesVolumeAndLabels)
 {
   PhantomFile();
-  auto image = ColorVolumeTest::ReadImage<itk::Image<itk::RGBPixel<unsigned char>, 3>>(Out("cli_phantom.mha"));
+  auto image = ColorVolumeTest::ReadImage<itk::Image<itk::RGBPixel<unsigned char>, 3>>(PhantomFile());
   EXPECT_EQ(image->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 48, 40, 12 } }));
   EXPECT_DOUBLE_EQ(image->GetSpacing()[2], 2.0);
-  auto labels = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 3>>(Out("cli_labels.mha"));
+  auto labels = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 3>>(
+    PhantomFile().substr(0, PhantomFile().size() - 4) + "_labels.mha");
   EXPECT_EQ(labels->GetPixel({ { 0, 0, 0 } }), 0); // embedding medium
 }
 
