@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <dirent.h>
+#include <fstream>
 #include <glob.h>
 #include <iostream>
 #include <map>
@@ -53,6 +54,8 @@ commands:
   render IN -o OUT.png     ray-cast IN with an opacity transfer function
   opacity IN -o OUT.mha    write the opacity volume (and --gradient G.mha) for segmentation work
   phantom -o OUT.mha       write the photographic phantom (and --labels L.mha)
+  rank-tf [IN --labels L]  score every transfer function by how well its opacity delineates the
+                           label boundaries (default: on the phantom)
   help [COMMAND]           this text, or a command's options
 
 IN is any volume or image ITK reads (MetaImage, NRRD, NIfTI, TIFF, PNG, JPEG, EXR, ...), a folder
@@ -94,6 +97,19 @@ const char * const OpacityHelp = R"(usage: colorvol opacity IN -o OUT.mha [optio
 
   --tf NAME --scale S --exponent E   as for render
   --gradient G.mha                   also write the color distance gradient (Vector<float, 3>)
+)";
+
+const char * const RankHelp = R"(usage: colorvol rank-tf [IN --labels L.mha] [options]
+
+Scores every transfer function (eq. 13 with its default scale, exponent 1, no background
+suppression) against the boundaries of a label image: a voxel is a boundary voxel when one of its
+6 face neighbours has another label. For each function: the boundary precision, recall and F1 of
+the thresholded opacity at the threshold (of 100) with the best F1, and the opacity contrast
+(mean on boundary voxels minus mean elsewhere). Without IN, the photographic phantom and its labels.
+
+  --labels L.mha           the label image on IN's grid
+  --size X,Y,Z             phantom size (default 96,96,24)
+  --csv FILE               also write the table as CSV
 )";
 
 const char * const PhantomHelp = R"(usage: colorvol phantom -o OUT.mha [options]
@@ -902,6 +918,183 @@ Phantom(int argc, char * argv[])
   }
   return 0;
 }
+int
+RankTF(int argc, char * argv[])
+{
+  const Arguments a = Parse(argc, argv, 2, { "--labels", "--size", "--csv", "--spacing", "--direction" }, { "--help" });
+  if (a.Has("--help"))
+  {
+    std::cout << RankHelp;
+    return 0;
+  }
+  using LabelImage = itk::Image<unsigned char, 3>;
+  RGBImage::Pointer image;
+  LabelImage::Pointer labels;
+  if (a.positional.empty())
+  {
+    auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+    const auto size = Numbers("--size", a.Get("--size", "96,96,24"), 3);
+    for (const double v : size)
+    {
+      if (!(v >= 3 && v <= 1024 && v == std::floor(v)))
+      {
+        throw UsageError("--size expects three whole numbers in 3..1024, got '" + a.Get("--size") + "'");
+      }
+    }
+    source->SetSize({ { itk::SizeValueType(size[0]), itk::SizeValueType(size[1]), itk::SizeValueType(size[2]) } });
+    source->Update();
+    image = source->GetOutput();
+    labels = source->GetLabelOutput();
+  }
+  else
+  {
+    if (a.positional.size() != 1 || !a.Has("--labels"))
+    {
+      throw UsageError("expects IN --labels L.mha, or nothing for the phantom");
+    }
+    image = ReadInput(a.positional[0], ReadInputOptions(a));
+    try
+    {
+      auto reader = itk::ImageFileReader<LabelImage>::New();
+      reader->SetFileName(a.Get("--labels"));
+      reader->Update();
+      labels = reader->GetOutput();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      throw Failure("cannot read --labels '" + a.Get("--labels") + "': " + e.GetDescription());
+    }
+    if (labels->GetLargestPossibleRegion().GetSize() != image->GetLargestPossibleRegion().GetSize())
+    {
+      std::ostringstream os;
+      os << "--labels size " << labels->GetLargestPossibleRegion().GetSize() << " differs from the input's "
+         << image->GetLargestPossibleRegion().GetSize();
+      throw Failure(os.str());
+    }
+  }
+  // Boundary voxels: a face neighbour with another label.
+  const auto size = labels->GetLargestPossibleRegion().GetSize();
+  const size_t n = labels->GetLargestPossibleRegion().GetNumberOfPixels();
+  std::vector<uint8_t> boundary(n, 0);
+  const unsigned char * lab = labels->GetBufferPointer();
+  const long sx = long(size[0]), sy = long(size[1]), sz = long(size[2]);
+  size_t boundaryCount = 0;
+  for (long z = 0; z < sz; ++z)
+  {
+    for (long y = 0; y < sy; ++y)
+    {
+      for (long x = 0; x < sx; ++x)
+      {
+        const size_t i = size_t((z * sy + y) * sx + x);
+        const long offsets[6][3] = { { -1, 0, 0 }, { 1, 0, 0 }, { 0, -1, 0 }, { 0, 1, 0 }, { 0, 0, -1 }, { 0, 0, 1 } };
+        for (const auto & o : offsets)
+        {
+          const long X = x + o[0], Y = y + o[1], Z = z + o[2];
+          if (X >= 0 && Y >= 0 && Z >= 0 && X < sx && Y < sy && Z < sz && lab[size_t((Z * sy + Y) * sx + X)] != lab[i])
+          {
+            boundary[i] = 1;
+          }
+        }
+        boundaryCount += boundary[i];
+      }
+    }
+  }
+  if (boundaryCount == 0 || boundaryCount == n)
+  {
+    throw Failure("the labels have no boundary to score against");
+  }
+  struct Row
+  {
+    std::string tf;
+    double precision, recall, f1, threshold, contrast;
+  };
+  std::vector<Row> rows;
+  for (const auto & tf : R::TransferFunctionNames())
+  {
+    R::OpacityOptions o;
+    o.scale = R::DefaultScale(tf);
+    o.suppressBackground = false;
+    const auto opacity = R::TransferFunctionOpacity(image, tf, o);
+    const float * op = opacity->GetBufferPointer();
+    // Counts per threshold bin: opacity >= t / 100.
+    std::vector<size_t> hitsAbove(101, 0), allAbove(101, 0);
+    double sumB = 0, sumI = 0;
+    for (size_t i = 0; i < n; ++i)
+    {
+      const int bin = std::min(100, std::max(0, int(std::floor(double(op[i]) * 100.0))));
+      ++allAbove[bin];
+      hitsAbove[bin] += boundary[i];
+      (boundary[i] ? sumB : sumI) += op[i];
+    }
+    for (int b = 99; b >= 0; --b) // cumulative from the top
+    {
+      allAbove[b] += allAbove[b + 1];
+      hitsAbove[b] += hitsAbove[b + 1];
+    }
+    Row best{ tf, 0, 0, 0, 0, sumB / double(boundaryCount) - sumI / double(n - boundaryCount) };
+    for (int b = 1; b <= 100; ++b)
+    {
+      if (allAbove[b] == 0)
+      {
+        continue;
+      }
+      const double precision = double(hitsAbove[b]) / double(allAbove[b]);
+      const double recall = double(hitsAbove[b]) / double(boundaryCount);
+      const double f1 = precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0;
+      if (f1 > best.f1)
+      {
+        best.precision = precision;
+        best.recall = recall;
+        best.f1 = f1;
+        best.threshold = b / 100.0;
+      }
+    }
+    rows.push_back(best);
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row & x, const Row & y) { return x.f1 > y.f1; });
+  std::ostringstream table, csv;
+  table << "transfer function  precision  recall     F1  threshold  contrast\n";
+  csv << "transfer_function,precision,recall,f1,threshold,contrast\n";
+  for (const auto & r : rows)
+  {
+    char line[256];
+    std::snprintf(line,
+                  sizeof(line),
+                  "%-17s  %9.3f  %6.3f  %5.3f  %9.2f  %8.3f\n",
+                  r.tf.c_str(),
+                  r.precision,
+                  r.recall,
+                  r.f1,
+                  r.threshold,
+                  r.contrast);
+    table << line;
+    csv << r.tf << "," << r.precision << "," << r.recall << "," << r.f1 << "," << r.threshold << "," << r.contrast
+        << "\n";
+  }
+  std::cout << table.str();
+  if (a.Has("--csv"))
+  {
+    Arguments c;
+    c.values["-o"].push_back(a.Get("--csv"));
+    const std::string path = OutputPath(c, a.positional.empty() ? "" : a.positional[0]);
+    const std::string temporary = path + ".partial";
+    {
+      std::ofstream f(temporary);
+      f << csv.str();
+      if (!f)
+      {
+        std::remove(temporary.c_str());
+        throw Failure("cannot write --csv '" + path + "'");
+      }
+    }
+    if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    {
+      std::remove(temporary.c_str());
+      throw Failure("cannot write --csv '" + path + "'");
+    }
+  }
+  return 0;
+}
 } // namespace
 
 int
@@ -924,12 +1117,17 @@ main(int argc, char * argv[])
     {
       return Phantom(argc, argv);
     }
+    if (command == "rank-tf")
+    {
+      return RankTF(argc, argv);
+    }
     if (command == "help" || command == "--help" || command == "-h")
     {
       const std::string what = argc > 2 ? argv[2] : "";
       std::cout << (what == "render"    ? std::string(RenderHelp) + InputHelp
                     : what == "opacity" ? std::string(OpacityHelp) + InputHelp
                     : what == "phantom" ? std::string(PhantomHelp)
+                    : what == "rank-tf" ? std::string(RankHelp)
                                         : std::string(MainHelp));
       return 0;
     }

@@ -11,6 +11,7 @@
 #include "ColorVolumeTestHelpers.h"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -250,4 +251,41 @@ TEST(colorvol, BadInputsExitWithAMessage)
   const std::string before = Slurp(Out("cli_keep.png"));
   ExpectFailure("render '" + in + "' -o cli_keep.png --size 16 --tf bogus", 2, "--tf expects");
   EXPECT_EQ(Slurp(Out("cli_keep.png")), before);
+}
+
+TEST(colorvol, RankTransferFunctionsOnThePhantom)
+{
+  const Result r = RunColorvol("rank-tf --size 64,64,12 --csv cli_rank.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("transfer function  precision  recall     F1"), std::string::npos) << r.out;
+  const std::string csv = Slurp(Out("cli_rank.csv"));
+  std::stringstream ss(csv);
+  std::string line;
+  std::getline(ss, line);
+  EXPECT_EQ(line, "transfer_function,precision,recall,f1,threshold,contrast");
+  std::map<std::string, double> f1;
+  while (std::getline(ss, line))
+  {
+    std::stringstream ls(line);
+    std::string name, value;
+    std::getline(ls, name, ',');
+    for (int k = 0; k < 3; ++k)
+    {
+      std::getline(ls, value, ',');
+    }
+    f1[name] = std::stod(value);
+    EXPECT_GE(f1[name], 0.0);
+    EXPECT_LE(f1[name], 1.0);
+  }
+  EXPECT_EQ(f1.size(), 11u);
+  // Gradient magnitudes find the phantom's tissue boundaries; a single color component does not.
+  EXPECT_GT(f1["luv-grad"], 0.8);
+  EXPECT_GT(f1["rgb-grad"], 0.8);
+  EXPECT_LT(f1["L"], 0.6);
+  EXPECT_LT(f1["u"], 0.6);
+  // Bad input: labels on another grid.
+  ASSERT_EQ(RunColorvol("phantom -o cli_rank_in.mha --labels cli_rank_labels.mha --size 16,16,4").code, 0);
+  ASSERT_EQ(RunColorvol("phantom -o cli_rank_other.mha --labels cli_rank_other_labels.mha --size 16,12,4").code, 0);
+  ExpectFailure("rank-tf cli_rank_in.mha --labels cli_rank_other_labels.mha", 1, "--labels size [16, 12, 4] differs");
+  ExpectFailure("rank-tf cli_rank_in.mha", 2, "expects IN --labels L.mha");
 }
