@@ -54,6 +54,7 @@ commands:
   render IN -o OUT.png     ray-cast IN with an opacity transfer function
   opacity IN -o OUT.mha    write the opacity volume (and --gradient G.mha) for segmentation work
   phantom -o OUT.mha       write the photographic phantom (and --labels L.mha)
+  figures IN -o DIR        the paper's figure set on IN, with an index.html contact sheet
   rank-tf [IN --labels L]  score every transfer function by how well its opacity delineates the
                            label boundaries (default: on the phantom)
   help [COMMAND]           this text, or a command's options
@@ -97,6 +98,20 @@ const char * const OpacityHelp = R"(usage: colorvol opacity IN -o OUT.mha [optio
 
   --tf NAME --scale S --exponent E   as for render
   --gradient G.mha                   also write the color distance gradient (Vector<float, 3>)
+)";
+
+const char * const FiguresHelp = R"(usage: colorvol figures IN -o DIR [options]
+
+Writes the paper's figure set into the folder DIR: on one slice (--slice, default the middle),
+Fig. 1 (the photograph), Fig. 2 (L*, u*, v* opacities), Fig. 6 (RGB and L*u*v* gradient
+magnitudes), Fig. 7 (those and the eq. 18 opacities composited in yellow-green over the slice) and
+Fig. 8 (RGB and L*u*v* dot products, eq. 16-18); and Fig. 9-11-style renderings of the volume
+(each component and gradient; u* and the dot products cut away; L*u*v* gradient side and top views
+at the paper's exponents 1.2, 0.9, 0.5 and 1.0). index.html names each image's transfer function
+and parameters.
+
+  --slice N                the slice index (z) of the slice figures
+  --size N                 rendering size (default 256)
 )";
 
 const char * const RankHelp = R"(usage: colorvol rank-tf [IN --labels L.mha] [options]
@@ -918,6 +933,217 @@ Phantom(int argc, char * argv[])
   }
   return 0;
 }
+/** One slice of a volume as a one-slice volume (the 3-D filters then treat it as the paper's 2-D
+ * slice: the dot products have no neighbours across it, the gradient's z component is 0). */
+RGBImage::Pointer
+OneSlice(const RGBImage * image, long z)
+{
+  auto region = image->GetLargestPossibleRegion();
+  region.SetIndex(2, region.GetIndex(2) + z);
+  region.SetSize(2, 1);
+  return R::Extract(image, region);
+}
+
+template <typename TPixel>
+typename itk::Image<TPixel, 2>::Pointer
+Flatten(const itk::Image<TPixel, 3> * image)
+{
+  using Out = itk::Image<TPixel, 2>;
+  auto out = Out::New();
+  out->SetRegions(typename Out::SizeType{
+    { image->GetLargestPossibleRegion().GetSize(0), image->GetLargestPossibleRegion().GetSize(1) } });
+  out->Allocate();
+  std::copy(image->GetBufferPointer(),
+            image->GetBufferPointer() + out->GetBufferedRegion().GetNumberOfPixels(),
+            out->GetBufferPointer());
+  return out;
+}
+
+int
+Figures(int argc, char * argv[])
+{
+  const Arguments a = Parse(argc,
+                            argv,
+                            2,
+                            { "--slice",
+                              "--size",
+                              "--spacing",
+                              "--direction",
+                              "--region",
+                              "--slices",
+                              "--background",
+                              "--background-tolerance" },
+                            { "--help" });
+  if (a.Has("--help"))
+  {
+    std::cout << FiguresHelp << InputHelp;
+    return 0;
+  }
+  if (a.positional.size() != 1)
+  {
+    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
+  }
+  if (!a.Has("-o"))
+  {
+    throw UsageError("-o DIR is required");
+  }
+  const std::string dir = a.Get("-o");
+  if (!IsDirectory(dir) && ::mkdir(dir.c_str(), 0755) != 0)
+  {
+    throw Failure("cannot create the output folder '" + dir + "'");
+  }
+  auto image = AutoRegion(a, ReadInput(a.positional[0], ReadInputOptions(a)));
+  const long depth = static_cast<long>(image->GetLargestPossibleRegion().GetSize(2));
+  const long z = a.Has("--slice") ? std::lround(Number("--slice", a.Get("--slice"))) : depth / 2;
+  if (z < 0 || z >= depth)
+  {
+    throw Failure("--slice " + std::to_string(z) + " is outside the volume's " + std::to_string(depth) + " slices");
+  }
+  const unsigned int size = static_cast<unsigned int>(std::lround(Number("--size", a.Get("--size", "256"))));
+  if (size < 8 || size > 4096)
+  {
+    throw UsageError("--size expects a number in 8..4096, got '" + a.Get("--size") + "'");
+  }
+  std::string tfDummy;
+  auto options = ReadOpacityOptions(a, image, tfDummy); // background
+  struct Entry
+  {
+    std::string file, figure, what;
+  };
+  std::vector<Entry> entries;
+  const auto write2D =
+    [&](const auto * img, const std::string & file, const std::string & figure, const std::string & what) {
+      ColorVolumeIO::WriteAtomically(img, dir + "/" + file);
+      entries.push_back({ file, figure, what });
+      std::cout << dir << "/" << file << "\n";
+    };
+  try
+  {
+    // The slice figures.
+    auto slice = OneSlice(image, z);
+    write2D(Flatten(slice.GetPointer()).GetPointer(),
+            "fig1_slice.png",
+            "Fig. 1a",
+            "the photograph, slice " + std::to_string(z));
+    const std::map<std::string, std::string> figureOf = { { "L", "Fig. 2b" },
+                                                          { "u", "Fig. 2c" },
+                                                          { "v", "Fig. 2d" },
+                                                          { "rgb-grad", "Fig. 6a" },
+                                                          { "luv-grad", "Fig. 6b" },
+                                                          { "rgb-dot16", "Fig. 8 (eq. 16)" },
+                                                          { "rgb-dot17", "Fig. 8 (eq. 17)" },
+                                                          { "rgb-dot18", "Fig. 8a" },
+                                                          { "luv-dot16", "Fig. 8 (eq. 16)" },
+                                                          { "luv-dot17", "Fig. 8 (eq. 17)" },
+                                                          { "luv-dot18", "Fig. 8b" } };
+    for (const auto & tf : R::TransferFunctionNames())
+    {
+      R::OpacityOptions o = options;
+      o.scale = R::DefaultScale(tf);
+      o.exponent = 1.0;
+      const auto opacity = Flatten(R::TransferFunctionOpacity(slice, tf, o).GetPointer());
+      auto gray = itk::Image<unsigned char, 2>::New();
+      gray->SetRegions(opacity->GetLargestPossibleRegion());
+      gray->Allocate();
+      const size_t n = gray->GetBufferedRegion().GetNumberOfPixels();
+      for (size_t i = 0; i < n; ++i)
+      {
+        gray->GetBufferPointer()[i] = static_cast<unsigned char>(std::lround(255.0 * opacity->GetBufferPointer()[i]));
+      }
+      std::ostringstream what;
+      what << "opacity " << tf << ", eq. 13 scale " << o.scale << ", exponent 1";
+      const std::string prefix = figureOf.at(tf).substr(5, 1) == "2"   ? "fig2_"
+                                 : figureOf.at(tf).substr(5, 1) == "6" ? "fig6_"
+                                                                       : "fig8_";
+      write2D(gray.GetPointer(), prefix + tf + ".png", figureOf.at(tf), what.str());
+      if (tf == "rgb-grad" || tf == "luv-grad" || tf == "rgb-dot18" || tf == "luv-dot18")
+      {
+        // Fig. 7: the opacity as an opaque yellow-green layer over the photograph.
+        auto composite = Flatten(slice.GetPointer());
+        const double layer[3] = { 200, 230, 40 };
+        for (size_t i = 0; i < n; ++i)
+        {
+          const double alpha = opacity->GetBufferPointer()[i];
+          auto & p = composite->GetBufferPointer()[i];
+          for (int c = 0; c < 3; ++c)
+          {
+            p[c] = static_cast<unsigned char>(std::lround((1.0 - alpha) * p[c] + alpha * layer[c]));
+          }
+        }
+        write2D(composite.GetPointer(),
+                "fig7_" + tf + ".png",
+                "Fig. 7",
+                "yellow-green layer of opacity " + tf + " over the slice");
+      }
+    }
+    // The volume renderings.
+    struct Shot
+    {
+      std::string tf, figure;
+      double exponent;
+      bool top, cut;
+    };
+    const std::vector<Shot> shots = {
+      { "L", "Fig. 9a", 1.0, false, false },         { "u", "Fig. 9b", 1.0, false, false },
+      { "v", "Fig. 9c", 1.0, false, false },         { "rgb-grad", "Fig. 9d", 1.0, false, false },
+      { "luv-grad", "Fig. 9e", 1.0, false, false },  { "u", "Fig. 10b", 1.0, false, true },
+      { "rgb-dot18", "Fig. 10c", 1.0, false, true }, { "luv-dot18", "Fig. 10d", 1.0, false, true },
+      { "luv-grad", "Fig. 11a", 1.2, false, false }, { "luv-grad", "Fig. 11b", 0.9, false, false },
+      { "luv-grad", "Fig. 11c", 0.5, true, false },  { "luv-grad", "Fig. 11d", 1.0, true, false }
+    };
+    for (const auto & shot : shots)
+    {
+      R::OpacityOptions o = options;
+      o.scale = R::DefaultScale(shot.tf);
+      o.exponent = shot.exponent;
+      const auto render = R::Render(image, R::TransferFunctionOpacity(image, shot.tf, o), shot.top, shot.cut, size);
+      std::string figure = shot.figure;
+      std::replace(figure.begin(), figure.end(), ' ', '_');
+      figure.erase(std::remove(figure.begin(), figure.end(), '.'), figure.end());
+      std::ostringstream what;
+      what << "rendering, opacity " << shot.tf << ", eq. 13 scale " << o.scale << ", exponent " << shot.exponent << ", "
+           << (shot.top ? "top (superior) view" : "side (left) view")
+           << (shot.cut ? ", cut away through the middle" : "");
+      ColorVolumeIO::WriteAtomically(render.GetPointer(), dir + "/" + figure + "_" + shot.tf + ".png");
+      entries.push_back({ figure + "_" + shot.tf + ".png", shot.figure, what.str() });
+      std::cout << dir << "/" << figure << "_" << shot.tf << ".png\n";
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(e.GetDescription());
+  }
+  // The contact sheet.
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>colorvol figures</title>"
+       << "<style>body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;margin:8px;"
+       << "vertical-align:top;width:280px}img{max-width:270px;background:#000}</style></head><body>\n"
+       << "<h1>Ebert et al. 2002, figure set on "
+       << a.positional[0].substr(a.positional[0].find_last_of('/', a.positional[0].size() - 2) + 1) << "</h1>\n";
+  for (const auto & e : entries)
+  {
+    html << "<figure><img src=\"" << e.file << "\" alt=\"" << e.what << "\"><figcaption><b>" << e.figure
+         << "</b>: " << e.what << " <code>" << e.file << "</code></figcaption></figure>\n";
+  }
+  html << "</body></html>\n";
+  const std::string index = dir + "/index.html", temporary = index + ".partial";
+  {
+    std::ofstream f(temporary);
+    f << html.str();
+    if (!f)
+    {
+      std::remove(temporary.c_str());
+      throw Failure("cannot write '" + index + "'");
+    }
+  }
+  if (std::rename(temporary.c_str(), index.c_str()) != 0)
+  {
+    throw Failure("cannot write '" + index + "'");
+  }
+  std::cout << index << "\n";
+  return 0;
+}
+
 int
 RankTF(int argc, char * argv[])
 {
@@ -1117,6 +1343,10 @@ main(int argc, char * argv[])
     {
       return Phantom(argc, argv);
     }
+    if (command == "figures")
+    {
+      return Figures(argc, argv);
+    }
     if (command == "rank-tf")
     {
       return RankTF(argc, argv);
@@ -1128,6 +1358,7 @@ main(int argc, char * argv[])
                     : what == "opacity" ? std::string(OpacityHelp) + InputHelp
                     : what == "phantom" ? std::string(PhantomHelp)
                     : what == "rank-tf" ? std::string(RankHelp)
+                    : what == "figures" ? std::string(FiguresHelp) + InputHelp
                                         : std::string(MainHelp));
       return 0;
     }

@@ -289,3 +289,26 @@ TEST(colorvol, RankTransferFunctionsOnThePhantom)
   ExpectFailure("rank-tf cli_rank_in.mha --labels cli_rank_other_labels.mha", 1, "--labels size [16, 12, 4] differs");
   ExpectFailure("rank-tf cli_rank_in.mha", 2, "expects IN --labels L.mha");
 }
+
+TEST(colorvol, FiguresWritesEveryFileItsIndexNames)
+{
+  const std::string in = PhantomFile();
+  const Result r = RunColorvol("figures '" + in + "' -o cli_figures --background blue --size 32");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = Slurp(Out("cli_figures/index.html"));
+  size_t count = 0;
+  for (size_t pos = html.find("src=\""); pos != std::string::npos; pos = html.find("src=\"", pos + 1))
+  {
+    const size_t end = html.find('"', pos + 5);
+    const std::string file = html.substr(pos + 5, end - pos - 5);
+    EXPECT_TRUE(ColorVolumeTest::FileExists(Out("cli_figures/" + file))) << file;
+    ++count;
+  }
+  EXPECT_EQ(count, 28u); // slice, 11 opacities, 4 composites, 12 renderings
+  for (const char * name :
+       { "Fig. 2c", "Fig. 6b", "Fig. 7", "Fig. 8b", "Fig. 9e", "Fig. 10d", "Fig. 11c", "exponent 1.2" })
+  {
+    EXPECT_NE(html.find(name), std::string::npos) << name;
+  }
+  ExpectFailure("figures '" + in + "' -o cli_figures --slice 99", 1, "--slice 99 is outside the volume's 12 slices");
+}
