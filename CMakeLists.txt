@@ -12,6 +12,11 @@ endif()
 option(COLORVOL_BUILD_TESTING "Build the GoogleTest suites" ON)
 option(COLORVOL_BUILD_EXAMPLES "Build the example programs" ON)
 option(COLORVOL_BUILD_BENCHMARKS "Build the Google Benchmark programs (Testing/Benchmarks)" OFF)
+option(COLORVOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(COLORVOL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # The ITK modules the toolkit and its examples use. The IO modules listed here are the ones
 # whose factories UseITK registers, so every reader/writer in this project can open them.

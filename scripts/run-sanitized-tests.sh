@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Builds the project with AddressSanitizer + UndefinedBehaviorSanitizer in its own build folder
+# (${COLORVOL_ASAN_BUILD_DIR:-<repo>/build-asan}) and runs every test under it. Any sanitizer
+# report aborts the process, so it fails its test.
+#
+#   bash scripts/run-sanitized-tests.sh
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${COLORVOL_ASAN_BUILD_DIR:-$root/build-asan}"
+bash "$root/scripts/install-deps.sh"
+mkdir -p "$build"
+cmake -S "$root" -B "$build" -DCOLORVOL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log" 2>&1 \
+  || { cat "$build/configure.log"; exit 1; }
+cmake --build "$build" -j "${COLORVOL_JOBS:-2}"
+# The style and install tests do not exercise the code: they run in the normal build.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$build" --output-on-failure -j "${COLORVOL_JOBS:-2}" -E "ClangFormat|ColorVolInstallConsumer"
