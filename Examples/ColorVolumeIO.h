@@ -9,6 +9,7 @@
 #include "itkImageFileWriter.h"
 
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,29 @@ WriteAtomically(const TImage * image, const std::string & path, bool compress = 
   {
     std::remove(temporary.c_str());
     throw;
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+  {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("cannot rename " + temporary + " to " + path);
+  }
+}
+/** Writes \a text to \a path the same way: a temporary file in the destination folder, renamed
+ * into place when complete. */
+inline void
+WriteTextAtomically(const std::string & text, const std::string & path)
+{
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream f(temporary);
+    f << text;
+    f.flush();
+    if (!f)
+    {
+      f.close();
+      std::remove(temporary.c_str());
+      throw std::runtime_error("cannot write " + path);
+    }
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0)
   {

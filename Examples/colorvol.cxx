@@ -1126,17 +1126,12 @@ Figures(int argc, char * argv[])
          << "</b>: " << e.what << " <code>" << e.file << "</code></figcaption></figure>\n";
   }
   html << "</body></html>\n";
-  const std::string index = dir + "/index.html", temporary = index + ".partial";
+  const std::string index = dir + "/index.html";
+  try
   {
-    std::ofstream f(temporary);
-    f << html.str();
-    if (!f)
-    {
-      std::remove(temporary.c_str());
-      throw Failure("cannot write '" + index + "'");
-    }
+    ColorVolumeIO::WriteTextAtomically(html.str(), index);
   }
-  if (std::rename(temporary.c_str(), index.c_str()) != 0)
+  catch (const std::exception &)
   {
     throw Failure("cannot write '" + index + "'");
   }
@@ -1303,19 +1298,12 @@ RankTF(int argc, char * argv[])
     Arguments c;
     c.values["-o"].push_back(a.Get("--csv"));
     const std::string path = OutputPath(c, a.positional.empty() ? "" : a.positional[0]);
-    const std::string temporary = path + ".partial";
+    try
     {
-      std::ofstream f(temporary);
-      f << csv.str();
-      if (!f)
-      {
-        std::remove(temporary.c_str());
-        throw Failure("cannot write --csv '" + path + "'");
-      }
+      ColorVolumeIO::WriteTextAtomically(csv.str(), path);
     }
-    if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    catch (const std::exception &)
     {
-      std::remove(temporary.c_str());
       throw Failure("cannot write --csv '" + path + "'");
     }
   }
