@@ -211,6 +211,36 @@ Parse(int argc,
   return a;
 }
 
+/** The options every command that reads a volume takes (InputHelp). */
+const std::vector<std::string> InputOptionNames = { "--spacing", "--direction",  "--region",
+                                                    "--slices",  "--background", "--background-tolerance" };
+
+/** Parses a command that reads one input IN: its own options plus the input options. Returns
+ * false after printing \a help for --help. */
+bool
+ParseInputCommand(int argc,
+                  char * argv[],
+                  std::vector<std::string> withValue,
+                  const std::vector<std::string> & flags,
+                  const std::string & help,
+                  Arguments & a)
+{
+  withValue.insert(withValue.end(), InputOptionNames.begin(), InputOptionNames.end());
+  std::vector<std::string> allFlags = flags;
+  allFlags.push_back("--help");
+  a = Parse(argc, argv, 2, withValue, allFlags);
+  if (a.Has("--help"))
+  {
+    std::cout << help;
+    return false;
+  }
+  if (a.positional.size() != 1)
+  {
+    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
+  }
+  return true;
+}
+
 std::vector<double>
 Numbers(const std::string & option, const std::string & text, size_t count)
 {
@@ -679,36 +709,26 @@ private:
 int
 Render(int argc, char * argv[])
 {
-  const Arguments a = Parse(argc,
-                            argv,
-                            2,
-                            { "--tf",
-                              "--scale",
-                              "--exponent",
-                              "--view",
-                              "--up",
-                              "--size",
-                              "--zoom",
-                              "--sample-distance",
-                              "--shading",
-                              "--shadows",
-                              "--crop",
-                              "--clip",
-                              "--spacing",
-                              "--direction",
-                              "--region",
-                              "--slices",
-                              "--background",
-                              "--background-tolerance" },
-                            { "--perspective", "--quiet", "--help" });
-  if (a.Has("--help"))
+  Arguments a;
+  if (!ParseInputCommand(argc,
+                         argv,
+                         { "--tf",
+                           "--scale",
+                           "--exponent",
+                           "--view",
+                           "--up",
+                           "--size",
+                           "--zoom",
+                           "--sample-distance",
+                           "--shading",
+                           "--shadows",
+                           "--crop",
+                           "--clip" },
+                         { "--perspective", "--quiet" },
+                         std::string(RenderHelp) + InputHelp,
+                         a))
   {
-    std::cout << RenderHelp << InputHelp;
     return 0;
-  }
-  if (a.positional.size() != 1)
-  {
-    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
   }
   const std::string out = OutputPath(a, a.positional[0]);
   auto image = AutoRegion(a, ReadInput(a.positional[0], ReadInputOptions(a)));
@@ -813,28 +833,11 @@ Render(int argc, char * argv[])
 int
 Opacity(int argc, char * argv[])
 {
-  const Arguments a = Parse(argc,
-                            argv,
-                            2,
-                            { "--tf",
-                              "--scale",
-                              "--exponent",
-                              "--gradient",
-                              "--spacing",
-                              "--direction",
-                              "--region",
-                              "--slices",
-                              "--background",
-                              "--background-tolerance" },
-                            { "--help" });
-  if (a.Has("--help"))
+  Arguments a;
+  if (!ParseInputCommand(
+        argc, argv, { "--tf", "--scale", "--exponent", "--gradient" }, {}, std::string(OpacityHelp) + InputHelp, a))
   {
-    std::cout << OpacityHelp << InputHelp;
     return 0;
-  }
-  if (a.positional.size() != 1)
-  {
-    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
   }
   const std::string out = OutputPath(a, a.positional[0]);
   auto image = AutoRegion(a, ReadInput(a.positional[0], ReadInputOptions(a)));
@@ -962,26 +965,10 @@ Flatten(const itk::Image<TPixel, 3> * image)
 int
 Figures(int argc, char * argv[])
 {
-  const Arguments a = Parse(argc,
-                            argv,
-                            2,
-                            { "--slice",
-                              "--size",
-                              "--spacing",
-                              "--direction",
-                              "--region",
-                              "--slices",
-                              "--background",
-                              "--background-tolerance" },
-                            { "--help" });
-  if (a.Has("--help"))
+  Arguments a;
+  if (!ParseInputCommand(argc, argv, { "--slice", "--size" }, {}, std::string(FiguresHelp) + InputHelp, a))
   {
-    std::cout << FiguresHelp << InputHelp;
     return 0;
-  }
-  if (a.positional.size() != 1)
-  {
-    throw UsageError("expects one input, got " + std::to_string(a.positional.size()));
   }
   if (!a.Has("-o"))
   {
