@@ -142,6 +142,9 @@ protected:
     m_Window->GraftOutput(this->GetOutput());
     m_Window->Update();
     this->GraftOutput(m_Window->GetOutput());
+    // The internal filters' last progress reports may come from worker threads that observers
+    // never see: report the end from here.
+    this->UpdateProgress(1.0f);
   }
 
   void
