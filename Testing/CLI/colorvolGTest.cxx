@@ -95,7 +95,7 @@ TEST(colorvol, HelpAndUsage)
 {
   EXPECT_EQ(RunColorvol("--help").code, 0);
   EXPECT_NE(RunColorvol("--help").out.find("render IN -o OUT.png"), std::string::npos);
-  for (const char * cmd : { "render", "opacity", "phantom" })
+  for (const char * cmd : { "render", "opacity", "phantom", "figures", "rank-tf" })
   {
     const Result r = RunColorvol(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;

@@ -680,3 +680,29 @@ TEST(RGBToLuvImageFilter, ThreadAndStreamInvariance3D)
   ColorVolumeTest::ExpectThreadAndStreamInvariance(filter.GetPointer());
   ColorVolumeTest::ExpectProgressReported(filter.GetPointer());
 }
+
+TEST(LuvToRGBImageFilter, ThreadAndStreamInvariance2DAnd3D)
+{
+  COLORVOL_REQUIRE_DATA(slicePath, "visible-woman/VisibleWomanHeadSlice.png");
+  COLORVOL_REQUIRE_DATA(volumePath, "vhf-orbit/VHFColor.mhd");
+  {
+    using InImage = itk::Image<RGB8, 2>;
+    auto luv = itk::RGBToLuvImageFilter<InImage, itk::Image<LuvF, 2>>::New();
+    luv->SetInput(ColorVolumeTest::ReadImage<InImage>(slicePath));
+    auto inverse = itk::LuvToRGBImageFilter<itk::Image<LuvF, 2>, InImage>::New();
+    inverse->SetInput(luv->GetOutput());
+    auto back = ColorVolumeTest::ExpectThreadAndStreamInvariance(inverse.GetPointer());
+    // The round trip returns the photograph.
+    EXPECT_TRUE(
+      ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<InImage>(slicePath).GetPointer(), back.GetPointer()));
+  }
+  {
+    using InImage = itk::Image<RGB8, 3>;
+    auto luv = itk::RGBToLuvImageFilter<InImage, itk::Image<LuvD, 3>>::New();
+    luv->SetInput(ColorVolumeTest::ReadImage<InImage>(volumePath));
+    auto inverse = itk::LuvToRGBImageFilter<itk::Image<LuvD, 3>, itk::Image<RGBF, 3>>::New();
+    inverse->SetInput(luv->GetOutput());
+    ColorVolumeTest::ExpectThreadAndStreamInvariance(inverse.GetPointer(), 4);
+    ColorVolumeTest::ExpectProgressReported(inverse.GetPointer());
+  }
+}
