@@ -10,6 +10,10 @@ target_compile_features(ColorVolume INTERFACE cxx_std_17)
 # floating-point operations do not trap. Value-safe: IEEE results are unchanged (unlike
 # -ffast-math); it only drops the preservation of FP exception side effects nobody reads.
 target_compile_options(ColorVolume INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-trapping-math>)
+# No contraction of a*b + c into FMA: the kernels are dispatched at run time to the baseline, AVX2
+# or AVX-512 (itkColorVolumeMath.h), and without contraction every level gives bit-identical
+# results, so baselines and tests do not depend on the machine.
+target_compile_options(ColorVolume INTERFACE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-ffp-contract=off>)
 
 install(TARGETS ColorVolume EXPORT ColorVolTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ColorVol FILES_MATCHING PATTERN "*.h" PATTERN "*.hxx")

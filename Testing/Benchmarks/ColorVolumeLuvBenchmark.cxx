@@ -1,135 +1,262 @@
 /*=========================================================================
  *
- *  RGB -> L*u*v*: the fast cube root against libm's, and the conversion loop with each, against
- *  the memory-bandwidth bound measured in the same run. Each benchmark reports its max dE*uv
- *  against a double reference on the same voxels, so speed is always read beside error.
+ *  RGB -> L*u*v*: itk::RGBToLuvImageFilter (8-bit and float input, float and double output) on 1
+ *  and 2 threads against the memory-bandwidth bound measured in the same run, against OpenCV's
+ *  cv::cvtColor(COLOR_RGB2Luv) on 8-bit and on float input, and the fast cube root against
+ *  libm's. Every conversion reports its max and mean dE*uv against an exact double reference on
+ *  the same voxels, so speed is always read beside error.
  *
  *=========================================================================*/
-#include "itkRGBToLuvImageFilter.h"
-#include "itkRGBPixel.h"
+#include "ColorVolumeBenchmarkCommon.h"
 
-#include <benchmark/benchmark.h>
+#include "itkImage.h"
+#include "itkRGBPixel.h"
+#include "itkRGBToLuvImageFilter.h"
+
+#ifdef COLORVOL_HAVE_OPENCV
+#  include <opencv2/core.hpp>
+#  include <opencv2/imgproc.hpp>
+#endif
 
 #include <cmath>
-#include <cstring>
+#include <iostream>
 #include <random>
-#include <vector>
 
 namespace
 {
+using namespace ColorVolumeBenchmark;
 using RGB8 = itk::RGBPixel<unsigned char>;
+using RGBF = itk::RGBPixel<float>;
 using LuvF = itk::Vector<float, 3>;
-using Functor = itk::Functor::RGBToLuv<RGB8, LuvF>;
-constexpr size_t Voxels = 1u << 22; // 4 Mvoxel: 12 MB in, 48 MB out, well beyond the caches
+using LuvD = itk::Vector<double, 3>;
+constexpr unsigned int Dimension = 3;
+// 256 x 256 x 128 = 8 Mvoxel: 24 MB of 8-bit RGB in, 96 MB of float L*u*v* out.
+constexpr unsigned int SizeX = 256, SizeY = 256, SizeZ = 128;
+constexpr size_t Voxels = size_t(SizeX) * SizeY * SizeZ;
 
-const std::vector<RGB8> &
-Input()
+template <typename TPixel>
+typename itk::Image<TPixel, Dimension>::Pointer
+RandomImage()
 {
-  static const std::vector<RGB8> input = [] {
-    std::vector<RGB8> v(Voxels);
-    std::mt19937 rng(1);
-    for (auto & p : v)
-    {
-      const uint32_t r = rng();
-      p[0] = r & 255;
-      p[1] = (r >> 8) & 255;
-      p[2] = (r >> 16) & 255;
-    }
-    return v;
-  }();
-  return input;
-}
-
-/** The same conversion as Functor::RGBToLuv::LinearToLuv with libm's cbrt: the peer. */
-void
-LinearToLuvStdCbrt(const itk::ColorProfile & p, const RGB8 * in, LuvF * out, size_t n)
-{
-  static const auto table = [] {
-    std::vector<float> t(256);
-    for (int i = 0; i < 256; ++i)
-    {
-      t[i] = static_cast<float>(itk::ColorProfile::SRGB().ToLinear(i / 255.0));
-    }
-    return t;
-  }();
-  const auto & m = p.GetRGBToXYZMatrix();
-  const float un = static_cast<float>(p.GetWhiteUPrime()), vn = static_cast<float>(p.GetWhiteVPrime());
-  for (size_t i = 0; i < n; ++i)
+  auto image = itk::Image<TPixel, Dimension>::New();
+  typename itk::Image<TPixel, Dimension>::SizeType size = { { SizeX, SizeY, SizeZ } };
+  image->SetRegions(size);
+  image->Allocate();
+  std::mt19937 rng(1);
+  TPixel * p = image->GetBufferPointer();
+  for (size_t i = 0; i < Voxels; ++i)
   {
-    const float R = table[in[i][0]], G = table[in[i][1]], B = table[in[i][2]];
-    const float X = float(m(0, 0)) * R + float(m(0, 1)) * G + float(m(0, 2)) * B;
-    const float Y = float(m(1, 0)) * R + float(m(1, 1)) * G + float(m(1, 2)) * B;
-    const float Z = float(m(2, 0)) * R + float(m(2, 1)) * G + float(m(2, 2)) * B;
-    const float L = Y > 216.0f / 24389.0f ? 116.0f * std::cbrt(Y) - 16.0f : 24389.0f / 27.0f * Y;
-    const float d = X + 15.0f * Y + 3.0f * Z;
-    out[i][0] = L;
-    out[i][1] = d != 0.0f ? 13.0f * L * (4.0f * X / d - un) : 0.0f;
-    out[i][2] = d != 0.0f ? 13.0f * L * (9.0f * Y / d - vn) : 0.0f;
+    const uint32_t r = rng();
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      const unsigned int code = (r >> (8 * c)) & 255;
+      if constexpr (std::is_integral<typename TPixel::ComponentType>::value)
+      {
+        p[i][c] = static_cast<typename TPixel::ComponentType>(code);
+      }
+      else
+      {
+        p[i][c] = static_cast<float>(code) / 255.0f; // float input carries the same colors
+      }
+    }
   }
+  return image;
 }
 
-double
-MaxDeltaE(const std::vector<LuvF> & out)
+const itk::Image<RGB8, Dimension> *
+Input8()
+{
+  static const auto image = RandomImage<RGB8>();
+  return image.GetPointer();
+}
+
+/** max and mean dE*uv of \a luv (3 components per voxel, any layout via \a at) against the exact
+ * double conversion of Input8(), on every 7th voxel. */
+template <typename F>
+void
+SetErrorCounters(benchmark::State & state, F && at)
 {
   const itk::ColorProfile p = itk::ColorProfile::SRGB();
-  double worst = 0;
-  const auto & in = Input();
-  for (size_t i = 0; i < Voxels; i += 7) // a deterministic sample of the voxels
+  const RGB8 * in = Input8()->GetBufferPointer();
+  double worst = 0, sum = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < Voxels; i += 7)
   {
     const double rgb[3] = { p.ToLinear(in[i][0] / 255.0), p.ToLinear(in[i][1] / 255.0), p.ToLinear(in[i][2] / 255.0) };
     double luv[3];
     p.LinearRGBToLuv(rgb, luv);
-    const double d0 = out[i][0] - luv[0], d1 = out[i][1] - luv[1], d2 = out[i][2] - luv[2];
-    worst = std::max(worst, std::sqrt(d0 * d0 + d1 * d1 + d2 * d2));
+    double got[3];
+    at(i, got);
+    const double d0 = got[0] - luv[0], d1 = got[1] - luv[1], d2 = got[2] - luv[2];
+    const double e = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    worst = std::max(worst, e);
+    sum += e;
+    ++count;
   }
-  return worst;
+  state.counters["maxDeltaE"] = worst;
+  state.counters["meanDeltaE"] = sum / double(count);
 }
 
+template <typename TInPixel, typename TOutPixel>
 void
-BM_MemoryCopy(benchmark::State & state)
+BM_RGBToLuvImageFilter(benchmark::State & state)
 {
-  // The bandwidth bound: bytes read + written by a plain copy of the conversion's output size.
-  std::vector<char> a(Voxels * sizeof(LuvF), 1), b(Voxels * sizeof(LuvF));
+  using InImage = itk::Image<TInPixel, Dimension>;
+  using OutImage = itk::Image<TOutPixel, Dimension>;
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  typename InImage::Pointer input;
+  if constexpr (std::is_same<TInPixel, RGB8>::value)
+  {
+    input = const_cast<InImage *>(Input8());
+  }
+  else
+  {
+    input = RandomImage<TInPixel>();
+  }
+  auto filter = itk::RGBToLuvImageFilter<InImage, OutImage>::New();
+  filter->SetInput(input);
+  UseThreads(filter, threads);
+  filter->Update(); // allocate once: the iterations measure the conversion
   for (auto _ : state)
   {
-    std::memcpy(b.data(), a.data(), a.size());
-    benchmark::DoNotOptimize(b.data());
-    benchmark::ClobberMemory();
+    filter->Modified();
+    filter->Update();
+    benchmark::DoNotOptimize(filter->GetOutput()->GetBufferPointer());
   }
-  state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(2 * a.size()));
+  SetThroughputCounters(state, double(Voxels), double(sizeof(TInPixel) + sizeof(TOutPixel)), threads);
+  const TOutPixel * out = filter->GetOutput()->GetBufferPointer();
+  SetErrorCounters(state, [out](size_t i, double * luv) {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      luv[c] = double(out[i][c]);
+    }
+  });
 }
 
+/** The same conversion loop as Functor::RGBToLuv's with libm's cube root: the peer that shows
+ * what ColorVolumeMath::FastCbrt buys. */
 void
-BM_RGBToLuv_FastCbrt(benchmark::State & state)
-{
-  Functor f;
-  std::vector<LuvF> out(Voxels);
-  for (auto _ : state)
-  {
-    f.Convert(Input().data(), out.data(), Voxels);
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()) * Voxels);
-  state.SetBytesProcessed(int64_t(state.iterations()) * Voxels * (sizeof(RGB8) + sizeof(LuvF)));
-  state.counters["maxDeltaE"] = MaxDeltaE(out);
-}
-
-void
-BM_RGBToLuv_StdCbrt(benchmark::State & state)
+BM_RGBToLuv_StdCbrtLoop(benchmark::State & state)
 {
   const itk::ColorProfile p = itk::ColorProfile::SRGB();
+  std::vector<float> table(256);
+  for (int i = 0; i < 256; ++i)
+  {
+    table[i] = static_cast<float>(p.ToLinear(i / 255.0));
+  }
+  const auto & m = p.GetRGBToXYZMatrix();
+  const float un = static_cast<float>(p.GetWhiteUPrime()), vn = static_cast<float>(p.GetWhiteVPrime());
   std::vector<LuvF> out(Voxels);
+  const RGB8 * in = Input8()->GetBufferPointer();
   for (auto _ : state)
   {
-    LinearToLuvStdCbrt(p, Input().data(), out.data(), Voxels);
+    for (size_t i = 0; i < Voxels; ++i)
+    {
+      const float R = table[in[i][0]], G = table[in[i][1]], B = table[in[i][2]];
+      const float X = float(m(0, 0)) * R + float(m(0, 1)) * G + float(m(0, 2)) * B;
+      const float Y = float(m(1, 0)) * R + float(m(1, 1)) * G + float(m(1, 2)) * B;
+      const float Z = float(m(2, 0)) * R + float(m(2, 1)) * G + float(m(2, 2)) * B;
+      const float L = Y > 216.0f / 24389.0f ? 116.0f * std::cbrt(Y) - 16.0f : 24389.0f / 27.0f * Y;
+      const float d = X + 15.0f * Y + 3.0f * Z;
+      out[i][0] = L;
+      out[i][1] = d != 0.0f ? 13.0f * L * (4.0f * X / d - un) : 0.0f;
+      out[i][2] = d != 0.0f ? 13.0f * L * (9.0f * Y / d - vn) : 0.0f;
+    }
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(int64_t(state.iterations()) * Voxels);
-  state.SetBytesProcessed(int64_t(state.iterations()) * Voxels * (sizeof(RGB8) + sizeof(LuvF)));
-  state.counters["maxDeltaE"] = MaxDeltaE(out);
+  SetThroughputCounters(state, double(Voxels), double(sizeof(RGB8) + sizeof(LuvF)), 1);
+  SetErrorCounters(state, [&out](size_t i, double * luv) {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      luv[c] = double(out[i][c]);
+    }
+  });
 }
+
+#ifdef COLORVOL_HAVE_OPENCV
+cv::Mat
+InputMat8()
+{
+  // The same voxels as Input8(), as one (256*128) x 256 three-channel image, without a copy.
+  return cv::Mat(int(SizeY * SizeZ), int(SizeX), CV_8UC3, const_cast<RGB8 *>(Input8()->GetBufferPointer()));
+}
+
+/** OpenCV on 8-bit input: 8-bit output, L*255/100, u*354/255 - 134... quantised. */
+void
+BM_OpenCV_RGB2Luv_8bit(benchmark::State & state)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  cv::setNumThreads(int(threads));
+  const cv::Mat in = InputMat8();
+  cv::Mat out;
+  cv::cvtColor(in, out, cv::COLOR_RGB2Luv);
+  for (auto _ : state)
+  {
+    cv::cvtColor(in, out, cv::COLOR_RGB2Luv);
+    benchmark::DoNotOptimize(out.data);
+  }
+  SetThroughputCounters(state, double(Voxels), 3.0 + 3.0, threads);
+  const unsigned char * o = out.ptr<unsigned char>();
+  SetErrorCounters(state, [o](size_t i, double * luv) {
+    // OpenCV's documented 8-bit scaling: L = L*255/100, u = (u + 134) 255/354, v = (v + 140) 255/262.
+    luv[0] = o[3 * i] * 100.0 / 255.0;
+    luv[1] = o[3 * i + 1] * 354.0 / 255.0 - 134.0;
+    luv[2] = o[3 * i + 2] * 262.0 / 255.0 - 140.0;
+  });
+}
+
+/** OpenCV's float path from 8-bit data, as a user would write it: convertTo(CV_32F, 1/255), then
+ * cvtColor (float L*u*v* out). The task is the same as BM_RGBToLuvImageFilter<RGB8, LuvF>. */
+void
+BM_OpenCV_RGB2Luv_8bitToFloat(benchmark::State & state)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  cv::setNumThreads(int(threads));
+  const cv::Mat in = InputMat8();
+  cv::Mat f, out;
+  in.convertTo(f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(f, out, cv::COLOR_RGB2Luv);
+  for (auto _ : state)
+  {
+    in.convertTo(f, CV_32F, 1.0 / 255.0);
+    cv::cvtColor(f, out, cv::COLOR_RGB2Luv);
+    benchmark::DoNotOptimize(out.data);
+  }
+  SetThroughputCounters(state, double(Voxels), double(sizeof(RGB8) + sizeof(LuvF)), threads);
+  const float * o = out.ptr<float>();
+  SetErrorCounters(state, [o](size_t i, double * luv) {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      luv[c] = double(o[3 * i + c]);
+    }
+  });
+}
+
+/** OpenCV on float input already in memory (cvtColor alone). */
+void
+BM_OpenCV_RGB2Luv_Float(benchmark::State & state)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  cv::setNumThreads(int(threads));
+  cv::Mat f, out;
+  InputMat8().convertTo(f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(f, out, cv::COLOR_RGB2Luv);
+  for (auto _ : state)
+  {
+    cv::cvtColor(f, out, cv::COLOR_RGB2Luv);
+    benchmark::DoNotOptimize(out.data);
+  }
+  SetThroughputCounters(state, double(Voxels), 12.0 + 12.0, threads);
+  const float * o = out.ptr<float>();
+  SetErrorCounters(state, [o](size_t i, double * luv) {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      luv[c] = double(o[3 * i + c]);
+    }
+  });
+}
+#endif
 
 void
 BM_Cbrt(benchmark::State & state)
@@ -171,8 +298,33 @@ BM_Cbrt(benchmark::State & state)
 }
 } // namespace
 
-BENCHMARK(BM_MemoryCopy)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RGBToLuv_FastCbrt)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RGBToLuv_StdCbrt)->Unit(benchmark::kMillisecond);
+#define COLORVOL_THREADS ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)
+BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGB8, LuvF)->COLORVOL_THREADS;
+BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGB8, LuvD)->COLORVOL_THREADS;
+BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGBF, LuvF)->COLORVOL_THREADS;
+BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGBF, LuvD)->COLORVOL_THREADS;
+BENCHMARK(BM_RGBToLuv_StdCbrtLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
+#ifdef COLORVOL_HAVE_OPENCV
+BENCHMARK(BM_OpenCV_RGB2Luv_8bit)->COLORVOL_THREADS;
+BENCHMARK(BM_OpenCV_RGB2Luv_8bitToFloat)->COLORVOL_THREADS;
+BENCHMARK(BM_OpenCV_RGB2Luv_Float)->COLORVOL_THREADS;
+#endif
 BENCHMARK(BM_Cbrt)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
+
+int
+main(int argc, char ** argv)
+{
+#ifndef COLORVOL_HAVE_OPENCV
+  std::cerr << "ColorVolumeLuvBenchmark: OpenCV (libopencv-dev) was not found at configure time; "
+               "the OpenCV peers are skipped.\n";
+#endif
+  RegisterBandwidthBenchmarks();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+  {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

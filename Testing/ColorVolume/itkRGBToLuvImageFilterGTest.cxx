@@ -11,7 +11,9 @@
 #include "ColorVolumeTestHelpers.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 
 namespace
 {
@@ -550,6 +552,59 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
             << std::endl;
   EXPECT_LE(worstF, 2e-4);
   EXPECT_LE(worstD, 1e-9);
+}
+
+TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
+{
+  // The kernel is dispatched at run time (baseline SSE2, AVX2, AVX-512); without FMA contraction
+  // every level must give the same bits, on all 2^24 8-bit colors (float and double output) and
+  // on float input (extreme values included), so results never depend on the machine.
+  namespace M = itk::ColorVolumeMath;
+  std::cout << "supported: " << M::InstructionSetName(M::GetSupportedInstructionSet()) << std::endl;
+  std::vector<RGB8> in(1u << 24);
+  for (unsigned int i = 0; i < (1u << 24); ++i)
+  {
+    in[i][0] = static_cast<unsigned char>(i & 255);
+    in[i][1] = static_cast<unsigned char>((i >> 8) & 255);
+    in[i][2] = static_cast<unsigned char>(i >> 16);
+  }
+  std::vector<RGBF> inF(1u << 16);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> wide(-2.0f, 3.0f);
+  for (auto & p : inF)
+  {
+    p.Set(wide(rng), wide(rng), wide(rng));
+  }
+  inF[0].Set(1e30f, -1e30f, std::numeric_limits<float>::denorm_min());
+  inF[1].Set(std::numeric_limits<float>::quiet_NaN(), 0.0f, std::numeric_limits<float>::infinity());
+  const auto convert = [&](M::InstructionSet level, auto & outF, auto & outD, auto & outFF) {
+    M::SetInstructionSetLimit(level);
+    itk::Functor::RGBToLuv<RGB8, LuvF>().Convert(in.data(), outF.data(), in.size());
+    itk::Functor::RGBToLuv<RGB8, LuvD>().Convert(in.data(), outD.data(), in.size());
+    itk::Functor::RGBToLuv<RGBF, LuvF>().Convert(inF.data(), outFF.data(), inF.size());
+    M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+  };
+  std::vector<LuvF> baseF(in.size()), levelF(in.size());
+  std::vector<LuvD> baseD(in.size()), levelD(in.size());
+  std::vector<LuvF> baseFF(inF.size()), levelFF(inF.size());
+  convert(M::InstructionSet::Baseline, baseF, baseD, baseFF);
+  for (auto level : { M::InstructionSet::AVX2, M::InstructionSet::AVX512 })
+  {
+    if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()))
+    {
+      std::cout << M::InstructionSetName(level) << " not supported here, not compared" << std::endl;
+      continue;
+    }
+    convert(level, levelF, levelD, levelFF);
+    EXPECT_EQ(0, std::memcmp(baseF.data(), levelF.data(), baseF.size() * sizeof(LuvF))) << M::InstructionSetName(level);
+    EXPECT_EQ(0, std::memcmp(baseD.data(), levelD.data(), baseD.size() * sizeof(LuvD))) << M::InstructionSetName(level);
+    EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF)))
+      << M::InstructionSetName(level);
+  }
+  // Negative control: the comparison sees a one-ulp change.
+  levelF = baseF;
+  levelF[12345][1] = std::nextafter(levelF[12345][1], 1e9f);
+  EXPECT_NE(0, std::memcmp(baseF.data(), levelF.data(), baseF.size() * sizeof(LuvF)));
 }
 
 TEST(LuvToRGBImageFilter, AllEightBitColorsRoundTrip)

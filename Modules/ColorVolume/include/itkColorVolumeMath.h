@@ -7,8 +7,26 @@
 #ifndef itkColorVolumeMath_h
 #define itkColorVolumeMath_h
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
+
+/** Runtime dispatch of the vectorisable kernels (x86-64 with GCC or Clang): each kernel body is
+ * compiled three times, for the x86-64 baseline (SSE2), for AVX2 + FMA and for AVX-512, and the
+ * best level the CPU supports is chosen at run time, so a binary built for the baseline still
+ * uses the machine's vector width. Define ITK_COLORVOLUME_NO_DISPATCH to build the baseline only. */
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&                         \
+  !defined(ITK_COLORVOLUME_NO_DISPATCH)
+#  define ITK_COLORVOLUME_DISPATCH 1
+#  define ITK_COLORVOLUME_ALWAYS_INLINE inline __attribute__((always_inline))
+#  define ITK_COLORVOLUME_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#  define ITK_COLORVOLUME_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma")))
+#else
+#  define ITK_COLORVOLUME_DISPATCH 0
+#  define ITK_COLORVOLUME_ALWAYS_INLINE inline
+#  define ITK_COLORVOLUME_TARGET_AVX2
+#  define ITK_COLORVOLUME_TARGET_AVX512
+#endif
 
 namespace itk
 {
@@ -22,11 +40,84 @@ namespace ColorVolumeMath
 constexpr double CIEEpsilon = 216.0 / 24389.0;
 constexpr double CIEKappa = 24389.0 / 27.0;
 
+/** The instruction-set levels a dispatched kernel is compiled for. */
+enum class InstructionSet : int
+{
+  Baseline = 0, ///< the target's baseline (SSE2 on x86-64)
+  AVX2 = 1,     ///< AVX2 + FMA
+  AVX512 = 2    ///< AVX-512 F/VL/BW/DQ
+};
+
+/** The best level this CPU supports (Baseline where dispatch is compiled out). */
+inline InstructionSet
+GetSupportedInstructionSet()
+{
+#if ITK_COLORVOLUME_DISPATCH
+  static const InstructionSet supported = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512dq"))
+    {
+      return InstructionSet::AVX512;
+    }
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    {
+      return InstructionSet::AVX2;
+    }
+    return InstructionSet::Baseline;
+  }();
+  return supported;
+#else
+  return InstructionSet::Baseline;
+#endif
+}
+
+namespace Detail
+{
+inline std::atomic<int> &
+InstructionSetLimit()
+{
+  static std::atomic<int> limit{ static_cast<int>(InstructionSet::AVX512) };
+  return limit;
+}
+} // namespace Detail
+
+/** The level the dispatched kernels use: the supported one, capped by SetInstructionSetLimit. */
+inline InstructionSet
+GetInstructionSet()
+{
+  const int supported = static_cast<int>(GetSupportedInstructionSet());
+  const int limit = Detail::InstructionSetLimit().load(std::memory_order_relaxed);
+  return static_cast<InstructionSet>(supported < limit ? supported : limit);
+}
+
+/** Caps the level of every dispatched kernel (process-wide; for tests and benchmarks that compare
+ * the levels). The results of the levels agree to rounding (FMA contraction may differ). */
+inline void
+SetInstructionSetLimit(InstructionSet limit)
+{
+  Detail::InstructionSetLimit().store(static_cast<int>(limit), std::memory_order_relaxed);
+}
+
+inline const char *
+InstructionSetName(InstructionSet level)
+{
+  switch (level)
+  {
+    case InstructionSet::AVX512:
+      return "AVX-512";
+    case InstructionSet::AVX2:
+      return "AVX2";
+    default:
+      return "baseline";
+  }
+}
+
 /** Cube root of a positive, normal float \a x. A bit-level first guess (x's bits, as an integer,
  * divided by 3 through a float multiply so that it vectorises with plain SSE2) is refined by two
  * Halley steps; the relative error is below 2e-7, the same as a correctly rounded cube root to
  * within two ulps. Callers clamp the argument to a positive range first (L* only needs x >= epsilon). */
-inline float
+ITK_COLORVOLUME_ALWAYS_INLINE float
 FastCbrt(float x)
 {
   int32_t bits;
@@ -43,7 +134,7 @@ FastCbrt(float x)
 
 /** Cube root of a positive double \a x with x in float's normal range: the float result refined
  * by one more Halley step in double (relative error below 1e-15). */
-inline double
+ITK_COLORVOLUME_ALWAYS_INLINE double
 FastCbrt(double x)
 {
   double y = static_cast<double>(FastCbrt(static_cast<float>(x)));

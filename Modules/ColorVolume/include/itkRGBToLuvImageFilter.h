@@ -119,7 +119,7 @@ public:
   }
 
   /** Linear light of one encoded component (table for integer input). */
-  inline RealType
+  ITK_COLORVOLUME_ALWAYS_INLINE RealType
   Linearize(InputComponentType c) const
   {
     if constexpr (InputIsInteger)
@@ -151,12 +151,46 @@ public:
     return out;
   }
 
-  /** A contiguous run of \a n pixels, in blocks: the transfer curve into three planar arrays (a
-   * table gather for integer input), the conversion as a plain planar loop that vectorises with
-   * the x86-64 baseline's SSE2 (interleaved stores of 3 would need SSSE3 shuffles), then the
-   * interleaving into the output pixels. */
+  /** A contiguous run of \a n pixels, compiled for the CPU's best instruction set
+   * (ColorVolumeMath::GetInstructionSet: the baseline, AVX2 + FMA or AVX-512). */
   void
   Convert(const TInput * in, TOutput * out, size_t n) const
+  {
+#if ITK_COLORVOLUME_DISPATCH
+    switch (ColorVolumeMath::GetInstructionSet())
+    {
+      case ColorVolumeMath::InstructionSet::AVX512:
+        this->ConvertAVX512(in, out, n);
+        return;
+      case ColorVolumeMath::InstructionSet::AVX2:
+        this->ConvertAVX2(in, out, n);
+        return;
+      default:
+        break;
+    }
+#endif
+    this->ConvertBlocks(in, out, n);
+  }
+
+#if ITK_COLORVOLUME_DISPATCH
+  ITK_COLORVOLUME_TARGET_AVX512 void
+  ConvertAVX512(const TInput * in, TOutput * out, size_t n) const
+  {
+    this->ConvertBlocks(in, out, n);
+  }
+  ITK_COLORVOLUME_TARGET_AVX2 void
+  ConvertAVX2(const TInput * in, TOutput * out, size_t n) const
+  {
+    this->ConvertBlocks(in, out, n);
+  }
+#endif
+
+  /** The kernel, in blocks: the transfer curve into three planar arrays (a table gather for
+   * integer input), the conversion as a plain planar loop that vectorises on every level (on the
+   * SSE2 baseline too; there interleaved stores of 3 would need SSSE3 shuffles), then the
+   * interleaving into the output pixels. */
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  ConvertBlocks(const TInput * in, TOutput * out, size_t n) const
   {
     constexpr size_t Block = 256;
     alignas(64) RealType r[Block];
@@ -201,7 +235,7 @@ public:
   }
 
   /** Linear RGB -> L*u*v*, planar in and out. */
-  inline void
+  ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearToLuv(const RealType * __restrict r,
               const RealType * __restrict g,
               const RealType * __restrict b,

@@ -1,0 +1,214 @@
+/*=========================================================================
+ *
+ *  Shared by the ColorVol benchmarks: the memory-bandwidth bound measured in the same run,
+ *  peak memory, thread control and the counters every benchmark reports, so that speed is always
+ *  read as a fraction of the bound and beside its error.
+ *
+ *=========================================================================*/
+#ifndef ColorVolumeBenchmarkCommon_h
+#define ColorVolumeBenchmarkCommon_h
+
+#include "itkMultiThreaderBase.h"
+#include "itkProcessObject.h"
+
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace ColorVolumeBenchmark
+{
+/** Bytes of each STREAM array: far beyond any last-level cache, so the kernels measure DRAM. */
+constexpr size_t StreamBytes = size_t(256) << 20;
+
+/** A buffer that is not zero-initialised by the library (the kernels touch it first). */
+template <typename T>
+struct Buffer
+{
+  explicit Buffer(size_t n) : size(n), data(static_cast<T *>(std::aligned_alloc(64, ((n * sizeof(T) + 63) / 64) * 64)))
+  {}
+  ~Buffer() { std::free(data); }
+  Buffer(const Buffer &) = delete;
+  Buffer &
+  operator=(const Buffer &) = delete;
+  size_t size;
+  T * data;
+};
+
+/** Runs f(begin, end) on \a threads std::threads over [0, n), in contiguous parts. */
+template <typename F>
+void
+Parallel(unsigned int threads, size_t n, F && f)
+{
+  if (threads <= 1)
+  {
+    f(size_t(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (unsigned int t = 0; t < threads; ++t)
+  {
+    pool.emplace_back([&, t] { f(n * t / threads, n * (t + 1) / threads); });
+  }
+  for (auto & th : pool)
+  {
+    th.join();
+  }
+}
+
+/** STREAM copy (c = a) and triad (a = b + s c) on \a threads threads, in bytes/s counted as STREAM
+ * does (reads + writes, no write-allocate traffic). Median of 5 after one warm-up. */
+struct Bandwidth
+{
+  double copy = 0;
+  double triad = 0;
+  double
+  Bound() const
+  {
+    return std::max(copy, triad);
+  }
+};
+
+inline Bandwidth
+MeasureBandwidth(unsigned int threads)
+{
+  const size_t n = StreamBytes / sizeof(double);
+  Buffer<double> a(n), b(n), c(n);
+  Parallel(threads, n, [&](size_t lo, size_t hi) {
+    for (size_t i = lo; i < hi; ++i)
+    {
+      a.data[i] = 1.0;
+      b.data[i] = 2.0;
+      c.data[i] = 0.5;
+    }
+  });
+  const auto time = [&](auto && kernel) {
+    std::vector<double> seconds;
+    for (int rep = 0; rep < 6; ++rep)
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      Parallel(threads, n, kernel);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (rep > 0)
+      {
+        seconds.push_back(std::chrono::duration<double>(t1 - t0).count());
+      }
+    }
+    std::sort(seconds.begin(), seconds.end());
+    return seconds[seconds.size() / 2];
+  };
+  Bandwidth bw;
+  bw.copy = 2.0 * double(StreamBytes) / time([&](size_t lo, size_t hi) {
+              double * __restrict dst = c.data;
+              const double * __restrict src = a.data;
+              for (size_t i = lo; i < hi; ++i)
+              {
+                dst[i] = src[i];
+              }
+            });
+  bw.triad = 3.0 * double(StreamBytes) / time([&](size_t lo, size_t hi) {
+               double * __restrict dst = a.data;
+               const double * __restrict x = b.data;
+               const double * __restrict y = c.data;
+               for (size_t i = lo; i < hi; ++i)
+               {
+                 dst[i] = x[i] + 3.0 * y[i];
+               }
+             });
+  benchmark::DoNotOptimize(a.data);
+  benchmark::DoNotOptimize(c.data);
+  return bw;
+}
+
+/** The bandwidth for 1 and 2 threads, measured once per program run (at first use). */
+inline const Bandwidth &
+BandwidthFor(unsigned int threads)
+{
+  static const Bandwidth one = MeasureBandwidth(1);
+  static const Bandwidth two = MeasureBandwidth(2);
+  return threads <= 1 ? one : two;
+}
+
+/** Registers BM_Bandwidth/threads:{1,2} so that every program's output carries its own bound. */
+inline void
+RegisterBandwidthBenchmarks()
+{
+  for (unsigned int threads : { 1u, 2u })
+  {
+    benchmark::RegisterBenchmark(("BM_Bandwidth/threads:" + std::to_string(threads)).c_str(),
+                                 [threads](benchmark::State & state) {
+                                   Bandwidth bw;
+                                   for (auto _ : state)
+                                   {
+                                     bw = MeasureBandwidth(threads);
+                                   }
+                                   state.counters["copy_GBps"] = bw.copy * 1e-9;
+                                   state.counters["triad_GBps"] = bw.triad * 1e-9;
+                                   state.counters["bound_GBps"] = bw.Bound() * 1e-9;
+                                 })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  }
+}
+
+/** Sets the counters of a filter run over \a voxels voxels per iteration, moving \a bytesPerVoxel
+ * bytes (in + out): Mvoxel/s, the bandwidth bound in Mvoxel/s for \a threads threads, and the
+ * fraction of that bound reached. Uses the real time per iteration (the benchmarks UseRealTime). */
+inline void
+SetThroughputCounters(benchmark::State & state, double voxels, double bytesPerVoxel, unsigned int threads)
+{
+  const double bound = BandwidthFor(threads).Bound() / bytesPerVoxel;
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(voxels));
+  state.SetBytesProcessed(int64_t(double(state.iterations()) * voxels * bytesPerVoxel));
+  state.counters["threads"] = threads;
+  state.counters["bytes_per_voxel"] = bytesPerVoxel;
+  state.counters["bound_Mvoxps"] = bound * 1e-6;
+  // Filled in per iteration by the rate counter, then divided by the bound below.
+  state.counters["Mvoxps"] = benchmark::Counter(voxels * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bound_fraction"] = benchmark::Counter(voxels / bound, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+/** Peak resident set size of this process so far, in bytes. */
+inline double
+PeakRSSBytes()
+{
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) * 1024.0;
+}
+
+/** Current resident set size, in bytes (from /proc/self/statm). */
+inline double
+CurrentRSSBytes()
+{
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * double(sysconf(_SC_PAGESIZE));
+}
+
+/** Makes \a filter run on exactly \a threads threads: as many work units, and the global pool
+ * no larger. */
+inline void
+UseThreads(itk::ProcessObject * filter, unsigned int threads)
+{
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+  filter->GetMultiThreader()->SetMaximumNumberOfThreads(threads);
+  filter->SetNumberOfWorkUnits(threads);
+}
+
+} // namespace ColorVolumeBenchmark
+
+#endif
