@@ -10,6 +10,9 @@ target_compile_features(ColorVolume INTERFACE cxx_std_17)
 # floating-point operations do not trap. Value-safe: IEEE results are unchanged (unlike
 # -ffast-math); it only drops the preservation of FP exception side effects nobody reads.
 target_compile_options(ColorVolume INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-trapping-math>)
+# Likewise value-safe: sqrt need not set errno for a negative argument (nobody reads errno; the
+# kernels never pass one), so it compiles to the vector square root instead of a call.
+target_compile_options(ColorVolume INTERFACE $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-fno-math-errno>)
 # No contraction of a*b + c into FMA: the kernels are dispatched at run time to the baseline, AVX2
 # or AVX-512 (itkColorVolumeMath.h), and without contraction every level gives bit-identical
 # results, so baselines and tests do not depend on the machine.

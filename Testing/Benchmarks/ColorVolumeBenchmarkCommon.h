@@ -199,6 +199,47 @@ CurrentRSSBytes()
   return resident * double(sysconf(_SC_PAGESIZE));
 }
 
+/** Resets the kernel's peak-RSS mark (VmHWM) to the current RSS (Linux >= 4.0); false if it
+ * could not. */
+inline bool
+ResetPeakRSS()
+{
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+  clear.flush();
+  return bool(clear);
+}
+
+/** The kernel's peak-RSS mark VmHWM, in bytes (since the last ResetPeakRSS). */
+inline double
+HighWaterRSSBytes()
+{
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key)
+  {
+    if (key == "VmHWM:")
+    {
+      double kb = 0;
+      status >> kb;
+      return kb * 1024.0;
+    }
+    status.ignore(4096, '\n');
+  }
+  return PeakRSSBytes();
+}
+
+/** The memory an operation adds at its peak: the high-water RSS during \a f minus the RSS before. */
+template <typename F>
+double
+PeakMemoryOf(F && f)
+{
+  const double before = CurrentRSSBytes();
+  ResetPeakRSS();
+  f();
+  return HighWaterRSSBytes() - before;
+}
+
 /** Makes \a filter run on exactly \a threads threads: as many work units, and the global pool
  * no larger. */
 inline void

@@ -23,7 +23,7 @@ namespace ColorVolumeDetail
 {
 /** Component c of a pixel, as \a TReal: FixedArray-like pixels are indexed, scalars are themselves. */
 template <typename TReal, typename TPixel>
-inline TReal
+ITK_COLORVOLUME_ALWAYS_INLINE TReal
 Component(const TPixel & p, unsigned int c)
 {
   if constexpr (std::is_arithmetic<TPixel>::value)
@@ -35,6 +35,102 @@ Component(const TPixel & p, unsigned int c)
   {
     return static_cast<TReal>(p[c]);
   }
+}
+
+/** The interior of one scanline: out[i][k] = scale[k] |W (in[i + s_k] - in[i - s_k])| for the n
+ * pixels, every neighbour buffered. A plain loop that vectorises (dispatched below). */
+template <typename TReal,
+          unsigned int VDimension,
+          unsigned int VComponents,
+          typename TInputPixel,
+          typename TOutputPixel>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorDistanceGradientLine(const TInputPixel * in,
+                          TOutputPixel * out,
+                          size_t n,
+                          const OffsetValueType * strides,
+                          const TReal * weights,
+                          const TReal * scale)
+{
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (unsigned int k = 0; k < VDimension; ++k)
+    {
+      const TInputPixel & a = in[OffsetValueType(i) + strides[k]];
+      const TInputPixel & b = in[OffsetValueType(i) - strides[k]];
+      TReal acc = 0;
+      for (unsigned int c = 0; c < VComponents; ++c)
+      {
+        const TReal d = (Component<TReal>(a, c) - Component<TReal>(b, c)) * weights[c];
+        acc += d * d;
+      }
+      out[i][k] = static_cast<typename TOutputPixel::ValueType>(std::sqrt(acc) * scale[k]);
+    }
+  }
+}
+
+#if ITK_COLORVOLUME_DISPATCH
+template <typename TReal,
+          unsigned int VDimension,
+          unsigned int VComponents,
+          typename TInputPixel,
+          typename TOutputPixel>
+ITK_COLORVOLUME_TARGET_AVX512 void
+ColorDistanceGradientLineAVX512(const TInputPixel * in,
+                                TOutputPixel * out,
+                                size_t n,
+                                const OffsetValueType * strides,
+                                const TReal * weights,
+                                const TReal * scale)
+{
+  ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
+}
+
+template <typename TReal,
+          unsigned int VDimension,
+          unsigned int VComponents,
+          typename TInputPixel,
+          typename TOutputPixel>
+ITK_COLORVOLUME_TARGET_AVX2 void
+ColorDistanceGradientLineAVX2(const TInputPixel * in,
+                              TOutputPixel * out,
+                              size_t n,
+                              const OffsetValueType * strides,
+                              const TReal * weights,
+                              const TReal * scale)
+{
+  ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
+}
+#endif
+
+/** ColorDistanceGradientLine compiled for the CPU's best instruction set. */
+template <typename TReal,
+          unsigned int VDimension,
+          unsigned int VComponents,
+          typename TInputPixel,
+          typename TOutputPixel>
+void
+ColorDistanceGradientLineDispatch(const TInputPixel * in,
+                                  TOutputPixel * out,
+                                  size_t n,
+                                  const OffsetValueType * strides,
+                                  const TReal * weights,
+                                  const TReal * scale)
+{
+#if ITK_COLORVOLUME_DISPATCH
+  switch (ColorVolumeMath::GetInstructionSet())
+  {
+    case ColorVolumeMath::InstructionSet::AVX512:
+      ColorDistanceGradientLineAVX512<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
+      return;
+    case ColorVolumeMath::InstructionSet::AVX2:
+      ColorDistanceGradientLineAVX2<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
+      return;
+    default:
+      break;
+  }
+#endif
+  ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
 }
 } // namespace ColorVolumeDetail
 
@@ -145,13 +241,8 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
       const typename OutputImageType::IndexType index = it.GetIndex();
       const InputPixelType * in = inBuffer + input->ComputeOffset(index);
       OutputPixelType * out = outBuffer + output->ComputeOffset(index);
-      for (SizeValueType i = 0; i < n; ++i)
-      {
-        for (unsigned int k = 0; k < ImageDimension; ++k)
-        {
-          out[i][k] = distance(in[OffsetValueType(i) + strides[k]], in[OffsetValueType(i) - strides[k]]) * scale[k];
-        }
-      }
+      ColorVolumeDetail::ColorDistanceGradientLineDispatch<RealType, ImageDimension, NumberOfComponents>(
+        in, out, n, strides, weights, scale);
       it.NextLine();
       progress.Completed(n);
     }

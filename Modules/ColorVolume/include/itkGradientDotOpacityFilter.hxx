@@ -34,6 +34,245 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegio
     const_cast<InputImageType *>(this->GetInput()), this->GetOutput()->GetRequestedRegion(), 1);
 }
 
+namespace ColorVolumeDetail
+{
+/** Block length of GradientDotScanline's planar arrays. */
+constexpr size_t GradientDotBlock = 128;
+
+/** |g| and 1/|g| of m planar gradients, both 0 where g has no direction (|g|^2 zero or not finite). */
+template <typename TReal, unsigned int C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+GradientDotNormalise(const TReal (*g)[GradientDotBlock + 2], size_t m, TReal * norm, TReal * inv)
+{
+  const TReal huge = std::numeric_limits<TReal>::max();
+  for (size_t j = 0; j < m; ++j)
+  {
+    TReal n2 = 0;
+    for (unsigned int c = 0; c < C; ++c)
+    {
+      n2 += g[c][j] * g[c][j];
+    }
+    const bool direction = n2 > TReal(0) && n2 <= huge;
+    const TReal r = std::sqrt(direction ? n2 : TReal(1));
+    norm[j] = direction ? r : TReal(0);
+    inv[j] = direction ? TReal(1) / r : TReal(0);
+  }
+}
+
+/** Folds neighbour h (planar \a hc, reciprocal norms \a invH) into minCos/maxCos for m voxels of
+ * the line g (at j = i + 1), where the neighbour has a direction. (g.h / |g|) / |h| cannot
+ * overflow: g.h / |g| <= |h|. */
+template <typename TReal, unsigned int C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+GradientDotFold(const TReal (*g)[GradientDotBlock + 2],
+                const TReal * inv,
+                const TReal * const * hc,
+                const TReal * invH,
+                size_t m,
+                TReal * minCos,
+                TReal * maxCos)
+{
+  for (size_t i = 0; i < m; ++i)
+  {
+    TReal d = 0;
+    for (unsigned int c = 0; c < C; ++c)
+    {
+      d += g[c][i + 1] * hc[c][i];
+    }
+    TReal cosine = (d * inv[i + 1]) * invH[i];
+    cosine = cosine > TReal(1) ? TReal(1) : (cosine < TReal(-1) ? TReal(-1) : cosine);
+    const bool direction = invH[i] > TReal(0);
+    minCos[i] = direction && cosine < minCos[i] ? cosine : minCos[i];
+    maxCos[i] = direction && cosine > maxCos[i] ? cosine : maxCos[i];
+  }
+}
+
+/** One scanline of GradientDotOpacityFilter, in blocks of planar arrays so that every loop is a
+ * plain, branch-free loop that vectorises: the gradient's norm and reciprocal norm per voxel of
+ * the line (and of the voxels left and right of it), then per neighbour the cosine
+ * (g.h / |g|) / |h|, clamped, folded into the running min and max where the neighbour has a
+ * direction, then the mode's value. A voxel "has a direction" when |g|^2 is positive and finite;
+ * a missing voxel (outside the image) is treated as one without a direction, which is the same
+ * as not existing. \a lineOffsets are the offsets of the neighbour lines that exist. */
+template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+GradientDotScanline(const TInputPixel * in,
+                    TOutputPixel * out,
+                    size_t n,
+                    bool hasLeft,
+                    bool hasRight,
+                    const OffsetValueType * lineOffsets,
+                    unsigned int numberOfLines,
+                    GradientDotOpacityFilterEnums::Mode mode)
+{
+  using ModeEnum = GradientDotOpacityFilterEnums::Mode;
+  constexpr size_t Block = GradientDotBlock;
+  constexpr unsigned int C = VComponents;
+  const TReal huge = std::numeric_limits<TReal>::max();
+  alignas(64) TReal g[C][Block + 2]; // the line's gradients, j = i + 1 (j = 0 and m + 1: x neighbours)
+  alignas(64) TReal norm[Block + 2];
+  alignas(64) TReal inv[Block + 2]; // 1/|g| where g has a direction, else 0
+  alignas(64) TReal h[C][Block];
+  alignas(64) TReal invH[Block];
+  alignas(64) TReal minCos[Block];
+  alignas(64) TReal maxCos[Block];
+
+  for (size_t start = 0; start < n; start += Block)
+  {
+    const size_t m = std::min(Block, n - start);
+    const TInputPixel * line = in + start;
+    // The line and its left and right neighbours (zero where they do not exist).
+    const bool left = start > 0 || hasLeft;
+    const bool right = start + m < n || hasRight;
+    for (unsigned int c = 0; c < C; ++c)
+    {
+      g[c][0] = left ? static_cast<TReal>(line[-1][c]) : TReal(0);
+      g[c][m + 1] = right ? static_cast<TReal>(line[m][c]) : TReal(0);
+    }
+    for (size_t i = 0; i < m; ++i)
+    {
+      for (unsigned int c = 0; c < C; ++c)
+      {
+        g[c][i + 1] = static_cast<TReal>(line[i][c]);
+      }
+    }
+    GradientDotNormalise<TReal, C>(g, m + 2, norm, inv);
+    for (size_t i = 0; i < m; ++i)
+    {
+      minCos[i] = TReal(2);
+      maxCos[i] = TReal(-2);
+    }
+    const TReal * hc[C];
+    for (unsigned int c = 0; c < C; ++c)
+    {
+      hc[c] = g[c]; // left: j = i
+    }
+    GradientDotFold<TReal, C>(g, inv, hc, inv, m, minCos, maxCos);
+    for (unsigned int c = 0; c < C; ++c)
+    {
+      hc[c] = g[c] + 2; // right: j = i + 2
+    }
+    GradientDotFold<TReal, C>(g, inv, hc, inv + 2, m, minCos, maxCos);
+    for (unsigned int k = 0; k < numberOfLines; ++k)
+    {
+      const TInputPixel * other = line + lineOffsets[k];
+      for (size_t i = 0; i < m; ++i)
+      {
+        TReal n2 = 0;
+        for (unsigned int c = 0; c < C; ++c)
+        {
+          const TReal v = static_cast<TReal>(other[i][c]);
+          h[c][i] = v;
+          n2 += v * v;
+        }
+        const bool direction = n2 > TReal(0) && n2 <= huge;
+        invH[i] = direction ? TReal(1) / std::sqrt(direction ? n2 : TReal(1)) : TReal(0);
+      }
+      for (unsigned int c = 0; c < C; ++c)
+      {
+        hc[c] = h[c];
+      }
+      GradientDotFold<TReal, C>(g, inv, hc, invH, m, minCos, maxCos);
+    }
+    // The mode's value where the voxel and at least one neighbour have a direction.
+    TOutputPixel * o = out + start;
+    switch (mode)
+    {
+      case ModeEnum::AngularDifference:
+        for (size_t i = 0; i < m; ++i)
+        {
+          const bool valid = inv[i + 1] > TReal(0) && maxCos[i] >= TReal(-1);
+          o[i] = static_cast<TOutputPixel>(valid ? TReal(1) - minCos[i] : TReal(0));
+        }
+        break;
+      case ModeEnum::WeightedAngularDifference:
+        for (size_t i = 0; i < m; ++i)
+        {
+          const bool valid = inv[i + 1] > TReal(0) && maxCos[i] >= TReal(-1);
+          o[i] = static_cast<TOutputPixel>(valid ? (TReal(1) - minCos[i]) * norm[i + 1] : TReal(0));
+        }
+        break;
+      case ModeEnum::WeightedAlignment:
+        for (size_t i = 0; i < m; ++i)
+        {
+          const bool valid = inv[i + 1] > TReal(0) && maxCos[i] >= TReal(-1);
+          const TReal positive = maxCos[i] > TReal(0) ? maxCos[i] : TReal(0);
+          o[i] = static_cast<TOutputPixel>(valid ? positive * norm[i + 1] : TReal(0));
+        }
+        break;
+    }
+  }
+}
+
+template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
+void
+GradientDotScanlineDispatch(const TInputPixel * in,
+                            TOutputPixel * out,
+                            size_t n,
+                            bool hasLeft,
+                            bool hasRight,
+                            const OffsetValueType * lineOffsets,
+                            unsigned int numberOfLines,
+                            GradientDotOpacityFilterEnums::Mode mode);
+
+#if ITK_COLORVOLUME_DISPATCH
+template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
+ITK_COLORVOLUME_TARGET_AVX512 void
+GradientDotScanlineAVX512(const TInputPixel * in,
+                          TOutputPixel * out,
+                          size_t n,
+                          bool hasLeft,
+                          bool hasRight,
+                          const OffsetValueType * lineOffsets,
+                          unsigned int numberOfLines,
+                          GradientDotOpacityFilterEnums::Mode mode)
+{
+  GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
+}
+
+template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
+ITK_COLORVOLUME_TARGET_AVX2 void
+GradientDotScanlineAVX2(const TInputPixel * in,
+                        TOutputPixel * out,
+                        size_t n,
+                        bool hasLeft,
+                        bool hasRight,
+                        const OffsetValueType * lineOffsets,
+                        unsigned int numberOfLines,
+                        GradientDotOpacityFilterEnums::Mode mode)
+{
+  GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
+}
+#endif
+
+template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
+void
+GradientDotScanlineDispatch(const TInputPixel * in,
+                            TOutputPixel * out,
+                            size_t n,
+                            bool hasLeft,
+                            bool hasRight,
+                            const OffsetValueType * lineOffsets,
+                            unsigned int numberOfLines,
+                            GradientDotOpacityFilterEnums::Mode mode)
+{
+#if ITK_COLORVOLUME_DISPATCH
+  switch (ColorVolumeMath::GetInstructionSet())
+  {
+    case ColorVolumeMath::InstructionSet::AVX512:
+      GradientDotScanlineAVX512<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
+      return;
+    case ColorVolumeMath::InstructionSet::AVX2:
+      GradientDotScanlineAVX2<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
+      return;
+    default:
+      break;
+  }
+#endif
+  GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
+}
+} // namespace ColorVolumeDetail
+
 template <typename TInputImage, typename TOutputImage>
 void
 GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
@@ -51,17 +290,6 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
   const auto & offsetTable = input->GetOffsetTable();
   const InputPixelType * inBuffer = input->GetBufferPointer();
   OutputPixelType * outBuffer = output->GetBufferPointer();
-  const ModeEnum mode = m_Mode;
-  const RealType huge = std::numeric_limits<RealType>::max();
-
-  const auto dot = [](const InputPixelType & a, const InputPixelType & b) {
-    RealType acc = 0;
-    for (unsigned int c = 0; c < NumberOfComponents; ++c)
-    {
-      acc += a[c] * b[c];
-    }
-    return acc;
-  };
 
   const SizeValueType n = outputRegionForThread.GetSize(0);
   const IndexValueType first0 = largest.GetIndex(0);
@@ -89,60 +317,10 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
         lineOffsets[numberOfLineNeighbours++] = offsetTable[k];
       }
     }
-
-    for (SizeValueType i = 0; i < n; ++i)
-    {
-      const InputPixelType & g = in[i];
-      const RealType n2 = dot(g, g);
-      if (!(n2 > RealType(0) && n2 <= huge))
-      {
-        out[i] = OutputPixelType(0); // no direction (or non-finite): no opacity
-        continue;
-      }
-      const RealType norm = std::sqrt(n2);
-      RealType minCos = RealType(2);
-      RealType maxCos = RealType(-2);
-      const auto consider = [&](const InputPixelType & h) {
-        const RealType m2 = dot(h, h);
-        if (m2 > RealType(0) && m2 <= huge)
-        {
-          RealType c = dot(g, h) / (norm * std::sqrt(m2));
-          c = c > RealType(1) ? RealType(1) : (c < RealType(-1) ? RealType(-1) : c);
-          minCos = c < minCos ? c : minCos;
-          maxCos = c > maxCos ? c : maxCos;
-        }
-      };
-      const IndexValueType x = index[0] + static_cast<IndexValueType>(i);
-      if (x > first0)
-      {
-        consider(in[i - 1]);
-      }
-      if (x < last0)
-      {
-        consider(in[i + 1]);
-      }
-      for (unsigned int j = 0; j < numberOfLineNeighbours; ++j)
-      {
-        consider(in[OffsetValueType(i) + lineOffsets[j]]);
-      }
-      RealType value = 0;
-      if (maxCos >= RealType(-1)) // at least one neighbour has a direction
-      {
-        switch (mode)
-        {
-          case ModeEnum::AngularDifference:
-            value = RealType(1) - minCos;
-            break;
-          case ModeEnum::WeightedAngularDifference:
-            value = (RealType(1) - minCos) * norm;
-            break;
-          case ModeEnum::WeightedAlignment:
-            value = (maxCos > RealType(0) ? maxCos : RealType(0)) * norm;
-            break;
-        }
-      }
-      out[i] = static_cast<OutputPixelType>(value);
-    }
+    const bool hasLeft = index[0] > first0;
+    const bool hasRight = index[0] + static_cast<IndexValueType>(n) - 1 < last0;
+    ColorVolumeDetail::GradientDotScanlineDispatch<RealType, NumberOfComponents>(
+      in, out, n, hasLeft, hasRight, lineOffsets, numberOfLineNeighbours, m_Mode);
     it.NextLine();
     progress.Completed(n);
   }

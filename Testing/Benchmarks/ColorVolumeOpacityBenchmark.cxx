@@ -1,0 +1,190 @@
+/*=========================================================================
+ *
+ *  The opacity stages on the same 256 x 256 x 128 L*u*v* volume (the phantom, converted once):
+ *  itk::ColorDistanceGradientFilter against ITK's VectorGradientMagnitudeImageFilter (default
+ *  principal-components mode and non-PC mode), itk::GradientDotOpacityFilter in its three modes
+ *  and itk::OpacityTransferImageFilter, on 1 and 2 threads, each as a fraction of the bandwidth
+ *  bound measured in the same run, with the memory each filter adds at its peak (the kernel's
+ *  high-water RSS mark, reset before the filter's first update).
+ *
+ *=========================================================================*/
+#include "ColorVolumeBenchmarkCommon.h"
+
+#include "itkColorDistanceGradientFilter.h"
+#include "itkGradientDotOpacityFilter.h"
+#include "itkImage.h"
+#include "itkOpacityTransferImageFilter.h"
+#include "itkPhotographicPhantomImageSource.h"
+#include "itkRGBToLuvImageFilter.h"
+#include "itkVectorGradientMagnitudeImageFilter.h"
+
+#include <iostream>
+#include <map>
+#include <string>
+
+namespace
+{
+using namespace ColorVolumeBenchmark;
+constexpr unsigned int Dimension = 3;
+using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, Dimension>;
+using LuvImage = itk::Image<itk::Vector<float, 3>, Dimension>;
+using GradientImage = itk::Image<itk::Vector<float, 3>, Dimension>;
+using OpacityImage = itk::Image<float, Dimension>;
+constexpr unsigned int SizeX = 256, SizeY = 256, SizeZ = 128;
+constexpr double Voxels = double(SizeX) * SizeY * SizeZ;
+
+LuvImage::Pointer
+MakeLuv()
+{
+  auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  phantom->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
+  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
+  luv->SetInput(phantom->GetOutput());
+  luv->Update();
+  LuvImage::Pointer out = luv->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+const LuvImage *
+Luv()
+{
+  static const auto image = MakeLuv();
+  return image.GetPointer();
+}
+
+GradientImage::Pointer
+MakeGradient()
+{
+  auto gradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
+  gradient->SetInput(Luv());
+  gradient->Update();
+  GradientImage::Pointer out = gradient->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+const GradientImage *
+Gradient()
+{
+  static const auto image = MakeGradient();
+  return image.GetPointer();
+}
+
+OpacityImage::Pointer
+MakeOpacity()
+{
+  auto dot = itk::GradientDotOpacityFilter<GradientImage, OpacityImage>::New();
+  dot->SetInput(Gradient());
+  dot->Update();
+  OpacityImage::Pointer out = dot->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+/** Each measured filter, built on its input: the name is used by --peak-memory too. */
+itk::ProcessObject::Pointer
+MakeFilter(const std::string & name)
+{
+  if (name == "ColorDistanceGradient")
+  {
+    auto f = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
+    f->SetInput(Luv());
+    return f.GetPointer();
+  }
+  if (name == "VectorGradientMagnitude_PC" || name == "VectorGradientMagnitude_NonPC")
+  {
+    auto f = itk::VectorGradientMagnitudeImageFilter<LuvImage, float, OpacityImage>::New();
+    f->SetInput(Luv());
+    f->SetUsePrincipleComponents(name == "VectorGradientMagnitude_PC");
+    return f.GetPointer();
+  }
+  if (name.rfind("GradientDot_", 0) == 0)
+  {
+    using Mode = itk::GradientDotOpacityFilterEnums::Mode;
+    auto f = itk::GradientDotOpacityFilter<GradientImage, OpacityImage>::New();
+    f->SetInput(Gradient());
+    const std::string mode = name.substr(12);
+    f->SetMode(mode == "AngularDifference"           ? Mode::AngularDifference
+               : mode == "WeightedAngularDifference" ? Mode::WeightedAngularDifference
+                                                     : Mode::WeightedAlignment);
+    return f.GetPointer();
+  }
+  if (name == "OpacityTransfer")
+  {
+    static const auto opacity = MakeOpacity();
+    auto f = itk::OpacityTransferImageFilter<OpacityImage>::New();
+    f->SetInput(opacity);
+    f->SetScale(0.02);
+    f->SetExponent(1.5);
+    return f.GetPointer();
+  }
+  return nullptr;
+}
+
+/** Bytes in + out per voxel of each filter. */
+double
+BytesPerVoxel(const std::string & name)
+{
+  if (name == "ColorDistanceGradient")
+  {
+    return 12 + 12;
+  }
+  if (name.rfind("VectorGradientMagnitude", 0) == 0)
+  {
+    return 12 + 4;
+  }
+  if (name.rfind("GradientDot_", 0) == 0)
+  {
+    return 12 + 4;
+  }
+  return 4 + 4;
+}
+
+void
+BM_Filter(benchmark::State & state, const std::string & name)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  auto filter = MakeFilter(name);
+  UseThreads(filter, threads);
+  filter->UpdateOutputInformation(); // the inputs exist: the first update's peak is the filter's
+  const double peak = PeakMemoryOf([&] { filter->Update(); });
+  for (auto _ : state)
+  {
+    filter->Modified();
+    filter->Update();
+  }
+  SetThroughputCounters(state, Voxels, BytesPerVoxel(name), threads);
+  state.counters["peak_MB"] = peak / double(1 << 20);
+}
+
+} // namespace
+
+int
+main(int argc, char ** argv)
+{
+  for (const char * name : { "ColorDistanceGradient",
+                             "VectorGradientMagnitude_NonPC",
+                             "VectorGradientMagnitude_PC",
+                             "GradientDot_AngularDifference",
+                             "GradientDot_WeightedAngularDifference",
+                             "GradientDot_WeightedAlignment",
+                             "OpacityTransfer" })
+  {
+    benchmark::RegisterBenchmark(name, BM_Filter, std::string(name))
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  }
+  RegisterBandwidthBenchmarks();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+  {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
