@@ -350,11 +350,15 @@ private:
   ComputeCamera();
   RegionType
   ComputeRenderRegion() const;
-  /** Trilinear opacity at a continuous index (0 outside the render region) and, WithColor, the
-   * opacity-weighted color into \a rgb. */
-  template <bool WithColor>
-  double
-  Interpolate(const double p[3], double rgb[3]) const;
+  /** Trilinear interpolation of the first \a VChannels channels of the voxel records at a
+   * continuous index \a p (0 outside the render region): opacity, then the opacity-weighted
+   * color, then (with shading) half the central difference of the opacity along each index axis.
+   * Interpolating the grid's central differences gives exactly the central difference of the
+   * interpolated opacity at p +- one voxel (trilinear interpolation is linear and a shift by one
+   * voxel keeps the weights), at the cost of one lookup instead of six. */
+  template <unsigned int VChannels>
+  void
+  Interpolate(const double p[3], float out[VChannels]) const;
   /** Transmittance from continuous index \a p toward the light. */
   double
   ShadowTransmittance(const double p[3]) const;
@@ -409,8 +413,21 @@ private:
   long m_VolumeHi[3]{};
   double m_IndexPlanes[MaximumNumberOfClipPlanes][4]{}; // n . p + c >= 0 in index space
   unsigned int m_NumberOfIndexPlanes{ 0 };
-  std::vector<float> m_Alpha;           // render region, sanitised
-  std::vector<float> m_WeightedColor;   // render region, alpha * rgb
+  /** Voxel records on the render region padded by VoxelPadLow below and VoxelPadHigh above (zero
+   * there): alpha, alpha r, alpha g, alpha b (and, with shading, the opacity's half central
+   * differences gx, gy, gz and a pad), so that trilinear interpolation needs no bounds checks. */
+  static constexpr long VoxelPadLow = 2;
+  static constexpr long VoxelPadHigh = 3;
+  std::vector<float> m_Voxels;
+  unsigned int m_RecordSize{ 4 };
+  long m_Padded[3]{};
+  // What m_Voxels was built from, so that a new camera or lighting reuses it.
+  ModifiedTimeType m_VoxelsColorTime{ 0 };
+  ModifiedTimeType m_VoxelsOpacityTime{ 0 };
+  const void * m_VoxelsColorBuffer{ nullptr };
+  const void * m_VoxelsOpacityBuffer{ nullptr };
+  RegionType m_VoxelsRegion{};
+  unsigned int m_VoxelsRecordSize{ 0 };
   std::vector<uint8_t> m_BlockOccupied; // 8^3 blocks with an apron of one voxel
   long m_BlockCount[3]{};
 

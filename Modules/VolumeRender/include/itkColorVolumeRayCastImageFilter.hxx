@@ -469,110 +469,193 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   this->ComputeCamera();
   const ColorImageType * color = this->GetInput();
   const OpacityImageType * opacity = this->GetOpacityImage();
-  const size_t n = m_RenderRegion.GetNumberOfPixels();
-  m_Alpha.assign(n, 0.0f);
-  m_WeightedColor.assign(3 * n, 0.0f);
-  constexpr bool integerColor = std::is_integral<ColorComponentType>::value;
-  const double colorScale = integerColor ? 1.0 / double(std::numeric_limits<ColorComponentType>::max()) : 1.0;
-
-  ImageRegionConstIteratorWithIndex<ColorImageType> cit(color, m_RenderRegion);
-  ImageRegionConstIteratorWithIndex<OpacityImageType> oit(opacity, m_RenderRegion);
-  for (size_t i = 0; !cit.IsAtEnd(); ++cit, ++oit, ++i)
+  const unsigned int recordSize = m_Shading ? 8u : 4u;
+  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1, sz = m_Hi[2] - m_Lo[2] + 1;
+  m_Padded[0] = sx + VoxelPadLow + VoxelPadHigh;
+  m_Padded[1] = sy + VoxelPadLow + VoxelPadHigh;
+  m_Padded[2] = sz + VoxelPadLow + VoxelPadHigh;
+  m_RecordSize = recordSize;
+  if (m_VoxelsColorTime == color->GetMTime() && m_VoxelsOpacityTime == opacity->GetMTime() &&
+      m_VoxelsColorBuffer == color->GetBufferPointer() && m_VoxelsOpacityBuffer == opacity->GetBufferPointer() &&
+      m_VoxelsRegion == m_RenderRegion && m_VoxelsRecordSize == recordSize && !m_Voxels.empty())
   {
-    double a = static_cast<double>(oit.Get());
-    a = (a > 0.0) ? std::min(a, 1.0) : 0.0; // NaN and negatives: transparent
-    m_Alpha[i] = static_cast<float>(a);
-    const ColorPixelType c = cit.Get();
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      double v = static_cast<double>(c[k]) * colorScale;
-      v = std::isfinite(v) ? v : 0.0;
-      m_WeightedColor[3 * i + k] = static_cast<float>(a * v);
-    }
+    return; // same voxels: only the camera, lighting or sampling changed
+  }
+  m_Voxels.clear(); // invalid until complete
+  m_VoxelsRecordSize = 0;
+
+  const long px = m_Padded[0], py = m_Padded[1], pz = m_Padded[2];
+  const size_t records = size_t(px) * size_t(py) * size_t(pz);
+  std::vector<float> voxels;
+  voxels.assign(records * recordSize, 0.0f);
+  constexpr bool integerColor = std::is_integral<ColorComponentType>::value;
+  const float colorScale = integerColor ? 1.0f / float(std::numeric_limits<ColorComponentType>::max()) : 1.0f;
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  float * out = voxels.data();
+
+  // The records of the render region, slice by slice in parallel, from the inputs' buffers.
+  threader->ParallelizeArray(
+    0,
+    SizeValueType(sz),
+    [&](SizeValueType z) {
+      for (long y = 0; y < sy; ++y)
+      {
+        typename ColorImageType::IndexType index;
+        index[0] = m_Lo[0];
+        index[1] = m_Lo[1] + y;
+        index[2] = m_Lo[2] + long(z);
+        const ColorPixelType * c = color->GetBufferPointer() + color->ComputeOffset(index);
+        const typename OpacityImageType::PixelType * o = opacity->GetBufferPointer() + opacity->ComputeOffset(index);
+        float * r =
+          out + ((size_t(z + VoxelPadLow) * size_t(py) + size_t(y + VoxelPadLow)) * size_t(px) + size_t(VoxelPadLow)) *
+                  recordSize;
+        for (long x = 0; x < sx; ++x, r += recordSize)
+        {
+          float a = static_cast<float>(o[x]);
+          a = (a > 0.0f) ? (a < 1.0f ? a : 1.0f) : 0.0f; // NaN and negatives: transparent
+          r[0] = a;
+          for (unsigned int k = 0; k < 3; ++k)
+          {
+            float v = static_cast<float>(c[x][k]) * colorScale;
+            v = std::isfinite(v) ? v : 0.0f;
+            r[1 + k] = a * v;
+          }
+        }
+      }
+    },
+    nullptr);
+
+  if (m_Shading)
+  {
+    // Half central differences of the zero-padded opacity (nonzero only within one voxel of the
+    // render region: padded indices 1 ... s + 2).
+    const size_t strideY = size_t(px) * recordSize, strideZ = size_t(px) * size_t(py) * recordSize;
+    threader->ParallelizeArray(
+      1,
+      SizeValueType(sz + 3),
+      [&](SizeValueType z) {
+        for (long y = 1; y <= sy + 2; ++y)
+        {
+          float * r = out + (size_t(z) * size_t(py) + size_t(y)) * size_t(px) * recordSize;
+          for (long x = 1; x <= sx + 2; ++x)
+          {
+            float * v = r + size_t(x) * recordSize;
+            v[4] = 0.5f * (v[recordSize] - v[-long(recordSize)]);
+            v[5] = 0.5f * (v[strideY] - v[-long(strideY)]);
+            v[6] = 0.5f * (v[strideZ] - v[-long(strideZ)]);
+          }
+        }
+      },
+      nullptr);
   }
 
   // Empty-space skipping: a block of 8^3 cells is empty when every voxel it touches (its 8^3 voxels
   // and the next one along each axis, the trilinear support) has opacity 0.
-  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1, sz = m_Hi[2] - m_Lo[2] + 1;
   m_BlockCount[0] = (sx + 7) / 8;
   m_BlockCount[1] = (sy + 7) / 8;
   m_BlockCount[2] = (sz + 7) / 8;
   m_BlockOccupied.assign(size_t(m_BlockCount[0] * m_BlockCount[1] * m_BlockCount[2]), 0);
-  for (long z = 0; z < sz; ++z)
-  {
-    for (long y = 0; y < sy; ++y)
-    {
-      for (long x = 0; x < sx; ++x)
+  threader->ParallelizeArray(
+    0,
+    SizeValueType(m_BlockCount[2]),
+    [&](SizeValueType bz) {
+      for (long by = 0; by < m_BlockCount[1]; ++by)
       {
-        if (m_Alpha[size_t((z * sy + y) * sx + x)] > 0.0f)
+        for (long bx = 0; bx < m_BlockCount[0]; ++bx)
         {
-          // The voxel belongs to its own block and, on a block's first row, to the previous one.
-          for (long bz = (z - 1) / 8; bz <= z / 8; ++bz)
+          bool occupied = false;
+          for (long z = 8 * long(bz); z <= std::min(8 * long(bz) + 8, sz - 1) && !occupied; ++z)
           {
-            for (long by = (y - 1) / 8; by <= y / 8; ++by)
+            for (long y = 8 * by; y <= std::min(8 * by + 8, sy - 1) && !occupied; ++y)
             {
-              for (long bx = (x - 1) / 8; bx <= x / 8; ++bx)
+              const float * r =
+                out + ((size_t(z + VoxelPadLow) * size_t(py) + size_t(y + VoxelPadLow)) * size_t(px) + VoxelPadLow) *
+                        recordSize;
+              for (long x = 8 * bx; x <= std::min(8 * bx + 8, sx - 1); ++x)
               {
-                if (bx >= 0 && by >= 0 && bz >= 0 && bx < m_BlockCount[0] && by < m_BlockCount[1] &&
-                    bz < m_BlockCount[2])
-                {
-                  m_BlockOccupied[size_t((bz * m_BlockCount[1] + by) * m_BlockCount[0] + bx)] = 1;
-                }
+                occupied = occupied || r[size_t(x) * recordSize] > 0.0f;
               }
             }
           }
+          m_BlockOccupied[size_t((long(bz) * m_BlockCount[1] + by) * m_BlockCount[0] + bx)] = occupied ? 1 : 0;
         }
       }
-    }
-  }
+    },
+    nullptr);
+
+  m_Voxels.swap(voxels);
+  m_VoxelsColorTime = color->GetMTime();
+  m_VoxelsOpacityTime = opacity->GetMTime();
+  m_VoxelsColorBuffer = color->GetBufferPointer();
+  m_VoxelsOpacityBuffer = opacity->GetBufferPointer();
+  m_VoxelsRegion = m_RenderRegion;
+  m_VoxelsRecordSize = recordSize;
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
-template <bool WithColor>
-double
+template <unsigned int VChannels>
+void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpolate(const double p[3],
-                                                                                     double rgb[3]) const
+                                                                                     float result[VChannels]) const
 {
-  // Trilinear over the 8 corners; corners outside the render region have opacity 0.
-  const long sx = m_Hi[0] - m_Lo[0] + 1, sy = m_Hi[1] - m_Lo[1] + 1;
-  const long ex = sx - 1, ey = sy - 1, ez = m_Hi[2] - m_Lo[2];
+  static_assert(VChannels == 1 || VChannels == 4 || VChannels == 8, "1, 4 or 8 channels");
+  using V4 = float __attribute__((vector_size(16)));
   long i[3];
-  double f[3];
+  float f[3];
   for (int k = 0; k < 3; ++k)
   {
     const double fl = std::floor(p[k]);
-    i[k] = static_cast<long>(fl) - m_Lo[k];
-    f[k] = p[k] - fl;
+    i[k] = static_cast<long>(fl) - m_Lo[k] + VoxelPadLow;
+    f[k] = static_cast<float>(p[k] - fl);
+    if (!(i[k] >= 0 && i[k] <= m_Padded[k] - 2))
+    {
+      // Every corner is at least two voxels outside the render region: all zero.
+      for (unsigned int c = 0; c < VChannels; ++c)
+      {
+        result[c] = 0.0f;
+      }
+      return;
+    }
   }
-  double alpha = 0.0, ac[3] = { 0.0, 0.0, 0.0 };
-  for (int c = 0; c < 8; ++c)
+  const size_t R = m_RecordSize;
+  const size_t sy = size_t(m_Padded[0]) * R, sz = size_t(m_Padded[0]) * size_t(m_Padded[1]) * R;
+  const float * base = m_Voxels.data() + size_t(i[2]) * sz + size_t(i[1]) * sy + size_t(i[0]) * R;
+  const float gx = 1.0f - f[0], gy = 1.0f - f[1], gz = 1.0f - f[2];
+  const float w[8] = { gx * gy * gz,   f[0] * gy * gz,   gx * f[1] * gz,   f[0] * f[1] * gz,
+                       gx * gy * f[2], f[0] * gy * f[2], gx * f[1] * f[2], f[0] * f[1] * f[2] };
+  const size_t offsets[8] = { 0, R, sy, sy + R, sz, sz + R, sz + sy, sz + sy + R };
+  if constexpr (VChannels == 1)
   {
-    const long x = i[0] + (c & 1), y = i[1] + ((c >> 1) & 1), z = i[2] + ((c >> 2) & 1);
-    if (x < 0 || y < 0 || z < 0 || x > ex || y > ey || z > ez)
+    float a = 0.0f;
+    for (int c = 0; c < 8; ++c)
     {
-      continue;
+      a += w[c] * base[offsets[c]];
     }
-    const double w =
-      ((c & 1) ? f[0] : 1.0 - f[0]) * (((c >> 1) & 1) ? f[1] : 1.0 - f[1]) * (((c >> 2) & 1) ? f[2] : 1.0 - f[2]);
-    const size_t v = size_t((z * sy + y) * sx + x);
-    alpha += w * m_Alpha[v];
-    if constexpr (WithColor)
-    {
-      ac[0] += w * m_WeightedColor[3 * v];
-      ac[1] += w * m_WeightedColor[3 * v + 1];
-      ac[2] += w * m_WeightedColor[3 * v + 2];
-    }
+    result[0] = a;
   }
-  if constexpr (WithColor)
+  else
   {
-    if (alpha > 0.0)
+    V4 lo = { 0.0f, 0.0f, 0.0f, 0.0f }, hi = { 0.0f, 0.0f, 0.0f, 0.0f };
+    for (int c = 0; c < 8; ++c)
     {
-      rgb[0] = ac[0] / alpha;
-      rgb[1] = ac[1] / alpha;
-      rgb[2] = ac[2] / alpha;
+      V4 v;
+      std::memcpy(&v, base + offsets[c], sizeof(v));
+      lo += w[c] * v;
+      if constexpr (VChannels == 8)
+      {
+        std::memcpy(&v, base + offsets[c] + 4, sizeof(v));
+        hi += w[c] * v;
+      }
+    }
+    for (unsigned int c = 0; c < 4; ++c)
+    {
+      result[c] = lo[c];
+      if constexpr (VChannels == 8)
+      {
+        result[4 + c] = hi[c];
+      }
     }
   }
-  return alpha;
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
@@ -615,7 +698,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
     {
       continue; // cut away: casts no shadow
     }
-    const double alpha = Interpolate<false>(q, nullptr);
+    float sample[1];
+    Interpolate<1>(q, sample);
+    const double alpha = sample[0];
     if (alpha > 0.0)
     {
       transmittance *= 1.0 - RayCastDetail::CorrectOpacity(alpha, stepOverUnit);
@@ -760,24 +845,27 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       }
     }
 
-    double rgb[3] = { 0.0, 0.0, 0.0 };
-    const double alpha = Interpolate<true>(p, rgb);
+    float sample[8];
+    if (m_Shading)
+    {
+      Interpolate<8>(p, sample);
+    }
+    else
+    {
+      Interpolate<4>(p, sample);
+    }
+    const double alpha = sample[0];
     if (!(alpha > 0.0))
     {
       continue;
     }
-    const double a = CorrectOpacity(alpha, length / m_UnitDistance);
+    double rgb[3] = { sample[1] / alpha, sample[2] / alpha, sample[3] / alpha };
+    const double lengthOverUnit = length / m_UnitDistance;
+    const double a = lengthOverUnit == 1.0 ? std::min(alpha, 1.0) : CorrectOpacity(alpha, lengthOverUnit);
     if (m_Shading)
     {
-      // Normal: minus the opacity gradient, central differences in index space, to physical.
-      double g[3];
-      for (int axis = 0; axis < 3; ++axis)
-      {
-        double pp[3] = { p[0], p[1], p[2] }, pm[3] = { p[0], p[1], p[2] };
-        pp[axis] += 1.0;
-        pm[axis] -= 1.0;
-        g[axis] = 0.5 * (Interpolate<false>(pp, nullptr) - Interpolate<false>(pm, nullptr));
-      }
+      // Normal: minus the opacity gradient (central differences in index space), to physical.
+      const double g[3] = { sample[4], sample[5], sample[6] };
       double n[3];
       for (int r = 0; r < 3; ++r)
       {

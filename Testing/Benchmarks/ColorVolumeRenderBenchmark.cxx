@@ -1,0 +1,412 @@
+/*=========================================================================
+ *
+ *  The ray caster, speed against error: ms/frame of itk::ColorVolumeRayCastImageFilter against
+ *  sample distance, early-ray-termination threshold, empty-space skipping, shading and shadows,
+ *  each with its image error (RMSE and max, per RGBA channel, in [0, 1]) against a reference
+ *  rendered at 1/16 voxel with the same lighting and no early termination. Two scenes: the
+ *  phantom at 512 x 512 x 64 rendered along z into 512 x 512, and the Visible Human head stack
+ *  (vhp-head, when ../shared/data is there) from the side. Where VTK (libvtk9-dev) was found at
+ *  configure time and an X display exists (xvfb-run), the same 512 x 512 x 64 RGBA scene is
+ *  rendered by vtkFixedPointVolumeRayCastMapper (IndependentComponentsOff) in the same run.
+ *
+ *=========================================================================*/
+#include "ColorVolumeBenchmarkCommon.h"
+#include "ColorVolumeRendering.h"
+
+#include "itkImageFileWriter.h"
+#include "itkRGBAPixel.h"
+
+#ifdef COLORVOL_HAVE_VTK
+#  include <vtkCamera.h>
+#  include <vtkFixedPointVolumeRayCastMapper.h>
+#  include <vtkImageData.h>
+#  include <vtkNew.h>
+#  include <vtkPiecewiseFunction.h>
+#  include <vtkRenderWindow.h>
+#  include <vtkRenderer.h>
+#  include <vtkUnsignedCharArray.h>
+#  include <vtkPointData.h>
+#  include <vtkVolume.h>
+#  include <vtkVolumeProperty.h>
+#endif
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <sys/stat.h>
+
+namespace
+{
+using namespace ColorVolumeBenchmark;
+namespace R = ColorVolumeRendering;
+using FloatRender = itk::Image<itk::RGBAPixel<float>, 2>;
+using FloatCaster = itk::ColorVolumeRayCastImageFilter<R::RGBImage, R::FloatImage, FloatRender>;
+
+struct Scene
+{
+  R::RGBImage::Pointer rgb;
+  R::FloatImage::Pointer opacity;
+  bool top{ true };
+  unsigned int size{ 512 };
+};
+
+/** The 512 x 512 x 64 phantom with its L*u*v* gradient opacity (eq. 15, background transparent). */
+const Scene &
+PhantomScene()
+{
+  static const Scene scene = [] {
+    Scene s;
+    auto phantom = itk::PhotographicPhantomImageSource<R::RGBImage>::New();
+    phantom->SetSize(R::RGBImage::SizeType{ { 512, 512, 64 } });
+    phantom->Update();
+    s.rgb = phantom->GetOutput();
+    s.rgb->DisconnectPipeline();
+    R::OpacityOptions options;
+    options.background = R::PhantomBackground();
+    s.opacity = R::TransferFunctionOpacity(s.rgb, "luv-grad", options);
+    s.top = true;
+    return s;
+  }();
+  return scene;
+}
+
+std::string
+HeadFolder()
+{
+  const std::string folder = std::string(COLORVOL_SHARED_DATA_DIR) + "/vhp-head";
+  struct stat st
+  {};
+  return stat((folder + "/1020.jpg").c_str(), &st) == 0 ? folder : std::string();
+}
+
+/** vhp-head (1020 ... 1160, every 5th slice) cropped to the head, as the main command renders it. */
+const Scene &
+HeadScene()
+{
+  static const Scene scene = [] {
+    Scene s;
+    auto stack = R::ReadHeadStack(HeadFolder());
+    s.rgb = R::Extract(stack, R::ForegroundRegion(stack, R::White()));
+    s.opacity = R::Opacity(s.rgb, R::OpacityKind::LuvGradientMagnitude, 1.0 / 40.0, 1.0, R::White());
+    s.top = false;
+    return s;
+  }();
+  return scene;
+}
+
+struct Settings
+{
+  double samplesPerVoxel{ 1.0 }; // sample distance = smallest spacing / samplesPerVoxel
+  double ert{ 0.99 };
+  bool skipping{ true };
+  bool shading{ true };
+  bool shadows{ false };
+};
+
+FloatCaster::Pointer
+MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
+{
+  auto caster = FloatCaster::New();
+  caster->SetColorImage(scene.rgb);
+  caster->SetOpacityImage(scene.opacity);
+  caster->SetView(scene.top ? FloatCaster::ViewEnum::Superior : FloatCaster::ViewEnum::Left);
+  caster->SetOutputSize({ { scene.size, scene.size } });
+  itk::FixedArray<double, 4> background;
+  background.Fill(0.0);
+  caster->SetBackground(background);
+  const auto & spacing = scene.rgb->GetSpacing();
+  const double smallest = std::min({ spacing[0], spacing[1], spacing[2] });
+  caster->SetSampleDistance(smallest / s.samplesPerVoxel);
+  caster->SetEarlyRayTerminationThreshold(s.ert);
+  caster->SetEmptySpaceSkipping(s.skipping);
+  caster->SetShading(s.shading);
+  caster->SetShadows(s.shadows);
+  UseThreads(caster, threads);
+  return caster;
+}
+
+/** Writes \a image as an 8-bit RGBA PNG into $COLORVOL_BENCHMARK_IMAGES (when set), so that what
+ * a benchmark renders can be looked at. */
+void
+MaybeWrite(const FloatRender * image, const std::string & name)
+{
+  const char * folder = std::getenv("COLORVOL_BENCHMARK_IMAGES");
+  if (!folder)
+  {
+    return;
+  }
+  auto out = R::RenderImage::New();
+  out->SetRegions(image->GetLargestPossibleRegion());
+  out->Allocate();
+  const size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (unsigned int c = 0; c < 4; ++c)
+    {
+      const float v = std::min(1.0f, std::max(0.0f, image->GetBufferPointer()[i][c]));
+      out->GetBufferPointer()[i][c] = static_cast<unsigned char>(std::lround(v * 255.0f));
+    }
+  }
+  std::string file = name;
+  for (char & ch : file)
+  {
+    ch = (ch == '/' || ch == ':') ? '_' : ch;
+  }
+  auto writer = itk::ImageFileWriter<R::RenderImage>::New();
+  writer->SetInput(out);
+  writer->SetFileName(std::string(folder) + "/" + file + ".png");
+  writer->Update();
+}
+
+/** The reference of a scene and lighting: 16 samples per voxel, no early termination. */
+const FloatRender *
+Reference(const std::string & sceneName, const Scene & scene, bool shading, bool shadows)
+{
+  static std::map<std::string, FloatRender::Pointer> cache;
+  const std::string key = sceneName + (shading ? "+shading" : "") + (shadows ? "+shadows" : "");
+  auto & image = cache[key];
+  if (!image)
+  {
+    Settings fine;
+    fine.samplesPerVoxel = 16.0;
+    fine.ert = 1.0;
+    fine.shading = shading;
+    fine.shadows = shadows;
+    auto caster = MakeCaster(scene, fine, 2);
+    caster->Update();
+    image = caster->GetOutput();
+    image->DisconnectPipeline();
+    MaybeWrite(image, "reference_" + key);
+  }
+  return image.GetPointer();
+}
+
+void
+SetErrorCounters(benchmark::State & state, const FloatRender * image, const FloatRender * reference)
+{
+  const size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+  const auto * a = image->GetBufferPointer();
+  const auto * b = reference->GetBufferPointer();
+  double sum[4] = {}, worst[4] = {};
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (unsigned int c = 0; c < 4; ++c)
+    {
+      const double d = double(a[i][c]) - double(b[i][c]);
+      sum[c] += d * d;
+      worst[c] = std::max(worst[c], std::abs(d));
+    }
+  }
+  const char * names = "rgba";
+  double rmseMax = 0, maxMax = 0;
+  for (unsigned int c = 0; c < 4; ++c)
+  {
+    const double rmse = std::sqrt(sum[c] / double(n));
+    state.counters[std::string("rmse_") + names[c]] = rmse;
+    state.counters[std::string("max_") + names[c]] = worst[c];
+    rmseMax = std::max(rmseMax, rmse);
+    maxMax = std::max(maxMax, worst[c]);
+  }
+  state.counters["rmse"] = rmseMax; // the worst channel
+  state.counters["max_error"] = maxMax;
+  state.counters["rmse_x255"] = rmseMax * 255.0;
+}
+
+std::string
+Label(const Settings & s)
+{
+  std::ostringstream l;
+  l << "spv:" << s.samplesPerVoxel << "/ert:" << s.ert << "/skip:" << s.skipping << "/shade:" << s.shading
+    << "/shadows:" << s.shadows;
+  return l.str();
+}
+void
+BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  if (sceneName == "vhp-head" && HeadFolder().empty())
+  {
+    state.SkipWithError("vhp-head not found under COLORVOL_SHARED_DATA_DIR");
+    return;
+  }
+  const Scene & scene = sceneName == "vhp-head" ? HeadScene() : PhantomScene();
+  const FloatRender * reference = Reference(sceneName, scene, settings.shading, settings.shadows);
+  auto caster = MakeCaster(scene, settings, threads);
+  // The first update also builds the caster's voxel records (kept while the inputs do not change,
+  // so that a new camera, lighting or sampling only re-renders): reported apart.
+  const auto t0 = std::chrono::steady_clock::now();
+  caster->Update();
+  const double firstUpdate = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  for (auto _ : state)
+  {
+    caster->Modified();
+    caster->Update();
+  }
+  state.counters["first_update_ms"] = firstUpdate;
+  state.counters["threads"] = threads;
+  state.counters["samples_per_voxel"] = settings.samplesPerVoxel;
+  state.counters["ert"] = settings.ert;
+  state.counters["skipping"] = settings.skipping;
+  state.counters["shading"] = settings.shading;
+  state.counters["shadows"] = settings.shadows;
+  SetErrorCounters(state, caster->GetOutput(), reference);
+  MaybeWrite(caster->GetOutput(), sceneName + "_" + Label(settings) + "_threads" + std::to_string(threads));
+}
+
+#ifdef COLORVOL_HAVE_VTK
+/** The phantom scene as VTK sees it: RGBA unsigned char, alpha = opacity, spacing 1. */
+vtkSmartPointer<vtkImageData>
+PhantomAsVTK()
+{
+  const Scene & scene = PhantomScene();
+  const auto size = scene.rgb->GetLargestPossibleRegion().GetSize();
+  auto data = vtkSmartPointer<vtkImageData>::New();
+  data->SetDimensions(int(size[0]), int(size[1]), int(size[2]));
+  data->SetSpacing(1, 1, 1);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  auto * out = static_cast<unsigned char *>(data->GetScalarPointer());
+  const auto * rgb = scene.rgb->GetBufferPointer();
+  const float * alpha = scene.opacity->GetBufferPointer();
+  const size_t n = size_t(size[0]) * size[1] * size[2];
+  for (size_t i = 0; i < n; ++i)
+  {
+    out[4 * i] = rgb[i][0];
+    out[4 * i + 1] = rgb[i][1];
+    out[4 * i + 2] = rgb[i][2];
+    out[4 * i + 3] = static_cast<unsigned char>(std::lround(std::min(1.0f, std::max(0.0f, alpha[i])) * 255.0f));
+  }
+  return data;
+}
+
+void
+BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  if (!std::getenv("DISPLAY"))
+  {
+    state.SkipWithError("no X display: run under xvfb-run (scripts/run-benchmarks.sh does)");
+    return;
+  }
+  auto data = PhantomAsVTK();
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0, 0.0);
+  opacity->AddPoint(255, 1.0);
+  vtkNew<vtkVolumeProperty> property;
+  property->IndependentComponentsOff();
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(1.0);
+  property->SetInterpolationTypeToLinear();
+  if (shading)
+  {
+    property->ShadeOn();
+  }
+  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
+  mapper->SetInputData(data);
+  mapper->AutoAdjustSampleDistancesOff();
+  mapper->LockSampleDistanceToInputSpacingOff();
+  mapper->SetSampleDistance(1.0);
+  mapper->SetImageSampleDistance(1.0);
+  mapper->SetNumberOfThreads(int(threads));
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  renderer->SetBackground(0, 0, 0);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(512, 512);
+  window->AddRenderer(renderer);
+  renderer->GetActiveCamera()->ParallelProjectionOn();
+  renderer->ResetCamera();
+  window->Render();
+  for (auto _ : state)
+  {
+    volume->Modified();
+    window->Render();
+  }
+  state.counters["threads"] = threads;
+  state.counters["samples_per_voxel"] = 1.0;
+  state.counters["shading"] = shading;
+}
+#endif
+
+void
+Register(const std::string & scene, const std::string & label, const Settings & s, bool bothThreads = true)
+{
+  std::ostringstream name;
+  name << "RayCast/" << scene << "/" << label;
+  auto * b = benchmark::RegisterBenchmark(name.str().c_str(), BM_RayCast, scene, s)
+               ->ArgName("threads")
+               ->UseRealTime()
+               ->Unit(benchmark::kMillisecond);
+  b->Arg(1);
+  if (bothThreads)
+  {
+    b->Arg(2);
+  }
+}
+
+} // namespace
+
+int
+main(int argc, char ** argv)
+{
+  for (const std::string scene : { "phantom512x512x64", "vhp-head" })
+  {
+    const Settings base;
+    // The headline curve: sample distance (0.25 ... 4 samples per voxel), shading on and off.
+    for (const bool shading : { true, false })
+    {
+      for (const double spv : { 0.25, 0.5, 1.0, 2.0, 4.0 })
+      {
+        Settings s = base;
+        s.samplesPerVoxel = spv;
+        s.shading = shading;
+        Register(scene, Label(s), s, spv == 1.0);
+      }
+    }
+    for (const double ert : { 0.9, 0.95, 0.999, 1.0 })
+    {
+      Settings s = base;
+      s.ert = ert;
+      Register(scene, Label(s), s, false);
+    }
+    {
+      Settings s = base;
+      s.skipping = false;
+      Register(scene, Label(s), s, false);
+    }
+    {
+      Settings s = base;
+      s.shadows = true;
+      Register(scene, Label(s), s, false);
+    }
+  }
+#ifdef COLORVOL_HAVE_VTK
+  for (const bool shading : { false, true })
+  {
+    benchmark::RegisterBenchmark(
+      (std::string("VTKFixedPointRayCast/phantom512x512x64/spv:1/shade:") + (shading ? "1" : "0")).c_str(),
+      BM_VTKFixedPointRayCast,
+      shading)
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  }
+#else
+  std::cerr << "ColorVolumeRenderBenchmark: VTK (libvtk9-dev) was not found at configure time; the "
+               "vtkFixedPointVolumeRayCastMapper peer is skipped.\n";
+#endif
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+  {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
