@@ -453,6 +453,65 @@ TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
   ColorVolumeTest::ExpectProgressReported(caster.GetPointer());
 }
 
+TEST(ColorVolumeRayCastImageFilter, VoxelRecordsAreReusedOnlyWhileTheInputsAreUnchanged)
+{
+  // The caster keeps its voxel records between updates. A new camera must give what a fresh
+  // caster gives; changed input voxels, a new crop region or shading switched on must rebuild.
+  const auto blob = [](float shift) {
+    return [shift](const itk::Index<3> & i, ColorF & col, float & a) {
+      const double r = std::sqrt(std::pow(i[0] - 10.0 - shift, 2) + std::pow(i[1] - 12.0, 2) + std::pow(i[2] - 9.0, 2));
+      a = float(std::max(0.0, std::min(1.0, (7.0 - r) / 3.0)));
+      col = Color(0.3f + 0.02f * i[0], 0.6f, 0.8f - 0.02f * i[2]);
+    };
+  };
+  const Phantom p = MakePhantom({ { 24, 24, 20 } }, V(1, 1, 1), blob(0.0f));
+  const auto fresh = [&p](const std::function<void(Caster *)> & configure) {
+    auto caster = MakeCaster(p, 40);
+    configure(caster.GetPointer());
+    caster->Update();
+    OutImage::Pointer out = caster->GetOutput();
+    out->DisconnectPipeline();
+    return out;
+  };
+  auto caster = MakeCaster(p, 40);
+  caster->Update();
+  // New camera: same as a fresh caster with that camera.
+  caster->SetViewDirection(V(1, 0.2, -0.3));
+  caster->Update();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(
+    caster->GetOutput(), fresh([](Caster * c) { c->SetViewDirection(V(1, 0.2, -0.3)); }).GetPointer()));
+  // Shading off and on again, a crop region: rebuilt records, same as fresh.
+  caster->ShadingOff();
+  caster->Update();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(caster->GetOutput(), fresh([](Caster * c) {
+                                                                   c->SetViewDirection(V(1, 0.2, -0.3));
+                                                                   c->ShadingOff();
+                                                                 }).GetPointer()));
+  caster->ShadingOn();
+  ColorImage::RegionType crop({ { 2, 3, 1 } }, { { 15, 18, 17 } });
+  caster->SetCropRegion(crop);
+  caster->Update();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(caster->GetOutput(), fresh([&crop](Caster * c) {
+                                                                   c->SetViewDirection(V(1, 0.2, -0.3));
+                                                                   c->SetCropRegion(crop);
+                                                                 }).GetPointer()));
+  // Changed voxels (same buffers, Modified()): the rendering follows them.
+  const OutImage::Pointer before = fresh([&crop](Caster * c) {
+    c->SetViewDirection(V(1, 0.2, -0.3));
+    c->SetCropRegion(crop);
+  });
+  const Phantom moved = MakePhantom({ { 24, 24, 20 } }, V(1, 1, 1), blob(3.0f));
+  std::copy_n(
+    moved.alpha->GetBufferPointer(), moved.alpha->GetBufferedRegion().GetNumberOfPixels(), p.alpha->GetBufferPointer());
+  p.alpha->Modified();
+  caster->Update();
+  EXPECT_FALSE(ColorVolumeTest::BitIdentical(caster->GetOutput(), before.GetPointer())); // negative control
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(caster->GetOutput(), fresh([&crop](Caster * c) {
+                                                                   c->SetViewDirection(V(1, 0.2, -0.3));
+                                                                   c->SetCropRegion(crop);
+                                                                 }).GetPointer()));
+}
+
 TEST(ColorVolumeRayCastImageFilter, ConvergesAsTheStepShrinks)
 {
   // A smooth blob with a color ramp; the error against a 1/16-voxel reference falls with the step.
