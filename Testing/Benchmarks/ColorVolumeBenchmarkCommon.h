@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -234,6 +235,11 @@ template <typename F>
 double
 PeakMemoryOf(F && f)
 {
+  // Freed memory that malloc kept would hide the operation's allocations: hand it back first,
+  // and keep large blocks mmap-ed (no growing threshold) so that frees return them.
+  static const bool fixedThreshold = mallopt(M_MMAP_THRESHOLD, 1 << 20) != 0;
+  (void)fixedThreshold;
+  malloc_trim(0);
   const double before = CurrentRSSBytes();
   ResetPeakRSS();
   f();

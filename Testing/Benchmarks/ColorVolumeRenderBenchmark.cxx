@@ -378,7 +378,9 @@ main(int argc, char ** argv)
       s.skipping = false;
       Register(scene, Label(s), s, false);
     }
+    if (scene == "vhp-head")
     {
+      // Shadow rays at 1/16 voxel over the 512 x 512 x 64 phantom would take minutes: the head only.
       Settings s = base;
       s.shadows = true;
       Register(scene, Label(s), s, false);

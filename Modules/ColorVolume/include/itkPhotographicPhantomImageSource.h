@@ -100,6 +100,9 @@ public:
   /** The label and the untextured color of a physical point (the phantom's definition). */
   uint8_t
   LabelAt(const PointType & p) const;
+  /** LabelAt with the slow change along z (the body's swell at p[2]) already computed. */
+  uint8_t
+  LabelAt(const PointType & p, double swell) const;
 
 protected:
   PhotographicPhantomImageSource()

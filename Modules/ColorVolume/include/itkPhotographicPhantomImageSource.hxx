@@ -8,6 +8,7 @@
 #define itkPhotographicPhantomImageSource_hxx
 
 #include "itkPhotographicPhantomImageSource.h"
+#include "itkImageScanlineIterator.h"
 
 #include <algorithm>
 #include <limits>
@@ -107,6 +108,15 @@ template <typename TOutputImage, typename TLabelImage>
 uint8_t
 PhotographicPhantomImageSource<TOutputImage, TLabelImage>::LabelAt(const PointType & p) const
 {
+  const double extent = double(m_Size[2]) * m_Spacing[2];
+  const double n2 = (p[2] - m_Origin[2] + 0.5 * m_Spacing[2]) / extent - 0.5;
+  return this->LabelAt(p, 1.0 + 0.06 * std::cos(itk::Math::pi * n2)); // slow change along z
+}
+
+template <typename TOutputImage, typename TLabelImage>
+uint8_t
+PhotographicPhantomImageSource<TOutputImage, TLabelImage>::LabelAt(const PointType & p, double swell) const
+{
   using namespace PhantomDetail;
   double n[3];
   for (unsigned int k = 0; k < 3; ++k)
@@ -115,7 +125,6 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::LabelAt(const PointTy
     n[k] = (p[k] - m_Origin[k] + 0.5 * m_Spacing[k]) / extent - 0.5;
   }
   const double u = n[0], v = n[1];
-  const double swell = 1.0 + 0.06 * std::cos(itk::Math::pi * n[2]); // slow change along z
   const double a = u / (BodyA * swell), b = v / (BodyB * swell);
   const double r = std::sqrt(a * a + b * b);
   if (r > 1.0)
@@ -176,36 +185,49 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::DynamicThreadedGenera
     normals[m][1] = std::cos(t);
   }
 
-  ImageRegionIteratorWithIndex<OutputImageType> it(output, region);
-  ImageRegionIterator<LabelImageType> lt(labels, region);
-  for (; !it.IsAtEnd(); ++it, ++lt)
+  // Scanline by scanline with raw pointers; what depends on z only (the swell) once per line.
+  const double extentZ = double(m_Size[2]) * m_Spacing[2];
+  const uint32_t seedHash = Hash(m_Seed);
+  ImageScanlineIterator<OutputImageType> it(output, region);
+  const SizeValueType lineLength = region.GetSize(0);
+  while (!it.IsAtEnd())
   {
-    const auto & index = it.GetIndex();
+    const typename OutputImageType::IndexType start = it.GetIndex();
+    typename OutputImageType::PixelType * out = output->GetBufferPointer() + output->ComputeOffset(start);
+    typename LabelImageType::PixelType * lab = labels->GetBufferPointer() + labels->ComputeOffset(start);
     PointType p;
-    for (unsigned int k = 0; k < 3; ++k)
+    for (unsigned int k = 1; k < 3; ++k)
     {
-      p[k] = m_Origin[k] + double(index[k]) * m_Spacing[k];
+      p[k] = m_Origin[k] + double(start[k]) * m_Spacing[k];
     }
-    const uint8_t label = this->LabelAt(p);
-    double factor = 1.0;
-    if (label >= MuscleA && label <= MuscleC)
+    const double swell =
+      1.0 + 0.06 * std::cos(itk::Math::pi * ((p[2] - m_Origin[2] + 0.5 * m_Spacing[2]) / extentZ - 0.5));
+    const uint32_t hashYZ = uint32_t(start[1]) * 19349663u ^ uint32_t(start[2]) * 83492791u ^ seedHash;
+    for (SizeValueType i = 0; i < lineLength; ++i)
     {
-      const double * nrm = normals[label - MuscleA];
-      factor = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p[0] * nrm[0] + p[1] * nrm[1]) / period);
+      const IndexValueType x = start[0] + IndexValueType(i);
+      p[0] = m_Origin[0] + double(x) * m_Spacing[0];
+      const uint8_t label = this->LabelAt(p, swell);
+      double factor = 1.0;
+      if (label >= MuscleA && label <= MuscleC)
+      {
+        const double * nrm = normals[label - MuscleA];
+        factor = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p[0] * nrm[0] + p[1] * nrm[1]) / period);
+      }
+      const uint32_t h = Hash(uint32_t(x) * 73856093u ^ hashYZ);
+      typename OutputImageType::PixelType value;
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        const uint32_t hc = Hash(h + c * 0x9e3779b9u);
+        const double noise = m_NoiseAmplitude * (double(hc) / double(std::numeric_limits<uint32_t>::max()) * 2.0 - 1.0);
+        double v = double(Colors[label][c]) * factor + noise;
+        v = std::min(255.0, std::max(0.0, v));
+        value[c] = static_cast<ComponentType>(integer ? std::floor(v + 0.5) : v * scale); // v >= 0: lround
+      }
+      out[i] = value;
+      lab[i] = static_cast<typename LabelImageType::PixelType>(label);
     }
-    const uint32_t h = Hash(uint32_t(index[0]) * 73856093u ^ uint32_t(index[1]) * 19349663u ^
-                            uint32_t(index[2]) * 83492791u ^ Hash(m_Seed));
-    typename OutputImageType::PixelType value;
-    for (unsigned int c = 0; c < 3; ++c)
-    {
-      const uint32_t hc = Hash(h + c * 0x9e3779b9u);
-      const double noise = m_NoiseAmplitude * (double(hc) / double(std::numeric_limits<uint32_t>::max()) * 2.0 - 1.0);
-      double v = double(Colors[label][c]) * factor + noise;
-      v = std::min(255.0, std::max(0.0, v));
-      value[c] = static_cast<ComponentType>(integer ? std::lround(v) : v * scale);
-    }
-    it.Set(value);
-    lt.Set(static_cast<typename LabelImageType::PixelType>(label));
+    it.NextLine();
   }
   progress.Completed(region.GetNumberOfPixels());
 }
