@@ -1,18 +1,48 @@
 #!/usr/bin/env bash
-# Builds and runs the Google Benchmark programs (not tests), writing JSON and a console table
-# into OUTDIR (default <repo>/out/benchmarks). Medians of 5 repetitions.
+# Builds and runs the Google Benchmark programs (not tests) and writes into OUTDIR (default
+# <repo>/out/benchmarks): one JSON per program, benchmarks.csv (every figure), report.md (the
+# tables, the floors of issue 5 with PASS/FAIL) and gnuplot plots (SVG). Every figure is the
+# median of repeated runs; ratios are taken between figures of the same run.
 #
 #   bash scripts/run-benchmarks.sh [OUTDIR]
+#
+# COLORVOL_BENCHMARK_SCALE=0 skips the streamed Visible-Male-size run (about 3-5 minutes and
+# 5 GB of scratch disk in $TMPDIR or COLORVOL_BENCHMARK_SCRATCH).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/benchmarks}"
 build="${COLORVOL_BUILD_DIR:-$root/build}"
-bash "$root/scripts/install-deps.sh" libbenchmark-dev
-mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCOLORVOL_BUILD_BENCHMARKS=ON > "$build/configure.log" 2>&1 \
-  || { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" -j "${COLORVOL_JOBS:-2}" --target ColorVolumeLuvBenchmark
-mkdir -p "$out"
-"$build/Testing/Benchmarks/ColorVolumeLuvBenchmark" --benchmark_repetitions=5 \
-  --benchmark_report_aggregates_only=true --benchmark_out="$out/luv.json" --benchmark_out_format=json \
-  | tee "$out/luv.txt"
+# Peers (OpenCV, VTK + Xvfb for its OpenGL context), plots and the report script.
+bash "$root/scripts/install-deps.sh" libbenchmark-dev libopencv-dev libvtk9-dev xvfb xauth gnuplot-nox python3
+mkdir -p "$build" "$out"
+cmake -S "$root" -B "$build" -DCOLORVOL_BUILD_BENCHMARKS=ON > "$build/configure-benchmarks.log" 2>&1 \
+  || { cat "$build/configure-benchmarks.log"; exit 1; }
+grep "Benchmarks:" "$build/configure-benchmarks.log" || true
+programs=(ColorVolumeLuvBenchmark ColorVolumeOpacityBenchmark ColorVolumeRenderBenchmark ColorVolumePipelineBenchmark)
+cmake --build "$build" -j "${COLORVOL_JOBS:-2}" --target "${programs[@]}"
+# Transparent huge pages for large buffers: on this kind of VM a first touch of fresh memory costs
+# about 3.5 s/GB with 4 KB pages and 0.08 s/GB with 2 MB pages (README, performance).
+export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}"
+bin="$build/Testing/Benchmarks"
+run() { # name program [args...]
+  local name="$1"; shift
+  echo "== $name" >&2
+  "$@" --benchmark_out="$out/$name.json" --benchmark_out_format=json | tee "$out/$name.txt"
+}
+reps=(--benchmark_repetitions="${COLORVOL_BENCHMARK_REPETITIONS:-5}" --benchmark_report_aggregates_only=true)
+run luv "$bin/ColorVolumeLuvBenchmark" "${reps[@]}"
+run opacity "$bin/ColorVolumeOpacityBenchmark" "${reps[@]}"
+if command -v xvfb-run > /dev/null; then
+  run render xvfb-run -a -s "-screen 0 1024x768x24" "$bin/ColorVolumeRenderBenchmark" "${reps[@]}"
+else
+  echo "xvfb-run not found: the VTK peer is skipped" >&2
+  run render "$bin/ColorVolumeRenderBenchmark" "${reps[@]}"
+fi
+run growth "$bin/ColorVolumePipelineBenchmark" --benchmark_filter=Growth --benchmark_report_aggregates_only=true
+if [ "${COLORVOL_BENCHMARK_SCALE:-1}" != 0 ]; then
+  run scale "$bin/ColorVolumePipelineBenchmark" --benchmark_filter=Scale
+else
+  rm -f "$out/scale.json"
+fi
+python3 "$root/scripts/benchmark-report.py" "$out"
+echo "benchmarks: wrote $out/report.md, $out/benchmarks.csv and $out/*.svg" >&2

@@ -102,6 +102,7 @@ struct Settings
   bool skipping{ true };
   bool shading{ true };
   bool shadows{ false };
+  unsigned int size{ 0 }; // output size; 0: the scene's
 };
 
 FloatCaster::Pointer
@@ -111,7 +112,8 @@ MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
   caster->SetColorImage(scene.rgb);
   caster->SetOpacityImage(scene.opacity);
   caster->SetView(scene.top ? FloatCaster::ViewEnum::Superior : FloatCaster::ViewEnum::Left);
-  caster->SetOutputSize({ { scene.size, scene.size } });
+  const unsigned int size = s.size ? s.size : scene.size;
+  caster->SetOutputSize({ { size, size } });
   itk::FixedArray<double, 4> background;
   background.Fill(0.0);
   caster->SetBackground(background);
@@ -159,17 +161,21 @@ MaybeWrite(const FloatRender * image, const std::string & name)
   writer->Update();
 }
 
-/** The reference of a scene and lighting: 16 samples per voxel, no early termination. */
+/** The reference of a scene, lighting and size: 16 samples per voxel, no early termination. */
 const FloatRender *
-Reference(const std::string & sceneName, const Scene & scene, bool shading, bool shadows)
+Reference(const std::string & sceneName, const Scene & scene, bool shading, bool shadows, unsigned int size)
 {
   static std::map<std::string, FloatRender::Pointer> cache;
-  const std::string key = sceneName + (shading ? "+shading" : "") + (shadows ? "+shadows" : "");
+  const std::string key =
+    sceneName + (shading ? "+shading" : "") + (shadows ? "+shadows" : "") + (size ? "+" + std::to_string(size) : "");
   auto & image = cache[key];
   if (!image)
   {
     Settings fine;
+    // Shadow rays march at the sample distance too, so their cost grows with its square: the
+    // shadow benchmarks render 128 x 128.
     fine.samplesPerVoxel = 16.0;
+    fine.size = size;
     fine.ert = 1.0;
     fine.shading = shading;
     fine.shadows = shadows;
@@ -231,7 +237,7 @@ BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
     return;
   }
   const Scene & scene = sceneName == "vhp-head" ? HeadScene() : PhantomScene();
-  const FloatRender * reference = Reference(sceneName, scene, settings.shading, settings.shadows);
+  const FloatRender * reference = Reference(sceneName, scene, settings.shading, settings.shadows, settings.size);
   auto caster = MakeCaster(scene, settings, threads);
   // The first update also builds the caster's voxel records (kept while the inputs do not change,
   // so that a new camera, lighting or sampling only re-renders): reported apart.
@@ -383,7 +389,13 @@ main(int argc, char ** argv)
       // Shadow rays at 1/16 voxel over the 512 x 512 x 64 phantom would take minutes: the head only.
       Settings s = base;
       s.shadows = true;
-      Register(scene, Label(s), s, false);
+      s.size = 128;
+      Register(scene, Label(s) + "/size:128", s, false);
+      s.shadows = false;
+      Register(scene, Label(s) + "/size:128", s, false); // the same size without shadows
+      s.samplesPerVoxel = 0.5;
+      s.shadows = true;
+      Register(scene, Label(s) + "/size:128", s, false);
     }
   }
 #ifdef COLORVOL_HAVE_VTK
