@@ -191,8 +191,8 @@ def main():
                     floors.append(("ray caster / VTK, shading %s, %d thread" % ("on" if shade else "off", t), "<= 0.5",
                                    ratio, ratio <= 0.5))
                 if ours and t == 1:
-                    floors.append(("ray caster RMSE at 1 sample/voxel, shading %s" % ("on" if shade else "off"),
-                                   "<= 1/255", ours.get("rmse_x255"), ours.get("rmse_x255", 99) <= 1.0))
+                    floors.append(("ray caster RMSE x 255 at 1 sample/voxel, shading %s" % ("on" if shade else "off"),
+                                   "<= 1", ours.get("rmse_x255"), ours.get("rmse_x255", 99) <= 1.0))
         if not find(rc, "VTK") and not [r for r in rc if "VTK" in r["name"]]:
             md.append("- VTK was not found at configure time: no peer in this run.\n")
 
