@@ -12,6 +12,7 @@
 
 #include "itkCommand.h"
 #include "itkImageFileReader.h"
+#include "itkImageIOFactory.h"
 #include "itkImageSeriesReader.h"
 #include "itkOpenImageIOImageIO.h"
 #include "itkPhotographicPhantomImageSource.h"
@@ -460,6 +461,167 @@ SliceFiles(const std::string & in, const InputOptions & o)
   return files;
 }
 
+/** The size of a file in bytes, or -1. */
+long long
+FileSize(const std::string & path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 ? static_cast<long long>(st.st_size) : -1;
+}
+
+/** A MetaImage (.mha/.mhd) whose pixel data (raw, or compressed with CompressedDataSize) is shorter
+ * than its header says: ITK 5.2's
+ * MetaIO only prints a warning and returns a partly filled image, so the tool checks first. */
+void
+CheckMetaImageComplete(const std::string & path, const itk::ImageIOBase * io)
+{
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  if (ext != ".mha" && ext != ".mhd")
+  {
+    return;
+  }
+  std::ifstream header(path, std::ios::binary);
+  std::string line, dataFile;
+  bool compressed = false;
+  long long compressedSize = -1, headerBytes = 0;
+  while (std::getline(header, line))
+  {
+    headerBytes += static_cast<long long>(line.size()) + 1;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
+    {
+      continue;
+    }
+    std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+    key.erase(key.find_last_not_of(" \t\r") + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (key == "CompressedDataSize")
+    {
+      compressedSize = std::atoll(value.c_str());
+    }
+    if (key == "CompressedData")
+    {
+      compressed = value == "True" || value == "true" || value == "1";
+    }
+    if (key == "ElementDataFile")
+    {
+      dataFile = value;
+      break; // the last header line
+    }
+  }
+  if (dataFile.empty() || (compressed && compressedSize < 0))
+  {
+    return; // nothing to check against
+  }
+  long long available = -1;
+  if (dataFile == "LOCAL")
+  {
+    available = FileSize(path) - headerBytes;
+  }
+  else if (dataFile.find_first_of("%") == std::string::npos && dataFile != "LIST")
+  {
+    const std::string folder = path.find('/') == std::string::npos ? "." : path.substr(0, path.find_last_of('/'));
+    available = FileSize(dataFile[0] == '/' ? dataFile : folder + "/" + dataFile);
+    if (available < 0)
+    {
+      throw Failure("cannot read '" + path + "': its data file '" + dataFile + "' does not exist");
+    }
+  }
+  else
+  {
+    return;
+  }
+  const long long expected = compressed ? compressedSize : static_cast<long long>(io->GetImageSizeInBytes());
+  if (available < expected)
+  {
+    throw Failure("cannot read '" + path + "': truncated, " + std::to_string(std::max(available, 0LL)) + " of " +
+                  std::to_string(expected) + " bytes of " + (compressed ? "compressed " : "") + "pixel data");
+  }
+}
+
+/** The header of one image file (size, channels), or a Failure naming the file. */
+itk::ImageIOBase::Pointer
+ReadHeader(const std::string & path)
+{
+  if (FileSize(path) == 0)
+  {
+    throw Failure("cannot read '" + path + "': the file is empty");
+  }
+  if (::access(path.c_str(), R_OK) != 0)
+  {
+    throw Failure("cannot read '" + path + "': permission denied");
+  }
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw Failure("cannot read '" + path + "': not an image format ITK or OpenImageIO recognises");
+  }
+  io->SetFileName(path);
+  try
+  {
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure("cannot read '" + path + "': " + e.GetDescription());
+  }
+  CheckMetaImageComplete(path, io);
+  return io;
+}
+
+/** A slice stack must be one grid: the same size and channel count in every slice, numbers
+ * evenly spaced (a missing slice would silently shift everything after it). */
+void
+CheckSliceStack(const std::vector<std::string> & files)
+{
+  std::vector<long> numbers;
+  for (const auto & f : files)
+  {
+    numbers.push_back(SliceNumber(f));
+  }
+  if (files.size() >= 3 && std::find(numbers.begin(), numbers.end(), -1L) == numbers.end())
+  {
+    const long step = numbers[1] - numbers[0];
+    for (size_t i = 2; i < numbers.size(); ++i)
+    {
+      if (numbers[i] - numbers[i - 1] != step)
+      {
+        throw Failure("slice numbering has a gap: '" + files[i - 1] + "' is followed by '" + files[i] + "' (step " +
+                      std::to_string(numbers[i] - numbers[i - 1]) + ", before " + std::to_string(step) + ")");
+      }
+    }
+  }
+  itk::ImageIOBase::Pointer first;
+  for (const auto & f : files)
+  {
+    auto io = ReadHeader(f);
+    if (io->GetNumberOfDimensions() > 2 && io->GetDimensions(2) > 1)
+    {
+      throw Failure("slice '" + f + "' is a volume (" + std::to_string(io->GetDimensions(2)) +
+                    " slices), not a 2-D image");
+    }
+    if (!first)
+    {
+      first = io;
+      continue;
+    }
+    if (io->GetDimensions(0) != first->GetDimensions(0) || io->GetDimensions(1) != first->GetDimensions(1))
+    {
+      throw Failure("slice '" + f + "' is " + std::to_string(io->GetDimensions(0)) + "x" +
+                    std::to_string(io->GetDimensions(1)) + ", the first slice '" + files[0] + "' is " +
+                    std::to_string(first->GetDimensions(0)) + "x" + std::to_string(first->GetDimensions(1)));
+    }
+    if (io->GetNumberOfComponents() != first->GetNumberOfComponents())
+    {
+      throw Failure("slice '" + f + "' has " + std::to_string(io->GetNumberOfComponents()) +
+                    " channels, the first slice '" + files[0] + "' has " +
+                    std::to_string(first->GetNumberOfComponents()));
+    }
+  }
+}
+
 RGBImage::Pointer
 ReadInput(const std::string & in, const InputOptions & o)
 {
@@ -474,6 +636,7 @@ ReadInput(const std::string & in, const InputOptions & o)
       {
         throw Failure("no slice files match '" + in + "'" + (o.useSlices ? " within --slices" : ""));
       }
+      CheckSliceStack(files);
       auto reader = itk::ImageSeriesReader<RGBImage>::New();
       reader->SetFileNames(files);
       reader->Update();
@@ -485,6 +648,7 @@ ReadInput(const std::string & in, const InputOptions & o)
       {
         throw Failure("input '" + in + "' does not exist");
       }
+      ReadHeader(in);
       auto reader = itk::ImageFileReader<RGBImage>::New();
       reader->SetFileName(in);
       reader->Update();

@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace
 {
@@ -251,6 +252,92 @@ TEST(colorvol, BadInputsExitWithAMessage)
   const std::string before = Slurp(Out("cli_keep.png"));
   ExpectFailure("render '" + in + "' -o cli_keep.png --size 16 --tf bogus", 2, "--tf expects");
   EXPECT_EQ(Slurp(Out("cli_keep.png")), before);
+}
+
+TEST(colorvol, BadInputFilesAndSliceStacks)
+{
+  // Each bad input: exit code 1, one line naming the file and the problem, no output written.
+  const auto rgbSlice = [](unsigned int w, unsigned int h) {
+    return ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>(
+      itk::Size<2>{ { w, h } }, [](const itk::Index<2> & i) {
+        itk::RGBPixel<unsigned char> p;
+        p.Set(static_cast<unsigned char>(10 * i[0]), static_cast<unsigned char>(7 * i[1]), 90);
+        return p;
+      });
+  };
+  const auto folder = [](const std::string & name) {
+    const std::string dir = Out(name);
+    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+    return dir;
+  };
+  // An empty file.
+  {
+    std::ofstream f(Out("cli_empty.png"));
+  }
+  ExpectFailure(
+    "render cli_empty.png -o cli_bad.png", 1, "cannot read 'cli_empty.png': the file is empty", "cli_bad.png");
+  // A truncated MetaImage (ITK 5.2 alone would only warn and return a partly filled volume).
+  ASSERT_EQ(RunColorvol("phantom -o cli_trunc.mha --size 16,16,4").code, 0);
+  const std::string full = Slurp(Out("cli_trunc.mha"));
+  {
+    std::ofstream f(Out("cli_trunc.mha"), std::ios::binary | std::ios::trunc);
+    f.write(full.data(), static_cast<std::streamsize>(full.size() - 500));
+  }
+  ExpectFailure("render cli_trunc.mha -o cli_bad.png", 1, "cli_trunc.mha': truncated, ", "cli_bad.png");
+  // A MetaImage header whose data file is missing.
+  {
+    std::ofstream f(Out("cli_nodata.mhd"));
+    f << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 2\nElementNumberOfChannels = 3\nElementType = MET_UCHAR\n"
+         "ElementDataFile = cli_missing.raw\n";
+  }
+  ExpectFailure("render cli_nodata.mhd -o cli_bad.png", 1, "data file 'cli_missing.raw' does not exist", "cli_bad.png");
+  // Stacks: mixed sizes, mixed channel counts, a gap in the numbering, a 3-D file among slices.
+  {
+    const std::string dir = folder("cli_mixed_sizes");
+    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s001.png");
+    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s002.png");
+    ColorVolumeTest::WriteImage(rgbSlice(20, 20).GetPointer(), dir + "/s003.png");
+    ExpectFailure("render '" + dir + "' -o cli_bad.png", 1, "s003.png' is 20x20, the first slice", "cli_bad.png");
+  }
+  {
+    const std::string dir = folder("cli_mixed_channels");
+    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s001.png");
+    auto gray = ColorVolumeTest::MakeImage<unsigned char, 2>(
+      itk::Size<2>{ { 24, 20 } }, [](const itk::Index<2> & i) { return static_cast<unsigned char>(i[0]); });
+    ColorVolumeTest::WriteImage(gray.GetPointer(), dir + "/s002.png");
+    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s003.png");
+    ExpectFailure("render '" + dir + "' -o cli_bad.png", 1, "s002.png' has 1 channels, the first slice", "cli_bad.png");
+  }
+  {
+    const std::string dir = folder("cli_gap");
+    for (const char * name : { "/s001.png", "/s002.png", "/s004.png" })
+    {
+      ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + name);
+    }
+    ExpectFailure("render '" + dir + "' -o cli_bad.png", 1, "slice numbering has a gap", "cli_bad.png");
+    // Evenly spaced numbers (every 5th slice, as vhp-head) are a stack, not a gap.
+    std::system(("rm -f '" + dir + "'/*.png").c_str());
+    for (const char * name : { "/s005.png", "/s010.png", "/s015.png" })
+    {
+      ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + name);
+    }
+    const Result ok = RunColorvol("render '" + dir + "' -o cli_gap_ok.png --size 16 --quiet");
+    EXPECT_EQ(ok.code, 0) << ok.err;
+  }
+  {
+    const std::string dir = folder("cli_volume_in_stack");
+    ColorVolumeTest::WriteImage(rgbSlice(16, 16).GetPointer(), dir + "/s001.png");
+    std::system(("cp '" + PhantomFile() + "' '" + dir + "/s002.mha'").c_str());
+    ExpectFailure("render '" + dir + "/s*' -o cli_bad.png", 1, "is a volume", "cli_bad.png");
+  }
+  // An unreadable file (root reads anything, so only as another user).
+  if (geteuid() != 0)
+  {
+    ASSERT_EQ(RunColorvol("phantom -o cli_noread.mha --size 8,8,2").code, 0);
+    std::system(("chmod 000 '" + Out("cli_noread.mha") + "'").c_str());
+    ExpectFailure("render cli_noread.mha -o cli_bad.png", 1, "permission denied", "cli_bad.png");
+    std::system(("chmod 644 '" + Out("cli_noread.mha") + "'").c_str());
+  }
 }
 
 TEST(colorvol, RankTransferFunctionsOnThePhantom)
