@@ -36,14 +36,14 @@ Slurp(const std::string & path)
 /** Runs colorvol with \a args (a shell-quoted string) in the test output folder. Its stdout and
  * stderr go to files named after the running test, so that CTest may run the tests in parallel. */
 Result
-RunColorvol(const std::string & args)
+RunColorvol(const std::string & args, const std::string & shellPrefix = "")
 {
   static int counter = 0;
   const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string tag = std::string(info ? info->name() : "global") + "_" + std::to_string(counter++);
   const std::string dir = ColorVolumeTest::OutputDir();
-  const std::string cmd =
-    "cd '" + dir + "' && '" + COLORVOL_CLI + "' " + args + " > cli_" + tag + ".out 2> cli_" + tag + ".err";
+  const std::string cmd = "cd '" + dir + "' && " + shellPrefix + " '" + COLORVOL_CLI + "' " + args + " > cli_" + tag +
+                          ".out 2> cli_" + tag + ".err";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -338,6 +338,34 @@ TEST(colorvol, BadInputFilesAndSliceStacks)
     ExpectFailure("render cli_noread.mha -o cli_bad.png", 1, "permission denied", "cli_bad.png");
     std::system(("chmod 644 '" + Out("cli_noread.mha") + "'").c_str());
   }
+}
+
+TEST(colorvol, AWriteFailingPartWayLeavesThePreviousFileAndNoPartialFile)
+{
+  // A file-size limit makes every write past 16 KB fail (EFBIG, SIGXFSZ ignored), part-way through
+  // the temporary file; ITK 5.2's MetaIO does not report it, so WriteAtomically reads the file
+  // back before renaming it. The previous output must survive unchanged, with no temporary file
+  // left. (PNG: ITK 5.2's PNG writer corrupts the heap on a libpng write error; not covered yet.)
+  const std::string dir = Out("cli_atomic");
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  const Result first = RunColorvol("phantom -o cli_atomic/keep.mha --size 8,8,4");
+  ASSERT_EQ(first.code, 0) << first.err;
+  const std::string before = Slurp(Out("cli_atomic/keep.mha"));
+  ASSERT_FALSE(before.empty());
+  const std::string large = "phantom -o cli_atomic/keep.mha --size 96,96,24";
+  const Result failed = RunColorvol(large, "ulimit -f 32; trap '' XFSZ;");
+  EXPECT_EQ(failed.code, 1) << failed.err;
+  EXPECT_NE(failed.err.find("cannot write 'cli_atomic/keep.mha': the written file does not read back complete"),
+            std::string::npos)
+    << failed.err;
+  EXPECT_TRUE(Slurp(Out("cli_atomic/keep.mha")) == before) << "keep.mha changed by the failed run";
+  std::system(("ls -a '" + dir + "' > '" + Out("cli_atomic_listing.txt") + "'").c_str());
+  const std::string files = Slurp(Out("cli_atomic_listing.txt"));
+  EXPECT_EQ(files.find("partial"), std::string::npos) << "temporary file left behind:\n" << files;
+  // Negative control: without the limit the same command replaces the file.
+  const Result ok = RunColorvol(large);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_FALSE(Slurp(Out("cli_atomic/keep.mha")) == before);
 }
 
 TEST(colorvol, RankTransferFunctionsOnThePhantom)
