@@ -4,7 +4,12 @@
  *  convergence, invariance.
  *
  *=========================================================================*/
+#include "itkColorDistanceGradientFilter.h"
 #include "itkColorVolumeRayCastImageFilter.h"
+#include "itkGradientDotOpacityFilter.h"
+#include "itkOpacityTransferImageFilter.h"
+#include "itkRGBToLuvImageFilter.h"
+#include "itkVectorMagnitudeImageFilter.h"
 #include "itkImageRegionIteratorWithIndex.h"
 
 #include "ColorVolumeTestHelpers.h"
@@ -678,4 +683,145 @@ TEST(ColorVolumeRayCastImageFilter, HonoursImageDirectionAndOrigin)
     a->AddClipPlane(itk::Point<double, 3>(0.0), V(1, 0, 0));
   }
   COLORVOL_EXPECT_ITK_EXCEPTION(a->Update(), "at most 6 clip planes", "7");
+}
+
+namespace
+{
+/** The whole pipeline on a hard input: RGB -> L*u*v* -> color distance gradient -> eq. 18 (or,
+ * with \a eq18 false, the gradient magnitude, eq. 15) -> opacity transfer (scale 1/40) -> ray
+ * caster (shading on) with the input's color. */
+template <typename TComponent>
+OutImage::Pointer
+RenderThroughThePipeline(const itk::Image<itk::RGBPixel<TComponent>, 3> * rgb, double colorScale, bool eq18 = true)
+{
+  using RGBImage = itk::Image<itk::RGBPixel<TComponent>, 3>;
+  using LuvImage = itk::Image<itk::Vector<float, 3>, 3>;
+  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
+  luv->SetInput(rgb);
+  auto gradient = itk::ColorDistanceGradientFilter<LuvImage, LuvImage>::New();
+  gradient->SetInput(luv->GetOutput());
+  auto dot = itk::GradientDotOpacityFilter<LuvImage, AlphaImage>::New();
+  dot->SetInput(gradient->GetOutput());
+  auto magnitude = itk::VectorMagnitudeImageFilter<LuvImage, AlphaImage>::New();
+  magnitude->SetInput(gradient->GetOutput());
+  auto transfer = itk::OpacityTransferImageFilter<AlphaImage>::New();
+  if (eq18)
+  {
+    transfer->SetInput(dot->GetOutput());
+  }
+  else
+  {
+    transfer->SetInput(magnitude->GetOutput());
+  }
+  transfer->SetScale(1.0 / 40.0);
+  transfer->Update();
+  // The caster's color input: the same voxels as float in [0, 1] (NaN and Inf kept as they are).
+  auto color = ColorImage::New();
+  color->SetRegions(rgb->GetLargestPossibleRegion());
+  color->Allocate();
+  const size_t n = rgb->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      color->GetBufferPointer()[i][c] = static_cast<float>(double(rgb->GetBufferPointer()[i][c]) * colorScale);
+    }
+  }
+  auto caster = Caster::New();
+  caster->SetColorImage(color);
+  caster->SetOpacityImage(transfer->GetOutput());
+  caster->SetOutputSize({ { 32, 32 } });
+  caster->SetViewDirection(V(0.3, 1, -0.2));
+  caster->Update();
+  OutImage::Pointer out = caster->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+/** Largest alpha of a rendering, after checking every value is finite and in [0, 1]. */
+float
+CheckedMaxAlpha(const OutImage * image, const std::string & what)
+{
+  EXPECT_TRUE(AllFinite(image)) << what;
+  float most = 0;
+  const RGBAF * p = image->GetBufferPointer();
+  for (size_t i = 0; i < image->GetBufferedRegion().GetNumberOfPixels(); ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      EXPECT_GE(p[i][c], 0.0f) << what;
+      EXPECT_LE(p[i][c], 1.0f + 1e-6f) << what;
+    }
+    most = std::max(most, p[i][3]);
+  }
+  return most;
+}
+} // namespace
+
+TEST(ColorVolumePipeline, HardInputsRenderWithoutNaNAndAsDocumented)
+{
+  using RGB8 = itk::RGBPixel<unsigned char>;
+  using RGB16 = itk::RGBPixel<unsigned short>;
+  using RGBFloat = itk::RGBPixel<float>;
+  const itk::Size<3> size{ { 12, 10, 8 } };
+  const auto uniform = [](unsigned char v) {
+    return [v](const itk::Index<3> &) {
+      RGB8 p;
+      p.Fill(v);
+      return p;
+    };
+  };
+  // Uniform volumes have no color gradient: eq. 18 is 0 everywhere and the rendering is empty.
+  for (const unsigned char v : { 0, 255 })
+  {
+    auto image = ColorVolumeTest::MakeImage<RGB8, 3>(size, uniform(v));
+    EXPECT_EQ(
+      CheckedMaxAlpha(RenderThroughThePipeline(image.GetPointer(), 1.0 / 255.0), "uniform " + std::to_string(v)), 0.0f)
+      << "uniform " << int(v);
+  }
+  // One non-black voxel in black. Eq. 18: its six neighbours have gradients, each along one axis,
+  // but none of them has a neighbour with a gradient, so (documented) nothing is opaque. The
+  // gradient magnitude (eq. 15) makes the voxel's neighbourhood opaque: something is drawn, and
+  // the corner pixels (rays far from it) stay empty.
+  {
+    auto image = ColorVolumeTest::MakeImage<RGB8, 3>(size, [](const itk::Index<3> & i) {
+      RGB8 p;
+      p.Fill(0);
+      if (i[0] == 6 && i[1] == 5 && i[2] == 4)
+      {
+        p.Set(255, 200, 40);
+      }
+      return p;
+    });
+    EXPECT_EQ(CheckedMaxAlpha(RenderThroughThePipeline(image.GetPointer(), 1.0 / 255.0), "single voxel, eq. 18"), 0.0f);
+    const auto out = RenderThroughThePipeline(image.GetPointer(), 1.0 / 255.0, false);
+    EXPECT_GT(CheckedMaxAlpha(out, "single voxel, eq. 15"), 0.0f);
+    EXPECT_EQ(out->GetPixel({ { 0, 0 } })[3], 0.0f);
+    EXPECT_EQ(out->GetPixel({ { 31, 31 } })[3], 0.0f);
+  }
+  // 16-bit extremes: a checkerboard of 0 and 65535 (the largest dE*uv steps there are).
+  {
+    auto image = ColorVolumeTest::MakeImage<RGB16, 3>(size, [](const itk::Index<3> & i) {
+      RGB16 p;
+      p.Fill(((i[0] + i[1] + i[2]) % 2) ? 65535 : 0);
+      return p;
+    });
+    EXPECT_GT(CheckedMaxAlpha(RenderThroughThePipeline(image.GetPointer(), 1.0 / 65535.0).GetPointer(), "16-bit"),
+              0.0f);
+  }
+  // NaN and Inf in float input: read as documented (NaN as 0, +-Inf saturating), never NaN out.
+  {
+    auto image = ColorVolumeTest::MakeImage<RGBFloat, 3>(size, [](const itk::Index<3> & i) {
+      RGBFloat p;
+      p.Set(0.2f, 0.5f, 0.7f);
+      if ((i[0] + 2 * i[1] + 3 * i[2]) % 7 == 0)
+      {
+        p.Set(std::numeric_limits<float>::quiet_NaN(),
+              std::numeric_limits<float>::infinity(),
+              -std::numeric_limits<float>::infinity());
+      }
+      return p;
+    });
+    CheckedMaxAlpha(RenderThroughThePipeline(image.GetPointer(), 1.0).GetPointer(), "NaN/Inf float input");
+  }
 }
