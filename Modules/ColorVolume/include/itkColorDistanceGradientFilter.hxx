@@ -69,69 +69,22 @@ ColorDistanceGradientLine(const TInputPixel * in,
   }
 }
 
-#if ITK_COLORVOLUME_DISPATCH
-template <typename TReal,
-          unsigned int VDimension,
-          unsigned int VComponents,
-          typename TInputPixel,
-          typename TOutputPixel>
-ITK_COLORVOLUME_TARGET_AVX512 void
-ColorDistanceGradientLineAVX512(const TInputPixel * in,
-                                TOutputPixel * out,
-                                size_t n,
-                                const OffsetValueType * strides,
-                                const TReal * weights,
-                                const TReal * scale)
+/** ColorDistanceGradientLine for ColorVolumeMath::Dispatch. */
+template <typename TReal, unsigned int VDimension, unsigned int VComponents>
+struct ColorDistanceGradientLineKernel
 {
-  ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
-}
-
-template <typename TReal,
-          unsigned int VDimension,
-          unsigned int VComponents,
-          typename TInputPixel,
-          typename TOutputPixel>
-ITK_COLORVOLUME_TARGET_AVX2 void
-ColorDistanceGradientLineAVX2(const TInputPixel * in,
-                              TOutputPixel * out,
-                              size_t n,
-                              const OffsetValueType * strides,
-                              const TReal * weights,
-                              const TReal * scale)
-{
-  ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
-}
-#endif
-
-/** ColorDistanceGradientLine compiled for the CPU's best instruction set. */
-template <typename TReal,
-          unsigned int VDimension,
-          unsigned int VComponents,
-          typename TInputPixel,
-          typename TOutputPixel>
-void
-ColorDistanceGradientLineDispatch(const TInputPixel * in,
-                                  TOutputPixel * out,
-                                  size_t n,
-                                  const OffsetValueType * strides,
-                                  const TReal * weights,
-                                  const TReal * scale)
-{
-#if ITK_COLORVOLUME_DISPATCH
-  switch (ColorVolumeMath::GetInstructionSet())
+  template <typename TInputPixel, typename TOutputPixel>
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const TInputPixel * in,
+      TOutputPixel * out,
+      size_t n,
+      const OffsetValueType * strides,
+      const TReal * weights,
+      const TReal * scale)
   {
-    case ColorVolumeMath::InstructionSet::AVX512:
-      ColorDistanceGradientLineAVX512<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
-      return;
-    case ColorVolumeMath::InstructionSet::AVX2:
-      ColorDistanceGradientLineAVX2<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
-      return;
-    default:
-      break;
+    ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
   }
-#endif
-  ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
-}
+};
 } // namespace ColorVolumeDetail
 
 template <typename TInputImage, typename TOutputImage>
@@ -241,8 +194,14 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
       const typename OutputImageType::IndexType index = it.GetIndex();
       const InputPixelType * in = inBuffer + input->ComputeOffset(index);
       OutputPixelType * out = outBuffer + output->ComputeOffset(index);
-      ColorVolumeDetail::ColorDistanceGradientLineDispatch<RealType, ImageDimension, NumberOfComponents>(
-        in, out, n, strides, weights, scale);
+      ColorVolumeMath::Dispatch<
+        ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
+        in,
+        out,
+        size_t(n),
+        static_cast<const OffsetValueType *>(strides),
+        static_cast<const RealType *>(weights),
+        static_cast<const RealType *>(scale));
       it.NextLine();
       progress.Completed(n);
     }

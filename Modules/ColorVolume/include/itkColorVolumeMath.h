@@ -113,6 +113,47 @@ InstructionSetName(InstructionSet level)
   }
 }
 
+#if ITK_COLORVOLUME_DISPATCH
+namespace Detail
+{
+template <typename TKernel, typename... TArgs>
+ITK_COLORVOLUME_TARGET_AVX512 void
+RunAVX512(TArgs... args)
+{
+  TKernel::Run(args...);
+}
+template <typename TKernel, typename... TArgs>
+ITK_COLORVOLUME_TARGET_AVX2 void
+RunAVX2(TArgs... args)
+{
+  TKernel::Run(args...);
+}
+} // namespace Detail
+#endif
+
+/** Calls TKernel::Run(args...) compiled for GetInstructionSet(): the body of an
+ * ITK_COLORVOLUME_ALWAYS_INLINE Run (and of the always-inline functions it calls) is compiled once
+ * per level, in a function with that level's target attribute. Arguments are passed by value. */
+template <typename TKernel, typename... TArgs>
+inline void
+Dispatch(TArgs... args)
+{
+#if ITK_COLORVOLUME_DISPATCH
+  switch (GetInstructionSet())
+  {
+    case InstructionSet::AVX512:
+      Detail::RunAVX512<TKernel>(args...);
+      return;
+    case InstructionSet::AVX2:
+      Detail::RunAVX2<TKernel>(args...);
+      return;
+    default:
+      break;
+  }
+#endif
+  TKernel::Run(args...);
+}
+
 /** Cube root of a positive, normal float \a x. A bit-level first guess (x's bits, as an integer,
  * divided by 3 through a float multiply so that it vectorises with plain SSE2) is refined by two
  * Halley steps; the relative error is below 2e-7, the same as a correctly rounded cube root to

@@ -204,73 +204,24 @@ GradientDotScanline(const TInputPixel * in,
   }
 }
 
-template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
-void
-GradientDotScanlineDispatch(const TInputPixel * in,
-                            TOutputPixel * out,
-                            size_t n,
-                            bool hasLeft,
-                            bool hasRight,
-                            const OffsetValueType * lineOffsets,
-                            unsigned int numberOfLines,
-                            GradientDotOpacityFilterEnums::Mode mode);
-
-#if ITK_COLORVOLUME_DISPATCH
-template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
-ITK_COLORVOLUME_TARGET_AVX512 void
-GradientDotScanlineAVX512(const TInputPixel * in,
-                          TOutputPixel * out,
-                          size_t n,
-                          bool hasLeft,
-                          bool hasRight,
-                          const OffsetValueType * lineOffsets,
-                          unsigned int numberOfLines,
-                          GradientDotOpacityFilterEnums::Mode mode)
+/** GradientDotScanline for ColorVolumeMath::Dispatch. */
+template <typename TReal, unsigned int VComponents>
+struct GradientDotScanlineKernel
 {
-  GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
-}
-
-template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
-ITK_COLORVOLUME_TARGET_AVX2 void
-GradientDotScanlineAVX2(const TInputPixel * in,
-                        TOutputPixel * out,
-                        size_t n,
-                        bool hasLeft,
-                        bool hasRight,
-                        const OffsetValueType * lineOffsets,
-                        unsigned int numberOfLines,
-                        GradientDotOpacityFilterEnums::Mode mode)
-{
-  GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
-}
-#endif
-
-template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
-void
-GradientDotScanlineDispatch(const TInputPixel * in,
-                            TOutputPixel * out,
-                            size_t n,
-                            bool hasLeft,
-                            bool hasRight,
-                            const OffsetValueType * lineOffsets,
-                            unsigned int numberOfLines,
-                            GradientDotOpacityFilterEnums::Mode mode)
-{
-#if ITK_COLORVOLUME_DISPATCH
-  switch (ColorVolumeMath::GetInstructionSet())
+  template <typename TInputPixel, typename TOutputPixel>
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const TInputPixel * in,
+      TOutputPixel * out,
+      size_t n,
+      bool hasLeft,
+      bool hasRight,
+      const OffsetValueType * lineOffsets,
+      unsigned int numberOfLines,
+      GradientDotOpacityFilterEnums::Mode mode)
   {
-    case ColorVolumeMath::InstructionSet::AVX512:
-      GradientDotScanlineAVX512<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
-      return;
-    case ColorVolumeMath::InstructionSet::AVX2:
-      GradientDotScanlineAVX2<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
-      return;
-    default:
-      break;
+    GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
   }
-#endif
-  GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
-}
+};
 } // namespace ColorVolumeDetail
 
 template <typename TInputImage, typename TOutputImage>
@@ -319,8 +270,15 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
     }
     const bool hasLeft = index[0] > first0;
     const bool hasRight = index[0] + static_cast<IndexValueType>(n) - 1 < last0;
-    ColorVolumeDetail::GradientDotScanlineDispatch<RealType, NumberOfComponents>(
-      in, out, n, hasLeft, hasRight, lineOffsets, numberOfLineNeighbours, m_Mode);
+    ColorVolumeMath::Dispatch<ColorVolumeDetail::GradientDotScanlineKernel<RealType, NumberOfComponents>>(
+      in,
+      out,
+      size_t(n),
+      hasLeft,
+      hasRight,
+      static_cast<const OffsetValueType *>(lineOffsets),
+      numberOfLineNeighbours,
+      m_Mode);
     it.NextLine();
     progress.Completed(n);
   }

@@ -156,34 +156,18 @@ public:
   void
   Convert(const TInput * in, TOutput * out, size_t n) const
   {
-#if ITK_COLORVOLUME_DISPATCH
-    switch (ColorVolumeMath::GetInstructionSet())
-    {
-      case ColorVolumeMath::InstructionSet::AVX512:
-        this->ConvertAVX512(in, out, n);
-        return;
-      case ColorVolumeMath::InstructionSet::AVX2:
-        this->ConvertAVX2(in, out, n);
-        return;
-      default:
-        break;
-    }
-#endif
-    this->ConvertBlocks(in, out, n);
+    ColorVolumeMath::Dispatch<ConvertKernel>(this, in, out, n);
   }
 
-#if ITK_COLORVOLUME_DISPATCH
-  ITK_COLORVOLUME_TARGET_AVX512 void
-  ConvertAVX512(const TInput * in, TOutput * out, size_t n) const
+  /** ConvertBlocks for ColorVolumeMath::Dispatch. */
+  struct ConvertKernel
   {
-    this->ConvertBlocks(in, out, n);
-  }
-  ITK_COLORVOLUME_TARGET_AVX2 void
-  ConvertAVX2(const TInput * in, TOutput * out, size_t n) const
-  {
-    this->ConvertBlocks(in, out, n);
-  }
-#endif
+    static ITK_COLORVOLUME_ALWAYS_INLINE void
+    Run(const RGBToLuv * self, const TInput * in, TOutput * out, size_t n)
+    {
+      self->ConvertBlocks(in, out, n);
+    }
+  };
 
   /** The kernel, in blocks: the transfer curve into three planar arrays (a table gather for
    * integer input), the conversion as a plain planar loop that vectorises on every level (on the
