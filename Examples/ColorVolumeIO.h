@@ -8,6 +8,10 @@
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
+#include "itkOpenImageIOImageIO.h"
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cstdio>
@@ -15,15 +19,53 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace ColorVolumeIO
 {
+/** Sends the process's standard error to /dev/null while it lives (restored on destruction). */
+class QuietStandardError
+{
+public:
+  QuietStandardError()
+  {
+    std::fflush(stderr);
+    m_Saved = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (m_Saved >= 0 && null >= 0)
+    {
+      ::dup2(null, STDERR_FILENO);
+    }
+    if (null >= 0)
+    {
+      ::close(null);
+    }
+  }
+  ~QuietStandardError()
+  {
+    std::fflush(stderr);
+    if (m_Saved >= 0)
+    {
+      ::dup2(m_Saved, STDERR_FILENO);
+      ::close(m_Saved);
+    }
+  }
+  QuietStandardError(const QuietStandardError &) = delete;
+  QuietStandardError &
+  operator=(const QuietStandardError &) = delete;
+
+private:
+  int m_Saved{ -1 };
+};
+
 /** Writes \a image to a temporary name in the destination folder (keeping the extension, which
  * picks the format), reads it back and checks it, then renames it into place: a failure or a kill
  * never leaves a partial file nor destroys the previous one. The check is needed because some ITK
  * 5.2 writers do not report a write that fails part-way (disk full, file-size limit): MetaIO then
  * leaves a short file and reports success. Lossless formats must read back bit-identical; lossy
- * ones (JPEG) must read back at the same size. */
+ * ones (JPEG) must read back at the same size. PNGs are written and read back through
+ * OpenImageIO: ITK 5.2's PNG writer corrupts the heap when libpng reports a write error (a crash
+ * while unwinding), where OpenImageIO's reports the error. */
 template <typename TImage>
 void
 WriteAtomically(const TImage * image, const std::string & path, bool compress = true)
@@ -40,22 +82,53 @@ WriteAtomically(const TImage * image, const std::string & path, bool compress = 
   writer->SetInput(image);
   writer->SetFileName(temporary);
   writer->SetUseCompression(compress);
+  const bool png = ext == ".png";
+  if (png)
+  {
+    using Component = typename itk::NumericTraits<typename TImage::PixelType>::ValueType;
+    if (TImage::ImageDimension != 2)
+    {
+      throw std::runtime_error("cannot write '" + path + "': PNG holds 2-D images and this is a " +
+                               std::to_string(TImage::ImageDimension) + "-D volume (write .mha, .nrrd or .nii.gz)");
+    }
+    if (!std::is_same<Component, unsigned char>::value && !std::is_same<Component, unsigned short>::value)
+    {
+      throw std::runtime_error("cannot write '" + path +
+                               "': PNG holds 8- and 16-bit integers and these pixels are not (write .tif or .exr)");
+    }
+    writer->SetImageIO(itk::OpenImageIOImageIO::New());
+  }
 
   try
   {
     writer->Update();
-    auto reader = itk::ImageFileReader<TImage>::New();
-    reader->SetFileName(temporary);
-    reader->Update();
-    const TImage * back = reader->GetOutput();
-    const auto region = image->GetBufferedRegion();
-    const bool lossy = ext == ".jpg" || ext == ".jpeg";
-    bool complete = back->GetLargestPossibleRegion().GetSize() == region.GetSize();
-    if (complete && !lossy && image->GetBufferedRegion() == image->GetLargestPossibleRegion())
+    bool complete = false;
+    try
     {
-      complete = std::memcmp(back->GetBufferPointer(),
-                             image->GetBufferPointer(),
-                             region.GetNumberOfPixels() * sizeof(typename TImage::PixelType)) == 0;
+      // Libraries print their own diagnostics about a short file (libpng: "IDAT: Read error"); the
+      // one line that matters is the error below.
+      const QuietStandardError quiet;
+      auto reader = itk::ImageFileReader<TImage>::New();
+      reader->SetFileName(temporary);
+      if (png)
+      {
+        reader->SetImageIO(itk::OpenImageIOImageIO::New());
+      }
+      reader->Update();
+      const TImage * back = reader->GetOutput();
+      const auto region = image->GetBufferedRegion();
+      const bool lossy = ext == ".jpg" || ext == ".jpeg";
+      complete = back->GetLargestPossibleRegion().GetSize() == region.GetSize();
+      if (complete && !lossy && image->GetBufferedRegion() == image->GetLargestPossibleRegion())
+      {
+        complete = std::memcmp(back->GetBufferPointer(),
+                               image->GetBufferPointer(),
+                               region.GetNumberOfPixels() * sizeof(typename TImage::PixelType)) == 0;
+      }
+    }
+    catch (const itk::ExceptionObject &)
+    {
+      complete = false;
     }
     if (!complete)
     {

@@ -18,6 +18,11 @@
 #include "itkPhotographicPhantomImageSource.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <cerrno>
+#include <fcntl.h>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <dirent.h>
@@ -461,6 +466,27 @@ SliceFiles(const std::string & in, const InputOptions & o)
   return files;
 }
 
+/** An ITK exception's description as one readable line: "Class: message", without ITK's
+ * "ITK ERROR: " prefix and the object's address. */
+std::string
+Describe(const itk::ExceptionObject & e)
+{
+  std::string d = e.GetDescription();
+  const std::string prefix = "ITK ERROR: ";
+  if (d.compare(0, prefix.size(), prefix) == 0)
+  {
+    d.erase(0, prefix.size());
+  }
+  const auto open = d.find("(0x");
+  const auto close = d.find("): ");
+  if (open != std::string::npos && close != std::string::npos && open < close && d.find_first_of(" :", 0) >= open)
+  {
+    d.erase(open, close + 1 - open);
+  }
+  std::replace(d.begin(), d.end(), '\n', ' ');
+  return d;
+}
+
 /** The size of a file in bytes, or -1. */
 long long
 FileSize(const std::string & path)
@@ -497,6 +523,18 @@ CheckMetaImageComplete(const std::string & path, const itk::ImageIOBase * io)
     key.erase(key.find_last_not_of(" \t\r") + 1);
     value.erase(0, value.find_first_not_of(" \t"));
     value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (key == "DimSize")
+    {
+      std::istringstream tokens(value);
+      std::string t;
+      while (tokens >> t)
+      {
+        if (t.find_first_not_of("0123456789") != std::string::npos || std::atoll(t.c_str()) <= 0)
+        {
+          throw Failure("cannot read '" + path + "': DimSize '" + value + "' is not a list of sizes >= 1");
+        }
+      }
+    }
     if (key == "CompressedDataSize")
     {
       compressedSize = std::atoll(value.c_str());
@@ -541,6 +579,26 @@ CheckMetaImageComplete(const std::string & path, const itk::ImageIOBase * io)
   }
 }
 
+/** PNGs are read through OpenImageIO: ITK 5.2's PNG reader aborts the process on a corrupt file
+ * (libpng's error without a recovery point), where OpenImageIO reports it. */
+bool
+IsPNG(const std::string & path)
+{
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png";
+}
+
+itk::ImageIOBase::Pointer
+CreateReadIO(const std::string & path)
+{
+  if (IsPNG(path))
+  {
+    return itk::OpenImageIOImageIO::New().GetPointer();
+  }
+  return itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+}
+
 /** The header of one image file (size, channels), or a Failure naming the file. */
 itk::ImageIOBase::Pointer
 ReadHeader(const std::string & path)
@@ -553,7 +611,7 @@ ReadHeader(const std::string & path)
   {
     throw Failure("cannot read '" + path + "': permission denied");
   }
-  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  auto io = CreateReadIO(path);
   if (!io)
   {
     throw Failure("cannot read '" + path + "': not an image format ITK or OpenImageIO recognises");
@@ -561,11 +619,31 @@ ReadHeader(const std::string & path)
   io->SetFileName(path);
   try
   {
+    // libpng and libtiff print their own diagnostics; the error below is the one line that counts.
+    const ColorVolumeIO::QuietStandardError quiet;
     io->ReadImageInformation();
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw Failure("cannot read '" + path + "': " + e.GetDescription());
+    throw Failure("cannot read '" + path + "': " + Describe(e));
+  }
+  // A header may claim more voxels than any byte count holds (a corrupt or hostile file).
+  std::uint64_t bytes = io->GetComponentSize() * io->GetNumberOfComponents();
+  std::string size;
+  for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
+  {
+    size += (d ? "x" : "") + std::to_string(io->GetDimensions(d));
+    if (io->GetDimensions(d) == 0 || __builtin_mul_overflow(bytes, std::uint64_t{ io->GetDimensions(d) }, &bytes))
+    {
+      bytes = 0;
+      break;
+    }
+  }
+  if (bytes == 0 || bytes > (std::uint64_t{ 1 } << 50))
+  {
+    throw Failure("cannot read '" + path + "': its header claims " + size + " voxels of " +
+                  std::to_string(io->GetNumberOfComponents()) + " components, " +
+                  (bytes == 0 ? "an empty or overflowing (over 2^64) byte count" : "more than 1 PiB"));
   }
   CheckMetaImageComplete(path, io);
   return io;
@@ -639,6 +717,11 @@ ReadInput(const std::string & in, const InputOptions & o)
       CheckSliceStack(files);
       auto reader = itk::ImageSeriesReader<RGBImage>::New();
       reader->SetFileNames(files);
+      if (std::all_of(files.begin(), files.end(), IsPNG))
+      {
+        reader->SetImageIO(itk::OpenImageIOImageIO::New());
+      }
+      const ColorVolumeIO::QuietStandardError quiet;
       reader->Update();
       image = reader->GetOutput();
     }
@@ -646,12 +729,22 @@ ReadInput(const std::string & in, const InputOptions & o)
     {
       if (!IsFile(in))
       {
-        throw Failure("input '" + in + "' does not exist");
+        struct stat st;
+        throw Failure(
+          "input '" + in + "' " +
+          (::stat(in.c_str(), &st) == 0 ? "is not a regular file (a device, pipe or socket)" : "does not exist"));
       }
       ReadHeader(in);
       auto reader = itk::ImageFileReader<RGBImage>::New();
       reader->SetFileName(in);
-      reader->Update();
+      if (IsPNG(in))
+      {
+        reader->SetImageIO(itk::OpenImageIOImageIO::New());
+      }
+      {
+        const ColorVolumeIO::QuietStandardError quiet;
+        reader->Update();
+      }
       image = reader->GetOutput();
       if (o.useSlices)
       {
@@ -670,7 +763,7 @@ ReadInput(const std::string & in, const InputOptions & o)
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw Failure("cannot read '" + in + "': " + e.GetDescription());
+    throw Failure("cannot read '" + in + "': " + Describe(e));
   }
   image->DisconnectPipeline();
   if (!o.spacing.empty())
@@ -821,10 +914,21 @@ OutputPath(const Arguments & a, const std::string & input = "")
   {
     throw Failure("output folder '" + folder + "' does not exist");
   }
-  if (::access(folder.c_str(), W_OK) != 0)
+  // access() says yes to root everywhere; creating a file is the real test (read-only mounts, /proc).
+  const std::string probe = folder + "/.colorvol-probe-" + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (::access(folder.c_str(), W_OK) != 0 || fd < 0)
   {
-    throw Failure("output folder '" + folder + "' is not writable");
+    const std::string why = std::strerror(errno);
+    if (fd >= 0)
+    {
+      ::close(fd);
+      ::unlink(probe.c_str());
+    }
+    throw Failure("output folder '" + folder + "' is not writable (" + why + ")");
   }
+  ::close(fd);
+  ::unlink(probe.c_str());
   char resolvedOut[PATH_MAX], resolvedIn[PATH_MAX];
   if (!input.empty() && ::realpath(input.c_str(), resolvedIn) && ::realpath(out.c_str(), resolvedOut) &&
       std::string(resolvedIn) == resolvedOut)
@@ -988,7 +1092,7 @@ Render(int argc, char * argv[])
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw Failure(e.GetDescription());
+    throw Failure(Describe(e));
   }
   std::cout << out << "\n";
   return 0;
@@ -1028,7 +1132,7 @@ Opacity(int argc, char * argv[])
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw Failure(e.GetDescription());
+    throw Failure(Describe(e));
   }
   return 0;
 }
@@ -1096,7 +1200,7 @@ Phantom(int argc, char * argv[])
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw Failure(e.GetDescription());
+    throw Failure(Describe(e));
   }
   return 0;
 }
@@ -1262,7 +1366,7 @@ Figures(int argc, char * argv[])
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw Failure(e.GetDescription());
+    throw Failure(Describe(e));
   }
   // The contact sheet.
   std::ostringstream html;
@@ -1325,16 +1429,26 @@ RankTF(int argc, char * argv[])
       throw UsageError("expects IN --labels L.mha, or nothing for the phantom");
     }
     image = ReadInput(a.positional[0], ReadInputOptions(a));
+    const std::string labelPath = a.Get("--labels");
+    if (!IsFile(labelPath))
+    {
+      throw Failure("--labels '" + labelPath + "' does not exist or is not a regular file");
+    }
+    ReadHeader(labelPath);
     try
     {
       auto reader = itk::ImageFileReader<LabelImage>::New();
-      reader->SetFileName(a.Get("--labels"));
+      reader->SetFileName(labelPath);
+      if (IsPNG(labelPath))
+      {
+        reader->SetImageIO(itk::OpenImageIOImageIO::New());
+      }
       reader->Update();
       labels = reader->GetOutput();
     }
     catch (const itk::ExceptionObject & e)
     {
-      throw Failure("cannot read --labels '" + a.Get("--labels") + "': " + e.GetDescription());
+      throw Failure("cannot read --labels '" + a.Get("--labels") + "': " + Describe(e));
     }
     if (labels->GetLargestPossibleRegion().GetSize() != image->GetLargestPossibleRegion().GetSize())
     {

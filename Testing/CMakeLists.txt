@@ -12,7 +12,7 @@ function(colorvol_add_gtest name)
     COLORVOL_SHARED_DATA_DIR="${COLORVOL_SHARED_DATA_DIR}"
     COLORVOL_BASELINE_DIR="${PROJECT_SOURCE_DIR}/Testing/Data/Baseline"
     COLORVOL_TEST_OUTPUT_DIR="${COLORVOL_TEST_OUTPUT_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 endfunction()
 
 add_subdirectory(ColorVolume)

@@ -10,9 +10,12 @@
 
 #include "ColorVolumeTestHelpers.h"
 
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -40,10 +43,12 @@ RunColorvol(const std::string & args, const std::string & shellPrefix = "")
 {
   static int counter = 0;
   const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string tag = std::string(info ? info->name() : "global") + "_" + std::to_string(counter++);
+  std::string tag = std::string(info ? info->name() : "global") + "_" + std::to_string(counter++);
+  std::replace(tag.begin(), tag.end(), '/', '_');
   const std::string dir = ColorVolumeTest::OutputDir();
-  const std::string cmd = "cd '" + dir + "' && " + shellPrefix + " '" + COLORVOL_CLI + "' " + args + " > cli_" + tag +
-                          ".out 2> cli_" + tag + ".err";
+  // A hang fails the test (timeout's exit 124) instead of stalling the suite.
+  const std::string cmd = "cd '" + dir + "' && " + shellPrefix + " timeout -k 5 120 '" + COLORVOL_CLI + "' " + args +
+                          " > cli_" + tag + ".out 2> cli_" + tag + ".err";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -81,8 +86,8 @@ PhantomFile()
 {
   // One per test process (CTest runs each test in its own process, possibly in parallel).
   static const std::string path = [] {
-    const std::string name =
-      std::string("cli_phantom_") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::string name = std::string("cli_phantom_") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
     const Result r =
       RunColorvol("phantom -o " + name + ".mha --labels " + name + "_labels.mha --size 48,40,12 --spacing 1,1,2");
     EXPECT_EQ(r.code, 0) << r.err;
@@ -218,126 +223,294 @@ TEST(colorvol, RealHeadStack)
   EXPECT_GT(png->GetPixel({ { 32, 32 } })[3], 200);
 }
 
-TEST(colorvol, BadInputsExitWithAMessage)
+TEST(colorvol, AFailedRunKeepsThePreviousOutput)
 {
   const std::string in = PhantomFile();
-  ExpectFailure("render missing.mha -o cli_bad.png", 1, "input 'missing.mha' does not exist", "cli_bad.png");
-  ExpectFailure(
-    "render '" + in + "' -o /nonexistent-folder/x.png", 1, "output folder '/nonexistent-folder' does not exist");
-  ExpectFailure("render '" + in + "' -o '" + in + "'", 1, "is the input; refusing to overwrite it");
-  ExpectFailure("render '" + in + "'", 2, "-o OUT is required");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --frob", 2, "unknown option --frob", "cli_bad.png");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --tf bogus", 2, "--tf expects one of", "cli_bad.png");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --size 0", 2, "--size expects", "cli_bad.png");
-  ExpectFailure(
-    "render '" + in + "' -o cli_bad.png --exponent -1", 2, "--exponent expects a number > 0", "cli_bad.png");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --shading maybe", 2, "--shading expects on or off", "cli_bad.png");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --view 0,0,0", 1, "ViewDirection", "cli_bad.png");
-  ExpectFailure("render 'nomatch_*.png' -o cli_bad.png", 1, "no slice files match 'nomatch_*.png'", "cli_bad.png");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --slices 5-2", 2, "--slices expects a range A-B", "cli_bad.png");
-  ExpectFailure("render '" + in + "' -o cli_bad.png --region 40,30,20,20", 1, "is not inside", "cli_bad.png");
-  ExpectFailure(
-    "render '" + in + "' -o cli_bad.png --crop 100,100,100,120,120,120", 1, "does not overlap", "cli_bad.png");
-  ExpectFailure("phantom -o cli_huge.mha --size 100000,100000,100000", 1, "voxels", "cli_huge.mha");
-  ExpectFailure("phantom -o cli_bad.mha --size 10,x,3", 2, "--size expects", "cli_bad.mha");
-  // A corrupt file: bytes that no reader recognises. (A truncated MetaImage is read with only a
-  // warning by ITK 5.2's MetaIO; detecting truncation is left to the bad-input issue.)
-  {
-    std::ofstream f(Out("cli_corrupt.mha"));
-    f << "this is not an image\n\x01\x02";
-  }
-  ExpectFailure("render cli_corrupt.mha -o cli_bad.png", 1, "cannot read 'cli_corrupt.mha'", "cli_bad.png");
-  // The previous output survives a failed run.
   ASSERT_EQ(RunColorvol("render '" + in + "' -o cli_keep.png --size 16 --quiet").code, 0);
   const std::string before = Slurp(Out("cli_keep.png"));
+  ASSERT_FALSE(before.empty());
   ExpectFailure("render '" + in + "' -o cli_keep.png --size 16 --tf bogus", 2, "--tf expects");
+  EXPECT_EQ(Slurp(Out("cli_keep.png")), before);
+  ExpectFailure("render '" + in + "' -o cli_keep.png --size 16 --view 0,0,0", 1, "ViewDirection");
   EXPECT_EQ(Slurp(Out("cli_keep.png")), before);
 }
 
-TEST(colorvol, BadInputFilesAndSliceStacks)
+/** One bad input: how to make it (files in the test folder), the command, the exit code, the words
+ * of its one-line message, and the output that must not appear. */
+struct BadInput
 {
-  // Each bad input: exit code 1, one line naming the file and the problem, no output written.
-  const auto rgbSlice = [](unsigned int w, unsigned int h) {
-    return ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>(
-      itk::Size<2>{ { w, h } }, [](const itk::Index<2> & i) {
-        itk::RGBPixel<unsigned char> p;
-        p.Set(static_cast<unsigned char>(10 * i[0]), static_cast<unsigned char>(7 * i[1]), 90);
-        return p;
-      });
+  const char * name;
+  std::function<void()> make;
+  std::string args; // "IN" stands for a small phantom volume
+  int code;
+  std::string message;
+  std::string noFile = "cli_bad.png";
+};
+
+std::ostream &
+operator<<(std::ostream & os, const BadInput & b)
+{
+  return os << b.name;
+}
+
+void
+WriteText(const std::string & name, const std::string & text)
+{
+  std::ofstream f(Out(name), std::ios::binary | std::ios::trunc);
+  f << text;
+}
+
+std::string
+Folder(const std::string & name)
+{
+  const std::string dir = Out(name);
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  return dir;
+}
+
+itk::Image<itk::RGBPixel<unsigned char>, 2>::Pointer
+RGBSlice(unsigned int w, unsigned int h)
+{
+  return ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>(
+    itk::Size<2>{ { w, h } }, [](const itk::Index<2> & i) {
+      itk::RGBPixel<unsigned char> p;
+      p.Set(static_cast<unsigned char>(10 * i[0]), static_cast<unsigned char>(7 * i[1]), 90);
+      return p;
+    });
+}
+
+void
+SliceFolder(const std::string & name, const std::vector<std::pair<std::string, unsigned int>> & slices)
+{
+  const std::string dir = Folder(name);
+  for (const auto & s : slices)
+  {
+    ColorVolumeTest::WriteImage(RGBSlice(s.second, 20).GetPointer(), dir + "/" + s.first);
+  }
+}
+
+std::string
+MetaHeader(const std::string & dims, const std::string & data, const std::string & extra = "")
+{
+  return "ObjectType = Image\nNDims = 3\nDimSize = " + dims +
+         "\nElementNumberOfChannels = 3\nElementType = MET_UCHAR\n" + extra + "ElementDataFile = " + data + "\n";
+}
+
+const std::vector<BadInput> &
+BadInputs()
+{
+  static const std::vector<BadInput> cases = {
+    // Input files.
+    { "NonexistentInput", nullptr, "render missing.mha -o cli_bad.png", 1, "input 'missing.mha' does not exist" },
+    { "EmptyFile",
+      [] { WriteText("cli_empty.png", ""); },
+      "render cli_empty.png -o cli_bad.png",
+      1,
+      "cannot read 'cli_empty.png': the file is empty" },
+    { "NotARegularFile",
+      [] { std::system(("rm -f '" + Out("cli_fifo.mha") + "' && mkfifo '" + Out("cli_fifo.mha") + "'").c_str()); },
+      "render cli_fifo.mha -o cli_bad.png",
+      1,
+      "input 'cli_fifo.mha' is not a regular file" },
+    { "CorruptFile",
+      [] { WriteText("cli_corrupt.mha", "this is not an image\n\x01\x02"); },
+      "render cli_corrupt.mha -o cli_bad.png",
+      1,
+      "cannot read 'cli_corrupt.mha'" },
+    { "CorruptPNG",
+      [] { WriteText("cli_corrupt.png", std::string("\x89PNG\r\n\x1a\n", 8) + std::string(200, '\x55')); },
+      "render cli_corrupt.png -o cli_bad.png",
+      1,
+      "cannot read 'cli_corrupt.png'" },
+    { "TruncatedRawMetaImage",
+      [] { WriteText("cli_trunc_raw.mha", MetaHeader("8 8 4", "LOCAL") + std::string(700, 'x')); },
+      "render cli_trunc_raw.mha -o cli_bad.png",
+      1,
+      "cli_trunc_raw.mha': truncated, 700 of 768 bytes of pixel data" },
+    { "TruncatedCompressedMetaImage",
+      [] {
+        ASSERT_EQ(RunColorvol("phantom -o cli_trunc.mha --size 16,16,4").code, 0);
+        const std::string full = Slurp(Out("cli_trunc.mha"));
+        ASSERT_GT(full.size(), 600u);
+        WriteText("cli_trunc.mha", full.substr(0, full.size() - 500));
+      },
+      "render cli_trunc.mha -o cli_bad.png",
+      1,
+      "cli_trunc.mha': truncated, " },
+    { "MissingDataFile",
+      [] { WriteText("cli_nodata.mhd", MetaHeader("4 4 2", "cli_missing.raw")); },
+      "render cli_nodata.mhd -o cli_bad.png",
+      1,
+      "data file 'cli_missing.raw' does not exist" },
+    { "NegativeSizeInHeader",
+      [] { WriteText("cli_negative.mha", MetaHeader("-4 4 4", "LOCAL") + std::string(192, 'x')); },
+      "render cli_negative.mha -o cli_bad.png",
+      1,
+      "DimSize '-4 4 4' is not a list of sizes >= 1" },
+    { "OverflowingSizeInHeader",
+      [] { WriteText("cli_overflow.mha", MetaHeader("2000000 2000000 2000000", "LOCAL") + "xyz"); },
+      "render cli_overflow.mha -o cli_bad.png",
+      1,
+      "its header claims 2000000x2000000x2000000 voxels of 3 components, an empty or overflowing" },
+    { "UnreadableFile",
+      [] {
+        if (geteuid() == 0)
+        {
+          GTEST_SKIP() << "root reads any file";
+        }
+        ASSERT_EQ(RunColorvol("phantom -o cli_noread.mha --size 8,8,2").code, 0);
+        std::system(("chmod 000 '" + Out("cli_noread.mha") + "'").c_str());
+      },
+      "render cli_noread.mha -o cli_bad.png",
+      1,
+      "permission denied" },
+    // Slice stacks.
+    { "StackWithMixedSizes",
+      [] {
+        SliceFolder("cli_mixed_sizes", { { "s001.png", 24 }, { "s002.png", 24 }, { "s003.png", 20 } });
+      },
+      "render cli_mixed_sizes -o cli_bad.png",
+      1,
+      "s003.png' is 20x20, the first slice" },
+    { "StackWithMixedChannels",
+      [] {
+        SliceFolder("cli_mixed_channels", { { "s001.png", 24 }, { "s003.png", 24 } });
+        auto gray = ColorVolumeTest::MakeImage<unsigned char, 2>(
+          itk::Size<2>{ { 24, 20 } }, [](const itk::Index<2> & i) { return static_cast<unsigned char>(i[0]); });
+        ColorVolumeTest::WriteImage(gray.GetPointer(), Out("cli_mixed_channels/s002.png"));
+      },
+      "render cli_mixed_channels -o cli_bad.png",
+      1,
+      "s002.png' has 1 channels, the first slice" },
+    { "StackWithANumberingGap",
+      [] {
+        SliceFolder("cli_gap", { { "s001.png", 24 }, { "s002.png", 24 }, { "s004.png", 24 } });
+      },
+      "render cli_gap -o cli_bad.png",
+      1,
+      "slice numbering has a gap: 'cli_gap/s002.png' is followed by 'cli_gap/s004.png'" },
+    { "VolumeAmongSlices",
+      [] {
+        SliceFolder("cli_volume_in_stack", { { "s001.png", 16 } });
+        std::system(("cp '" + PhantomFile() + "' '" + Out("cli_volume_in_stack/s002.mha") + "'").c_str());
+      },
+      "render 'cli_volume_in_stack/s*' -o cli_bad.png",
+      1,
+      "is a volume" },
+    { "GlobMatchingNothing",
+      nullptr,
+      "render 'nomatch_*.png' -o cli_bad.png",
+      1,
+      "no slice files match 'nomatch_*.png'" },
+    { "EmptyFolder",
+      [] { Folder("cli_empty_folder"); },
+      "render cli_empty_folder -o cli_bad.png",
+      1,
+      "no slice files match 'cli_empty_folder'" },
+    // Outputs.
+    { "OutputIsTheInput", nullptr, "render IN -o IN", 1, "is the input; refusing to overwrite it", "" },
+    { "MissingOutputFolder",
+      nullptr,
+      "render IN -o /nonexistent-folder/x.png",
+      1,
+      "output folder '/nonexistent-folder' does not exist",
+      "" },
+    { "UnwritableOutputFolder",
+      nullptr,
+      "render IN -o /proc/cli_bad.png",
+      1,
+      "output folder '/proc' is not writable",
+      "" },
+    { "VolumeAsPNG",
+      nullptr,
+      "opacity IN -o cli_bad.png",
+      1,
+      "cannot write 'cli_bad.png': PNG holds 2-D images and this is a 3-D volume" },
+    { "NoOutput", nullptr, "render IN", 2, "-o OUT is required", "" },
+    // Sizes and parameters.
+    { "VoxelCountOverflow", nullptr, "phantom -o cli_bad.mha --size 100000,100000,100000", 1, "voxels", "cli_bad.mha" },
+    { "SizeNotANumber", nullptr, "phantom -o cli_bad.mha --size 10,x,3", 2, "--size expects", "cli_bad.mha" },
+    { "SizeBeyond64Bits",
+      nullptr,
+      "phantom -o cli_bad.mha --size 3000000000,3000000000,3000000000",
+      2,
+      "--size expects three whole numbers in 1..100000",
+      "cli_bad.mha" },
+    { "ImageSizeZero", nullptr, "render IN -o cli_bad.png --size 0", 2, "--size expects" },
+    { "UnknownOption", nullptr, "render IN -o cli_bad.png --frob", 2, "unknown option --frob" },
+    { "UnknownCommand", nullptr, "frobnicate IN", 2, "unknown command 'frobnicate'", "" },
+    { "UnknownTransferFunction", nullptr, "render IN -o cli_bad.png --tf bogus", 2, "--tf expects one of" },
+    { "NegativeExponent", nullptr, "render IN -o cli_bad.png --exponent -1", 2, "--exponent expects a number > 0" },
+    { "NaNZoom",
+      nullptr,
+      "render IN -o cli_bad.png --zoom nan",
+      2,
+      "--zoom expects 1 comma-separated numbers, got 'nan'" },
+    { "BadOnOff", nullptr, "render IN -o cli_bad.png --shading maybe", 2, "--shading expects on or off" },
+    { "ZeroViewDirection",
+      nullptr,
+      "render IN -o cli_bad.png --view 0,0,0",
+      1,
+      "ColorVolumeRayCastImageFilter: ViewDirection must be a finite, non-zero vector" },
+    { "ViewUpParallelToView",
+      nullptr,
+      "render IN -o cli_bad.png --view 0,0,1 --up 0,0,-3",
+      1,
+      "ViewUp must be finite, non-zero and not parallel" },
+    { "SampleDistanceTooFine",
+      nullptr,
+      "render IN -o cli_bad.png --sample-distance 1e-9",
+      1,
+      "SampleDistance 1e-09 mm is more than 1024 samples per voxel" },
+    { "BackwardSliceRange", nullptr, "render IN -o cli_bad.png --slices 5-2", 2, "--slices expects a range A-B" },
+    { "RegionOutsideTheSlices", nullptr, "render IN -o cli_bad.png --region 40,30,20,20", 1, "is not inside" },
+    { "CropMissingTheVolume",
+      nullptr,
+      "render IN -o cli_bad.png --crop 100,100,100,120,120,120",
+      1,
+      "does not overlap" },
   };
-  const auto folder = [](const std::string & name) {
-    const std::string dir = Out(name);
-    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
-    return dir;
-  };
-  // An empty file.
+  return cases;
+}
+
+class colorvolBadInput : public ::testing::TestWithParam<BadInput>
+{};
+
+TEST_P(colorvolBadInput, ExitsWithOneLineAndWritesNothing)
+{
+  const BadInput & b = GetParam();
+  if (b.make)
   {
-    std::ofstream f(Out("cli_empty.png"));
-  }
-  ExpectFailure(
-    "render cli_empty.png -o cli_bad.png", 1, "cannot read 'cli_empty.png': the file is empty", "cli_bad.png");
-  // A truncated MetaImage (ITK 5.2 alone would only warn and return a partly filled volume).
-  ASSERT_EQ(RunColorvol("phantom -o cli_trunc.mha --size 16,16,4").code, 0);
-  const std::string full = Slurp(Out("cli_trunc.mha"));
-  {
-    std::ofstream f(Out("cli_trunc.mha"), std::ios::binary | std::ios::trunc);
-    f.write(full.data(), static_cast<std::streamsize>(full.size() - 500));
-  }
-  ExpectFailure("render cli_trunc.mha -o cli_bad.png", 1, "cli_trunc.mha': truncated, ", "cli_bad.png");
-  // A MetaImage header whose data file is missing.
-  {
-    std::ofstream f(Out("cli_nodata.mhd"));
-    f << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 2\nElementNumberOfChannels = 3\nElementType = MET_UCHAR\n"
-         "ElementDataFile = cli_missing.raw\n";
-  }
-  ExpectFailure("render cli_nodata.mhd -o cli_bad.png", 1, "data file 'cli_missing.raw' does not exist", "cli_bad.png");
-  // Stacks: mixed sizes, mixed channel counts, a gap in the numbering, a 3-D file among slices.
-  {
-    const std::string dir = folder("cli_mixed_sizes");
-    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s001.png");
-    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s002.png");
-    ColorVolumeTest::WriteImage(rgbSlice(20, 20).GetPointer(), dir + "/s003.png");
-    ExpectFailure("render '" + dir + "' -o cli_bad.png", 1, "s003.png' is 20x20, the first slice", "cli_bad.png");
-  }
-  {
-    const std::string dir = folder("cli_mixed_channels");
-    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s001.png");
-    auto gray = ColorVolumeTest::MakeImage<unsigned char, 2>(
-      itk::Size<2>{ { 24, 20 } }, [](const itk::Index<2> & i) { return static_cast<unsigned char>(i[0]); });
-    ColorVolumeTest::WriteImage(gray.GetPointer(), dir + "/s002.png");
-    ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + "/s003.png");
-    ExpectFailure("render '" + dir + "' -o cli_bad.png", 1, "s002.png' has 1 channels, the first slice", "cli_bad.png");
-  }
-  {
-    const std::string dir = folder("cli_gap");
-    for (const char * name : { "/s001.png", "/s002.png", "/s004.png" })
+    b.make();
+    if (IsSkipped() || HasFatalFailure())
     {
-      ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + name);
+      return;
     }
-    ExpectFailure("render '" + dir + "' -o cli_bad.png", 1, "slice numbering has a gap", "cli_bad.png");
-    // Evenly spaced numbers (every 5th slice, as vhp-head) are a stack, not a gap.
-    std::system(("rm -f '" + dir + "'/*.png").c_str());
-    for (const char * name : { "/s005.png", "/s010.png", "/s015.png" })
-    {
-      ColorVolumeTest::WriteImage(rgbSlice(24, 20).GetPointer(), dir + name);
-    }
-    const Result ok = RunColorvol("render '" + dir + "' -o cli_gap_ok.png --size 16 --quiet");
-    EXPECT_EQ(ok.code, 0) << ok.err;
   }
+  std::string args = b.args;
+  const std::string in = "'" + PhantomFile() + "'";
+  for (auto at = args.find("IN"); at != std::string::npos; at = args.find("IN", at + in.size()))
   {
-    const std::string dir = folder("cli_volume_in_stack");
-    ColorVolumeTest::WriteImage(rgbSlice(16, 16).GetPointer(), dir + "/s001.png");
-    std::system(("cp '" + PhantomFile() + "' '" + dir + "/s002.mha'").c_str());
-    ExpectFailure("render '" + dir + "/s*' -o cli_bad.png", 1, "is a volume", "cli_bad.png");
+    args.replace(at, 2, in);
   }
-  // An unreadable file (root reads anything, so only as another user).
-  if (geteuid() != 0)
+  ExpectFailure(args, b.code, b.message, b.noFile);
+  if (args.find("cli_noread") != std::string::npos)
   {
-    ASSERT_EQ(RunColorvol("phantom -o cli_noread.mha --size 8,8,2").code, 0);
-    std::system(("chmod 000 '" + Out("cli_noread.mha") + "'").c_str());
-    ExpectFailure("render cli_noread.mha -o cli_bad.png", 1, "permission denied", "cli_bad.png");
     std::system(("chmod 644 '" + Out("cli_noread.mha") + "'").c_str());
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(colorvol,
+                         colorvolBadInput,
+                         ::testing::ValuesIn(BadInputs()),
+                         [](const ::testing::TestParamInfo<BadInput> & info) { return std::string(info.param.name); });
+
+TEST(colorvol, EvenlySpacedSliceNumbersAreAStack)
+{
+  // Every 5th slice (as vhp-head) is a stack, not a gap: the negative control of StackWithANumberingGap.
+  SliceFolder("cli_every_fifth", { { "s005.png", 24 }, { "s010.png", 24 }, { "s015.png", 24 } });
+  const Result ok = RunColorvol("render cli_every_fifth -o cli_every_fifth.png --size 16 --quiet");
+  EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
 TEST(colorvol, AWriteFailingPartWayLeavesThePreviousFileAndNoPartialFile)
@@ -345,7 +518,8 @@ TEST(colorvol, AWriteFailingPartWayLeavesThePreviousFileAndNoPartialFile)
   // A file-size limit makes every write past 16 KB fail (EFBIG, SIGXFSZ ignored), part-way through
   // the temporary file; ITK 5.2's MetaIO does not report it, so WriteAtomically reads the file
   // back before renaming it. The previous output must survive unchanged, with no temporary file
-  // left. (PNG: ITK 5.2's PNG writer corrupts the heap on a libpng write error; not covered yet.)
+  // left. Both a volume (.mha, MetaIO) and a rendering (.png, which goes through OpenImageIO:
+  // ITK 5.2's PNG writer corrupted the heap on a libpng write error, a crash with exit 139).
   const std::string dir = Out("cli_atomic");
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
   const Result first = RunColorvol("phantom -o cli_atomic/keep.mha --size 8,8,4");
@@ -366,6 +540,24 @@ TEST(colorvol, AWriteFailingPartWayLeavesThePreviousFileAndNoPartialFile)
   const Result ok = RunColorvol(large);
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_FALSE(Slurp(Out("cli_atomic/keep.mha")) == before);
+
+  // The same for a rendering.
+  ASSERT_EQ(RunColorvol("render cli_atomic/keep.mha -o cli_atomic/keep.png --size 32").code, 0);
+  const std::string png = Slurp(Out("cli_atomic/keep.png"));
+  ASSERT_FALSE(png.empty());
+  const std::string render = "render cli_atomic/keep.mha -o cli_atomic/keep.png --size 512";
+  const Result failedPng = RunColorvol(render, "ulimit -f 32; trap '' XFSZ;");
+  EXPECT_EQ(failedPng.code, 1) << failedPng.err;
+  EXPECT_NE(failedPng.err.find("cannot write 'cli_atomic/keep.png': the written file does not read back complete"),
+            std::string::npos)
+    << failedPng.err;
+  EXPECT_EQ(failedPng.err.find("libpng"), std::string::npos) << failedPng.err;
+  EXPECT_TRUE(Slurp(Out("cli_atomic/keep.png")) == png) << "keep.png changed by the failed run";
+  std::system(("ls -a '" + dir + "' > '" + Out("cli_atomic_listing.txt") + "'").c_str());
+  EXPECT_EQ(Slurp(Out("cli_atomic_listing.txt")).find("partial"), std::string::npos);
+  const Result okPng = RunColorvol(render);
+  EXPECT_EQ(okPng.code, 0) << okPng.err;
+  EXPECT_FALSE(Slurp(Out("cli_atomic/keep.png")) == png);
 }
 
 TEST(colorvol, RankTransferFunctionsOnThePhantom)

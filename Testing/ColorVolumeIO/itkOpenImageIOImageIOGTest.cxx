@@ -5,6 +5,8 @@
  *
  *=========================================================================*/
 #include "itkOpenImageIOImageIO.h"
+#include "itkPNGImageIO.h"
+#include "itkRGBAPixel.h"
 #include "itkRGBPixel.h"
 
 #include "ColorVolumeTestHelpers.h"
@@ -97,6 +99,33 @@ TEST(OpenImageIOImageIO, RoundTripsKeepEveryValue)
   // A reading that must differ: another seed (the comparison can fail).
   auto other = RandomImage<RGB8>(37, 23, 9);
   EXPECT_NE(std::memcmp(other->GetBufferPointer(), rgb8->GetBufferPointer(), 37 * 23 * 3), 0);
+}
+
+TEST(OpenImageIOImageIO, AlphaIsNeitherPremultipliedNorDivided)
+{
+  // RGBA with every alpha, including 0 and partial: OpenImageIO by default divides colors by alpha
+  // on a PNG write and multiplies on read, which changes values; this IO stores them as given.
+  using RGBA8 = itk::RGBAPixel<unsigned char>;
+  using RGBA16 = itk::RGBAPixel<unsigned short>;
+  auto rgba8 = RandomImage<RGBA8>(64, 16, 11);
+  ExpectSamePixels(rgba8.GetPointer(), RoundTrip(rgba8.GetPointer(), "oiio_rgba8.png").GetPointer(), "8-bit RGBA PNG");
+  ExpectSamePixels(rgba8.GetPointer(), RoundTrip(rgba8.GetPointer(), "oiio_rgba8.tif").GetPointer(), "8-bit RGBA TIFF");
+  auto rgba16 = RandomImage<RGBA16>(16, 16, 12);
+  ExpectSamePixels(rgba16.GetPointer(), RoundTrip(rgba16.GetPointer(), "oiio_rgba16.png").GetPointer(), "16-bit RGBA");
+  // ITK's own PNG IO reads the same values from the file OpenImageIO wrote.
+  auto reader = itk::ImageFileReader<itk::Image<RGBA8, 2>>::New();
+  reader->SetFileName(ColorVolumeTest::OutputDir() + "/oiio_rgba8.png");
+  reader->SetImageIO(itk::PNGImageIO::New());
+  reader->Update();
+  ExpectSamePixels(rgba8.GetPointer(), reader->GetOutput(), "OpenImageIO's RGBA PNG read by ITK's PNGImageIO");
+  // Negative control: the alpha really is partial (a premultiplying IO would change these pixels).
+  unsigned int partial = 0;
+  const RGBA8 * p = rgba8->GetBufferPointer();
+  for (unsigned int i = 0; i < 64 * 16; ++i)
+  {
+    partial += (p[i][3] != 0 && p[i][3] != 255 && p[i][0] > p[i][3]) ? 1 : 0;
+  }
+  EXPECT_GT(partial, 100u);
 }
 
 TEST(OpenImageIOImageIO, GeometryWhereTheFormatHasIt)

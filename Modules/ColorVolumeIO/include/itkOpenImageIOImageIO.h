@@ -33,6 +33,11 @@ namespace itk
  * way; OpenEXR (which keeps arbitrary attributes) also carries the exact spacing and origin in
  * "itk:spacing" and "itk:origin". Without them spacing is 1 and origin 0, as with ITK's own IOs.
  *
+ * Alpha: values are read and written as stored, never premultiplied or divided by alpha (OpenImageIO's
+ * "oiio:UnassociatedAlpha"), the same values ITK's own PNG and TIFF IOs give, so an RGBA image
+ * round-trips bit-identically. (By default OpenImageIO premultiplies PNG colors by alpha on read and
+ * divides them by alpha on write.)
+ *
  * Only the first subimage is read; 3-D and multi-page stacks are read with ImageSeriesReader. An
  * unreadable or corrupt file throws an ExceptionObject naming the file and OpenImageIO's reason.
  *
@@ -158,6 +163,8 @@ public:
     const float origin[2] = { static_cast<float>(this->GetOrigin(0)), static_cast<float>(this->GetOrigin(1)) };
     spec.attribute("itk:spacing", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 2), spacing);
     spec.attribute("itk:origin", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 2), origin);
+    // Store the values as given: no division of the colors by alpha.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     if (this->GetUseCompression())
     {
       spec.attribute("compression", "zip");
@@ -184,7 +191,10 @@ private:
   std::unique_ptr<OIIO::ImageInput>
   OpenInput() const
   {
-    auto in = OIIO::ImageInput::open(this->GetFileName());
+    // Read the values as stored: no premultiplication of the colors by alpha.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(this->GetFileName(), &config);
     if (!in)
     {
       itkExceptionMacro(<< "cannot read " << this->GetFileName() << ": " << OIIO::geterror());

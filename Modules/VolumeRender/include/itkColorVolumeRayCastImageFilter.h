@@ -143,6 +143,9 @@ public:
   static_assert(TColorImage::ImageDimension == 3 && TOpacityImage::ImageDimension == 3, "3-D inputs");
   static_assert(TOutputImage::ImageDimension == 2, "2-D output");
   static constexpr unsigned int MaximumNumberOfClipPlanes = 6;
+  /** The finest SampleDistance allowed is the largest spacing divided by this (a finer one only
+   * costs time; Update() throws). */
+  static constexpr double MaximumSamplesPerVoxel = 1024.0;
 
   /** The color volume (input 0). */
   void

@@ -217,6 +217,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::VerifyI
     {
       itkExceptionMacro(<< "spacing must be finite and positive, got " << color->GetSpacing());
     }
+    // A sample distance far below the voxel size only costs time (1e-9 mm would never finish).
+    if (m_SampleDistance > 0.0 && m_SampleDistance * MaximumSamplesPerVoxel < s)
+    {
+      itkExceptionMacro(<< "SampleDistance " << m_SampleDistance << " mm is more than " << MaximumSamplesPerVoxel
+                        << " samples per voxel of spacing " << s << " mm");
+    }
     if (!(std::abs(color->GetOrigin()[k] - opacity->GetOrigin()[k]) <= tolerance * std::max(1.0, s)))
     {
       itkExceptionMacro(<< "color image origin " << color->GetOrigin() << " differs from OpacityImage origin "
