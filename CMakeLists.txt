@@ -13,6 +13,17 @@ option(COLORVOL_BUILD_TESTING "Build the GoogleTest suites" ON)
 option(COLORVOL_BUILD_EXAMPLES "Build the example programs" ON)
 option(COLORVOL_BUILD_BENCHMARKS "Build the Google Benchmark programs (Testing/Benchmarks)" OFF)
 option(COLORVOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COLORVOL_BUILD_FUZZERS "Build the libFuzzer targets (Testing/Fuzz; clang only, with ASan + UBSan)" OFF)
+if(COLORVOL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COLORVOL_BUILD_FUZZERS needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  # Coverage instrumentation everywhere (the tool and the filters), sanitizers that abort on the
+  # first error: each finding becomes a crash libFuzzer saves.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(COLORVOL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -39,6 +50,10 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ${COLORVOL_ITK_COMPONENTS})
 # Must come before add_subdirectory: it generates the IO factory registration that every
 # reader and writer relies on (without it: "no registered IO factories" at run time).
 include(${ITK_USE_FILE})
+if(COLORVOL_BUILD_FUZZERS)
+  # Debian's ITK 5.2 headers accept only GCC; see the shim.
+  add_compile_options("SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/Testing/Fuzz/ClangITKCompilerDetection.h")
+endif()
 
 # OpenImageIO: the ColorVolumeIO module's ImageIO, and per-channel comparison of color baselines
 # (ITK's comparison reads RGB as luminance).
@@ -63,6 +78,10 @@ endif()
 
 if(COLORVOL_BUILD_BENCHMARKS)
   add_subdirectory(Testing/Benchmarks)
+endif()
+
+if(COLORVOL_BUILD_FUZZERS)
+  add_subdirectory(Testing/Fuzz)
 endif()
 
 # ---- install: headers + an exported CMake package (find_package(ColorVol)) ----

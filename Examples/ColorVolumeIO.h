@@ -13,7 +13,22 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+#  define COLORVOL_HAS_SANITIZER 1
+#elif defined(__has_feature)
+#  if __has_feature(address_sanitizer)
+#    define COLORVOL_HAS_SANITIZER 1
+#  endif
+#endif
+#ifndef COLORVOL_HAS_SANITIZER
+#  define COLORVOL_HAS_SANITIZER 0
+#endif
+#if COLORVOL_HAS_SANITIZER
+#  include <sanitizer/common_interface_defs.h>
+#endif
+
 #include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -23,7 +38,8 @@
 
 namespace ColorVolumeIO
 {
-/** Sends the process's standard error to /dev/null while it lives (restored on destruction). */
+/** Sends the process's standard error to /dev/null while it lives (restored on destruction).
+ * Sanitizer reports still reach the real standard error. */
 class QuietStandardError
 {
 public:
@@ -35,6 +51,9 @@ public:
     if (m_Saved >= 0 && null >= 0)
     {
       ::dup2(null, STDERR_FILENO);
+#if COLORVOL_HAS_SANITIZER
+      __sanitizer_set_report_fd(reinterpret_cast<void *>(static_cast<std::intptr_t>(m_Saved)));
+#endif
     }
     if (null >= 0)
     {
@@ -47,6 +66,9 @@ public:
     if (m_Saved >= 0)
     {
       ::dup2(m_Saved, STDERR_FILENO);
+#if COLORVOL_HAS_SANITIZER
+      __sanitizer_set_report_fd(reinterpret_cast<void *>(static_cast<std::intptr_t>(STDERR_FILENO)));
+#endif
       ::close(m_Saved);
     }
   }
@@ -63,9 +85,10 @@ private:
  * never leaves a partial file nor destroys the previous one. The check is needed because some ITK
  * 5.2 writers do not report a write that fails part-way (disk full, file-size limit): MetaIO then
  * leaves a short file and reports success. Lossless formats must read back bit-identical; lossy
- * ones (JPEG) must read back at the same size. PNGs are written and read back through
+ * ones (JPEG) must read back at the same size. PNGs and JPEGs are written and read back through
  * OpenImageIO: ITK 5.2's PNG writer corrupts the heap when libpng reports a write error (a crash
- * while unwinding), where OpenImageIO's reports the error. */
+ * while unwinding) and its JPEG reader crashes on a corrupt (e.g. short) file, where OpenImageIO
+ * reports the error. */
 template <typename TImage>
 void
 WriteAtomically(const TImage * image, const std::string & path, bool compress = true)
@@ -83,6 +106,7 @@ WriteAtomically(const TImage * image, const std::string & path, bool compress = 
   writer->SetFileName(temporary);
   writer->SetUseCompression(compress);
   const bool png = ext == ".png";
+  const bool viaOpenImageIO = png || ext == ".jpg" || ext == ".jpeg";
   if (png)
   {
     using Component = typename itk::NumericTraits<typename TImage::PixelType>::ValueType;
@@ -96,6 +120,9 @@ WriteAtomically(const TImage * image, const std::string & path, bool compress = 
       throw std::runtime_error("cannot write '" + path +
                                "': PNG holds 8- and 16-bit integers and these pixels are not (write .tif or .exr)");
     }
+  }
+  if (viaOpenImageIO)
+  {
     writer->SetImageIO(itk::OpenImageIOImageIO::New());
   }
 
@@ -110,7 +137,7 @@ WriteAtomically(const TImage * image, const std::string & path, bool compress = 
       const QuietStandardError quiet;
       auto reader = itk::ImageFileReader<TImage>::New();
       reader->SetFileName(temporary);
-      if (png)
+      if (viaOpenImageIO)
       {
         reader->SetImageIO(itk::OpenImageIOImageIO::New());
       }

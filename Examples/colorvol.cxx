@@ -276,6 +276,22 @@ Number(const std::string & option, const std::string & text)
   return Numbers(option, text, 1)[0];
 }
 
+/** Numbers that are voxel indices or counts: within +-1e9, rounded. */
+std::vector<long>
+Indices(const std::string & option, const std::string & text, size_t count)
+{
+  std::vector<long> out;
+  for (const double v : Numbers(option, text, count))
+  {
+    if (!(std::abs(v) <= 1e9))
+    {
+      throw UsageError(option + " expects voxel indices within +-1e9, got '" + text + "'");
+    }
+    out.push_back(std::lround(v));
+  }
+  return out;
+}
+
 bool
 OnOff(const std::string & option, const std::string & text)
 {
@@ -335,7 +351,7 @@ IsSliceFile(const std::string & name)
 {
   std::string lower = name;
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (const char * e : { ".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".exr", ".ppm" })
+  for (const char * e : { ".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".exr", ".ppm", ".pgm", ".pnm", ".tga" })
   {
     const std::string ext = e;
     if (lower.size() > ext.size() && lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0)
@@ -487,6 +503,19 @@ Describe(const itk::ExceptionObject & e)
   return d;
 }
 
+/** A resource cap for shared machines (and the fuzzers): with COLORVOL_MAX_VOXELS=N set, the tool
+ * refuses any volume (read or made) or rendering with more than N voxels or pixels. */
+void
+CheckVoxelBudget(double count, const std::string & what)
+{
+  const char * cap = std::getenv("COLORVOL_MAX_VOXELS");
+  if (cap && *cap && count > std::atof(cap))
+  {
+    throw Failure(what + " has " + std::to_string(static_cast<long long>(count)) +
+                  " voxels, more than COLORVOL_MAX_VOXELS=" + cap);
+  }
+}
+
 /** The size of a file in bytes, or -1. */
 long long
 FileSize(const std::string & path)
@@ -579,23 +608,29 @@ CheckMetaImageComplete(const std::string & path, const itk::ImageIOBase * io)
   }
 }
 
-/** PNGs are read through OpenImageIO: ITK 5.2's PNG reader aborts the process on a corrupt file
- * (libpng's error without a recovery point), where OpenImageIO reports it. */
-bool
-IsPNG(const std::string & path)
+/** PNGs and JPEGs are read through OpenImageIO only: ITK 5.2's PNG reader aborts the process on a
+ * corrupt file (libpng's error without a recovery point), and its JPEG IO crashes in jpeg_destroy
+ * on one, already in CanReadFile while the factory probes a file (all found by the slice-stack
+ * fuzzer, also under other file name extensions). So the tool unregisters ITK's PNG and JPEG
+ * factories; OpenImageIO's (registered in main) reads those formats and reports corrupt files. */
+void
+UseOpenImageIOForPNGAndJPEG()
 {
-  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".png";
+  for (auto * f : itk::ObjectFactoryBase::GetRegisteredFactories())
+  {
+    const std::string name = f->GetNameOfClass();
+    if (name == "PNGImageIOFactory" || name == "JPEGImageIOFactory")
+    {
+      itk::ObjectFactoryBase::UnRegisterFactory(f);
+    }
+  }
 }
 
+/** The IO that reads \a path, chosen by content (ITK's factory), or null. */
 itk::ImageIOBase::Pointer
 CreateReadIO(const std::string & path)
 {
-  if (IsPNG(path))
-  {
-    return itk::OpenImageIOImageIO::New().GetPointer();
-  }
+  const ColorVolumeIO::QuietStandardError quiet; // libtiff and friends print while probing
   return itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
 }
 
@@ -645,6 +680,7 @@ ReadHeader(const std::string & path)
                   std::to_string(io->GetNumberOfComponents()) + " components, " +
                   (bytes == 0 ? "an empty or overflowing (over 2^64) byte count" : "more than 1 PiB"));
   }
+  CheckVoxelBudget(static_cast<double>(bytes / io->GetComponentSize() / io->GetNumberOfComponents()), "'" + path + "'");
   CheckMetaImageComplete(path, io);
   return io;
 }
@@ -685,6 +721,11 @@ CheckSliceStack(const std::vector<std::string> & files)
       first = io;
       continue;
     }
+    if (std::strcmp(io->GetNameOfClass(), first->GetNameOfClass()) != 0)
+    {
+      throw Failure("slice '" + f + "' is read by " + io->GetNameOfClass() + ", the first slice '" + files[0] +
+                    "' by " + first->GetNameOfClass() + ": a stack is one format");
+    }
     if (io->GetDimensions(0) != first->GetDimensions(0) || io->GetDimensions(1) != first->GetDimensions(1))
     {
       throw Failure("slice '" + f + "' is " + std::to_string(io->GetDimensions(0)) + "x" +
@@ -715,12 +756,14 @@ ReadInput(const std::string & in, const InputOptions & o)
         throw Failure("no slice files match '" + in + "'" + (o.useSlices ? " within --slices" : ""));
       }
       CheckSliceStack(files);
+      {
+        const auto first = ReadHeader(files[0]);
+        CheckVoxelBudget(double(first->GetDimensions(0)) * first->GetDimensions(1) * double(files.size()),
+                         "the slice stack '" + in + "'");
+      }
       auto reader = itk::ImageSeriesReader<RGBImage>::New();
       reader->SetFileNames(files);
-      if (std::all_of(files.begin(), files.end(), IsPNG))
-      {
-        reader->SetImageIO(itk::OpenImageIOImageIO::New());
-      }
+      reader->SetImageIO(CreateReadIO(files[0])); // CheckSliceStack: every slice has this format
       const ColorVolumeIO::QuietStandardError quiet;
       reader->Update();
       image = reader->GetOutput();
@@ -737,10 +780,7 @@ ReadInput(const std::string & in, const InputOptions & o)
       ReadHeader(in);
       auto reader = itk::ImageFileReader<RGBImage>::New();
       reader->SetFileName(in);
-      if (IsPNG(in))
-      {
-        reader->SetImageIO(itk::OpenImageIOImageIO::New());
-      }
+      reader->SetImageIO(CreateReadIO(in));
       {
         const ColorVolumeIO::QuietStandardError quiet;
         reader->Update();
@@ -793,15 +833,15 @@ ReadInput(const std::string & in, const InputOptions & o)
       {
         throw UsageError("--region center: expects center:WxH, got '" + r + "'");
       }
-      w = std::lround(Number("--region", r.substr(7, xpos - 7)));
-      h = std::lround(Number("--region", r.substr(xpos + 1)));
+      w = Indices("--region", r.substr(7, xpos - 7), 1)[0];
+      h = Indices("--region", r.substr(xpos + 1), 1)[0];
       x = region.GetIndex(0) + (static_cast<long>(region.GetSize(0)) - w) / 2;
       y = region.GetIndex(1) + (static_cast<long>(region.GetSize(1)) - h) / 2;
     }
     else
     {
-      const auto v = Numbers("--region", r, 4);
-      x = std::lround(v[0]), y = std::lround(v[1]), w = std::lround(v[2]), h = std::lround(v[3]);
+      const auto v = Indices("--region", r, 4);
+      x = v[0], y = v[1], w = v[2], h = v[3];
     }
     itk::ImageRegion<3> wanted = region;
     wanted.SetIndex(0, x);
@@ -1036,6 +1076,7 @@ Render(int argc, char * argv[])
   {
     throw UsageError("--size expects N or WxH between 1 and 16384, got '" + size + "'");
   }
+  CheckVoxelBudget(w * h, "the rendering (--size " + size + ")");
   caster->SetOutputSize({ { itk::SizeValueType(w), itk::SizeValueType(h) } });
   if (a.Has("--zoom"))
   {
@@ -1053,11 +1094,11 @@ Render(int argc, char * argv[])
   caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
   if (a.Has("--crop"))
   {
-    const auto c = Numbers("--crop", a.Get("--crop"), 6);
+    const auto c = Indices("--crop", a.Get("--crop"), 6);
     itk::ImageRegion<3> crop;
     for (unsigned int k = 0; k < 3; ++k)
     {
-      const long lo = std::lround(std::min(c[k], c[k + 3])), hi = std::lround(std::max(c[k], c[k + 3]));
+      const long lo = std::min(c[k], c[k + 3]), hi = std::max(c[k], c[k + 3]);
       crop.SetIndex(k, lo);
       crop.SetSize(k, static_cast<itk::SizeValueType>(hi - lo + 1));
     }
@@ -1168,6 +1209,7 @@ Phantom(int argc, char * argv[])
     }
     voxels *= size[k];
   }
+  CheckVoxelBudget(voxels, "--size " + a.Get("--size"));
   if (voxels > 4e9)
   {
     throw Failure("--size " + a.Get("--size") + " is " + std::to_string(voxels) +
@@ -1249,16 +1291,19 @@ Figures(int argc, char * argv[])
   }
   auto image = AutoRegion(a, ReadInput(a.positional[0], ReadInputOptions(a)));
   const long depth = static_cast<long>(image->GetLargestPossibleRegion().GetSize(2));
-  const long z = a.Has("--slice") ? std::lround(Number("--slice", a.Get("--slice"))) : depth / 2;
+  const double zValue = a.Has("--slice") ? Number("--slice", a.Get("--slice")) : double(depth / 2);
+  const long z = std::abs(zValue) < 1e9 ? std::lround(zValue) : -1;
   if (z < 0 || z >= depth)
   {
     throw Failure("--slice " + std::to_string(z) + " is outside the volume's " + std::to_string(depth) + " slices");
   }
-  const unsigned int size = static_cast<unsigned int>(std::lround(Number("--size", a.Get("--size", "256"))));
-  if (size < 8 || size > 4096)
+  const double sizeValue = Number("--size", a.Get("--size", "256"));
+  if (!(sizeValue >= 8 && sizeValue <= 4096))
   {
     throw UsageError("--size expects a number in 8..4096, got '" + a.Get("--size") + "'");
   }
+  const auto size = static_cast<unsigned int>(std::lround(sizeValue));
+  CheckVoxelBudget(double(size) * size, "a figure (--size " + a.Get("--size", "256") + ")");
   std::string tfDummy;
   auto options = ReadOpacityOptions(a, image, tfDummy); // background
   struct Entry
@@ -1417,6 +1462,7 @@ RankTF(int argc, char * argv[])
         throw UsageError("--size expects three whole numbers in 3..1024, got '" + a.Get("--size") + "'");
       }
     }
+    CheckVoxelBudget(size[0] * size[1] * size[2], "--size " + a.Get("--size", "96,96,24"));
     source->SetSize({ { itk::SizeValueType(size[0]), itk::SizeValueType(size[1]), itk::SizeValueType(size[2]) } });
     source->Update();
     image = source->GetOutput();
@@ -1439,10 +1485,7 @@ RankTF(int argc, char * argv[])
     {
       auto reader = itk::ImageFileReader<LabelImage>::New();
       reader->SetFileName(labelPath);
-      if (IsPNG(labelPath))
-      {
-        reader->SetImageIO(itk::OpenImageIOImageIO::New());
-      }
+      reader->SetImageIO(CreateReadIO(labelPath));
       reader->Update();
       labels = reader->GetOutput();
     }
@@ -1576,11 +1619,15 @@ RankTF(int argc, char * argv[])
 }
 } // namespace
 
+#ifndef COLORVOL_MAIN
+#  define COLORVOL_MAIN main // the fuzzers call the tool as a function
+#endif
 int
-main(int argc, char * argv[])
+COLORVOL_MAIN(int argc, char * argv[])
 {
   // OpenImageIO serves the formats ITK's own IOs lack (OpenEXR, ...).
   itk::OpenImageIOImageIOFactory::RegisterOneFactory();
+  UseOpenImageIOForPNGAndJPEG();
   const std::string command = argc > 1 ? argv[1] : "";
   try
   {

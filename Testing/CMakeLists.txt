@@ -19,6 +19,9 @@ add_subdirectory(ColorVolume)
 add_subdirectory(VolumeRender)
 add_subdirectory(ColorVolumeIO)
 add_subdirectory(CLI)
+if(TARGET colorvol AND NOT COLORVOL_BUILD_FUZZERS)
+  add_subdirectory(Fuzz) # the fuzz targets replayed on their seeds and found crashes
+endif()
 add_subdirectory(Install)
 
 # Style: every C++ source is formatted with the repository's .clang-format (ITK 5.2's settings).

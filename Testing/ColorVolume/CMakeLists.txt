@@ -6,3 +6,19 @@ colorvol_add_gtest(ColorVolumeRegressionGTest ColorVolumeRegressionGTest.cxx)
 target_include_directories(ColorVolumeRegressionGTest PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
 target_link_libraries(ColorVolumeRegressionGTest PRIVATE OpenImageIO::OpenImageIO)
 colorvol_add_gtest(itkPhotographicPhantomImageSourceGTest itkPhotographicPhantomImageSourceGTest.cxx)
+
+# Wrong component counts are compile-time errors: compile each case and expect its message.
+get_target_property(colorvol_include_dirs ColorVolume INTERFACE_INCLUDE_DIRECTORIES)
+foreach(case 0 1 2 3)
+  add_test(NAME ColorVolumeWrongPixelTypes.Case${case}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -DCOLORVOL_CASE=${case}
+      "-I$<JOIN:${colorvol_include_dirs};${ITK_INCLUDE_DIRS},;-I>"
+      ${CMAKE_CURRENT_SOURCE_DIR}/ColorVolumeWrongPixelTypes.cxx
+    COMMAND_EXPAND_LISTS)
+endforeach()
+set_tests_properties(ColorVolumeWrongPixelTypes.Case1 PROPERTIES
+  PASS_REGULAR_EXPRESSION "RGBToLuv needs a 3-component input pixel")
+set_tests_properties(ColorVolumeWrongPixelTypes.Case2 PROPERTIES
+  PASS_REGULAR_EXPRESSION "output pixel needs one component per image axis")
+set_tests_properties(ColorVolumeWrongPixelTypes.Case3 PROPERTIES
+  PASS_REGULAR_EXPRESSION "RGBToLuv needs a 3-component output pixel")

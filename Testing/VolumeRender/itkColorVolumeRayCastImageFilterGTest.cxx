@@ -825,3 +825,139 @@ TEST(ColorVolumePipeline, HardInputsRenderWithoutNaNAndAsDocumented)
     CheckedMaxAlpha(RenderThroughThePipeline(image.GetPointer(), 1.0).GetPointer(), "NaN/Inf float input");
   }
 }
+
+TEST(ColorVolumePipeline, EveryFilterRefusesAnEmptyInputAtUpdate)
+{
+  // An empty input (a zero-size axis) throws at Update(), naming the filter and the size, instead
+  // of returning an empty image. (An empty requested region of a non-empty input is ITK's no-op by
+  // design, see ColorVolumeDetail::VerifyInputNotEmpty; the negative control below shows it.)
+  using RGB8 = itk::RGBPixel<unsigned char>;
+  using RGBImage = itk::Image<RGB8, 3>;
+  using GradientImage = itk::Image<itk::CovariantVector<float, 3>, 3>;
+  using Luv = itk::RGBToLuvImageFilter<RGBImage, ColorImage>;
+  using Gradient = itk::ColorDistanceGradientFilter<ColorImage, GradientImage>;
+  using Dot = itk::GradientDotOpacityFilter<GradientImage, AlphaImage>;
+  using Transfer = itk::OpacityTransferImageFilter<AlphaImage, AlphaImage>;
+  const auto emptyImage = [](auto image) {
+    image->SetRegions(itk::Size<3>{ { 8, 0, 4 } });
+    image->Allocate();
+    return image;
+  };
+  const auto expectEmptyInput = [](auto filter, auto input, const char * name) {
+    filter->SetInput(input);
+    COLORVOL_EXPECT_ITK_EXCEPTION(filter->Update(), name, "the input is empty (size [8, 0, 4])");
+  };
+  expectEmptyInput(Luv::New(), emptyImage(RGBImage::New()), "RGBToLuvImageFilter");
+  expectEmptyInput(Gradient::New(), emptyImage(ColorImage::New()), "ColorDistanceGradientFilter");
+  expectEmptyInput(Dot::New(), emptyImage(GradientImage::New()), "GradientDotOpacityFilter");
+  expectEmptyInput(Transfer::New(), emptyImage(AlphaImage::New()), "OpacityTransferImageFilter");
+
+  // Negative controls on a non-empty volume: the whole pipeline runs, and an empty request of its
+  // output computes nothing and throws nothing (ITK's semantics).
+  const itk::Size<3> size{ { 6, 5, 4 } };
+  auto image = ColorVolumeTest::MakeImage<RGB8, 3>(size, [](const itk::Index<3> & i) {
+    RGB8 p;
+    p.Set(static_cast<unsigned char>(40 * i[0]), static_cast<unsigned char>(50 * i[1]), 90);
+    return p;
+  });
+  auto luv = Luv::New();
+  luv->SetInput(image);
+  auto gradient = Gradient::New();
+  gradient->SetInput(luv->GetOutput());
+  auto dot = Dot::New();
+  dot->SetInput(gradient->GetOutput());
+  auto transfer = Transfer::New();
+  transfer->SetInput(dot->GetOutput());
+  transfer->UpdateOutputInformation();
+  transfer->GetOutput()->SetRequestedRegion(itk::ImageRegion<3>({ { 1, 1, 1 } }, { { 2, 0, 2 } }));
+  EXPECT_NO_THROW(transfer->GetOutput()->Update());
+  EXPECT_NO_THROW(transfer->UpdateLargestPossibleRegion());
+  EXPECT_EQ(transfer->GetOutput()->GetBufferedRegion().GetSize(), size);
+
+  // The caster: an empty color volume, and the parameters not covered elsewhere.
+  auto emptyColor = ColorImage::New();
+  emptyColor->SetRegions(itk::Size<3>{ { 0, 4, 4 } });
+  emptyColor->Allocate();
+  auto emptyAlpha = AlphaImage::New();
+  emptyAlpha->SetRegions(itk::Size<3>{ { 0, 4, 4 } });
+  emptyAlpha->Allocate();
+  auto caster = Caster::New();
+  caster->SetColorImage(emptyColor);
+  caster->SetOpacityImage(emptyAlpha);
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "ColorVolumeRayCastImageFilter", "color image is empty", "[0, 4, 4]");
+  caster->SetColorImage(luv->GetOutput());
+  caster->SetOpacityImage(transfer->GetOutput());
+  caster->SetOutputSize({ { 8, 8 } });
+  caster->SetSampleDistance(1e-5);
+  COLORVOL_EXPECT_ITK_EXCEPTION(
+    caster->Update(), "ColorVolumeRayCastImageFilter", "SampleDistance 1e-05 mm is more than 1024 samples per voxel");
+  caster->SetSampleDistance(std::numeric_limits<double>::quiet_NaN());
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "SampleDistance", "out of range: nan");
+  caster->SetSampleDistance(0.0);
+  caster->SetEarlyRayTerminationThreshold(0.0);
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "EarlyRayTerminationThreshold", "out of range: 0");
+  caster->SetEarlyRayTerminationThreshold(0.99);
+  caster->SetZoom(std::numeric_limits<double>::infinity());
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "Zoom (> 0) is out of range: inf");
+  caster->SetZoom(1.0);
+  caster->SetHeadlight(false);
+  caster->SetLightDirection(V(0, 0, 0));
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "LightDirection must be a finite, non-zero vector");
+  caster->SetHeadlight(true);
+  itk::Point<double, 3> lo, hi;
+  lo.Fill(100.0);
+  hi.Fill(120.0);
+  caster->SetCropBox(lo, hi);
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "ColorVolumeRayCastImageFilter", "crop box from [100, 100, 100]");
+  caster->RemoveCrop();
+  caster->SetOutputSize({ { 0, 8 } });
+  COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "OutputSize must be non-zero, got [0, 8]");
+  caster->SetOutputSize({ { 8, 8 } });
+  EXPECT_NO_THROW(caster->Update()); // negative control: the same caster renders once the parameters are sane
+}
+
+TEST(ColorVolumePipeline, NonFiniteFloatInputAddsNoEdgeAndNoNaN)
+{
+  // The toolkit's policy for non-finite values (a non-finite value carries no information): RGB to
+  // L*u*v* reads NaN as 0 and saturates Inf at 2^20; the gradient counts a non-finite difference as
+  // 0; the opacity transfer maps NaN to 0. Float RGB straight into the gradient filter: the NaN
+  // voxel adds no edge, so its neighbours' gradients are exactly those of the volume without it.
+  using FloatRGBImage = itk::Image<itk::RGBPixel<float>, 3>;
+  using Gradient = itk::ColorDistanceGradientFilter<FloatRGBImage, itk::Image<itk::CovariantVector<float, 3>, 3>>;
+  const itk::Size<3> size{ { 7, 6, 5 } };
+  const auto ramp = [](const itk::Index<3> & i) {
+    itk::RGBPixel<float> p;
+    p.Set(0.1f * i[0], 0.05f * (i[0] + 2 * i[1] + 3 * i[2]), 0.2f);
+    return p;
+  };
+  auto clean = ColorVolumeTest::MakeImage<itk::RGBPixel<float>, 3>(size, ramp);
+  for (const float bad : { std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity() })
+  {
+    auto dirty = ColorVolumeTest::DeepCopy(clean.GetPointer());
+    itk::RGBPixel<float> p = dirty->GetPixel({ { 3, 3, 2 } });
+    p[1] = bad;
+    dirty->SetPixel({ { 3, 3, 2 } }, p);
+    auto g = Gradient::New();
+    g->SetInput(dirty);
+    g->Update();
+    auto reference = Gradient::New();
+    reference->SetInput(clean);
+    reference->Update();
+    itk::ImageRegionConstIteratorWithIndex<Gradient::OutputImageType> it(g->GetOutput(),
+                                                                         g->GetOutput()->GetLargestPossibleRegion());
+    unsigned int changed = 0;
+    for (; !it.IsAtEnd(); ++it)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        const float v = it.Get()[k];
+        ASSERT_TRUE(std::isfinite(v)) << it.GetIndex();
+        const float r = reference->GetOutput()->GetPixel(it.GetIndex())[k];
+        // Only the NaN voxel's six neighbours differ: there the green difference counts 0.
+        changed += (v != r) ? 1 : 0;
+        EXPECT_LE(v, r + 1e-6f) << it.GetIndex();
+      }
+    }
+    EXPECT_EQ(changed, 6u) << "bad value " << bad;
+  }
+}

@@ -38,6 +38,10 @@ namespace itk
  * Boundaries: zero-flux Neumann, i.e. a neighbour beyond the image is the pixel itself, so a
  * size-1 axis gives 0 on that axis.
  *
+ * Non-finite input (the toolkit's policy: a non-finite value carries no information): a component
+ * difference that is not finite (NaN or Inf in either neighbour) counts as 0, so such a voxel adds
+ * no edge; a distance that overflows saturates at the type's maximum. The output is always finite.
+ *
  * The input is read in place (no float copy of the volume): each thread walks its region's
  * interior with raw pointer offsets and handles the boundary faces with clamped indices, so the
  * output is bit-identical for any number of threads and stream divisions. Differences are taken

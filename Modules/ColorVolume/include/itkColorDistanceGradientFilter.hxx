@@ -37,6 +37,23 @@ Component(const TPixel & p, unsigned int c)
   }
 }
 
+/** A weighted component difference, or 0 where it is not finite (non-finite input, or finite input
+ * whose difference overflows): a non-finite voxel adds no edge. Integer input needs no test. */
+template <typename TReal, typename TPixel>
+ITK_COLORVOLUME_ALWAYS_INLINE TReal
+FiniteDifference(const TPixel & a, const TPixel & b, unsigned int c, TReal weight)
+{
+  const TReal d = (Component<TReal>(a, c) - Component<TReal>(b, c)) * weight;
+  if constexpr (std::is_floating_point<typename NumericTraits<TPixel>::ValueType>::value)
+  {
+    return std::abs(d) <= NumericTraits<TReal>::max() ? d : TReal(0); // false for NaN
+  }
+  else
+  {
+    return d;
+  }
+}
+
 /** The interior of one scanline: out[i][k] = scale[k] |W (in[i + s_k] - in[i - s_k])| for the n
  * pixels, every neighbour buffered. A plain loop that vectorises (dispatched below). */
 template <typename TReal,
@@ -61,10 +78,12 @@ ColorDistanceGradientLine(const TInputPixel * in,
       TReal acc = 0;
       for (unsigned int c = 0; c < VComponents; ++c)
       {
-        const TReal d = (Component<TReal>(a, c) - Component<TReal>(b, c)) * weights[c];
+        const TReal d = FiniteDifference<TReal>(a, b, c, weights[c]);
         acc += d * d;
       }
-      out[i][k] = static_cast<typename TOutputPixel::ValueType>(std::sqrt(acc) * scale[k]);
+      const TReal m = std::sqrt(acc); // infinite only when finite differences overflow when squared
+      out[i][k] = static_cast<typename TOutputPixel::ValueType>(
+        (m <= NumericTraits<TReal>::max() ? m : NumericTraits<TReal>::max()) * scale[k]);
     }
   }
 }
@@ -132,6 +151,7 @@ void
 ColorDistanceGradientFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
 {
   Superclass::GenerateInputRequestedRegion();
+  ColorVolumeDetail::VerifyInputNotEmpty(this);
   ColorVolumeDetail::PadAndCropRequestedRegion(
     const_cast<InputImageType *>(this->GetInput()), this->GetOutput()->GetRequestedRegion(), 1);
 }
@@ -163,11 +183,11 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     RealType acc = 0;
     for (unsigned int c = 0; c < NumberOfComponents; ++c)
     {
-      const RealType d =
-        (ColorVolumeDetail::Component<RealType>(a, c) - ColorVolumeDetail::Component<RealType>(b, c)) * weights[c];
+      const RealType d = ColorVolumeDetail::FiniteDifference<RealType>(a, b, c, weights[c]);
       acc += d * d;
     }
-    return std::sqrt(acc);
+    const RealType m = std::sqrt(acc); // infinite only when finite differences overflow when squared
+    return m <= NumericTraits<RealType>::max() ? m : NumericTraits<RealType>::max();
   };
 
   using FaceCalculatorType = NeighborhoodAlgorithm::ImageBoundaryFacesCalculator<InputImageType>;

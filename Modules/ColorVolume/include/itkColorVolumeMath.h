@@ -7,9 +7,12 @@
 #ifndef itkColorVolumeMath_h
 #define itkColorVolumeMath_h
 
+#include "itkMacro.h"
+
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <sstream>
 
 /** Runtime dispatch of the vectorisable kernels (x86-64 with GCC or Clang): each kernel body is
  * compiled three times, for the x86-64 baseline (SSE2), for AVX2 + FMA and for AVX-512, and the
@@ -189,6 +192,25 @@ FastCbrt(double x)
 /** Helpers shared by the ColorVolume neighbourhood filters. \ingroup ColorVolume */
 namespace ColorVolumeDetail
 {
+/** Throws when \a filter's input is empty (a zero-size axis): there is nothing to compute, and ITK
+ * would otherwise return an empty image silently. Called from each filter's
+ * GenerateInputRequestedRegion, i.e. at Update(). (An empty *requested* region of a non-empty
+ * input is not an error: ITK's ImageBase::UpdateOutputData skips it by design, so that a filter
+ * may leave one of its inputs un-updated; such a request never reaches the filter.) */
+template <typename TFilter>
+void
+VerifyInputNotEmpty(const TFilter * filter)
+{
+  const auto * input = filter->GetInput();
+  if (input && input->GetLargestPossibleRegion().GetNumberOfPixels() == 0)
+  {
+    std::ostringstream message;
+    message << "ITK ERROR: " << filter->GetNameOfClass() << "(" << filter << "): the input is empty (size "
+            << input->GetLargestPossibleRegion().GetSize() << ")";
+    throw ExceptionObject(__FILE__, __LINE__, message.str(), ITK_LOCATION);
+  }
+}
+
 /** Sets \a input's requested region to \a outputRequested padded by \a radius along every axis and
  * cropped to the input's largest region (beyond it the filters' boundary rules apply). */
 template <typename TInputImage, typename TRegion>

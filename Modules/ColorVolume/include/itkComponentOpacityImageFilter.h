@@ -8,6 +8,7 @@
 #define itkComponentOpacityImageFilter_h
 
 #include "itkImageToImageFilter.h"
+#include "itkColorVolumeMath.h"
 #include "itkVectorIndexSelectionCastImageFilter.h"
 #include "itkIntensityWindowingImageFilter.h"
 #include "itkProgressAccumulator.h"
@@ -104,6 +105,14 @@ protected:
     m_Window->SetOutputMaximum(1);
   }
   ~ComponentOpacityImageFilter() override = default;
+
+  /** An empty input is an error at Update(), not an empty image. */
+  void
+  GenerateInputRequestedRegion() override
+  {
+    Superclass::GenerateInputRequestedRegion();
+    ColorVolumeDetail::VerifyInputNotEmpty(this);
+  }
 
   void
   VerifyPreconditions() ITKv5_CONST override

@@ -30,6 +30,7 @@ void
 GradientDotOpacityFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
 {
   Superclass::GenerateInputRequestedRegion();
+  ColorVolumeDetail::VerifyInputNotEmpty(this);
   ColorVolumeDetail::PadAndCropRequestedRegion(
     const_cast<InputImageType *>(this->GetInput()), this->GetOutput()->GetRequestedRegion(), 1);
 }

@@ -164,6 +164,14 @@ protected:
   LuvToRGBImageFilter() = default;
   ~LuvToRGBImageFilter() override = default;
 
+  /** An empty input is an error at Update(), not an empty image. */
+  void
+  GenerateInputRequestedRegion() override
+  {
+    Superclass::GenerateInputRequestedRegion();
+    ColorVolumeDetail::VerifyInputNotEmpty(this);
+  }
+
   void
   VerifyPreconditions() ITKv5_CONST override
   {

@@ -8,6 +8,7 @@
 #define itkOpacityTransferImageFilter_h
 
 #include "itkUnaryFunctorImageFilter.h"
+#include "itkColorVolumeMath.h"
 
 #include <cmath>
 
@@ -140,6 +141,14 @@ public:
 protected:
   OpacityTransferImageFilter() = default;
   ~OpacityTransferImageFilter() override = default;
+
+  /** An empty input is an error at Update(), not an empty image. */
+  void
+  GenerateInputRequestedRegion() override
+  {
+    Superclass::GenerateInputRequestedRegion();
+    ColorVolumeDetail::VerifyInputNotEmpty(this);
+  }
 
   void
   VerifyPreconditions() ITKv5_CONST override

@@ -341,6 +341,14 @@ protected:
   RGBToLuvImageFilter();
   ~RGBToLuvImageFilter() override = default;
 
+  /** An empty input is an error at Update(), not an empty image. */
+  void
+  GenerateInputRequestedRegion() override
+  {
+    Superclass::GenerateInputRequestedRegion();
+    ColorVolumeDetail::VerifyInputNotEmpty(this);
+  }
+
   void
   VerifyPreconditions() ITKv5_CONST override;
 

@@ -194,6 +194,10 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::VerifyI
 {
   const ColorImageType * color = this->GetInput();
   const OpacityImageType * opacity = this->GetOpacityImage();
+  if (color->GetLargestPossibleRegion().GetNumberOfPixels() == 0)
+  {
+    itkExceptionMacro(<< "the color image is empty (size " << color->GetLargestPossibleRegion().GetSize() << ")");
+  }
   if (color->GetLargestPossibleRegion().GetSize() != opacity->GetLargestPossibleRegion().GetSize())
   {
     itkExceptionMacro(<< "color image size " << color->GetLargestPossibleRegion().GetSize()
@@ -454,6 +458,7 @@ template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GenerateInputRequestedRegion()
 {
+  ColorVolumeDetail::VerifyInputNotEmpty(this);
   // Only the rendered region of either input is read (rays need nothing else).
   auto * color = const_cast<ColorImageType *>(this->GetInput());
   auto * opacity = const_cast<OpacityImageType *>(this->GetOpacityImage());
