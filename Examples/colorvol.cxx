@@ -626,12 +626,31 @@ UseOpenImageIOForPNGAndJPEG()
   }
 }
 
-/** The IO that reads \a path, chosen by content (ITK's factory), or null. */
+/** The IO that reads \a path, chosen by content (ITK's factory), or null. A TIFF with one page (a
+ * slice) is read through OpenImageIO too: ITK 5.2's TIFFImageIO overflows a heap buffer while
+ * copying the tags of a corrupt file (found by the slice-stack fuzzer). Multi-page TIFF volumes,
+ * which OpenImageIO reads only page by page, stay with ITK once OpenImageIO has opened them. */
 itk::ImageIOBase::Pointer
 CreateReadIO(const std::string & path)
 {
   const ColorVolumeIO::QuietStandardError quiet; // libtiff and friends print while probing
-  return itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  itk::ImageIOBase::Pointer io =
+    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (io && std::strcmp(io->GetNameOfClass(), "TIFFImageIO") == 0)
+  {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in)
+    {
+      throw Failure("cannot read '" + path + "': " + OIIO::geterror());
+    }
+    const bool pages = in->seek_subimage(1, 0);
+    in->close();
+    if (!pages)
+    {
+      return itk::OpenImageIOImageIO::New().GetPointer();
+    }
+  }
+  return io;
 }
 
 /** The header of one image file (size, channels), or a Failure naming the file. */
@@ -974,6 +993,18 @@ OutputPath(const Arguments & a, const std::string & input = "")
       std::string(resolvedIn) == resolvedOut)
   {
     throw Failure("output '" + out + "' is the input; refusing to overwrite it");
+  }
+  // A stack (folder, glob or pattern): the output must not be one of its slices.
+  if (!input.empty() && (IsDirectory(input) || input.find_first_of("*?[%") != std::string::npos) &&
+      ::realpath(out.c_str(), resolvedOut))
+  {
+    for (const auto & slice : SliceFiles(input, InputOptions{}))
+    {
+      if (::realpath(slice.c_str(), resolvedIn) && std::string(resolvedIn) == resolvedOut)
+      {
+        throw Failure("output '" + out + "' is one of the input's slices; refusing to overwrite it");
+      }
+    }
   }
   return out;
 }

@@ -245,6 +245,7 @@ struct BadInput
   int code;
   std::string message;
   std::string noFile = "cli_bad.png";
+  std::function<void()> check = nullptr; // after the run: what must be unchanged
 };
 
 std::ostream &
@@ -409,6 +410,14 @@ BadInputs()
       "no slice files match 'cli_empty_folder'" },
     // Outputs.
     { "OutputIsTheInput", nullptr, "render IN -o IN", 1, "is the input; refusing to overwrite it", "" },
+    { "OutputIsAnInputSlice",
+      [] {
+        SliceFolder("cli_own_slice", { { "s001.png", 24 }, { "s002.png", 24 }, { "s003.png", 24 } });
+      },
+      "render cli_own_slice -o cli_own_slice/s002.png",
+      1,
+      "output 'cli_own_slice/s002.png' is one of the input's slices; refusing to overwrite it",
+      "" },
     { "MissingOutputFolder",
       nullptr,
       "render IN -o /nonexistent-folder/x.png",
@@ -494,6 +503,10 @@ TEST_P(colorvolBadInput, ExitsWithOneLineAndWritesNothing)
     args.replace(at, 2, in);
   }
   ExpectFailure(args, b.code, b.message, b.noFile);
+  if (b.check)
+  {
+    b.check();
+  }
   if (args.find("cli_noread") != std::string::npos)
   {
     std::system(("chmod 644 '" + Out("cli_noread.mha") + "'").c_str());
