@@ -64,13 +64,17 @@ Out(const std::string & name)
 }
 
 void
-ExpectFailure(const std::string & args, int code, const std::string & message, const std::string & noFile = "")
+ExpectFailure(const std::string & args,
+              int code,
+              const std::string & message,
+              const std::string & noFile = "",
+              const std::string & shellPrefix = "")
 {
   if (!noFile.empty())
   {
     std::remove(Out(noFile).c_str());
   }
-  const Result r = RunColorvol(args);
+  const Result r = RunColorvol(args, shellPrefix);
   EXPECT_EQ(r.code, code) << args << "\n" << r.err;
   EXPECT_NE(r.err.find(message), std::string::npos) << args << ": stderr was '" << r.err << "'";
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
@@ -246,6 +250,7 @@ struct BadInput
   std::string message;
   std::string noFile = "cli_bad.png";
   std::function<void()> check = nullptr; // after the run: what must be unchanged
+  std::string prefix = "";               // run the tool under this (e.g. as another user)
 };
 
 std::ostream &
@@ -355,16 +360,22 @@ BadInputs()
       "its header claims 2000000x2000000x2000000 voxels of 3 components, an empty or overflowing" },
     { "UnreadableFile",
       [] {
-        if (geteuid() == 0)
+        // Root reads any file: the tool then runs as nobody (setpriv), writing into a folder open to all.
+        if (geteuid() == 0 && std::system("command -v setpriv > /dev/null") != 0)
         {
-          GTEST_SKIP() << "root reads any file";
+          GTEST_SKIP() << "running as root without setpriv";
         }
         ASSERT_EQ(RunColorvol("phantom -o cli_noread.mha --size 8,8,2").code, 0);
         std::system(("chmod 000 '" + Out("cli_noread.mha") + "'").c_str());
+        Folder("cli_noread_out");
+        std::system(("chmod 777 '" + Out("cli_noread_out") + "'").c_str());
       },
-      "render cli_noread.mha -o cli_bad.png",
+      "render cli_noread.mha -o cli_noread_out/x.png",
       1,
-      "permission denied" },
+      "cannot read 'cli_noread.mha': permission denied",
+      "cli_noread_out/x.png",
+      nullptr,
+      geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups" : "" },
     // Slice stacks.
     { "StackWithMixedSizes",
       [] {
@@ -502,7 +513,7 @@ TEST_P(colorvolBadInput, ExitsWithOneLineAndWritesNothing)
   {
     args.replace(at, 2, in);
   }
-  ExpectFailure(args, b.code, b.message, b.noFile);
+  ExpectFailure(args, b.code, b.message, b.noFile, b.prefix);
   if (b.check)
   {
     b.check();
