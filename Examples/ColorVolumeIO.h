@@ -10,6 +10,7 @@
 #include "itkImageFileWriter.h"
 #include "itkOpenImageIOImageIO.h"
 
+#include <csignal>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -38,6 +39,52 @@
 
 namespace ColorVolumeIO
 {
+/** The temporary file being written, for the signal handler (empty: none). */
+inline char g_Temporary[4096] = { 0 };
+
+inline void
+RemoveTemporaryAndReraise(int signal)
+{
+  if (g_Temporary[0] != '\0')
+  {
+    ::unlink(g_Temporary); // async-signal-safe
+  }
+  ::signal(signal, SIG_DFL);
+  ::raise(signal);
+}
+
+/** On SIGINT, SIGTERM or SIGHUP, removes the temporary file being written before the process ends
+ * (the previous output is untouched either way). SIGKILL cannot be caught: it may leave a
+ * "*.partial*" file, never a changed output. */
+inline void
+RemoveTemporaryFilesOnSignals()
+{
+  for (const int signal : { SIGINT, SIGTERM, SIGHUP })
+  {
+    struct sigaction action = {};
+    action.sa_handler = RemoveTemporaryAndReraise;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(signal, &action, nullptr);
+  }
+}
+
+/** Names \a path as the temporary file being written while it lives. */
+class TemporaryFileGuard
+{
+public:
+  explicit TemporaryFileGuard(const std::string & path)
+  {
+    if (path.size() < sizeof(g_Temporary))
+    {
+      std::memcpy(g_Temporary, path.c_str(), path.size() + 1);
+    }
+  }
+  ~TemporaryFileGuard() { g_Temporary[0] = '\0'; }
+  TemporaryFileGuard(const TemporaryFileGuard &) = delete;
+  TemporaryFileGuard &
+  operator=(const TemporaryFileGuard &) = delete;
+};
+
 /** Sends the process's standard error to /dev/null while it lives (restored on destruction).
  * Sanitizer reports still reach the real standard error. */
 class QuietStandardError
@@ -126,6 +173,7 @@ WriteAtomically(const TImage * image, const std::string & path, bool compress = 
     writer->SetImageIO(itk::OpenImageIOImageIO::New());
   }
 
+  const TemporaryFileGuard guard(temporary);
   try
   {
     writer->Update();

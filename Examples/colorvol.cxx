@@ -1659,6 +1659,9 @@ COLORVOL_MAIN(int argc, char * argv[])
   // OpenImageIO serves the formats ITK's own IOs lack (OpenEXR, ...).
   itk::OpenImageIOImageIOFactory::RegisterOneFactory();
   UseOpenImageIOForPNGAndJPEG();
+#ifndef COLORVOL_NO_SIGNAL_HANDLERS // the fuzzers keep libFuzzer's
+  ColorVolumeIO::RemoveTemporaryFilesOnSignals();
+#endif
   const std::string command = argc > 1 ? argv[1] : "";
   try
   {

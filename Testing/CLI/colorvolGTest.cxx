@@ -11,6 +11,7 @@
 #include "ColorVolumeTestHelpers.h"
 
 #include <algorithm>
+#include <csignal>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -582,6 +583,39 @@ TEST(colorvol, AWriteFailingPartWayLeavesThePreviousFileAndNoPartialFile)
   const Result okPng = RunColorvol(render);
   EXPECT_EQ(okPng.code, 0) << okPng.err;
   EXPECT_FALSE(Slurp(Out("cli_atomic/keep.png")) == png);
+}
+
+TEST(colorvol, AKilledRunLeavesThePreviousOutputAndNoPartialFile)
+{
+  // SIGTERM part-way (computing, writing the temporary file or reading it back): the previous
+  // output is unchanged and the handler removes the temporary file. Killed runs end by the signal.
+  const std::string dir = Out("cli_killed");
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  ASSERT_EQ(RunColorvol("phantom -o cli_killed/keep.mha --size 8,8,4").code, 0);
+  const std::string before = Slurp(Out("cli_killed/keep.mha"));
+  int killed = 0;
+  for (const char * delay : { "0.3", "1", "2" })
+  {
+    const std::string cmd = "cd '" + ColorVolumeTest::OutputDir() + "' && { '" + COLORVOL_CLI +
+                            "' phantom -o cli_killed/keep.mha --size 320,320,120 > /dev/null 2>&1 & pid=$!; sleep " +
+                            delay + "; kill -TERM $pid 2>/dev/null; wait $pid; }";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::system(("ls -a '" + dir + "' > '" + Out("cli_killed_listing.txt") + "'").c_str());
+    EXPECT_EQ(Slurp(Out("cli_killed_listing.txt")).find("partial"), std::string::npos) << "after " << delay << " s";
+    if (r.code == 128 + SIGTERM)
+    {
+      ++killed;
+      EXPECT_TRUE(Slurp(Out("cli_killed/keep.mha")) == before) << "keep.mha changed by a killed run";
+    }
+    else
+    {
+      EXPECT_EQ(r.code, 0) << r.err; // finished before the signal: the new file replaced the old one
+      return;
+    }
+  }
+  EXPECT_GT(killed, 0);
 }
 
 TEST(colorvol, RankTransferFunctionsOnThePhantom)

@@ -6,7 +6,7 @@
 
 # The command-line tool as a function (ColorvolMain) and the fuzzers' shared set-up.
 add_library(ColorVolumeFuzzSupport STATIC ${PROJECT_SOURCE_DIR}/Examples/colorvol.cxx ColorVolumeFuzzInitialize.cxx)
-target_compile_definitions(ColorVolumeFuzzSupport PRIVATE COLORVOL_MAIN=ColorvolMain)
+target_compile_definitions(ColorVolumeFuzzSupport PRIVATE COLORVOL_MAIN=ColorvolMain COLORVOL_NO_SIGNAL_HANDLERS)
 target_include_directories(ColorVolumeFuzzSupport
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
