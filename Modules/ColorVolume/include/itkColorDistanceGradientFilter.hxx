@@ -54,6 +54,22 @@ FiniteDifference(const TPixel & a, const TPixel & b, unsigned int c, TReal weigh
   }
 }
 
+/** |W (a - b)|, saturated at the type's maximum (infinite only when finite differences overflow
+ * when squared): the one distance of the interior and the boundary faces. */
+template <typename TReal, unsigned int VComponents, typename TPixel>
+ITK_COLORVOLUME_ALWAYS_INLINE TReal
+ColorDistance(const TPixel & a, const TPixel & b, const TReal * weights)
+{
+  TReal acc = 0;
+  for (unsigned int c = 0; c < VComponents; ++c)
+  {
+    const TReal d = FiniteDifference<TReal>(a, b, c, weights[c]);
+    acc += d * d;
+  }
+  const TReal m = std::sqrt(acc);
+  return m <= NumericTraits<TReal>::max() ? m : NumericTraits<TReal>::max();
+}
+
 /** The interior of one scanline: out[i][k] = scale[k] |W (in[i + s_k] - in[i - s_k])| for the n
  * pixels, every neighbour buffered. A plain loop that vectorises (dispatched below). */
 template <typename TReal,
@@ -75,15 +91,8 @@ ColorDistanceGradientLine(const TInputPixel * in,
     {
       const TInputPixel & a = in[OffsetValueType(i) + strides[k]];
       const TInputPixel & b = in[OffsetValueType(i) - strides[k]];
-      TReal acc = 0;
-      for (unsigned int c = 0; c < VComponents; ++c)
-      {
-        const TReal d = FiniteDifference<TReal>(a, b, c, weights[c]);
-        acc += d * d;
-      }
-      const TReal m = std::sqrt(acc); // infinite only when finite differences overflow when squared
-      out[i][k] = static_cast<typename TOutputPixel::ValueType>(
-        (m <= NumericTraits<TReal>::max() ? m : NumericTraits<TReal>::max()) * scale[k]);
+      out[i][k] =
+        static_cast<typename TOutputPixel::ValueType>(ColorDistance<TReal, VComponents>(a, b, weights) * scale[k]);
     }
   }
 }
@@ -180,14 +189,7 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     scale[k] = m_UseImageSpacing ? static_cast<RealType>(1.0 / (2.0 * input->GetSpacing()[k])) : RealType(1);
   }
   const auto distance = [&weights](const InputPixelType & a, const InputPixelType & b) {
-    RealType acc = 0;
-    for (unsigned int c = 0; c < NumberOfComponents; ++c)
-    {
-      const RealType d = ColorVolumeDetail::FiniteDifference<RealType>(a, b, c, weights[c]);
-      acc += d * d;
-    }
-    const RealType m = std::sqrt(acc); // infinite only when finite differences overflow when squared
-    return m <= NumericTraits<RealType>::max() ? m : NumericTraits<RealType>::max();
+    return ColorVolumeDetail::ColorDistance<RealType, NumberOfComponents>(a, b, static_cast<const RealType *>(weights));
   };
 
   using FaceCalculatorType = NeighborhoodAlgorithm::ImageBoundaryFacesCalculator<InputImageType>;
