@@ -175,6 +175,41 @@ TEST(ColorVolumeRayCastImageFilter, BeerLambertAlongAxesAndObliquely)
   }
 }
 
+TEST(ColorVolumeRayCastImageFilter, FloatColorBeyondOneAndBelowZeroAfterSixteenBitRecords)
+{
+  // The voxel records are 16-bit: float color is kept in units of its largest finite component
+  // (here 4), so colors above 1 keep their value (Beer-Lambert as above, to the records' 1/65535),
+  // and negatives read as 0, as documented.
+  const ColorF c = Color(4.0f, 0.25f, -0.5f);
+  const double alpha = 0.02;
+  const Phantom p = MakePhantom({ { 17, 17, 17 } }, V(1, 1, 1), [&](const itk::Index<3> &, ColorF & col, float & a) {
+    col = c;
+    a = float(alpha);
+  });
+  auto caster = MakeCaster(p);
+  caster->ShadingOff();
+  caster->SetOpacityUnitDistance(1.0);
+  caster->SetView(View::Anterior);
+  caster->SetEarlyRayTerminationThreshold(1.0);
+  caster->Update();
+  const double expected = 1.0 - std::pow(1.0 - alpha, 16.0);
+  const RGBAF px = Center(caster->GetOutput());
+  EXPECT_NEAR(px[3], expected, 1e-4);
+  EXPECT_NEAR(px[0], 4.0 * expected, 4e-4);
+  EXPECT_NEAR(px[1], 0.25 * expected, 1e-4);
+  EXPECT_EQ(px[2], 0.0f);
+  // Negative control: the same volume with color 1 gives a quarter of the red.
+  const Phantom one = MakePhantom({ { 17, 17, 17 } }, V(1, 1, 1), [&](const itk::Index<3> &, ColorF & col, float & a) {
+    col = Color(1.0f, 0.25f, 0.0f);
+    a = float(alpha);
+  });
+  caster->SetColorImage(one.color);
+  caster->SetOpacityImage(one.alpha);
+  caster->Update();
+  EXPECT_NEAR(Center(caster->GetOutput())[0], expected, 1e-4);
+  EXPECT_GT(std::abs(Center(caster->GetOutput())[0] - px[0]), 0.5);
+}
+
 TEST(ColorVolumeRayCastImageFilter, MissedRaysGiveTheBackground)
 {
   const Phantom p = MakePhantom({ { 9, 9, 9 } }, V(1, 1, 1), [](const itk::Index<3> &, ColorF & col, float & a) {

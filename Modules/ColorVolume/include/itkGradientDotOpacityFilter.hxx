@@ -10,10 +10,12 @@
 #include "itkGradientDotOpacityFilter.h"
 #include "itkColorVolumeMath.h"
 #include "itkImageScanlineIterator.h"
+#include "itkImageScanlineConstIterator.h"
 #include "itkTotalProgressReporter.h"
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace itk
 {
@@ -38,27 +40,42 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegio
 namespace ColorVolumeDetail
 {
 /** Block length of GradientDotScanline's planar arrays. */
-constexpr size_t GradientDotBlock = 128;
+constexpr size_t GradientDotBlock = 256;
 
-/** |g| and 1/|g| of m planar gradients, both 0 where g has no direction (|g|^2 zero or not finite). */
-template <typename TReal, unsigned int C>
+/** 1/|g| of \a n consecutive gradients (0 where g has no direction: |g|^2 zero or not finite).
+ * GradientDotOpacityFilter computes it once per voxel of a work unit's region (and its one-voxel
+ * apron) and every scanline then reads it for itself and its neighbour lines, instead of
+ * normalising each neighbour line again (a voxel is the neighbour of 2N lines). */
+template <typename TReal, unsigned int C, typename TInputPixel>
 ITK_COLORVOLUME_ALWAYS_INLINE void
-GradientDotNormalise(const TReal (*g)[GradientDotBlock + 2], size_t m, TReal * norm, TReal * inv)
+GradientDotInverseNorms(const TInputPixel * in, TReal * inv, size_t n)
 {
   const TReal huge = std::numeric_limits<TReal>::max();
-  for (size_t j = 0; j < m; ++j)
+  for (size_t j = 0; j < n; ++j)
   {
     TReal n2 = 0;
     for (unsigned int c = 0; c < C; ++c)
     {
-      n2 += g[c][j] * g[c][j];
+      const TReal v = static_cast<TReal>(in[j][c]);
+      n2 += v * v;
     }
     const bool direction = n2 > TReal(0) && n2 <= huge;
     const TReal r = std::sqrt(direction ? n2 : TReal(1));
-    norm[j] = direction ? r : TReal(0);
     inv[j] = direction ? TReal(1) / r : TReal(0);
   }
 }
+
+/** GradientDotInverseNorms for ColorVolumeMath::Dispatch. */
+template <typename TReal, unsigned int VComponents>
+struct GradientDotInverseNormsKernel
+{
+  template <typename TInputPixel>
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const TInputPixel * in, TReal * inv, size_t n)
+  {
+    GradientDotInverseNorms<TReal, VComponents>(in, inv, n);
+  }
+};
 
 /** Folds neighbour h (planar \a hc, reciprocal norms \a invH) into minCos/maxCos for m voxels of
  * the line g (at j = i + 1), where the neighbour has a direction. (g.h / |g|) / |h| cannot
@@ -98,23 +115,23 @@ GradientDotFold(const TReal (*g)[GradientDotBlock + 2],
 template <typename TReal, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 GradientDotScanline(const TInputPixel * in,
+                    const TReal * invLine,
                     TOutputPixel * out,
                     size_t n,
                     bool hasLeft,
                     bool hasRight,
                     const OffsetValueType * lineOffsets,
+                    const OffsetValueType * invLineOffsets,
                     unsigned int numberOfLines,
                     GradientDotOpacityFilterEnums::Mode mode)
 {
   using ModeEnum = GradientDotOpacityFilterEnums::Mode;
   constexpr size_t Block = GradientDotBlock;
   constexpr unsigned int C = VComponents;
-  const TReal huge = std::numeric_limits<TReal>::max();
   alignas(64) TReal g[C][Block + 2]; // the line's gradients, j = i + 1 (j = 0 and m + 1: x neighbours)
   alignas(64) TReal norm[Block + 2];
   alignas(64) TReal inv[Block + 2]; // 1/|g| where g has a direction, else 0
   alignas(64) TReal h[C][Block];
-  alignas(64) TReal invH[Block];
   alignas(64) TReal minCos[Block];
   alignas(64) TReal maxCos[Block];
 
@@ -137,7 +154,23 @@ GradientDotScanline(const TInputPixel * in,
         g[c][i + 1] = static_cast<TReal>(line[i][c]);
       }
     }
-    GradientDotNormalise<TReal, C>(g, m + 2, norm, inv);
+    // 1/|g| from the work unit's table (the x neighbours' too, where they exist); |g| for the
+    // weighted modes.
+    inv[0] = left ? invLine[ptrdiff_t(start) - 1] : TReal(0);
+    inv[m + 1] = right ? invLine[start + m] : TReal(0);
+    for (size_t i = 0; i < m; ++i)
+    {
+      inv[i + 1] = invLine[start + i];
+    }
+    for (size_t i = 0; i < m; ++i)
+    {
+      TReal n2 = 0;
+      for (unsigned int c = 0; c < C; ++c)
+      {
+        n2 += g[c][i + 1] * g[c][i + 1];
+      }
+      norm[i + 1] = inv[i + 1] > TReal(0) ? std::sqrt(n2) : TReal(0);
+    }
     for (size_t i = 0; i < m; ++i)
     {
       minCos[i] = TReal(2);
@@ -159,21 +192,16 @@ GradientDotScanline(const TInputPixel * in,
       const TInputPixel * other = line + lineOffsets[k];
       for (size_t i = 0; i < m; ++i)
       {
-        TReal n2 = 0;
         for (unsigned int c = 0; c < C; ++c)
         {
-          const TReal v = static_cast<TReal>(other[i][c]);
-          h[c][i] = v;
-          n2 += v * v;
+          h[c][i] = static_cast<TReal>(other[i][c]);
         }
-        const bool direction = n2 > TReal(0) && n2 <= huge;
-        invH[i] = direction ? TReal(1) / std::sqrt(direction ? n2 : TReal(1)) : TReal(0);
       }
       for (unsigned int c = 0; c < C; ++c)
       {
         hc[c] = h[c];
       }
-      GradientDotFold<TReal, C>(g, inv, hc, invH, m, minCos, maxCos);
+      GradientDotFold<TReal, C>(g, inv, hc, invLine + invLineOffsets[k] + start, m, minCos, maxCos);
     }
     // The mode's value where the voxel and at least one neighbour have a direction.
     TOutputPixel * o = out + start;
@@ -212,15 +240,18 @@ struct GradientDotScanlineKernel
   template <typename TInputPixel, typename TOutputPixel>
   static ITK_COLORVOLUME_ALWAYS_INLINE void
   Run(const TInputPixel * in,
+      const TReal * invLine,
       TOutputPixel * out,
       size_t n,
       bool hasLeft,
       bool hasRight,
       const OffsetValueType * lineOffsets,
+      const OffsetValueType * invLineOffsets,
       unsigned int numberOfLines,
       GradientDotOpacityFilterEnums::Mode mode)
   {
-    GradientDotScanline<TReal, VComponents>(in, out, n, hasLeft, hasRight, lineOffsets, numberOfLines, mode);
+    GradientDotScanline<TReal, VComponents>(
+      in, invLine, out, n, hasLeft, hasRight, lineOffsets, invLineOffsets, numberOfLines, mode);
   }
 };
 } // namespace ColorVolumeDetail
@@ -243,6 +274,64 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
   const InputPixelType * inBuffer = input->GetBufferPointer();
   OutputPixelType * outBuffer = output->GetBufferPointer();
 
+  // 1/|g| of every voxel this work unit reads (its region and the one-voxel apron inside the
+  // image), computed once per voxel into a ring of three cross-sections of the outermost axis Z
+  // (the scanlines are visited with Z non-decreasing): Z - 1, Z and Z + 1 are all a line needs.
+  // For a 1-D image the one line is the whole table.
+  constexpr unsigned int Z = ImageDimension - 1;
+  OutputImageRegionType apron = outputRegionForThread;
+  apron.PadByRadius(1);
+  apron.Crop(largest);
+  OffsetValueType invStride[ImageDimension];
+  invStride[0] = 1;
+  for (unsigned int k = 1; k < ImageDimension; ++k)
+  {
+    invStride[k] = invStride[k - 1] * OffsetValueType(apron.GetSize(k - 1));
+  }
+  const size_t sliceSize = ImageDimension == 1 ? apron.GetNumberOfPixels() : size_t(invStride[Z]);
+  const unsigned int ringSlots = ImageDimension == 1 ? 1u : 3u;
+  std::vector<RealType> ring(ringSlots * sliceSize);
+  const auto slot = [&](IndexValueType z) {
+    return ImageDimension == 1 ? size_t(0) : size_t((z - apron.GetIndex(Z)) % 3) * sliceSize;
+  };
+  IndexValueType computedUpTo = apron.GetIndex(Z) - 1; // cross-sections computed so far
+  const auto computeThrough = [&](IndexValueType z) {
+    const IndexValueType lastZ = apron.GetIndex(Z) + IndexValueType(apron.GetSize(Z)) - 1;
+    z = std::min(z, lastZ);
+    while (computedUpTo < z)
+    {
+      ++computedUpTo;
+      OutputImageRegionType section = apron;
+      if (ImageDimension > 1)
+      {
+        section.SetIndex(Z, computedUpTo);
+        section.SetSize(Z, 1);
+      }
+      ImageScanlineConstIterator<InputImageType> line(input, section);
+      RealType * inv = ring.data() + slot(computedUpTo);
+      const SizeValueType apronLine = section.GetSize(0);
+      while (!line.IsAtEnd())
+      {
+        ColorVolumeMath::Dispatch<ColorVolumeDetail::GradientDotInverseNormsKernel<RealType, NumberOfComponents>>(
+          inBuffer + input->ComputeOffset(line.GetIndex()), inv, size_t(apronLine));
+        inv += apronLine;
+        line.NextLine();
+      }
+      if (ImageDimension == 1)
+      {
+        computedUpTo = lastZ;
+      }
+    }
+  };
+  const auto invOffset = [&](const typename OutputImageType::IndexType & index) {
+    OffsetValueType offset = OffsetValueType(slot(index[Z]));
+    for (unsigned int k = 0; k < (ImageDimension == 1 ? 1u : Z); ++k)
+    {
+      offset += (index[k] - apron.GetIndex(k)) * invStride[k];
+    }
+    return offset;
+  };
+
   const SizeValueType n = outputRegionForThread.GetSize(0);
   const IndexValueType first0 = largest.GetIndex(0);
   const IndexValueType last0 = first0 + static_cast<IndexValueType>(largest.GetSize(0)) - 1;
@@ -252,20 +341,30 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
     const typename OutputImageType::IndexType index = it.GetIndex();
     const InputPixelType * in = inBuffer + input->ComputeOffset(index);
     OutputPixelType * out = outBuffer + output->ComputeOffset(index);
+    computeThrough(index[Z] + 1);
+    const OffsetValueType ownOffset = invOffset(index);
 
     // Neighbour lines along axes 1..N-1 exist or not for the whole scanline.
     OffsetValueType lineOffsets[2 * ImageDimension];
+    OffsetValueType invLineOffsets[2 * ImageDimension];
     unsigned int numberOfLineNeighbours = 0;
     for (unsigned int k = 1; k < ImageDimension; ++k)
     {
       const IndexValueType first = largest.GetIndex(k);
       const IndexValueType last = first + static_cast<IndexValueType>(largest.GetSize(k)) - 1;
+      // Within a cross-section a neighbour line is one stride away; across them, in another slot.
       if (index[k] > first)
       {
+        auto neighbour = index;
+        --neighbour[k];
+        invLineOffsets[numberOfLineNeighbours] = k == Z ? invOffset(neighbour) - ownOffset : -invStride[k];
         lineOffsets[numberOfLineNeighbours++] = -offsetTable[k];
       }
       if (index[k] < last)
       {
+        auto neighbour = index;
+        ++neighbour[k];
+        invLineOffsets[numberOfLineNeighbours] = k == Z ? invOffset(neighbour) - ownOffset : invStride[k];
         lineOffsets[numberOfLineNeighbours++] = offsetTable[k];
       }
     }
@@ -273,11 +372,13 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData
     const bool hasRight = index[0] + static_cast<IndexValueType>(n) - 1 < last0;
     ColorVolumeMath::Dispatch<ColorVolumeDetail::GradientDotScanlineKernel<RealType, NumberOfComponents>>(
       in,
+      static_cast<const RealType *>(ring.data() + ownOffset),
       out,
       size_t(n),
       hasLeft,
       hasRight,
       static_cast<const OffsetValueType *>(lineOffsets),
+      static_cast<const OffsetValueType *>(invLineOffsets),
       numberOfLineNeighbours,
       m_Mode);
     it.NextLine();

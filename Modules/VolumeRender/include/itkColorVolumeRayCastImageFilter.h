@@ -14,6 +14,7 @@
 #include "itkRGBPixel.h"
 #include "itkVector.h"
 #include "itkContinuousIndex.h"
+#include "itkColorVolumeMath.h"
 
 #include <cstdint>
 #include <ostream>
@@ -103,8 +104,15 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * Only what the scene needs is computed: the inputs' requested region is the crop region; blocks
  * of 8^3 voxels whose opacity is all 0 are skipped (EmptySpaceSkipping, default on) with output
  * bit-identical to not skipping; rays that miss the box cost one intersection test. Every pixel is
- * computed independently in double precision, so the output is bit-identical for any number of
- * threads, and no input produces NaN.
+ * computed independently (rays in tiles of 8 x 8 for cache reuse), so the output is bit-identical
+ * for any number of threads, and no input produces NaN.
+ *
+ * Precision: the voxels are kept as 16-bit records (alpha in 1/65535, so an opacity below 2^-17
+ * reads as 0; the color not premultiplied, 8-bit color exactly as c * 257, float color in
+ * 1/65535 of its largest finite component, at least 1, with negatives read as 0; the gradient as
+ * the difference of the 16-bit alphas), half the memory of float records and twice the voxels per
+ * cache line. Ray set-up and sample positions are double; interpolation, shading and compositing
+ * are float, compiled for the CPU's best instruction set (ColorVolumeMath::Dispatch).
  *
  * \ingroup VolumeRender
  */
@@ -360,16 +368,33 @@ private:
    * interpolated opacity at p +- one voxel (trilinear interpolation is linear and a shift by one
    * voxel keeps the weights), at the cost of one lookup instead of six. */
   template <unsigned int VChannels>
-  void
+  bool
   Interpolate(const double p[3], float out[VChannels]) const;
+  /** The same at padded cell \a cell with fractions \a f, in record units (alpha and color in
+   * 1/65535, the gradient offset removed); true when the opacity is positive. */
+  template <unsigned int VChannels>
+  bool
+  InterpolateCell(const long cell[3], const float f[3], float out[VChannels]) const;
   /** Transmittance from continuous index \a p toward the light. */
   double
   ShadowTransmittance(const double p[3]) const;
   bool
   InsideClipPlanes(const double p[3]) const;
-  /** Renders one pixel. */
+  /** Renders one pixel (premultiplied RGBA before the background). */
   void
-  RenderPixel(const Index<2> & pixel, double rgba[4]) const;
+  RenderPixel(const Index<2> & pixel, float rgba[4]) const;
+  /** Renders \a region of \a output in tiles of 8 x 8 pixels. */
+  void
+  RenderTiles(const OutputImageRegionType & region, OutputImageType * output) const;
+  /** RenderTiles for ColorVolumeMath::Dispatch (compiled for the CPU's best instruction set). */
+  struct RenderKernel
+  {
+    static ITK_COLORVOLUME_ALWAYS_INLINE void
+    Run(const Self * self, const OutputImageRegionType * region, OutputImageType * output)
+    {
+      self->RenderTiles(*region, output);
+    }
+  };
 
   // Parameters.
   VectorType m_ViewDirection{ MakeVector(0.0, 1.0, 0.0) }; // anterior view
@@ -421,7 +446,11 @@ private:
    * differences gx, gy, gz and a pad), so that trilinear interpolation needs no bounds checks. */
   static constexpr long VoxelPadLow = 2;
   static constexpr long VoxelPadHigh = 3;
-  std::vector<float> m_Voxels;
+  std::vector<uint16_t> m_Voxels;
+  /** Offset of the records' gradient channels (an unsigned 16-bit record holds a signed difference). */
+  static constexpr int GradientOffset = 32768;
+  /** Float color in record units is c / m_ColorScale (1 for integer color). */
+  float m_ColorScale{ 1.0f };
   unsigned int m_RecordSize{ 4 };
   long m_Padded[3]{};
   // What m_Voxels was built from, so that a new camera or lighting reuses it.

@@ -497,12 +497,59 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
 
   const long px = m_Padded[0], py = m_Padded[1], pz = m_Padded[2];
   const size_t records = size_t(px) * size_t(py) * size_t(pz);
-  std::vector<float> voxels;
-  voxels.assign(records * recordSize, 0.0f);
+  // 16-bit records: alpha and the color as unsigned fractions of 65535 (of m_ColorScale for the
+  // color; 8-bit color exactly, as c * 257), the gradient channels offset by 32768. The color is
+  // not premultiplied (its precision would then fall with alpha); interpolation weights each
+  // corner's color by its alpha. An empty record (the padding) is alpha = color = 0, gradient 0.
+  std::vector<uint16_t> voxels(records * recordSize, uint16_t(0));
+  if (recordSize == 8)
+  {
+    for (size_t i = 0; i < records; ++i)
+    {
+      voxels[8 * i + 4] = voxels[8 * i + 5] = voxels[8 * i + 6] = uint16_t(GradientOffset);
+    }
+  }
   constexpr bool integerColor = std::is_integral<ColorComponentType>::value;
-  const float colorScale = integerColor ? 1.0f / float(std::numeric_limits<ColorComponentType>::max()) : 1.0f;
   MultiThreaderBase * threader = this->GetMultiThreader();
-  float * out = voxels.data();
+  uint16_t * out = voxels.data();
+  const auto colorRow = [&](long y, long z) {
+    typename ColorImageType::IndexType index;
+    index[0] = m_Lo[0];
+    index[1] = m_Lo[1] + y;
+    index[2] = m_Lo[2] + z;
+    return color->GetBufferPointer() + color->ComputeOffset(index);
+  };
+  // The color's scale: 1 for integer color (read as c / max); for float color the largest
+  // finite component, at least 1, so that every color fits the 16-bit range.
+  float colorMax = 1.0f;
+  if constexpr (!integerColor)
+  {
+    std::vector<float> rowMax(size_t(sz), 1.0f);
+    threader->ParallelizeArray(
+      0,
+      SizeValueType(sz),
+      [&](SizeValueType z) {
+        float m = 1.0f;
+        for (long y = 0; y < sy; ++y)
+        {
+          const ColorPixelType * c = colorRow(y, long(z));
+          for (long x = 0; x < sx; ++x)
+          {
+            for (unsigned int k = 0; k < 3; ++k)
+            {
+              const float v = static_cast<float>(c[x][k]);
+              m = (std::isfinite(v) && v > m) ? v : m;
+            }
+          }
+        }
+        rowMax[z] = m;
+      },
+      nullptr);
+    colorMax = *std::max_element(rowMax.begin(), rowMax.end());
+  }
+  m_ColorScale = colorMax;
+  const float colorToUnit =
+    integerColor ? 1.0f / float(std::numeric_limits<ColorComponentType>::max()) : 1.0f / colorMax;
 
   // The records of the render region, slice by slice in parallel, from the inputs' buffers.
   threader->ParallelizeArray(
@@ -515,21 +562,29 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
         index[0] = m_Lo[0];
         index[1] = m_Lo[1] + y;
         index[2] = m_Lo[2] + long(z);
-        const ColorPixelType * c = color->GetBufferPointer() + color->ComputeOffset(index);
+        const ColorPixelType * c = colorRow(y, long(z));
         const typename OpacityImageType::PixelType * o = opacity->GetBufferPointer() + opacity->ComputeOffset(index);
-        float * r =
+        uint16_t * r =
           out + ((size_t(z + VoxelPadLow) * size_t(py) + size_t(y + VoxelPadLow)) * size_t(px) + size_t(VoxelPadLow)) *
                   recordSize;
         for (long x = 0; x < sx; ++x, r += recordSize)
         {
           float a = static_cast<float>(o[x]);
           a = (a > 0.0f) ? (a < 1.0f ? a : 1.0f) : 0.0f; // NaN and negatives: transparent
-          r[0] = a;
+          r[0] = uint16_t(std::lround(a * 65535.0f));
           for (unsigned int k = 0; k < 3; ++k)
           {
-            float v = static_cast<float>(c[x][k]) * colorScale;
-            v = std::isfinite(v) ? v : 0.0f;
-            r[1 + k] = a * v;
+            if constexpr (integerColor && sizeof(ColorComponentType) == 1)
+            {
+              r[1 + k] = uint16_t(257u * unsigned(c[x][k])); // c / 255 exactly
+            }
+            else
+            {
+              const float raw = static_cast<float>(c[x][k]);
+              float v = raw * colorToUnit;
+              v = std::isfinite(raw) ? (v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f) : 0.0f; // NaN, Inf, negatives: 0
+              r[1 + k] = uint16_t(std::lround(v * 65535.0f));
+            }
           }
         }
       }
@@ -539,21 +594,22 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   if (m_Shading)
   {
     // Half central differences of the zero-padded opacity (nonzero only within one voxel of the
-    // render region: padded indices 1 ... s + 2).
+    // render region: padded indices 1 ... s + 2), in units of 1/65535, truncated toward 0.
     const size_t strideY = size_t(px) * recordSize, strideZ = size_t(px) * size_t(py) * recordSize;
+    const auto half = [](int d) { return uint16_t(GradientOffset + d / 2); };
     threader->ParallelizeArray(
       1,
       SizeValueType(sz + 3),
       [&](SizeValueType z) {
         for (long y = 1; y <= sy + 2; ++y)
         {
-          float * r = out + (size_t(z) * size_t(py) + size_t(y)) * size_t(px) * recordSize;
+          uint16_t * r = out + (size_t(z) * size_t(py) + size_t(y)) * size_t(px) * recordSize;
           for (long x = 1; x <= sx + 2; ++x)
           {
-            float * v = r + size_t(x) * recordSize;
-            v[4] = 0.5f * (v[recordSize] - v[-long(recordSize)]);
-            v[5] = 0.5f * (v[strideY] - v[-long(strideY)]);
-            v[6] = 0.5f * (v[strideZ] - v[-long(strideZ)]);
+            uint16_t * v = r + size_t(x) * recordSize;
+            v[4] = half(int(v[recordSize]) - int(v[-long(recordSize)]));
+            v[5] = half(int(v[strideY]) - int(v[-long(strideY)]));
+            v[6] = half(int(v[strideZ]) - int(v[-long(strideZ)]));
           }
         }
       },
@@ -579,12 +635,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
           {
             for (long y = 8 * by; y <= std::min(8 * by + 8, sy - 1) && !occupied; ++y)
             {
-              const float * r =
+              const uint16_t * r =
                 out + ((size_t(z + VoxelPadLow) * size_t(py) + size_t(y + VoxelPadLow)) * size_t(px) + VoxelPadLow) *
                         recordSize;
               for (long x = 8 * bx; x <= std::min(8 * bx + 8, sx - 1); ++x)
               {
-                occupied = occupied || r[size_t(x) * recordSize] > 0.0f;
+                occupied = occupied || r[size_t(x) * recordSize] != 0;
               }
             }
           }
@@ -605,32 +661,21 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 template <unsigned int VChannels>
-void
-ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpolate(const double p[3],
-                                                                                     float result[VChannels]) const
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::InterpolateCell(const long cell[3],
+                                                                                         const float f[3],
+                                                                                         float result[VChannels]) const
 {
   static_assert(VChannels == 1 || VChannels == 4 || VChannels == 8, "1, 4 or 8 channels");
-  using V4 = float __attribute__((vector_size(16)));
-  long i[3];
-  float f[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    const double fl = std::floor(p[k]);
-    i[k] = static_cast<long>(fl) - m_Lo[k] + VoxelPadLow;
-    f[k] = static_cast<float>(p[k] - fl);
-    if (!(i[k] >= 0 && i[k] <= m_Padded[k] - 2))
-    {
-      // Every corner is at least two voxels outside the render region: all zero.
-      for (unsigned int c = 0; c < VChannels; ++c)
-      {
-        result[c] = 0.0f;
-      }
-      return;
-    }
-  }
+  using F4 = float __attribute__((vector_size(16)));
+  using F8 = float __attribute__((vector_size(32)));
+  using I4 = int32_t __attribute__((vector_size(16)));
+  using I8 = int32_t __attribute__((vector_size(32)));
+  using U4 = uint16_t __attribute__((vector_size(8)));
+  using U8 = uint16_t __attribute__((vector_size(16)));
   const size_t R = m_RecordSize;
   const size_t sy = size_t(m_Padded[0]) * R, sz = size_t(m_Padded[0]) * size_t(m_Padded[1]) * R;
-  const float * base = m_Voxels.data() + size_t(i[2]) * sz + size_t(i[1]) * sy + size_t(i[0]) * R;
+  const uint16_t * base = m_Voxels.data() + size_t(cell[2]) * sz + size_t(cell[1]) * sy + size_t(cell[0]) * R;
   const float gx = 1.0f - f[0], gy = 1.0f - f[1], gz = 1.0f - f[2];
   const float w[8] = { gx * gy * gz,   f[0] * gy * gz,   gx * f[1] * gz,   f[0] * f[1] * gz,
                        gx * gy * f[2], f[0] * gy * f[2], gx * f[1] * f[2], f[0] * f[1] * f[2] };
@@ -640,33 +685,68 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
     float a = 0.0f;
     for (int c = 0; c < 8; ++c)
     {
-      a += w[c] * base[offsets[c]];
+      a += w[c] * float(base[offsets[c]]);
     }
     result[0] = a;
+    return a > 0.0f;
+  }
+  else if constexpr (VChannels == 4)
+  {
+    F4 acc = { 0.0f, 0.0f, 0.0f, 0.0f };
+    for (int c = 0; c < 8; ++c)
+    {
+      U4 u;
+      std::memcpy(&u, base + offsets[c], sizeof(u));
+      const F4 v = __builtin_convertvector(__builtin_convertvector(u, I4), F4);
+      const float wa = w[c] * v[0] * (1.0f / 65535.0f);
+      const F4 weight = { w[c], wa, wa, wa };
+      acc += weight * v; // alpha, then alpha-weighted color
+    }
+    std::memcpy(result, &acc, sizeof(acc));
+    return acc[0] > 0.0f;
   }
   else
   {
-    V4 lo = { 0.0f, 0.0f, 0.0f, 0.0f }, hi = { 0.0f, 0.0f, 0.0f, 0.0f };
+    const I8 offset = { 0, 0, 0, 0, GradientOffset, GradientOffset, GradientOffset, 0 };
+    F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
     for (int c = 0; c < 8; ++c)
     {
-      V4 v;
-      std::memcpy(&v, base + offsets[c], sizeof(v));
-      lo += w[c] * v;
-      if constexpr (VChannels == 8)
-      {
-        std::memcpy(&v, base + offsets[c] + 4, sizeof(v));
-        hi += w[c] * v;
-      }
+      U8 u;
+      std::memcpy(&u, base + offsets[c], sizeof(u));
+      const F8 v = __builtin_convertvector(__builtin_convertvector(u, I8) - offset, F8);
+      const float wa = w[c] * v[0] * (1.0f / 65535.0f);
+      const F8 weight = { w[c], wa, wa, wa, w[c], w[c], w[c], w[c] };
+      acc += weight * v; // alpha, alpha-weighted color, gradient
     }
-    for (unsigned int c = 0; c < 4; ++c)
-    {
-      result[c] = lo[c];
-      if constexpr (VChannels == 8)
-      {
-        result[4 + c] = hi[c];
-      }
-    }
+    std::memcpy(result, &acc, sizeof(acc));
+    return acc[0] > 0.0f;
   }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <unsigned int VChannels>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpolate(const double p[3],
+                                                                                     float result[VChannels]) const
+{
+  long cell[3];
+  float f[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double q = p[k] - double(m_Lo[k] - VoxelPadLow); // padded coordinate
+    if (!(q >= 0.0 && q < double(m_Padded[k] - 1)))
+    {
+      // Every corner is at least two voxels outside the render region (or p is NaN): all zero.
+      for (unsigned int c = 0; c < VChannels; ++c)
+      {
+        result[c] = 0.0f;
+      }
+      return false;
+    }
+    cell[k] = static_cast<long>(q);
+    f[k] = static_cast<float>(q - double(cell[k]));
+  }
+  return this->InterpolateCell<VChannels>(cell, f, result);
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
@@ -711,7 +791,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
     }
     float sample[1];
     Interpolate<1>(q, sample);
-    const double alpha = sample[0];
+    const double alpha = double(sample[0]) * (1.0 / 65535.0);
     if (alpha > 0.0)
     {
       transmittance *= 1.0 - RayCastDetail::CorrectOpacity(alpha, stepOverUnit);
@@ -725,12 +805,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
-void
+ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderPixel(const Index<2> & pixel,
-                                                                                     double rgba[4]) const
+                                                                                     float rgba[4]) const
 {
   using namespace RayCastDetail;
-  rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0;
+  rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
   const double x = (double(pixel[0]) - 0.5 * (double(m_OutputSize[0]) - 1.0)) * m_PixelSize;
   const double y = (0.5 * (double(m_OutputSize[1]) - 1.0) - double(pixel[1])) * m_PixelSize;
   double origin[3], dir[3];
@@ -802,13 +882,36 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   }
 
   const double step = m_Step;
-  const double threshold = m_EarlyRayTerminationThreshold;
-  const bool terminate = threshold < 1.0;
-  double view[3] = { -dir[0], -dir[1], -dir[2] };
-  double half[3] = { m_LightTowards[0] + view[0], m_LightTowards[1] + view[1], m_LightTowards[2] + view[2] };
-  Normalize(half);
-  double C[3] = { 0.0, 0.0, 0.0 };
-  double A = 0.0;
+  const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
+  const bool terminate = m_EarlyRayTerminationThreshold < 1.0;
+  // Shading in float: the normal is N g for the interpolated record's gradient channels g, with
+  // N = -(physical-to-index)^T / 65535 (index-space half differences in 1/65535 to a physical
+  // gradient, negated to point toward decreasing opacity).
+  float N[3][3];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      N[r][c] = static_cast<float>(-m_PhysicalToIndex[c][r] * (1.0 / 65535.0));
+    }
+  }
+  const float light[3] = { float(m_LightTowards[0]), float(m_LightTowards[1]), float(m_LightTowards[2]) };
+  double halfway[3] = { m_LightTowards[0] - dir[0], m_LightTowards[1] - dir[1], m_LightTowards[2] - dir[2] };
+  Normalize(halfway);
+  const float half[3] = { float(halfway[0]), float(halfway[1]), float(halfway[2]) };
+  const float normThreshold = static_cast<float>(1e-6 / m_UnitDistance);
+  const float ambient = float(m_AmbientCoefficient), diffuseK = float(m_DiffuseCoefficient);
+  const float specularK = float(m_SpecularCoefficient), specularPower = float(m_SpecularPower);
+  const float colorScale = m_ColorScale;
+  // Whole segments all have the length of one step: their opacity correction is one exponent.
+  const double stepOverUnit = step / m_UnitDistance;
+  const bool unitSteps = std::abs(stepOverUnit - 1.0) <= 1e-12;
+  const float stepExponent = static_cast<float>(stepOverUnit);
+  const double lo[3] = { double(m_Lo[0] - VoxelPadLow), double(m_Lo[1] - VoxelPadLow), double(m_Lo[2] - VoxelPadLow) };
+  const double cellLimit[3] = { double(m_Padded[0] - 1), double(m_Padded[1] - 1), double(m_Padded[2] - 1) };
+
+  float C[3] = { 0.0f, 0.0f, 0.0f };
+  float A = 0.0f;
   const long kFirst = static_cast<long>(std::floor(r0 / step));
   const long kLast = static_cast<long>(std::floor(r1 / step));
   for (long k = kFirst; k <= kLast; ++k)
@@ -822,19 +925,31 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       continue;
     }
     const double t = 0.5 * (s0 + s1);
-    const double p[3] = { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] };
+    // Padded coordinates: the records' cell and the fractions within it.
+    long cell[3];
+    float f[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double q = o[a] + t * d[a] - lo[a];
+      inside = inside && q >= 0.0 && q < cellLimit[a];
+      cell[a] = inside ? static_cast<long>(q) : 0;
+      f[a] = static_cast<float>(q - double(cell[a]));
+    }
+    if (!inside)
+    {
+      continue; // every corner at least two voxels outside the render region: opacity 0
+    }
 
     if (m_EmptySpaceSkipping)
     {
-      const long bx = static_cast<long>(std::floor(p[0])) - m_Lo[0];
-      const long by = static_cast<long>(std::floor(p[1])) - m_Lo[1];
-      const long bz = static_cast<long>(std::floor(p[2])) - m_Lo[2];
-      if (bx >= 0 && by >= 0 && bz >= 0 && bx / 8 < m_BlockCount[0] && by / 8 < m_BlockCount[1] &&
-          bz / 8 < m_BlockCount[2] &&
-          !m_BlockOccupied[size_t(((bz / 8) * m_BlockCount[1] + by / 8) * m_BlockCount[0] + bx / 8)])
+      const long bx = cell[0] - VoxelPadLow, by = cell[1] - VoxelPadLow, bz = cell[2] - VoxelPadLow;
+      if (bx >= 0 && by >= 0 && bz >= 0 && (bx >> 3) < m_BlockCount[0] && (by >> 3) < m_BlockCount[1] &&
+          (bz >> 3) < m_BlockCount[2] &&
+          !m_BlockOccupied[size_t(((bz >> 3) * m_BlockCount[1] + (by >> 3)) * m_BlockCount[0] + (bx >> 3))])
       {
         // Leave the block: every sample before its exit has opacity exactly 0.
-        const long b[3] = { bx / 8, by / 8, bz / 8 };
+        const long b[3] = { bx >> 3, by >> 3, bz >> 3 };
         double exit = std::numeric_limits<double>::max();
         for (int a = 0; a < 3; ++a)
         {
@@ -856,50 +971,61 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       }
     }
 
-    float sample[8];
-    if (m_Shading)
-    {
-      Interpolate<8>(p, sample);
-    }
-    else
-    {
-      Interpolate<4>(p, sample);
-    }
-    const double alpha = sample[0];
-    if (!(alpha > 0.0))
+    alignas(32) float sample[8];
+    const bool opaque =
+      m_Shading ? this->InterpolateCell<8>(cell, f, sample) : this->InterpolateCell<4>(cell, f, sample);
+    if (!opaque)
     {
       continue;
     }
-    double rgb[3] = { sample[1] / alpha, sample[2] / alpha, sample[3] / alpha };
-    const double lengthOverUnit = length / m_UnitDistance;
-    const double a = lengthOverUnit == 1.0 ? std::min(alpha, 1.0) : CorrectOpacity(alpha, lengthOverUnit);
+    const float alpha = std::min(sample[0] * (1.0f / 65535.0f), 1.0f);
+    float a;
+    if (length >= step * (1.0 - 1e-12))
+    {
+      a = unitSteps ? alpha : (alpha >= 1.0f ? 1.0f : -std::expm1(stepExponent * std::log1p(-alpha)));
+    }
+    else
+    {
+      a = static_cast<float>(CorrectOpacity(double(alpha), length / m_UnitDistance));
+    }
+    const float toColor = colorScale / sample[0]; // alpha-weighted color (both in 1/65535) to color
+    float rgb[3] = { sample[1] * toColor, sample[2] * toColor, sample[3] * toColor };
     if (m_Shading)
     {
-      // Normal: minus the opacity gradient (central differences in index space), to physical.
-      const double g[3] = { sample[4], sample[5], sample[6] };
-      double n[3];
+      float n[3];
       for (int r = 0; r < 3; ++r)
       {
-        n[r] = -(m_PhysicalToIndex[0][r] * g[0] + m_PhysicalToIndex[1][r] * g[1] + m_PhysicalToIndex[2][r] * g[2]);
+        n[r] = N[r][0] * sample[4] + N[r][1] * sample[5] + N[r][2] * sample[6];
       }
-      const double norm = Normalize(n);
-      const double shadow = m_Shadows ? ShadowTransmittance(p) : 1.0;
-      double diffuse = 1.0, specular = 0.0;
-      if (norm > 1e-6 / m_UnitDistance)
+      const float norm2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+      float shadow = 1.0f;
+      if (m_Shadows)
       {
-        diffuse = std::max(0.0, Dot(n, m_LightTowards));
-        if (m_SpecularCoefficient != 0.0)
+        double p[3];
+        for (int c = 0; c < 3; ++c)
         {
-          specular = std::pow(std::max(0.0, Dot(n, half)), m_SpecularPower);
+          p[c] = o[c] + t * d[c];
+        }
+        shadow = static_cast<float>(ShadowTransmittance(p));
+      }
+      float diffuse = 1.0f, specular = 0.0f;
+      if (norm2 > normThreshold * normThreshold)
+      {
+        const float inverseNorm = 1.0f / std::sqrt(norm2);
+        diffuse = std::max(0.0f, (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) * inverseNorm);
+        if (specularK != 0.0f)
+        {
+          specular =
+            std::pow(std::max(0.0f, (n[0] * half[0] + n[1] * half[1] + n[2] * half[2]) * inverseNorm), specularPower);
         }
       }
-      const double lit = m_AmbientCoefficient + m_DiffuseCoefficient * diffuse * shadow;
+      const float lit = ambient + diffuseK * diffuse * shadow;
       for (int c = 0; c < 3; ++c)
       {
-        rgb[c] = rgb[c] * lit + m_SpecularCoefficient * specular * shadow;
+        rgb[c] = rgb[c] * lit + specularK * specular * shadow;
       }
     }
-    const double w = (1.0 - A) * a;
+    const float w = (1.0f - A) * a;
     C[0] += w * rgb[0];
     C[1] += w * rgb[1];
     C[2] += w * rgb[2];
@@ -916,48 +1042,67 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderTiles(
+  const OutputImageRegionType & region,
+  OutputImageType * output) const
+{
+  constexpr bool integerOutput = std::is_integral<OutputComponentType>::value;
+  const double bgAlpha = m_Background[3];
+  OutputPixelType * buffer = output->GetBufferPointer();
+  // Tiles of 8 x 8 rays: neighbouring rays read the same voxel records, so a tile's rays find
+  // most of them in cache.
+  constexpr IndexValueType Tile = 8;
+  const IndexValueType x0 = region.GetIndex(0), y0 = region.GetIndex(1);
+  const IndexValueType x1 = x0 + IndexValueType(region.GetSize(0)), y1 = y0 + IndexValueType(region.GetSize(1));
+  for (IndexValueType ty = y0; ty < y1; ty += Tile)
+  {
+    for (IndexValueType tx = x0; tx < x1; tx += Tile)
+    {
+      for (IndexValueType y = ty; y < std::min(ty + Tile, y1); ++y)
+      {
+        for (IndexValueType x = tx; x < std::min(tx + Tile, x1); ++x)
+        {
+          Index<2> pixel = { { x, y } };
+          float rgba[4];
+          this->RenderPixel(pixel, rgba);
+          // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
+          const double rest = 1.0 - double(rgba[3]);
+          const double out[4] = { double(rgba[0]) + rest * bgAlpha * m_Background[0],
+                                  double(rgba[1]) + rest * bgAlpha * m_Background[1],
+                                  double(rgba[2]) + rest * bgAlpha * m_Background[2],
+                                  double(rgba[3]) + rest * bgAlpha };
+          OutputPixelType value;
+          for (unsigned int c = 0; c < 4; ++c)
+          {
+            double v = std::isfinite(out[c]) ? out[c] : 0.0;
+            if constexpr (integerOutput)
+            {
+              v = std::min(std::max(v, 0.0), 1.0);
+              value[c] = static_cast<OutputComponentType>(
+                std::lround(v * double(std::numeric_limits<OutputComponentType>::max())));
+            }
+            else
+            {
+              value[c] = static_cast<OutputComponentType>(v);
+            }
+          }
+          buffer[output->ComputeOffset(pixel)] = value;
+        }
+      }
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::DynamicThreadedGenerateData(
   const OutputImageRegionType & outputRegionForThread)
 {
   OutputImageType * output = this->GetOutput();
   TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
-  constexpr bool integerOutput = std::is_integral<OutputComponentType>::value;
-  const double bgAlpha = m_Background[3];
-  ImageScanlineIterator<OutputImageType> it(output, outputRegionForThread);
-  while (!it.IsAtEnd())
-  {
-    while (!it.IsAtEndOfLine())
-    {
-      double rgba[4];
-      this->RenderPixel(it.GetIndex(), rgba);
-      // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
-      const double rest = 1.0 - rgba[3];
-      double out[4] = { rgba[0] + rest * bgAlpha * m_Background[0],
-                        rgba[1] + rest * bgAlpha * m_Background[1],
-                        rgba[2] + rest * bgAlpha * m_Background[2],
-                        rgba[3] + rest * bgAlpha };
-      OutputPixelType value;
-      for (unsigned int c = 0; c < 4; ++c)
-      {
-        double v = std::isfinite(out[c]) ? out[c] : 0.0;
-        if constexpr (integerOutput)
-        {
-          v = std::min(std::max(v, 0.0), 1.0);
-          value[c] =
-            static_cast<OutputComponentType>(std::lround(v * double(std::numeric_limits<OutputComponentType>::max())));
-        }
-        else
-        {
-          value[c] = static_cast<OutputComponentType>(v);
-        }
-      }
-      it.Set(value);
-      ++it;
-    }
-    progress.Completed(outputRegionForThread.GetSize(0));
-    it.NextLine();
-  }
+  ColorVolumeMath::Dispatch<RenderKernel>(this, &outputRegionForThread, output);
+  progress.Completed(outputRegionForThread.GetNumberOfPixels());
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
