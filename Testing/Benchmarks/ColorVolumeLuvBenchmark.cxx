@@ -133,6 +133,39 @@ BM_RGBToLuvImageFilter(benchmark::State & state)
   });
 }
 
+/** Functor::RGBToLuv<RGB8, LuvF>::Convert on one thread with the dispatch capped at one level
+ * (0 baseline, 1 AVX2, 2 AVX-512): what each instruction-set level gives, in the same run. */
+void
+BM_RGBToLuv_u8ToFloat_Level(benchmark::State & state)
+{
+  namespace M = itk::ColorVolumeMath;
+  const auto level = static_cast<M::InstructionSet>(state.range(0));
+  if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()))
+  {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const itk::Functor::RGBToLuv<RGB8, LuvF> functor;
+  std::vector<LuvF> out(Voxels);
+  const RGB8 * in = Input8()->GetBufferPointer();
+  M::SetInstructionSetLimit(level);
+  for (auto _ : state)
+  {
+    functor.Convert(in, out.data(), Voxels);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+  state.SetLabel(M::InstructionSetName(level));
+  SetThroughputCounters(state, double(Voxels), double(sizeof(RGB8) + sizeof(LuvF)), 1);
+  SetErrorCounters(state, [&out](size_t i, double * luv) {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      luv[c] = double(out[i][c]);
+    }
+  });
+}
+
 /** The same conversion loop as Functor::RGBToLuv's with libm's cube root: the peer that shows
  * what ColorVolumeMath::FastCbrt buys. */
 void
@@ -304,6 +337,13 @@ BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGB8, LuvD)->COLORVOL_THREADS;
 BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGBF, LuvF)->COLORVOL_THREADS;
 BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGBF, LuvD)->COLORVOL_THREADS;
 BENCHMARK(BM_RGBToLuv_StdCbrtLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RGBToLuv_u8ToFloat_Level)
+  ->ArgName("level")
+  ->Arg(0)
+  ->Arg(1)
+  ->Arg(2)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
 #ifdef COLORVOL_HAVE_OPENCV
 BENCHMARK(BM_OpenCV_RGB2Luv_8bit)->COLORVOL_THREADS;
 BENCHMARK(BM_OpenCV_RGB2Luv_8bitToFloat)->COLORVOL_THREADS;

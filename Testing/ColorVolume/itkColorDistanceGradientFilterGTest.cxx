@@ -12,7 +12,10 @@
 #include "ColorVolumeTestHelpers.h"
 
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <iostream>
+#include <limits>
 
 namespace
 {
@@ -343,4 +346,72 @@ TEST(ColorDistanceGradientFilter, ThreadAndStreamInvariance3D)
   auto filter = itk::ColorDistanceGradientFilter<LuvImage>::New();
   filter->SetInput(luv->GetOutput()); // streams through the Luv filter too
   ColorVolumeTest::ExpectThreadAndStreamInvariance(filter.GetPointer(), 4);
+}
+
+TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
+{
+  // The interior kernel is compiled for the baseline, AVX2 and AVX-512 (on AVX-512 a separate
+  // kernel on interleaved pixels): all must give the same bits, on lines that are not a multiple
+  // of 16 long and with non-finite and huge values that take the zeroing and saturating branches.
+  namespace M = itk::ColorVolumeMath;
+  using ImageType = itk::Image<LuvF, 3>;
+  auto image = ImageType::New();
+  image->SetRegions(ImageType::SizeType{ { 53, 19, 11 } });
+  image->Allocate();
+  uint32_t state = 12345u;
+  const auto next = [&state]() {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) / float(1u << 24);
+  };
+  LuvF * p = image->GetBufferPointer();
+  const size_t count = image->GetBufferedRegion().GetNumberOfPixels();
+  for (size_t i = 0; i < count; ++i)
+  {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      p[i][c] = 200.0f * next() - 100.0f;
+    }
+  }
+  p[5 * 53 + 20][0] = std::numeric_limits<float>::quiet_NaN();
+  p[53 * 19 * 4 + 7 * 53 + 30][1] = std::numeric_limits<float>::infinity();
+  p[53 * 19 * 6 + 9 * 53 + 17][2] = 3.0e38f;
+  p[53 * 19 * 6 + 9 * 53 + 19][2] = -3.0e38f;
+  const auto run = [&](M::InstructionSet level) {
+    M::SetInstructionSetLimit(level);
+    auto filter = itk::ColorDistanceGradientFilter<ImageType>::New();
+    filter->SetInput(image);
+    typename itk::ColorDistanceGradientFilter<ImageType>::WeightsType weights;
+    weights[0] = 1.0;
+    weights[1] = 0.5;
+    weights[2] = 2.0;
+    filter->SetChannelWeights(weights);
+    filter->Update();
+    M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+    itk::SmartPointer<std::remove_pointer_t<decltype(filter->GetOutput())>> out = filter->GetOutput();
+    out->DisconnectPipeline();
+    return out;
+  };
+  const auto reference = run(M::InstructionSet::Baseline);
+  const size_t bytes = count * sizeof(LuvF);
+  for (const auto level : { M::InstructionSet::AVX2, M::InstructionSet::AVX512 })
+  {
+    if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()))
+    {
+      std::cout << "this CPU has no " << M::InstructionSetName(level) << std::endl;
+      continue;
+    }
+    const auto result = run(level);
+    EXPECT_EQ(std::memcmp(result->GetBufferPointer(), reference->GetBufferPointer(), bytes), 0)
+      << M::InstructionSetName(level);
+    for (size_t i = 0; i < count; ++i)
+    {
+      ASSERT_TRUE(std::isfinite(result->GetBufferPointer()[i][0]) && std::isfinite(result->GetBufferPointer()[i][1]) &&
+                  std::isfinite(result->GetBufferPointer()[i][2]))
+        << i;
+    }
+  }
+  // Negative control: one changed voxel changes the bits.
+  p[53 * 19 * 5 + 10 * 53 + 26][0] += 1.0f;
+  const auto changed = run(M::GetSupportedInstructionSet());
+  EXPECT_NE(std::memcmp(changed->GetBufferPointer(), reference->GetBufferPointer(), bytes), 0);
 }

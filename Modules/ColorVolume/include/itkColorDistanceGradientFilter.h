@@ -43,9 +43,13 @@ namespace itk
  * no edge; a distance that overflows saturates at the type's maximum. The output is always finite.
  *
  * The input is read in place (no float copy of the volume): each thread walks its region's
- * interior with raw pointer offsets and handles the boundary faces with clamped indices, so the
- * output is bit-identical for any number of threads and stream divisions. Differences are taken
- * in the output's component type.
+ * scanlines with raw pointer offsets (neighbours clamped to the buffered region per line; only a
+ * line's two ends one by one), in 3-D in bands of 16 rows through every slice so that rows are
+ * still in cache when they are read again as the next slices' neighbours; 3-component float
+ * input with float output on AVX-512 takes the differences on the interleaved pixels. The same
+ * operations in the same order everywhere, so the output is bit-identical for any number of
+ * threads, stream divisions and instruction sets. Differences are taken in the output's
+ * component type.
  *
  * \ingroup ColorVolume
  */

@@ -9,13 +9,15 @@
 
 #include "itkColorDistanceGradientFilter.h"
 #include "itkColorVolumeMath.h"
-#include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageScanlineIterator.h"
-#include "itkNeighborhoodAlgorithm.h"
 #include "itkTotalProgressReporter.h"
 
 #include <cmath>
+#include <limits>
 #include <type_traits>
+#if ITK_COLORVOLUME_DISPATCH
+#  include <immintrin.h>
+#endif
 
 namespace itk
 {
@@ -70,8 +72,9 @@ ColorDistance(const TPixel & a, const TPixel & b, const TReal * weights)
   return m <= NumericTraits<TReal>::max() ? m : NumericTraits<TReal>::max();
 }
 
-/** The interior of one scanline: out[i][k] = scale[k] |W (in[i + s_k] - in[i - s_k])| for the n
- * pixels, every neighbour buffered. A plain loop that vectorises (dispatched below). */
+/** n voxels of one scanline: out[i][k] = scale[k] |W (in[i + hi_k] - in[i + lo_k])|, every
+ * neighbour buffered (hi_k = s_k and lo_k = -s_k inside; 0 on a side clamped to the buffered
+ * region). A plain loop that vectorises (dispatched below). */
 template <typename TReal,
           unsigned int VDimension,
           unsigned int VComponents,
@@ -81,7 +84,8 @@ ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorDistanceGradientLine(const TInputPixel * in,
                           TOutputPixel * out,
                           size_t n,
-                          const OffsetValueType * strides,
+                          const OffsetValueType * hi,
+                          const OffsetValueType * lo,
                           const TReal * weights,
                           const TReal * scale)
 {
@@ -89,8 +93,8 @@ ColorDistanceGradientLine(const TInputPixel * in,
   {
     for (unsigned int k = 0; k < VDimension; ++k)
     {
-      const TInputPixel & a = in[OffsetValueType(i) + strides[k]];
-      const TInputPixel & b = in[OffsetValueType(i) - strides[k]];
+      const TInputPixel & a = in[OffsetValueType(i) + hi[k]];
+      const TInputPixel & b = in[OffsetValueType(i) + lo[k]];
       out[i][k] =
         static_cast<typename TOutputPixel::ValueType>(ColorDistance<TReal, VComponents>(a, b, weights) * scale[k]);
     }
@@ -106,13 +110,109 @@ struct ColorDistanceGradientLineKernel
   Run(const TInputPixel * in,
       TOutputPixel * out,
       size_t n,
-      const OffsetValueType * strides,
+      const OffsetValueType * hi,
+      const OffsetValueType * lo,
       const TReal * weights,
       const TReal * scale)
   {
-    ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, strides, weights, scale);
+    ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, hi, lo, weights, scale);
   }
 };
+#if ITK_COLORVOLUME_DISPATCH
+/** The interior line for 3-component float pixels in 3-D with float output, on AVX-512: the
+ * component differences are taken on the interleaved pixels as they lie in memory (a pixel
+ * difference is an element-wise difference, so no pixel is de-interleaved before it), weighted,
+ * zeroed where not finite and squared; only the squares are gathered into one vector per
+ * component (two two-source permutes each) and summed, and the three axes' results interleaved
+ * back. The same operations in the same order as ColorDistanceGradientLine, so the same bits.
+ * 16 pixels per step; the rest of the line goes through ColorDistanceGradientLine. */
+template <typename TInputPixel, typename TOutputPixel>
+ITK_COLORVOLUME_TARGET_AVX512 void
+ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
+                                        TOutputPixel * outPixels,
+                                        size_t n,
+                                        const OffsetValueType * hi,
+                                        const OffsetValueType * lo,
+                                        const float * weights,
+                                        const float * scale)
+{
+  static_assert(sizeof(TInputPixel) == 3 * sizeof(float) && sizeof(TOutputPixel) == 3 * sizeof(float),
+                "packed 3-component float pixels");
+  const float * in = reinterpret_cast<const float *>(inPixels);
+  float * out = reinterpret_cast<float *>(outPixels);
+  const __m512 largest = _mm512_set1_ps(std::numeric_limits<float>::max());
+  alignas(64) float w[3][16];
+  alignas(64) int32_t gatherLow[3][16], gatherHigh[3][16], scatterLow[3][16], scatterHigh[3][16];
+  for (int j = 0; j < 3; ++j)
+  {
+    for (int l = 0; l < 16; ++l)
+    {
+      w[j][l] = weights[(16 * j + l) % 3];
+      // Component j of pixel l is float 3 l + j of the 48: in (Q0, Q1) below 32, else Q2.
+      const int f = 3 * l + j;
+      gatherLow[j][l] = f < 32 ? f : 0;
+      gatherHigh[j][l] = f < 32 ? l : 16 + (f - 32);
+      // Output vector j, lane l holds component c = p % 3 of pixel v = p / 3, p = 16 j + l.
+      const int p = 16 * j + l, v = p / 3, c = p % 3;
+      scatterLow[j][l] = c == 0 ? v : (c == 1 ? 16 + v : 0);
+      scatterHigh[j][l] = c == 2 ? 16 + v : l;
+    }
+  }
+  __m512 W[3];
+  __m512i GL[3], GH[3], SL[3], SH[3];
+  for (int j = 0; j < 3; ++j)
+  {
+    W[j] = _mm512_load_ps(w[j]);
+    GL[j] = _mm512_load_si512(gatherLow[j]);
+    GH[j] = _mm512_load_si512(gatherHigh[j]);
+    SL[j] = _mm512_load_si512(scatterLow[j]);
+    SH[j] = _mm512_load_si512(scatterHigh[j]);
+  }
+  size_t i = 0;
+  for (; i + 16 <= n; i += 16)
+  {
+    __m512 r[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      const float * a = in + 3 * (OffsetValueType(i) + hi[k]);
+      const float * b = in + 3 * (OffsetValueType(i) + lo[k]);
+      __m512 q[3];
+      for (int j = 0; j < 3; ++j)
+      {
+        const __m512 d = _mm512_mul_ps(_mm512_sub_ps(_mm512_loadu_ps(a + 16 * j), _mm512_loadu_ps(b + 16 * j)), W[j]);
+        const __mmask16 finite = _mm512_cmp_ps_mask(_mm512_abs_ps(d), largest, _CMP_LE_OQ); // false for NaN
+        const __m512 kept = _mm512_maskz_mov_ps(finite, d);
+        q[j] = _mm512_mul_ps(kept, kept);
+      }
+      __m512 p[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        p[c] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(q[0], GL[c], q[1]), GH[c], q[2]);
+      }
+      const __m512 m = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(p[0], p[1]), p[2]));
+      const __m512 saturated = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(m, largest, _CMP_LE_OQ), largest, m);
+      r[k] = _mm512_mul_ps(saturated, _mm512_set1_ps(scale[k]));
+    }
+    float * o = out + 3 * i;
+    for (int j = 0; j < 3; ++j)
+    {
+      _mm512_storeu_ps(o + 16 * j, _mm512_permutex2var_ps(_mm512_permutex2var_ps(r[0], SL[j], r[1]), SH[j], r[2]));
+    }
+  }
+  if (i < n)
+  {
+    ColorDistanceGradientLine<float, 3, 3>(inPixels + i, outPixels + i, n - i, hi, lo, weights, scale);
+  }
+}
+#endif
+
+/** Whether ColorDistanceGradientLine3DFloat3AVX512 applies to these types. */
+template <unsigned int VDimension, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
+constexpr bool UseInterleavedGradientKernel =
+  VDimension == 3 && VComponents == 3 &&
+  std::is_same<typename PixelTraits<TInputPixel>::ValueType, float>::value &&
+    std::is_same<typename PixelTraits<TOutputPixel>::ValueType, float>::value &&
+  sizeof(TInputPixel) == 12 && sizeof(TOutputPixel) == 12;
 } // namespace ColorVolumeDetail
 
 template <typename TInputImage, typename TOutputImage>
@@ -192,65 +292,126 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     return ColorVolumeDetail::ColorDistance<RealType, NumberOfComponents>(a, b, static_cast<const RealType *>(weights));
   };
 
-  using FaceCalculatorType = NeighborhoodAlgorithm::ImageBoundaryFacesCalculator<InputImageType>;
-  typename InputImageType::SizeType radius;
-  radius.Fill(1);
-  const auto faces = FaceCalculatorType::Compute(*input, outputRegionForThread, radius);
-
-  // Interior: every neighbour is buffered, walk scanlines with raw offsets.
-  const OutputImageRegionType & interior = faces.GetNonBoundaryRegion();
-  if (interior.GetNumberOfPixels() > 0)
+  // Scanline by scanline with raw offsets. Neighbours outside the buffered region are clamped to
+  // it (zero-flux Neumann; the buffered region reaches the largest region wherever a voxel lies
+  // on the image boundary): along axes 1..N-1 the clamped neighbours are the same for a whole
+  // line, so every line but its two ends goes through the vectorised line kernel; only the ends
+  // of a line, clamped along axis 0, are computed one by one.
+  const auto & buffered = input->GetBufferedRegion();
+  const auto & offsetTable = input->GetOffsetTable();
+  const InputPixelType * inBuffer = input->GetBufferPointer();
+  OutputPixelType * outBuffer = output->GetBufferPointer();
+  OffsetValueType strides[ImageDimension];
+  IndexValueType firstIndex[ImageDimension], lastIndex[ImageDimension];
+  for (unsigned int k = 0; k < ImageDimension; ++k)
   {
-    const auto & offsetTable = input->GetOffsetTable();
-    OffsetValueType strides[ImageDimension];
-    const InputPixelType * inBuffer = input->GetBufferPointer();
-    OutputPixelType * outBuffer = output->GetBufferPointer();
-    for (unsigned int k = 0; k < ImageDimension; ++k)
+    strides[k] = offsetTable[k];
+    firstIndex[k] = buffered.GetIndex(k);
+    lastIndex[k] = firstIndex[k] + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
+  }
+  const IndexValueType x0 = outputRegionForThread.GetIndex(0);
+  const IndexValueType x1 = x0 + static_cast<IndexValueType>(outputRegionForThread.GetSize(0)) - 1;
+  const IndexValueType interiorX0 = std::max(x0, firstIndex[0] + 1);
+  const IndexValueType interiorX1 = std::min(x1, lastIndex[0] - 1);
+  const auto line = [&](const typename OutputImageType::IndexType & index) {
+    const InputPixelType * in = inBuffer + input->ComputeOffset(index);
+    OutputPixelType * out = outBuffer + output->ComputeOffset(index);
+    OffsetValueType hiOffset[ImageDimension], loOffset[ImageDimension];
+    for (unsigned int k = 1; k < ImageDimension; ++k)
     {
-      strides[k] = offsetTable[k];
+      hiOffset[k] = index[k] < lastIndex[k] ? strides[k] : 0;
+      loOffset[k] = index[k] > firstIndex[k] ? -strides[k] : 0;
     }
-    const SizeValueType n = interior.GetSize(0);
-    ImageScanlineIterator<OutputImageType> it(output, interior);
-    while (!it.IsAtEnd())
+    const auto clamped = [&](IndexValueType from, IndexValueType to) { // [from, to]
+      for (IndexValueType x = from; x <= to; ++x)
+      {
+        hiOffset[0] = x < lastIndex[0] ? 1 : 0;
+        loOffset[0] = x > firstIndex[0] ? -1 : 0;
+        const InputPixelType * p = in + (x - x0);
+        OutputPixelType value;
+        for (unsigned int k = 0; k < ImageDimension; ++k)
+        {
+          value[k] = distance(p[hiOffset[k]], p[loOffset[k]]) * scale[k];
+        }
+        out[x - x0] = value;
+      }
+    };
+    if (interiorX0 > interiorX1)
     {
-      const typename OutputImageType::IndexType index = it.GetIndex();
-      const InputPixelType * in = inBuffer + input->ComputeOffset(index);
-      OutputPixelType * out = outBuffer + output->ComputeOffset(index);
-      ColorVolumeMath::Dispatch<
-        ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
-        in,
-        out,
-        size_t(n),
-        static_cast<const OffsetValueType *>(strides),
-        static_cast<const RealType *>(weights),
-        static_cast<const RealType *>(scale));
-      it.NextLine();
-      progress.Completed(n);
+      clamped(x0, x1);
+      return;
+    }
+    clamped(x0, interiorX0 - 1);
+    hiOffset[0] = 1;
+    loOffset[0] = -1;
+    const size_t n = size_t(interiorX1 - interiorX0 + 1);
+    const InputPixelType * inInterior = in + (interiorX0 - x0);
+    OutputPixelType * outInterior = out + (interiorX0 - x0);
+#if ITK_COLORVOLUME_DISPATCH
+    if constexpr (ColorVolumeDetail::
+                    UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType>)
+    {
+      if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+      {
+        ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512(inInterior,
+                                                                   outInterior,
+                                                                   n,
+                                                                   static_cast<const OffsetValueType *>(hiOffset),
+                                                                   static_cast<const OffsetValueType *>(loOffset),
+                                                                   weights,
+                                                                   static_cast<const RealType *>(scale));
+        clamped(interiorX1 + 1, x1);
+        return;
+      }
+    }
+#endif
+    ColorVolumeMath::Dispatch<
+      ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
+      inInterior,
+      outInterior,
+      n,
+      static_cast<const OffsetValueType *>(hiOffset),
+      static_cast<const OffsetValueType *>(loOffset),
+      static_cast<const RealType *>(weights),
+      static_cast<const RealType *>(scale));
+    clamped(interiorX1 + 1, x1);
+  };
+
+  const SizeValueType lineLength = outputRegionForThread.GetSize(0);
+  if constexpr (ImageDimension == 3)
+  {
+    // Bands of rows (about 96 KB of input each, 4 to 64 rows) through every slice: a row is read
+    // as the z - 1, z and z + 1 neighbour of rows a band apart (three bands in cache) rather
+    // than a whole slice apart.
+    const IndexValueType rowBytes =
+      static_cast<IndexValueType>(outputRegionForThread.GetSize(0) * sizeof(InputPixelType));
+    const IndexValueType Band =
+      std::min<IndexValueType>(64, std::max<IndexValueType>(4, 98304 / std::max<IndexValueType>(rowBytes, 1)));
+    const IndexValueType y0 = outputRegionForThread.GetIndex(1);
+    const IndexValueType y1 = y0 + static_cast<IndexValueType>(outputRegionForThread.GetSize(1));
+    const IndexValueType z0 = outputRegionForThread.GetIndex(2);
+    const IndexValueType z1 = z0 + static_cast<IndexValueType>(outputRegionForThread.GetSize(2));
+    for (IndexValueType band = y0; band < y1; band += Band)
+    {
+      for (IndexValueType z = z0; z < z1; ++z)
+      {
+        for (IndexValueType y = band; y < std::min(band + Band, y1); ++y)
+        {
+          line(typename OutputImageType::IndexType{ { x0, y, z } });
+        }
+        progress.Completed(lineLength * SizeValueType(std::min(band + Band, y1) - band));
+      }
     }
   }
-
-  // Faces: neighbours outside the buffered region are clamped to it (zero-flux Neumann; the
-  // buffered region reaches the largest region wherever a face lies on the image boundary).
-  const auto & buffered = input->GetBufferedRegion();
-  for (const auto & face : faces.GetBoundaryFaces())
+  else
   {
-    ImageRegionIteratorWithIndex<OutputImageType> it(output, face);
-    for (; !it.IsAtEnd(); ++it)
+    ImageScanlineIterator<OutputImageType> it(output, outputRegionForThread);
+    while (!it.IsAtEnd())
     {
-      const typename OutputImageType::IndexType index = it.GetIndex();
-      OutputPixelType value;
-      for (unsigned int k = 0; k < ImageDimension; ++k)
-      {
-        typename InputImageType::IndexType lo = index, hi = index;
-        const IndexValueType first = buffered.GetIndex(k);
-        const IndexValueType last = first + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
-        lo[k] = std::max(index[k] - 1, first);
-        hi[k] = std::min(index[k] + 1, last);
-        value[k] = distance(input->GetPixel(hi), input->GetPixel(lo)) * scale[k];
-      }
-      it.Set(value);
+      line(it.GetIndex());
+      it.NextLine();
+      progress.Completed(lineLength);
     }
-    progress.Completed(face.GetNumberOfPixels());
   }
 }
 

@@ -447,6 +447,8 @@ private:
   static constexpr long VoxelPadLow = 2;
   static constexpr long VoxelPadHigh = 3;
   std::vector<uint16_t> m_Voxels;
+  /** Without shading: the same records as float alpha and alpha-weighted color (m_Voxels empty). */
+  std::vector<float> m_PremultipliedVoxels;
   /** Offset of the records' gradient channels (an unsigned 16-bit record holds a signed difference). */
   static constexpr int GradientOffset = 32768;
   /** Float color in record units is c / m_ColorScale (1 for integer color). */

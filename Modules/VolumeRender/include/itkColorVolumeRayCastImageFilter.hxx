@@ -488,11 +488,13 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   m_RecordSize = recordSize;
   if (m_VoxelsColorTime == color->GetMTime() && m_VoxelsOpacityTime == opacity->GetMTime() &&
       m_VoxelsColorBuffer == color->GetBufferPointer() && m_VoxelsOpacityBuffer == opacity->GetBufferPointer() &&
-      m_VoxelsRegion == m_RenderRegion && m_VoxelsRecordSize == recordSize && !m_Voxels.empty())
+      m_VoxelsRegion == m_RenderRegion && m_VoxelsRecordSize == recordSize &&
+      !(recordSize == 4 ? m_PremultipliedVoxels.empty() : m_Voxels.empty()))
   {
     return; // same voxels: only the camera, lighting or sampling changed
   }
   m_Voxels.clear(); // invalid until complete
+  m_PremultipliedVoxels.clear();
   m_VoxelsRecordSize = 0;
 
   const long px = m_Padded[0], py = m_Padded[1], pz = m_Padded[2];
@@ -650,6 +652,31 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
     },
     nullptr);
 
+  if (recordSize == 4)
+  {
+    // Without shading the records are kept as float alpha and alpha-weighted color (16 bytes per
+    // voxel, from the same 16-bit values): interpolation is then one multiply-add per corner.
+    std::vector<float> premultiplied(records * 4);
+    float * f = premultiplied.data();
+    threader->ParallelizeArray(
+      0,
+      SizeValueType(pz),
+      [&](SizeValueType z) {
+        const size_t first = size_t(z) * size_t(px) * size_t(py), last = first + size_t(px) * size_t(py);
+        for (size_t i = first; i < last; ++i)
+        {
+          const float a = float(out[4 * i]) * (1.0f / 65535.0f);
+          f[4 * i] = a;
+          for (unsigned int k = 1; k < 4; ++k)
+          {
+            f[4 * i + k] = a * (float(out[4 * i + k]) * (1.0f / 65535.0f));
+          }
+        }
+      },
+      nullptr);
+    m_PremultipliedVoxels.swap(premultiplied);
+    std::vector<uint16_t>().swap(voxels);
+  }
   m_Voxels.swap(voxels);
   m_VoxelsColorTime = color->GetMTime();
   m_VoxelsOpacityTime = opacity->GetMTime();
@@ -675,13 +702,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
   using U8 = uint16_t __attribute__((vector_size(16)));
   const size_t R = m_RecordSize;
   const size_t sy = size_t(m_Padded[0]) * R, sz = size_t(m_Padded[0]) * size_t(m_Padded[1]) * R;
-  const uint16_t * base = m_Voxels.data() + size_t(cell[2]) * sz + size_t(cell[1]) * sy + size_t(cell[0]) * R;
+  const size_t first = size_t(cell[2]) * sz + size_t(cell[1]) * sy + size_t(cell[0]) * R;
   const float gx = 1.0f - f[0], gy = 1.0f - f[1], gz = 1.0f - f[2];
   const float w[8] = { gx * gy * gz,   f[0] * gy * gz,   gx * f[1] * gz,   f[0] * f[1] * gz,
                        gx * gy * f[2], f[0] * gy * f[2], gx * f[1] * f[2], f[0] * f[1] * f[2] };
   const size_t offsets[8] = { 0, R, sy, sy + R, sz, sz + R, sz + sy, sz + sy + R };
   if constexpr (VChannels == 1)
   {
+    const uint16_t * base = m_Voxels.data() + first;
     float a = 0.0f;
     for (int c = 0; c < 8; ++c)
     {
@@ -693,6 +721,20 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
   else if constexpr (VChannels == 4)
   {
     F4 acc = { 0.0f, 0.0f, 0.0f, 0.0f };
+    if (!m_PremultipliedVoxels.empty())
+    {
+      // Float records: alpha (not 1/65535) and the alpha-weighted color.
+      const float * fbase = m_PremultipliedVoxels.data() + first;
+      for (int c = 0; c < 8; ++c)
+      {
+        F4 v;
+        std::memcpy(&v, fbase + offsets[c], sizeof(v));
+        acc += w[c] * v;
+      }
+      std::memcpy(result, &acc, sizeof(acc));
+      return acc[0] > 0.0f;
+    }
+    const uint16_t * base = m_Voxels.data() + first;
     for (int c = 0; c < 8; ++c)
     {
       U4 u;
@@ -707,6 +749,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
   }
   else
   {
+    const uint16_t * base = m_Voxels.data() + first;
     const I8 offset = { 0, 0, 0, 0, GradientOffset, GradientOffset, GradientOffset, 0 };
     F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
     for (int c = 0; c < 8; ++c)
@@ -903,6 +946,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const float ambient = float(m_AmbientCoefficient), diffuseK = float(m_DiffuseCoefficient);
   const float specularK = float(m_SpecularCoefficient), specularPower = float(m_SpecularPower);
   const float colorScale = m_ColorScale;
+  const float alphaUnit = m_PremultipliedVoxels.empty() ? 1.0f / 65535.0f : 1.0f; // of the records' alpha
   // Whole segments all have the length of one step: their opacity correction is one exponent.
   const double stepOverUnit = step / m_UnitDistance;
   const bool unitSteps = std::abs(stepOverUnit - 1.0) <= 1e-12;
@@ -978,7 +1022,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     {
       continue;
     }
-    const float alpha = std::min(sample[0] * (1.0f / 65535.0f), 1.0f);
+    const float alpha = std::min(sample[0] * alphaUnit, 1.0f);
     float a;
     if (length >= step * (1.0 - 1e-12))
     {
