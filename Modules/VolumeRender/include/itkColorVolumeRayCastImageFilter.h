@@ -110,8 +110,9 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * Precision: the voxels are kept as 16-bit records (alpha in 1/65535, so an opacity below 2^-17
  * reads as 0; the color not premultiplied, 8-bit color exactly as c * 257, float color in
  * 1/65535 of its largest finite component, at least 1, with negatives read as 0; the gradient as
- * the difference of the 16-bit alphas), half the memory of float records and twice the voxels per
- * cache line. Ray set-up and sample positions are double; interpolation, shading and compositing
+ * the difference of the 16-bit alphas): with shading 16 bytes per voxel, half of float records.
+ * Without shading the same values are kept as float alpha and alpha-weighted color (16 bytes per
+ * voxel), which interpolate with one multiply-add per corner. Ray set-up and sample positions are double; interpolation, shading and compositing
  * are float, compiled for the CPU's best instruction set (ColorVolumeMath::Dispatch).
  *
  * \ingroup VolumeRender
