@@ -112,8 +112,9 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * 1/65535 of its largest finite component, at least 1, with negatives read as 0; the gradient as
  * the difference of the 16-bit alphas): with shading 16 bytes per voxel, half of float records.
  * Without shading the same values are kept as float alpha and alpha-weighted color (16 bytes per
- * voxel), which interpolate with one multiply-add per corner. Ray set-up and sample positions are double; interpolation, shading and compositing
- * are float, compiled for the CPU's best instruction set (ColorVolumeMath::Dispatch).
+ * voxel), which interpolate with one multiply-add per corner. Ray set-up and sample positions
+ * are double; interpolation, shading and compositing are float, compiled for the CPU's best
+ * instruction set (ColorVolumeMath::Dispatch).
  *
  * \ingroup VolumeRender
  */
