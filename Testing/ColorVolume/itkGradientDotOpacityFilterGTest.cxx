@@ -14,6 +14,9 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <cstring>
+#include <vector>
+#include "itkImageRegionConstIteratorWithIndex.h"
 
 namespace
 {
@@ -304,4 +307,195 @@ TEST(GradientDotOpacityFilter, RequestsOnlyThePaddedRegionAndReportsProgress)
   const itk::ImageRegion<3> expected({ { 0, 2, 5 } }, { { 6, 4, 2 } });
   EXPECT_EQ(source->GetOutput()->GetRequestedRegion(), expected);
   ColorVolumeTest::ExpectProgressReported(dot.GetPointer());
+}
+
+namespace
+{
+/** eq. 16-18 straight from their definition, in double: the face neighbours inside the image,
+ * the cosine g.h / (|g| |h|). Whether a gradient has a direction is decided as the numerical
+ * policy says, by |g|^2 in the pixel's own (float) type being positive and finite. */
+template <unsigned int D>
+double
+ReferenceDot(const itk::Image<itk::Vector<float, D>, D> * image, const itk::Index<D> & index, Mode mode)
+{
+  const auto hasDirection = [](const itk::Vector<float, D> & g) {
+    float n2 = 0.0f;
+    for (unsigned int c = 0; c < D; ++c)
+    {
+      n2 += g[c] * g[c];
+    }
+    return n2 > 0.0f && n2 <= std::numeric_limits<float>::max();
+  };
+  const auto norm = [](const itk::Vector<float, D> & g) {
+    double n2 = 0.0;
+    for (unsigned int c = 0; c < D; ++c)
+    {
+      n2 += double(g[c]) * double(g[c]);
+    }
+    return std::sqrt(n2);
+  };
+  const auto g = image->GetPixel(index);
+  if (!hasDirection(g))
+  {
+    return 0.0;
+  }
+  double minCos = 2.0, maxCos = -2.0;
+  for (unsigned int k = 0; k < D; ++k)
+  {
+    for (const int step : { -1, 1 })
+    {
+      auto q = index;
+      q[k] += step;
+      if (!image->GetLargestPossibleRegion().IsInside(q) || !hasDirection(image->GetPixel(q)))
+      {
+        continue;
+      }
+      const auto h = image->GetPixel(q);
+      double d = 0.0;
+      for (unsigned int c = 0; c < D; ++c)
+      {
+        d += double(g[c]) * double(h[c]);
+      }
+      const double cosine = std::min(1.0, std::max(-1.0, d / (norm(g) * norm(h))));
+      minCos = std::min(minCos, cosine);
+      maxCos = std::max(maxCos, cosine);
+    }
+  }
+  if (maxCos < -1.0)
+  {
+    return 0.0;
+  }
+  switch (mode)
+  {
+    case Mode::AngularDifference:
+      return 1.0 - minCos;
+    case Mode::WeightedAngularDifference:
+      return (1.0 - minCos) * norm(g);
+    case Mode::WeightedAlignment:
+      return std::max(0.0, maxCos) * norm(g);
+  }
+  return 0.0;
+}
+
+/** Random gradients over many magnitudes with zeros, NaN, Inf and overflowing components. */
+template <unsigned int D>
+typename itk::Image<itk::Vector<float, D>, D>::Pointer
+RandomGradients(const itk::Size<D> & size, unsigned int seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> exponent(-18, 18);
+  std::uniform_int_distribution<int> kind(0, 39);
+  const float special[] = { std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::max(),
+                            std::numeric_limits<float>::denorm_min() };
+  return MakeImage<itk::Vector<float, D>, D>(size, [&](const itk::Index<D> &) {
+    itk::Vector<float, D> g;
+    const int k = kind(rng);
+    const float scale = std::ldexp(1.0f, exponent(rng));
+    for (unsigned int c = 0; c < D; ++c)
+    {
+      g[c] = k == 0 ? 0.0f : u(rng) * scale;
+    }
+    if (k == 1)
+    {
+      g[static_cast<unsigned int>(rng() % D)] = special[rng() % 4];
+    }
+    if (k == 2) // a run of parallel gradients: cosines of exactly 1
+    {
+      g.Fill(scale);
+    }
+    return g;
+  });
+}
+
+template <unsigned int D>
+void
+ExpectMatchesReference(const itk::Size<D> & size, unsigned int seed)
+{
+  using Image = itk::Image<itk::Vector<float, D>, D>;
+  namespace M = itk::ColorVolumeMath;
+  const auto grad = RandomGradients<D>(size, seed);
+  for (const Mode m : { Mode::AngularDifference, Mode::WeightedAngularDifference, Mode::WeightedAlignment })
+  {
+    std::vector<float> base;
+    for (const auto level : { M::InstructionSet::Baseline, M::InstructionSet::AVX2, M::InstructionSet::AVX512 })
+    {
+      if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()))
+      {
+        continue;
+      }
+      M::SetInstructionSetLimit(level);
+      auto dot = itk::GradientDotOpacityFilter<Image, itk::Image<float, D>>::New();
+      dot->SetInput(grad);
+      dot->SetMode(m);
+      dot->Update();
+      M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+      const auto * out = dot->GetOutput();
+      const float * o = out->GetBufferPointer();
+      const size_t n = out->GetBufferedRegion().GetNumberOfPixels();
+      if (base.empty())
+      {
+        itk::ImageRegionConstIteratorWithIndex<itk::Image<float, D>> it(out, out->GetBufferedRegion());
+        size_t nonZero = 0;
+        for (; !it.IsAtEnd(); ++it)
+        {
+          const double expected = ReferenceDot<D>(grad, it.GetIndex(), m);
+          const double scale =
+            m == Mode::AngularDifference ? 1.0 : std::max(1.0, double(grad->GetPixel(it.GetIndex()).GetNorm()));
+          ASSERT_NEAR(expected, double(it.Get()), 2e-6 * scale) << m << " at " << it.GetIndex();
+          nonZero += expected != 0.0;
+        }
+        EXPECT_GT(nonZero, n / 2) << m; // the comparison is not of zeros
+        base.assign(o, o + n);
+      }
+      else
+      {
+        EXPECT_EQ(0, std::memcmp(base.data(), o, n * sizeof(float))) << m << ", " << M::InstructionSetName(level);
+      }
+    }
+  }
+}
+} // namespace
+
+TEST(GradientDotOpacityFilter, RequestedRegionsAtEachEdgeMatchTheDefinition)
+{
+  // A requested region narrower than the image along x, at one edge and then the other: the
+  // apron is then one voxel wide on one side only.
+  using Image = itk::Image<Grad3, 3>;
+  const auto grad = RandomGradients<3>(itk::Size<3>{ { 35, 12, 5 } }, 7);
+  for (const itk::IndexValueType x0 : { 10, 0 })
+  {
+    for (const Mode m : { Mode::AngularDifference, Mode::WeightedAngularDifference, Mode::WeightedAlignment })
+    {
+      auto dot = itk::GradientDotOpacityFilter<Image, itk::Image<float, 3>>::New();
+      dot->SetInput(grad);
+      dot->SetMode(m);
+      const itk::ImageRegion<3> requested({ { x0, 2, 1 } }, { { 25, 9, 4 } });
+      dot->GetOutput()->SetRequestedRegion(requested);
+      dot->Update();
+      ASSERT_EQ(requested, dot->GetOutput()->GetBufferedRegion());
+      itk::ImageRegionConstIteratorWithIndex<itk::Image<float, 3>> it(dot->GetOutput(), requested);
+      for (; !it.IsAtEnd(); ++it)
+      {
+        const double expected = ReferenceDot<3>(grad, it.GetIndex(), m);
+        const double scale =
+          m == Mode::AngularDifference ? 1.0 : std::max(1.0, double(grad->GetPixel(it.GetIndex()).GetNorm()));
+        ASSERT_NEAR(expected, double(it.Get()), 2e-6 * scale) << m << " at " << it.GetIndex();
+      }
+    }
+  }
+}
+
+TEST(GradientDotOpacityFilter, MatchesTheDefinitionOnRandomGradientsOnEveryInstructionSet)
+{
+  // Lines not a multiple of the vector width, lines of one voxel, 1-D to 3-D.
+  ExpectMatchesReference<1>(itk::Size<1>{ { 45 } }, 1);
+  ExpectMatchesReference<2>(itk::Size<2>{ { 37, 9 } }, 2);
+  ExpectMatchesReference<2>(itk::Size<2>{ { 1, 13 } }, 3);
+  ExpectMatchesReference<3>(itk::Size<3>{ { 35, 6, 5 } }, 4);
+  ExpectMatchesReference<3>(itk::Size<3>{ { 17, 1, 9 } }, 5);
+  // Wide lines: the filter walks these in bands of 8 rows along y (3 bands, the last of 5 rows).
+  ExpectMatchesReference<3>(itk::Size<3>{ { 2000, 21, 4 } }, 6);
 }

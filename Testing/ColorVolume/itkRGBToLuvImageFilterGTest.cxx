@@ -761,3 +761,96 @@ TEST(LuvToRGBImageFilter, ThreadAndStreamInvariance2DAnd3D)
     ColorVolumeTest::ExpectProgressReported(inverse.GetPointer());
   }
 }
+
+TEST(OutputBufferRecycler, ReusesTheBufferOnlyWhenNobodyElseHoldsIt)
+{
+  using Image = itk::Image<LuvF, 3>;
+  using Recycler = itk::ColorVolumeDetail::OutputBufferRecycler<Image>;
+  const Image::RegionType whole(Image::SizeType{ { 32, 16, 8 } });
+  auto image = Image::New();
+  Recycler recycler;
+  image->SetRegions(whole);
+  recycler.Allocate(image);
+  const Image::PixelContainer * first = image->GetPixelContainer();
+  ASSERT_EQ(first, recycler.GetKeptContainer());
+  ASSERT_EQ(whole.GetNumberOfPixels(), first->Size());
+
+  // What the pipeline does before each update: the image drops its container; the recycler's
+  // reference keeps it alive, so the identity below is not a coincidence of the allocator.
+  image->Initialize();
+  image->SetRegions(whole);
+  recycler.Allocate(image);
+  EXPECT_EQ(first, image->GetPixelContainer());
+
+  // A user holding the container (as through DisconnectPipeline) keeps it to themselves.
+  Image::PixelContainerPointer held = image->GetPixelContainer();
+  image->Initialize();
+  image->SetRegions(whole);
+  recycler.Allocate(image);
+  EXPECT_NE(held.GetPointer(), image->GetPixelContainer());
+  EXPECT_EQ(image->GetPixelContainer(), recycler.GetKeptContainer());
+  EXPECT_EQ(whole.GetNumberOfPixels(), held->Size());
+
+  // A smaller piece reuses the buffer down to half its capacity, not below.
+  const Image::PixelContainer * second = image->GetPixelContainer();
+  image->Initialize();
+  image->SetRegions(Image::RegionType(Image::SizeType{ { 32, 16, 4 } }));
+  recycler.Allocate(image);
+  EXPECT_EQ(second, image->GetPixelContainer());
+  EXPECT_EQ(whole.GetNumberOfPixels() / 2, image->GetPixelContainer()->Size());
+  image->Initialize();
+  image->SetRegions(Image::RegionType(Image::SizeType{ { 32, 16, 3 } }));
+  recycler.Allocate(image);
+  EXPECT_NE(second, image->GetPixelContainer());
+  EXPECT_EQ(32u * 16u * 3u, image->GetPixelContainer()->Capacity());
+
+  // ReleaseDataFlag: the memory must go, so nothing is kept.
+  image->ReleaseDataFlagOn();
+  image->Initialize();
+  image->SetRegions(whole);
+  recycler.Allocate(image);
+  EXPECT_EQ(nullptr, recycler.GetKeptContainer());
+  EXPECT_EQ(whole.GetNumberOfPixels(), image->GetPixelContainer()->Size());
+}
+
+TEST(RGBToLuvImageFilter, ReExecutionGivesFreshValuesAndLeavesAKeptOutputAlone)
+{
+  using InImage = itk::Image<RGB8, 3>;
+  using OutImage = itk::Image<LuvF, 3>;
+  std::mt19937 rng(11);
+  auto input = ColorVolumeTest::MakeImage<RGB8, 3>(itk::Size<3>{ { 40, 30, 6 } }, [&rng](const itk::Index<3> &) {
+    RGB8 p;
+    p.Set(static_cast<unsigned char>(rng()), static_cast<unsigned char>(rng()), static_cast<unsigned char>(rng()));
+    return p;
+  });
+  const auto fresh = [&input](bool ntsc) {
+    auto f = itk::RGBToLuvImageFilter<InImage, OutImage>::New();
+    f->SetInput(input);
+    if (ntsc)
+    {
+      f->SetProfileToNTSC1953();
+    }
+    f->Update();
+    return OutImage::Pointer(f->GetOutput());
+  };
+  const auto srgb = fresh(false);
+  const auto ntsc = fresh(true);
+  ASSERT_FALSE(ColorVolumeTest::BitIdentical(srgb.GetPointer(), ntsc.GetPointer())); // negative control
+
+  auto filter = itk::RGBToLuvImageFilter<InImage, OutImage>::New();
+  filter->SetInput(input);
+  filter->Update();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(srgb.GetPointer(), filter->GetOutput()));
+  filter->SetProfileToNTSC1953(); // re-executes into the recycled buffer
+  filter->Update();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(ntsc.GetPointer(), filter->GetOutput()));
+
+  // The user keeps the output; the next update must not write into it.
+  OutImage::Pointer kept = filter->GetOutput();
+  kept->DisconnectPipeline();
+  filter->SetProfileToSRGB();
+  filter->Update();
+  EXPECT_NE(kept->GetBufferPointer(), filter->GetOutput()->GetBufferPointer());
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(srgb.GetPointer(), filter->GetOutput()));
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(ntsc.GetPointer(), kept.GetPointer()));
+}

@@ -8,6 +8,7 @@
 #define itkColorDistanceGradientFilter_h
 
 #include "itkImageToImageFilter.h"
+#include "itkColorVolumeMath.h"
 #include "itkDefaultConvertPixelTraits.h"
 #include "itkFixedArray.h"
 #include "itkPixelTraits.h"
@@ -119,12 +120,21 @@ protected:
     this->UpdateProgress(1.0f);
   }
 
+  /** Reuses the previous update's output buffer when nobody else holds it
+   * (ColorVolumeDetail::OutputBufferRecycler: no page faults on re-execution or the next piece). */
+  void
+  AllocateOutputs() override
+  {
+    m_OutputRecycler.Allocate(this->GetOutput());
+  }
+
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
   WeightsType m_ChannelWeights{ WeightsType::Filled(1.0) };
   bool m_UseImageSpacing{ false };
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
 };
 } // end namespace itk
 

@@ -31,6 +31,17 @@
 #  define ITK_COLORVOLUME_TARGET_AVX512
 #endif
 
+/** Put before a loop whose iterations are independent (no store of one iteration is read by
+ * another): lets the vectoriser skip the run-time alias checks, of which GCC allows only 10 per
+ * loop, so that a loop reading many lines still vectorises. */
+#if defined(__clang__)
+#  define ITK_COLORVOLUME_INDEPENDENT_ITERATIONS _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#  define ITK_COLORVOLUME_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#  define ITK_COLORVOLUME_INDEPENDENT_ITERATIONS
+#endif
+
 namespace itk
 {
 /** Small numerical kernels shared by the ColorVolume filters. They are written as plain
@@ -226,6 +237,54 @@ PadAndCropRequestedRegion(TInputImage * input, const TRegion & outputRequested, 
   requested.Crop(input->GetLargestPossibleRegion());
   input->SetRequestedRegion(requested);
 }
+
+/** Recycles a filter's output buffer across updates. ITK's pipeline drops the output's pixel
+ * container before every update (Image::Initialize, called from PrepareOutputs), so a re-executed
+ * filter (a parameter changed, or the next piece of a streamed pipeline) writes into freshly
+ * mapped memory: the page faults and the kernel's zeroing cost as much as a third of a fast
+ * filter's time. A filter that owns an OutputBufferRecycler calls Allocate() from its
+ * AllocateOutputs(); it hands the previous container back to the output when
+ * - nobody else holds it (its reference count is the recycler's alone: not after the user kept
+ *   the old image through DisconnectPipeline() or kept its container),
+ * - it manages its own memory and holds at least the new region's pixels, but not more than twice
+ *   as many (a small piece after a whole volume gets its own, smaller buffer), and
+ * - neither the output's ReleaseDataFlag nor the global one is on (then the memory must go).
+ * Otherwise it allocates as ImageSource does. The pixel values are not initialised either way,
+ * as in ImageSource::AllocateOutputs. */
+template <typename TImage>
+class OutputBufferRecycler
+{
+public:
+  void
+  Allocate(TImage * output)
+  {
+    output->SetBufferedRegion(output->GetRequestedRegion());
+    const bool release = output->GetReleaseDataFlag() || TImage::GetGlobalReleaseDataFlag();
+    const auto pixels = output->GetBufferedRegion().GetNumberOfPixels();
+    auto * old = m_Container.GetPointer();
+    if (!release && old != nullptr && old != output->GetPixelContainer() && old->GetReferenceCount() == 1 &&
+        old->GetContainerManageMemory() && old->Capacity() >= pixels && old->Capacity() / 2 <= pixels)
+    {
+      output->SetPixelContainer(old);
+    }
+    m_Container = nullptr; // a buffer not reused is freed before the new one is allocated
+    output->Allocate();
+    if (!release)
+    {
+      m_Container = output->GetPixelContainer();
+    }
+  }
+
+  /** The container kept for the next update (null when none). */
+  const typename TImage::PixelContainer *
+  GetKeptContainer() const
+  {
+    return m_Container.GetPointer();
+  }
+
+private:
+  typename TImage::PixelContainerPointer m_Container;
+};
 } // end namespace ColorVolumeDetail
 } // end namespace itk
 

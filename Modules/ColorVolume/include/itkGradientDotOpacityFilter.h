@@ -8,6 +8,7 @@
 #define itkGradientDotOpacityFilter_h
 
 #include "itkImageToImageFilter.h"
+#include "itkColorVolumeMath.h"
 #include "itkPixelTraits.h"
 #include "itkVector.h"
 
@@ -74,7 +75,13 @@ operator<<(std::ostream & out, const GradientDotOpacityFilterEnums::Mode value)
  * - Computation is in the input's component type; |g| is the Euclidean norm of the gradient. No
  *   NaN or Inf for finite input; non-finite gradient components are treated as zero gradients.
  *
- * Output float (or double). Bit-identical for any number of threads and stream divisions.
+ * Output float (or double). Bit-identical for any number of threads and stream divisions, and
+ * on every instruction-set level (ColorVolumeMath::Dispatch).
+ *
+ * Implementation: the unit vector G and |g| of each voxel are computed once into a small ring
+ * table (three cross-sections of a band of rows, about 256 KB), then one vectorised loop per
+ * line takes the 2N cosines G.G_i of each voxel with its running min and max in registers. The
+ * output buffer is reused across updates (ColorVolumeDetail::OutputBufferRecycler).
  *
  * \ingroup ColorVolume
  */
@@ -126,11 +133,20 @@ protected:
     this->UpdateProgress(1.0f);
   }
 
+  /** Reuses the previous update's output buffer when nobody else holds it
+   * (ColorVolumeDetail::OutputBufferRecycler: no page faults on re-execution or the next piece). */
+  void
+  AllocateOutputs() override
+  {
+    m_OutputRecycler.Allocate(this->GetOutput());
+  }
+
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
   ModeEnum m_Mode{ ModeEnum::WeightedAlignment };
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
 };
 } // end namespace itk
 

@@ -365,12 +365,21 @@ protected:
     this->UpdateProgress(1.0f);
   }
 
+  /** Reuses the previous update's output buffer when nobody else holds it
+   * (ColorVolumeDetail::OutputBufferRecycler: no page faults on re-execution or the next piece). */
+  void
+  AllocateOutputs() override
+  {
+    m_OutputRecycler.Allocate(this->GetOutput());
+  }
+
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
   ColorProfile m_Profile{ ColorProfile::SRGB() };
   FunctorType m_Functor;
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
 };
 } // end namespace itk
 
