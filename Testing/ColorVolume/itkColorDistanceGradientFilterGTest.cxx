@@ -348,16 +348,24 @@ TEST(ColorDistanceGradientFilter, ThreadAndStreamInvariance3D)
   ColorVolumeTest::ExpectThreadAndStreamInvariance(filter.GetPointer(), 4);
 }
 
-TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
+namespace
 {
-  // The interior kernel is compiled for the baseline, AVX2 and AVX-512 (on AVX-512 a separate
-  // kernel on interleaved pixels): all must give the same bits, on lines that are not a multiple
-  // of 16 long and with non-finite and huge values that take the zeroing and saturating branches.
+/** Baseline, AVX2 and AVX-512 (on AVX-512 a separate kernel on interleaved pixels, with and
+ * without the weight and spacing multiplies, with streaming stores for an output beyond 32 MB)
+ * must give the same bits, on lines that are not a multiple of 16 long and with non-finite and
+ * huge values that take the zeroing and saturating branches. */
+void
+ExpectEveryInstructionSetGivesTheSameBits3D(const itk::Size<3> & size, bool weighted, bool spacing)
+{
   namespace M = itk::ColorVolumeMath;
   using ImageType = itk::Image<LuvF, 3>;
   auto image = ImageType::New();
-  image->SetRegions(ImageType::SizeType{ { 53, 19, 11 } });
+  image->SetRegions(size);
   image->Allocate();
+  if (spacing)
+  {
+    image->SetSpacing(ImageType::SpacingType(std::vector<double>{ 0.33, 1.0, 1.5 }.data()));
+  }
   uint32_t state = 12345u;
   const auto next = [&state]() {
     state = state * 1664525u + 1013904223u;
@@ -372,19 +380,24 @@ TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
       p[i][c] = 200.0f * next() - 100.0f;
     }
   }
-  p[5 * 53 + 20][0] = std::numeric_limits<float>::quiet_NaN();
-  p[53 * 19 * 4 + 7 * 53 + 30][1] = std::numeric_limits<float>::infinity();
-  p[53 * 19 * 6 + 9 * 53 + 17][2] = 3.0e38f;
-  p[53 * 19 * 6 + 9 * 53 + 19][2] = -3.0e38f;
+  const size_t sx = size[0], sxy = size[0] * size[1];
+  p[5 * sx + 20][0] = std::numeric_limits<float>::quiet_NaN();
+  p[sxy * 4 + 7 * sx + 30][1] = std::numeric_limits<float>::infinity();
+  p[sxy * 6 + 9 * sx + 17][2] = 3.0e38f;
+  p[sxy * 6 + 9 * sx + 19][2] = -3.0e38f;
   const auto run = [&](M::InstructionSet level) {
     M::SetInstructionSetLimit(level);
     auto filter = itk::ColorDistanceGradientFilter<ImageType>::New();
     filter->SetInput(image);
-    typename itk::ColorDistanceGradientFilter<ImageType>::WeightsType weights;
-    weights[0] = 1.0;
-    weights[1] = 0.5;
-    weights[2] = 2.0;
-    filter->SetChannelWeights(weights);
+    if (weighted)
+    {
+      typename itk::ColorDistanceGradientFilter<ImageType>::WeightsType weights;
+      weights[0] = 1.0;
+      weights[1] = 0.5;
+      weights[2] = 2.0;
+      filter->SetChannelWeights(weights);
+    }
+    filter->SetUseImageSpacing(spacing);
     filter->Update();
     M::SetInstructionSetLimit(M::InstructionSet::AVX512);
     itk::SmartPointer<std::remove_pointer_t<decltype(filter->GetOutput())>> out = filter->GetOutput();
@@ -402,7 +415,7 @@ TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
     }
     const auto result = run(level);
     EXPECT_EQ(std::memcmp(result->GetBufferPointer(), reference->GetBufferPointer(), bytes), 0)
-      << M::InstructionSetName(level);
+      << M::InstructionSetName(level) << " size " << size << " weighted " << weighted << " spacing " << spacing;
     for (size_t i = 0; i < count; ++i)
     {
       ASSERT_TRUE(std::isfinite(result->GetBufferPointer()[i][0]) && std::isfinite(result->GetBufferPointer()[i][1]) &&
@@ -411,7 +424,17 @@ TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
     }
   }
   // Negative control: one changed voxel changes the bits.
-  p[53 * 19 * 5 + 10 * 53 + 26][0] += 1.0f;
+  p[sxy * 5 + 10 * sx + 26][0] += 1.0f;
   const auto changed = run(M::GetSupportedInstructionSet());
   EXPECT_NE(std::memcmp(changed->GetBufferPointer(), reference->GetBufferPointer(), bytes), 0);
+}
+} // namespace
+
+TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
+{
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 53, 19, 11 } }, true, false);
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 53, 19, 11 } }, false, false);
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 53, 19, 11 } }, false, true);
+  // 36 MB of output: streaming stores.
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 211, 150, 96 } }, false, false);
 }

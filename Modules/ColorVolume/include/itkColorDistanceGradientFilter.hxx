@@ -72,6 +72,16 @@ ColorDistance(const TPixel & a, const TPixel & b, const TReal * weights)
   return m <= NumericTraits<TReal>::max() ? m : NumericTraits<TReal>::max();
 }
 
+/** A distance times the axis scale, saturated again (a scale above 1, a spacing below 0.5, would
+ * take a saturated distance to Inf). */
+template <typename TReal>
+ITK_COLORVOLUME_ALWAYS_INLINE TReal
+ScaledDistance(TReal distance, TReal scale)
+{
+  const TReal v = distance * scale;
+  return v <= NumericTraits<TReal>::max() ? v : NumericTraits<TReal>::max();
+}
+
 /** n voxels of one scanline: out[i][k] = scale[k] |W (in[i + hi_k] - in[i + lo_k])|, every
  * neighbour buffered (hi_k = s_k and lo_k = -s_k inside; 0 on a side clamped to the buffered
  * region). A plain loop that vectorises (dispatched below). */
@@ -95,8 +105,8 @@ ColorDistanceGradientLine(const TInputPixel * in,
     {
       const TInputPixel & a = in[OffsetValueType(i) + hi[k]];
       const TInputPixel & b = in[OffsetValueType(i) + lo[k]];
-      out[i][k] =
-        static_cast<typename TOutputPixel::ValueType>(ColorDistance<TReal, VComponents>(a, b, weights) * scale[k]);
+      out[i][k] = static_cast<typename TOutputPixel::ValueType>(
+        ScaledDistance<TReal>(ColorDistance<TReal, VComponents>(a, b, weights), scale[k]));
     }
   }
 }
@@ -126,7 +136,7 @@ struct ColorDistanceGradientLineKernel
  * component (two two-source permutes each) and summed, and the three axes' results interleaved
  * back. The same operations in the same order as ColorDistanceGradientLine, so the same bits.
  * 16 pixels per step; the rest of the line goes through ColorDistanceGradientLine. */
-template <typename TInputPixel, typename TOutputPixel>
+template <bool VWeighted, bool VScaled, typename TInputPixel, typename TOutputPixel>
 ITK_COLORVOLUME_TARGET_AVX512 void
 ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
                                         TOutputPixel * outPixels,
@@ -134,13 +144,29 @@ ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
                                         const OffsetValueType * hi,
                                         const OffsetValueType * lo,
                                         const float * weights,
-                                        const float * scale)
+                                        const float * scale,
+                                        bool stream)
 {
   static_assert(sizeof(TInputPixel) == 3 * sizeof(float) && sizeof(TOutputPixel) == 3 * sizeof(float),
                 "packed 3-component float pixels");
+  // With \a stream (an output larger than the caches), up to 15 pixels one by one, so that the
+  // vector stores start on a 64-byte boundary (12-byte pixels reach one within 16 whenever the
+  // buffer is 4-byte aligned); streaming stores then write whole cache lines without first
+  // reading them (5-10 % here). A small output is stored normally, to stay in the cache for the
+  // filter after this one.
+  size_t head = 0;
+  while (stream && head < 16 && (reinterpret_cast<uintptr_t>(outPixels + head) & 63) != 0)
+  {
+    ++head;
+  }
+  head = head == 16 ? 0 : std::min(head, n);
+  const bool streaming = stream && (reinterpret_cast<uintptr_t>(outPixels + head) & 63) == 0;
+  if (head > 0)
+  {
+    ColorDistanceGradientLine<float, 3, 3>(inPixels, outPixels, head, hi, lo, weights, scale);
+  }
   const float * in = reinterpret_cast<const float *>(inPixels);
   float * out = reinterpret_cast<float *>(outPixels);
-  const __m512 largest = _mm512_set1_ps(std::numeric_limits<float>::max());
   alignas(64) float w[3][16];
   alignas(64) int32_t gatherLow[3][16], gatherHigh[3][16], scatterLow[3][16], scatterHigh[3][16];
   for (int j = 0; j < 3; ++j)
@@ -168,9 +194,19 @@ ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
     SL[j] = _mm512_load_si512(scatterLow[j]);
     SH[j] = _mm512_load_si512(scatterHigh[j]);
   }
-  size_t i = 0;
+  const __m512 largest = _mm512_set1_ps(std::numeric_limits<float>::max());
+  // NaN (quiet or signalling) or +-Inf, for _mm512_fpclass_ps_mask.
+  constexpr int NotFinite = 0x01 | 0x08 | 0x10 | 0x80;
+  constexpr OffsetValueType PrefetchFloats = 3 * 16 * 8; // 8 blocks of 16 pixels ahead
+  size_t i = head;
   for (; i + 16 <= n; i += 16)
   {
+    // The next slice's line (hi[2]) is the one stream that comes from memory (the others were read
+    // one or two lines ago): fetched ahead, as the hardware prefetcher restarts at every page.
+    const char * ahead = reinterpret_cast<const char *>(in + 3 * (OffsetValueType(i) + hi[2]) + PrefetchFloats);
+    _mm_prefetch(ahead, _MM_HINT_T0);
+    _mm_prefetch(ahead + 64, _MM_HINT_T0);
+    _mm_prefetch(ahead + 128, _MM_HINT_T0);
     __m512 r[3];
     for (int k = 0; k < 3; ++k)
     {
@@ -179,10 +215,14 @@ ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
       __m512 q[3];
       for (int j = 0; j < 3; ++j)
       {
-        const __m512 d = _mm512_mul_ps(_mm512_sub_ps(_mm512_loadu_ps(a + 16 * j), _mm512_loadu_ps(b + 16 * j)), W[j]);
-        const __mmask16 finite = _mm512_cmp_ps_mask(_mm512_abs_ps(d), largest, _CMP_LE_OQ); // false for NaN
-        const __m512 kept = _mm512_maskz_mov_ps(finite, d);
-        q[j] = _mm512_mul_ps(kept, kept);
+        __m512 d = _mm512_sub_ps(_mm512_loadu_ps(a + 16 * j), _mm512_loadu_ps(b + 16 * j));
+        if constexpr (VWeighted)
+        {
+          d = _mm512_mul_ps(d, W[j]);
+        }
+        // Squared where finite, else 0 (a finite d may still square to Inf: kept, as in the
+        // scalar kernel's |d| <= max test).
+        q[j] = _mm512_maskz_mul_ps(static_cast<__mmask16>(~_mm512_fpclass_ps_mask(d, NotFinite)), d, d);
       }
       __m512 p[3];
       for (int c = 0; c < 3; ++c)
@@ -191,13 +231,33 @@ ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
       }
       const __m512 m = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(p[0], p[1]), p[2]));
       const __m512 saturated = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(m, largest, _CMP_LE_OQ), largest, m);
-      r[k] = _mm512_mul_ps(saturated, _mm512_set1_ps(scale[k]));
+      if constexpr (VScaled)
+      {
+        const __m512 v = _mm512_mul_ps(saturated, _mm512_set1_ps(scale[k]));
+        r[k] = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, largest, _CMP_LE_OQ), largest, v);
+      }
+      else
+      {
+        r[k] = saturated;
+      }
     }
     float * o = out + 3 * i;
     for (int j = 0; j < 3; ++j)
     {
-      _mm512_storeu_ps(o + 16 * j, _mm512_permutex2var_ps(_mm512_permutex2var_ps(r[0], SL[j], r[1]), SH[j], r[2]));
+      const __m512 v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(r[0], SL[j], r[1]), SH[j], r[2]);
+      if (streaming)
+      {
+        _mm512_stream_ps(o + 16 * j, v);
+      }
+      else
+      {
+        _mm512_storeu_ps(o + 16 * j, v);
+      }
     }
+  }
+  if (streaming)
+  {
+    _mm_sfence(); // the streamed lines are visible before anything that follows
   }
   if (i < n)
   {
@@ -297,6 +357,10 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   // on the image boundary): along axes 1..N-1 the clamped neighbours are the same for a whole
   // line, so every line but its two ends goes through the vectorised line kernel; only the ends
   // of a line, clamped along axis 0, are computed one by one.
+  // Streaming stores for an output beyond the last-level cache (see the AVX-512 kernel).
+  constexpr size_t StreamingBytes = size_t(32) << 20;
+  [[maybe_unused]] const bool stream =
+    output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) > StreamingBytes;
   const auto & buffered = input->GetBufferedRegion();
   const auto & offsetTable = input->GetOffsetTable();
   const InputPixelType * inBuffer = input->GetBufferPointer();
@@ -331,7 +395,7 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
         OutputPixelType value;
         for (unsigned int k = 0; k < ImageDimension; ++k)
         {
-          value[k] = distance(p[hiOffset[k]], p[loOffset[k]]) * scale[k];
+          value[k] = ColorVolumeDetail::ScaledDistance<RealType>(distance(p[hiOffset[k]], p[loOffset[k]]), scale[k]);
         }
         out[x - x0] = value;
       }
@@ -353,13 +417,29 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     {
       if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
       {
-        ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512(inInterior,
-                                                                   outInterior,
-                                                                   n,
-                                                                   static_cast<const OffsetValueType *>(hiOffset),
-                                                                   static_cast<const OffsetValueType *>(loOffset),
-                                                                   weights,
-                                                                   static_cast<const RealType *>(scale));
+        // Unit weights and scales (the defaults) skip their multiplies: x * 1 is x, bit for bit.
+        const auto run = [&](auto weighted, auto scaled) {
+          ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512<decltype(weighted)::value,
+                                                                     decltype(scaled)::value>(
+            inInterior,
+            outInterior,
+            n,
+            static_cast<const OffsetValueType *>(hiOffset),
+            static_cast<const OffsetValueType *>(loOffset),
+            weights,
+            static_cast<const RealType *>(scale),
+            stream);
+        };
+        const bool weighted = weights[0] != 1.0f || weights[1] != 1.0f || weights[2] != 1.0f;
+        const bool scaled = scale[0] != 1.0f || scale[1] != 1.0f || scale[2] != 1.0f;
+        if (weighted)
+        {
+          scaled ? run(std::true_type{}, std::true_type{}) : run(std::true_type{}, std::false_type{});
+        }
+        else
+        {
+          scaled ? run(std::false_type{}, std::true_type{}) : run(std::false_type{}, std::false_type{});
+        }
         clamped(interiorX1 + 1, x1);
         return;
       }
