@@ -56,6 +56,14 @@ FiniteDifference(const TPixel & a, const TPixel & b, unsigned int c, TReal weigh
   }
 }
 
+/** \a v where it is at most the type's maximum, else the maximum (Inf and overflow saturate). */
+template <typename TReal>
+ITK_COLORVOLUME_ALWAYS_INLINE TReal
+SaturateAtMax(TReal v)
+{
+  return v <= NumericTraits<TReal>::max() ? v : NumericTraits<TReal>::max();
+}
+
 /** |W (a - b)|, saturated at the type's maximum (infinite only when finite differences overflow
  * when squared): the one distance of the interior and the boundary faces. */
 template <typename TReal, unsigned int VComponents, typename TPixel>
@@ -68,8 +76,7 @@ ColorDistance(const TPixel & a, const TPixel & b, const TReal * weights)
     const TReal d = FiniteDifference<TReal>(a, b, c, weights[c]);
     acc += d * d;
   }
-  const TReal m = std::sqrt(acc);
-  return m <= NumericTraits<TReal>::max() ? m : NumericTraits<TReal>::max();
+  return SaturateAtMax(std::sqrt(acc));
 }
 
 /** A distance times the axis scale, saturated again (a scale above 1, a spacing below 0.5, would
@@ -78,8 +85,7 @@ template <typename TReal>
 ITK_COLORVOLUME_ALWAYS_INLINE TReal
 ScaledDistance(TReal distance, TReal scale)
 {
-  const TReal v = distance * scale;
-  return v <= NumericTraits<TReal>::max() ? v : NumericTraits<TReal>::max();
+  return SaturateAtMax(distance * scale);
 }
 
 /** n voxels of one scanline: out[i][k] = scale[k] |W (in[i + hi_k] - in[i + lo_k])|, every
