@@ -15,6 +15,7 @@
 #include "ColorVolumeTestHelpers.h"
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 
 namespace
@@ -491,6 +492,73 @@ TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
   caster->SetEarlyRayTerminationThreshold(0.95);
   ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 4);
   ColorVolumeTest::ExpectProgressReported(caster.GetPointer());
+}
+
+TEST(ColorVolumeRayCastImageFilter, EarlyTerminationCompletesTheRayWithItsLastColor)
+{
+  // A slab of constant color and opacity 0.5 per voxel seen along z: a stopped ray ends with
+  // A = 1 and exactly the slab's color (dropping the rest would give C = A c < c).
+  const ColorF slabColor = Color(0.2f, 0.6f, 0.9f);
+  const Phantom slab = MakePhantom({ { 9, 9, 16 } }, V(1, 1, 1), [&](const itk::Index<3> &, ColorF & col, float & a) {
+    col = slabColor;
+    a = 0.5f;
+  });
+  auto caster = MakeCaster(slab, 9);
+  caster->SetView(View::Superior);
+  caster->ShadingOff();
+  caster->SetEarlyRayTerminationThreshold(0.9);
+  caster->Update();
+  const RGBAF c = Center(caster->GetOutput());
+  EXPECT_EQ(c[3], 1.0f);
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    EXPECT_NEAR(c[k], slabColor[k], 2e-5) << k; // 16-bit color records: 1/65535
+  }
+
+  // Varied color and opacity, shading and specular on, an oblique view: where the unstopped ray
+  // reaches the threshold the stopped one has A = 1 and every channel within 1 - threshold (the
+  // lit color stays <= 1 here), everywhere else both are bit-identical.
+  const Phantom p = MakePhantom({ { 40, 36, 30 } }, V(1, 1, 1), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r = std::sqrt(std::pow(i[0] - 20.0, 2) + std::pow(i[1] - 18.0, 2) + std::pow(i[2] - 15.0, 2));
+    a = float(std::max(0.0, std::min(1.0, (13.0 - r) / 8.0))) * (0.4f + 0.05f * float(i[0] % 5));
+    col = Color(0.1f + 0.02f * float(i[0]), 0.7f - 0.015f * float(i[1]), 0.3f + 0.02f * float(i[2]));
+  });
+  constexpr double threshold = 0.95;
+  for (const bool shading : { false, true })
+  {
+    auto full = MakeCaster(p, 48);
+    full->SetViewDirection(V(0.4, 1, -0.3));
+    full->SetShading(shading);
+    full->SetAmbientCoefficient(0.3);
+    full->SetDiffuseCoefficient(0.5);
+    full->SetSpecularCoefficient(0.2);
+    full->Update();
+    OutImage::Pointer unstopped = full->GetOutput();
+    unstopped->DisconnectPipeline();
+    full->SetEarlyRayTerminationThreshold(threshold);
+    full->Update();
+    const RGBAF * a = unstopped->GetBufferPointer();
+    const RGBAF * b = full->GetOutput()->GetBufferPointer();
+    size_t stopped = 0, bad = 0;
+    for (size_t i = 0; i < unstopped->GetBufferedRegion().GetNumberOfPixels(); ++i)
+    {
+      if (a[i][3] >= float(threshold))
+      {
+        ++stopped;
+        bad += b[i][3] != 1.0f;
+        for (unsigned int k = 0; k < 3; ++k)
+        {
+          bad += !(std::abs(b[i][k] - a[i][k]) <= float(1.0 - threshold) + 1e-6f);
+        }
+      }
+      else
+      {
+        bad += std::memcmp(&a[i], &b[i], sizeof(RGBAF)) != 0;
+      }
+    }
+    EXPECT_GT(stopped, 200u) << "shading " << shading;
+    EXPECT_EQ(bad, 0u) << "shading " << shading;
+  }
 }
 
 TEST(ColorVolumeRayCastImageFilter, VoxelRecordsAreReusedOnlyWhileTheInputsAreUnchanged)

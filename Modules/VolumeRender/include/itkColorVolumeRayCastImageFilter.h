@@ -88,7 +88,11 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * transparent voxel's color never bleeds). Opacity is given per OpacityUnitDistance d0 (default:
  * the smallest spacing) and corrected for the segment length l: a = 1 - (1 - alpha)^(l / d0),
  * computed as -expm1((l / d0) log1p(-alpha)). Compositing is front to back and stops when the
- * accumulated opacity reaches EarlyRayTerminationThreshold (default 0.99; 1 turns it off).
+ * accumulated opacity A reaches EarlyRayTerminationThreshold (default 0.99; 1 turns it off). A
+ * stopped ray is completed with its last sample's color c: C += (1 - A) c, A = 1 (what the ray
+ * gives if the material goes on). Every channel then stays within (1 - A) max(c) <= 1 - threshold
+ * of the unstopped ray, as before, but rays that end inside tissue (most of them) land far closer:
+ * dropping the rest left a bias of up to 1 - threshold (2.5/255 at 0.99) on every opaque pixel.
  *
  * Illumination (ShadingOn, default on): ambient + Lambert diffuse (+ Blinn-Phong specular when
  * SpecularCoefficient > 0) with normals from the opacity gradient in physical space (pointing to

@@ -1076,6 +1076,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     A += w;
     if (terminate && A >= threshold)
     {
+      // Completed with this sample's color: the rest of the ray as if the material went on.
+      const float rest = 1.0f - A;
+      C[0] += rest * rgb[0];
+      C[1] += rest * rgb[1];
+      C[2] += rest * rgb[2];
+      A = 1.0f;
       break;
     }
   }
