@@ -492,6 +492,27 @@ TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
   caster->SetEarlyRayTerminationThreshold(0.95);
   ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 4);
   ColorVolumeTest::ExpectProgressReported(caster.GetPointer());
+
+  // Axis-parallel rays whose samples fall on (or a rounding away from) the 8-voxel block faces:
+  // a skip that ends one sample late or early shows here.
+  caster->ShadowsOff();
+  caster->SetEarlyRayTerminationThreshold(1.0);
+  for (const View view : { View::Left, View::Anterior, View::Superior, View::Inferior })
+  {
+    for (const double step : { 0.25, 0.5, 1.0, 2.0, 8.0 / 3.0 })
+    {
+      caster->SetView(view);
+      caster->SetSampleDistance(step);
+      caster->EmptySpaceSkippingOff();
+      caster->Update();
+      OutImage::Pointer unskipped = caster->GetOutput();
+      unskipped->DisconnectPipeline();
+      caster->EmptySpaceSkippingOn();
+      caster->Update();
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(unskipped.GetPointer(), caster->GetOutput()))
+        << "view " << view << " step " << step;
+    }
+  }
 }
 
 TEST(ColorVolumeRayCastImageFilter, EarlyTerminationCompletesTheRayWithItsLastColor)

@@ -958,6 +958,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   float A = 0.0f;
   const long kFirst = static_cast<long>(std::floor(r0 / step));
   const long kLast = static_cast<long>(std::floor(r1 / step));
+  long blockCheckFrom = kFirst; // samples before it lie in an occupied block already looked up
   for (long k = kFirst; k <= kLast; ++k)
   {
     // Segment [k step, (k + 1) step] clipped to D; its sample sits at the middle of what remains.
@@ -985,14 +986,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       continue; // every corner at least two voxels outside the render region: opacity 0
     }
 
-    if (m_EmptySpaceSkipping)
+    if (m_EmptySpaceSkipping && k >= blockCheckFrom)
     {
       const long bx = cell[0] - VoxelPadLow, by = cell[1] - VoxelPadLow, bz = cell[2] - VoxelPadLow;
       if (bx >= 0 && by >= 0 && bz >= 0 && (bx >> 3) < m_BlockCount[0] && (by >> 3) < m_BlockCount[1] &&
-          (bz >> 3) < m_BlockCount[2] &&
-          !m_BlockOccupied[size_t(((bz >> 3) * m_BlockCount[1] + (by >> 3)) * m_BlockCount[0] + (bx >> 3))])
+          (bz >> 3) < m_BlockCount[2])
       {
-        // Leave the block: every sample before its exit has opacity exactly 0.
+        // The first sample whose midpoint may lie beyond the block's exit: every sample before it
+        // lies in this block (convex, and this sample is inside it).
         const long b[3] = { bx >> 3, by >> 3, bz >> 3 };
         double exit = std::numeric_limits<double>::max();
         for (int a = 0; a < 3; ++a)
@@ -1006,12 +1007,20 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
             exit = std::min(exit, (double(m_Lo[a] + 8 * b[a]) - o[a]) / d[a]);
           }
         }
-        const long next = static_cast<long>(std::floor(exit / step)) - 1; // one step of margin
-        if (next > k)
+        // A margin far above the rounding of the positions: a sample that close to the face is
+        // looked at again.
+        const double margin = 1e-9 * (std::abs(exit) + step);
+        const long next = static_cast<long>(std::floor((exit - margin) / step - 0.5)) + 1;
+        if (!m_BlockOccupied[size_t((b[2] * m_BlockCount[1] + b[1]) * m_BlockCount[0] + b[0])])
         {
-          k = next - 1; // the loop's ++k lands on next
+          // Empty: every sample up to the exit has opacity exactly 0.
+          if (next > k + 1)
+          {
+            k = next - 1; // the loop's ++k lands on next
+          }
+          continue;
         }
-        continue;
+        blockCheckFrom = next; // occupied: no need to look again before the exit
       }
     }
 
