@@ -387,6 +387,7 @@ private:
   bool
   InsideClipPlanes(const double p[3]) const;
   /** Renders one pixel (premultiplied RGBA before the background). */
+  template <bool VShading>
   void
   RenderPixel(const Index<2> & pixel, float rgba[4]) const;
   /** Renders \a region of \a output in tiles of 8 x 8 pixels. */

@@ -53,17 +53,17 @@ MatVec(const double m[3][3], const double v[3], double out[3])
     out[r] = m[r][0] * v[0] + m[r][1] * v[1] + m[r][2] * v[2];
   }
 }
-/** Clips [t0, t1] to the slab lo <= o + t d <= hi of one axis; false when empty. Axis-parallel rays
- * (d = 0) are inside or outside as a whole: no division by zero. */
+/** Clips [t0, t1] to the slab lo <= o + t d <= hi of one axis (\a inverse = 1 / d); false when
+ * empty. Axis-parallel rays (d = 0) are inside or outside as a whole: no division by zero. */
 inline bool
-ClipSlab(double o, double d, double lo, double hi, double & t0, double & t1)
+ClipSlab(double o, double d, double inverse, double lo, double hi, double & t0, double & t1)
 {
   if (d == 0.0)
   {
     return o >= lo && o <= hi;
   }
-  double a = (lo - o) / d;
-  double b = (hi - o) / d;
+  double a = (lo - o) * inverse;
+  double b = (hi - o) * inverse;
   if (a > b)
   {
     std::swap(a, b);
@@ -848,6 +848,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderPixel(const Index<2> & pixel,
                                                                                      float rgba[4]) const
@@ -879,12 +880,16 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const double rel[3] = { origin[0] - m_Origin[0], origin[1] - m_Origin[1], origin[2] - m_Origin[2] };
   MatVec(m_PhysicalToIndex, rel, o);
   MatVec(m_PhysicalToIndex, dir, d);
+  // 1 / d: the slab clips and the block exits multiply (three divisions per ray, not fifteen).
+  const double inv[3] = { d[0] != 0.0 ? 1.0 / d[0] : 0.0,
+                          d[1] != 0.0 ? 1.0 / d[1] : 0.0,
+                          d[2] != 0.0 ? 1.0 / d[2] : 0.0 };
 
   // D: the ray inside the volume, in front of the eye and inside every clip plane.
   double t0 = 0.0, t1 = std::numeric_limits<double>::max();
   for (int k = 0; k < 3; ++k)
   {
-    if (!ClipSlab(o[k], d[k], 0.0, double(m_VolumeHi[k]), t0, t1))
+    if (!ClipSlab(o[k], d[k], inv[k], 0.0, double(m_VolumeHi[k]), t0, t1))
     {
       return;
     }
@@ -918,7 +923,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   double r0 = t0, r1 = t1;
   for (int k = 0; k < 3; ++k)
   {
-    if (!ClipSlab(o[k], d[k], double(m_Lo[k] - 1), double(m_Hi[k] + 1), r0, r1))
+    if (!ClipSlab(o[k], d[k], inv[k], double(m_Lo[k] - 1), double(m_Hi[k] + 1), r0, r1))
     {
       return;
     }
@@ -939,14 +944,22 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     }
   }
   const float light[3] = { float(m_LightTowards[0]), float(m_LightTowards[1]), float(m_LightTowards[2]) };
-  double halfway[3] = { m_LightTowards[0] - dir[0], m_LightTowards[1] - dir[1], m_LightTowards[2] - dir[2] };
-  Normalize(halfway);
-  const float half[3] = { float(halfway[0]), float(halfway[1]), float(halfway[2]) };
+  float half[3] = { 0.0f, 0.0f, 0.0f };
+  if (VShading && m_SpecularCoefficient != 0.0)
+  {
+    double halfway[3] = { m_LightTowards[0] - dir[0], m_LightTowards[1] - dir[1], m_LightTowards[2] - dir[2] };
+    Normalize(halfway);
+    for (int c = 0; c < 3; ++c)
+    {
+      half[c] = float(halfway[c]);
+    }
+  }
   const float normThreshold = static_cast<float>(1e-6 / m_UnitDistance);
   const float ambient = float(m_AmbientCoefficient), diffuseK = float(m_DiffuseCoefficient);
   const float specularK = float(m_SpecularCoefficient), specularPower = float(m_SpecularPower);
   const float colorScale = m_ColorScale;
-  const float alphaUnit = m_PremultipliedVoxels.empty() ? 1.0f / 65535.0f : 1.0f; // of the records' alpha
+  // Of the records' alpha: 16-bit records with shading, float premultiplied ones without.
+  constexpr float alphaUnit = VShading ? 1.0f / 65535.0f : 1.0f;
   // Whole segments all have the length of one step: their opacity correction is one exponent.
   const double stepOverUnit = step / m_UnitDistance;
   const bool unitSteps = std::abs(stepOverUnit - 1.0) <= 1e-12;
@@ -1000,11 +1013,11 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         {
           if (d[a] > 0.0)
           {
-            exit = std::min(exit, (double(m_Lo[a] + 8 * (b[a] + 1)) - o[a]) / d[a]);
+            exit = std::min(exit, (double(m_Lo[a] + 8 * (b[a] + 1)) - o[a]) * inv[a]);
           }
           else if (d[a] < 0.0)
           {
-            exit = std::min(exit, (double(m_Lo[a] + 8 * b[a]) - o[a]) / d[a]);
+            exit = std::min(exit, (double(m_Lo[a] + 8 * b[a]) - o[a]) * inv[a]);
           }
         }
         // A margin far above the rounding of the positions: a sample that close to the face is
@@ -1025,8 +1038,15 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     }
 
     alignas(32) float sample[8];
-    const bool opaque =
-      m_Shading ? this->InterpolateCell<8>(cell, f, sample) : this->InterpolateCell<4>(cell, f, sample);
+    bool opaque;
+    if constexpr (VShading)
+    {
+      opaque = this->InterpolateCell<8>(cell, f, sample);
+    }
+    else
+    {
+      opaque = this->InterpolateCell<4>(cell, f, sample);
+    }
     if (!opaque)
     {
       continue;
@@ -1043,7 +1063,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     }
     const float toColor = colorScale / sample[0]; // alpha-weighted color (both in 1/65535) to color
     float rgb[3] = { sample[1] * toColor, sample[2] * toColor, sample[3] * toColor };
-    if (m_Shading)
+    if constexpr (VShading)
     {
       float n[3];
       for (int r = 0; r < 3; ++r)
@@ -1108,6 +1128,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
 {
   constexpr bool integerOutput = std::is_integral<OutputComponentType>::value;
   const double bgAlpha = m_Background[3];
+  const bool shading = m_Shading;
   OutputPixelType * buffer = output->GetBufferPointer();
   // Tiles of 8 x 8 rays: neighbouring rays read the same voxel records, so a tile's rays find
   // most of them in cache.
@@ -1124,7 +1145,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
         {
           Index<2> pixel = { { x, y } };
           float rgba[4];
-          this->RenderPixel(pixel, rgba);
+          if (shading)
+          {
+            this->RenderPixel<true>(pixel, rgba);
+          }
+          else
+          {
+            this->RenderPixel<false>(pixel, rgba);
+          }
           // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
           const double rest = 1.0 - double(rgba[3]);
           const double out[4] = { double(rgba[0]) + rest * bgAlpha * m_Background[0],
