@@ -186,8 +186,11 @@ def main():
                 vtk = one(rc, r"^VTKFixedPointRayCast/phantom512x512x64/spv:1/shade:%d/threads:%d/" % (shade, t))
                 if ours and vtk:
                     ratio = ms(ours) / ms(vtk)
-                    md.append("- shading %s, %d thread(s): %.0f ms vs VTK %.0f ms (ratio %.2f).\n"
-                              % ("on" if shade else "off", t, ms(ours), ms(vtk), ratio))
+                    md.append("- shading %s, %d thread(s): %.0f ms vs VTK %.0f ms (ratio %.2f); RMSE x 255 against "
+                              "the reference: ours %s, VTK's %s.\n"
+                              % ("on" if shade else "off", t, ms(ours), ms(vtk), ratio, fmt(ours.get("rmse_x255")),
+                                 fmt(vtk.get("rmse_x255")) if "rmse_x255" in vtk
+                                 else "not scored (its own lighting model)"))
                     floors.append(("ray caster / VTK, shading %s, %d thread" % ("on" if shade else "off", t), "<= 0.5",
                                    ratio, ratio <= 0.5))
                 if ours and t == 1:
@@ -256,14 +259,22 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
         vtk = find(rc, r"^VTKFixedPointRayCast/.*threads:1/")
         extra = ""
         for v in vtk:
+            if "rmse_x255" in v:
+                # Scored (no shading: the same model): a point on the curve's axes.
+                dat = os.path.join(folder, "raycast_vtk_shade%d.dat" % (1 if v.get("shading") else 0))
+                with open(dat, "w") as f:
+                    f.write('%g %g "VTK, 1 spv"\n' % (max(v["rmse_x255"], 1e-3), ms(v)))
+                series.append("'%s' using 1:2 with points pt 9 ps 1.5 title 'VTK fixed point, shading off', "
+                              "'' using 1:2:3 with labels offset 1,-0.7 font ',7' notitle" % dat)
+                continue
             extra += "set arrow from graph 0, first %g to graph 1, first %g nohead dt 2; " % (ms(v), ms(v))
-            extra += "set label 'VTK fixed point, 1 thread, shading %s' at graph 0.02, first %g font ',7'; " % (
+            extra += "set label 'VTK fixed point, 1 thread, shading %s (error not scored)' at graph 0.02, first %g font ',7'; " % (
                 "on" if v.get("shading") else "off", ms(v) * 1.05)
         if series:
             plots.append(("raycast_speed_error.svg", """
 set logscale xy; set xlabel 'image RMSE x 255, worst channel, against 1/16-voxel reference (log)'
 set ylabel 'ms/frame, 1 thread (log)'; set grid; set key top right font ',8'
-set title 'Ray caster: speed against error (sample distance sweep; dashed: VTK)'
+set title 'Ray caster: speed against error (sample distance sweep; VTK: points where scored, dashed where not)'
 %s
 plot %s
 """ % (extra, ", ".join(series))))

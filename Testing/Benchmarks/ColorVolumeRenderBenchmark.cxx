@@ -28,6 +28,7 @@
 #  include <vtkPointData.h>
 #  include <vtkVolume.h>
 #  include <vtkVolumeProperty.h>
+#  include <vtkWindowToImageFilter.h>
 #endif
 
 #include <cmath>
@@ -305,7 +306,11 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   property->SetInterpolationTypeToLinear();
   if (shading)
   {
+    // Our lighting: ambient 0.3 + diffuse 0.7 under a headlight, no specular term.
     property->ShadeOn();
+    property->SetAmbient(0.3);
+    property->SetDiffuse(0.7);
+    property->SetSpecular(0.0);
   }
   vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
   mapper->SetInputData(data);
@@ -324,8 +329,25 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   window->SetOffScreenRendering(1);
   window->SetSize(512, 512);
   window->AddRenderer(renderer);
-  renderer->GetActiveCamera()->ParallelProjectionOn();
-  renderer->ResetCamera();
+  // Our camera for this scene (the superior view, 5% margin), so that VTK's image can be compared
+  // pixel by pixel with our reference: the same focal point, view-up, and pixel size.
+  Settings ours;
+  ours.shading = shading;
+  const Scene & scene = PhantomScene();
+  auto caster = MakeCaster(scene, ours, 1);
+  caster->UpdateOutputInformation();
+  const double pixelSize = caster->GetOutput()->GetSpacing()[0];
+  const auto size = scene.rgb->GetLargestPossibleRegion().GetSize();
+  const double focal[3] = { 0.5 * (double(size[0]) - 1.0),
+                            0.5 * (double(size[1]) - 1.0),
+                            0.5 * (double(size[2]) - 1.0) };
+  vtkCamera * camera = renderer->GetActiveCamera();
+  camera->ParallelProjectionOn();
+  camera->SetFocalPoint(focal[0], focal[1], focal[2]);
+  camera->SetPosition(focal[0], focal[1], focal[2] + 1000.0); // looking along -z: from superior
+  camera->SetViewUp(0.0, -1.0, 0.0);                          // anterior (LPS -y) up
+  camera->SetParallelScale(0.5 * double(scene.size) * pixelSize);
+  renderer->ResetCameraClippingRange();
   window->Render();
   for (auto _ : state)
   {
@@ -335,6 +357,48 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   state.counters["threads"] = threads;
   state.counters["samples_per_voxel"] = 1.0;
   state.counters["shading"] = shading;
+
+  // VTK's image against our 1/16-voxel reference (RGB: VTK's alpha is not read back), rows
+  // flipped (VTK's first row is the bottom one). Only without shading is the model the same
+  // (emission-absorption with the same opacity); VTK's lighting (normals, light, sidedness) is its
+  // own, so a shaded difference is no error: the shaded image is written, not scored.
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  const auto * rgb = static_cast<const unsigned char *>(grab->GetOutput()->GetScalarPointer());
+  int dims[3];
+  grab->GetOutput()->GetDimensions(dims);
+  if (dims[0] != int(scene.size) || dims[1] != int(scene.size))
+  {
+    state.SkipWithError("VTK's window has another size than the scene");
+    return;
+  }
+  auto image = FloatRender::New();
+  image->SetRegions(FloatRender::SizeType{ { scene.size, scene.size } });
+  image->Allocate();
+  const FloatRender * reference = Reference("phantom512x512x64", scene, shading, false, 0);
+  for (unsigned int j = 0; j < scene.size; ++j)
+  {
+    for (unsigned int i = 0; i < scene.size; ++i)
+    {
+      const unsigned char * v = rgb + 3 * (size_t(scene.size - 1 - j) * scene.size + i);
+      const size_t o = size_t(j) * scene.size + i;
+      auto & out = image->GetBufferPointer()[o];
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        out[c] = float(v[c]) / 255.0f;
+      }
+      out[3] = reference->GetBufferPointer()[o][3]; // not compared
+    }
+  }
+  if (!shading)
+  {
+    SetErrorCounters(state, image, reference);
+  }
+  MaybeWrite(image,
+             std::string("vtk_phantom512x512x64_shade") + (shading ? "1" : "0") + "_threads" + std::to_string(threads));
 }
 #endif
 
