@@ -515,6 +515,34 @@ TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
   }
 }
 
+TEST(ColorVolumeRayCastImageFilter, OpacityCorrectionForPowerOfTwoStepsMatchesTheFormula)
+{
+  // 1 - (1 - alpha)^(2^k) by squarings and square roots against the double formula, from tiny
+  // opacities (where 1 - sqrt(1 - alpha) would cancel) to 1.
+  namespace D = itk::RayCastDetail;
+  for (int k = -4; k <= 4; ++k)
+  {
+    int found = 99;
+    EXPECT_TRUE(D::PowerOfTwoExponent(std::ldexp(1.0, k), found));
+    EXPECT_EQ(found, k);
+    for (const double requested : { 0.0, 1e-9, 3e-7, 1e-4, 0.01, 0.3, 0.5, 0.9, 0.999, 0.9999999, 1.0 })
+    {
+      const double alpha = double(float(requested)); // the float the caster holds
+      const double exact = alpha >= 1.0 ? 1.0 : -std::expm1(std::ldexp(1.0, k) * std::log1p(-alpha));
+      const float a = D::CorrectOpacityPowerOfTwo(float(alpha), k);
+      // Relative 2e-6; within 1e-3 of alpha = 1 the square roots amplify the rounding of 1 - b
+      // (conditioning, not cancellation): 1e-5 absolute there, below the records' 1/65535.
+      const double tolerance = 2e-6 * exact + 1e-7 * alpha + (k < 0 && 1.0 - alpha < 1e-3 ? 1e-5 : 0.0);
+      EXPECT_NEAR(a, exact, tolerance) << "alpha " << alpha << " k " << k;
+      EXPECT_TRUE(a >= 0.0f && a <= 1.0f);
+    }
+  }
+  int k = 0;
+  EXPECT_FALSE(D::PowerOfTwoExponent(0.75, k));
+  EXPECT_FALSE(D::PowerOfTwoExponent(32.0, k));
+  EXPECT_FALSE(D::PowerOfTwoExponent(1.0 + 1e-9, k));
+}
+
 TEST(ColorVolumeRayCastImageFilter, EarlyTerminationCompletesTheRayWithItsLastColor)
 {
   // A slab of constant color and opacity 0.5 per voxel seen along z: a stopped ray ends with

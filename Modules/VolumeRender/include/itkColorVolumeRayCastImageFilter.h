@@ -87,8 +87,9 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * by their length. Color and opacity are interpolated trilinearly, color weighted by opacity (so a
  * transparent voxel's color never bleeds). Opacity is given per OpacityUnitDistance d0 (default:
  * the smallest spacing) and corrected for the segment length l: a = 1 - (1 - alpha)^(l / d0),
- * computed as -expm1((l / d0) log1p(-alpha)). Compositing is front to back and stops when the
- * accumulated opacity A reaches EarlyRayTerminationThreshold (default 0.99; 1 turns it off). A
+ * computed as -expm1((l / d0) log1p(-alpha)) (for whole segments of l / d0 = 2^k, |k| <= 4, by k
+ * squarings b (2 - b) or square roots b / (1 + sqrt(1 - b)) instead: no exp or log per sample). Compositing is front to
+ * back and stops when the accumulated opacity A reaches EarlyRayTerminationThreshold (default 0.99; 1 turns it off). A
  * stopped ray is completed with its last sample's color c: C += (1 - A) c, A = 1 (what the ray
  * gives if the material goes on). Every channel then stays within (1 - A) max(c) <= 1 - threshold
  * of the unstopped ray, as before, but rays that end inside tissue (most of them) land far closer:

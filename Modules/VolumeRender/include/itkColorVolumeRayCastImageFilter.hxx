@@ -72,6 +72,39 @@ ClipSlab(double o, double d, double inverse, double lo, double hi, double & t0, 
   t1 = std::min(t1, b);
   return t0 <= t1;
 }
+/** 1 - (1 - alpha)^(2^k) for |k| <= 4 without exp or log, and without cancellation: squaring is
+ * 1 - (1 - b)^2 = b (2 - b); a square root is 1 - sqrt(1 - b) = b / (1 + sqrt(1 - b)). For steps of
+ * 1/16 ... 16 opacity unit distances (2 ... 1/2 samples per voxel and the 1/16-voxel reference). */
+inline float
+CorrectOpacityPowerOfTwo(float alpha, int k)
+{
+  float b = alpha;
+  for (; k > 0; --k)
+  {
+    b = b * (2.0f - b);
+  }
+  for (; k < 0; ++k)
+  {
+    b = b / (1.0f + std::sqrt(1.0f - b));
+  }
+  return b;
+}
+
+/** The k with l / d0 = 2^k (within rounding) for |k| <= 4, else 0 and false. */
+inline bool
+PowerOfTwoExponent(double lengthOverUnit, int & k)
+{
+  for (k = -4; k <= 4; ++k)
+  {
+    if (std::abs(lengthOverUnit - std::ldexp(1.0, k)) <= 1e-12 * std::ldexp(1.0, k))
+    {
+      return true;
+    }
+  }
+  k = 0;
+  return false;
+}
+
 /** Opacity for a segment of length l: 1 - (1 - alpha)^(l / d0), stably. */
 inline double
 CorrectOpacity(double alpha, double lengthOverUnit)
@@ -960,9 +993,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const float colorScale = m_ColorScale;
   // Of the records' alpha: 16-bit records with shading, float premultiplied ones without.
   constexpr float alphaUnit = VShading ? 1.0f / 65535.0f : 1.0f;
-  // Whole segments all have the length of one step: their opacity correction is one exponent.
+  // Whole segments all have the length of one step: their opacity correction is one exponent,
+  // and for steps of 2^k unit distances (1/16 ... 16) k squarings or square roots.
   const double stepOverUnit = step / m_UnitDistance;
-  const bool unitSteps = std::abs(stepOverUnit - 1.0) <= 1e-12;
+  int stepPower = 0; // whole segments of 2^stepPower unit distances: no exp or log
+  const bool powerOfTwoSteps = PowerOfTwoExponent(stepOverUnit, stepPower);
+  const bool unitSteps = powerOfTwoSteps && stepPower == 0;
   const float stepExponent = static_cast<float>(stepOverUnit);
   const double lo[3] = { double(m_Lo[0] - VoxelPadLow), double(m_Lo[1] - VoxelPadLow), double(m_Lo[2] - VoxelPadLow) };
   const double cellLimit[3] = { double(m_Padded[0] - 1), double(m_Padded[1] - 1), double(m_Padded[2] - 1) };
@@ -1055,7 +1091,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     float a;
     if (length >= step * (1.0 - 1e-12))
     {
-      a = unitSteps ? alpha : (alpha >= 1.0f ? 1.0f : -std::expm1(stepExponent * std::log1p(-alpha)));
+      a = unitSteps         ? alpha
+          : powerOfTwoSteps ? CorrectOpacityPowerOfTwo(alpha, stepPower)
+                            : (alpha >= 1.0f ? 1.0f : -std::expm1(stepExponent * std::log1p(-alpha)));
     }
     else
     {
