@@ -87,13 +87,14 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * by their length. Color and opacity are interpolated trilinearly, color weighted by opacity (so a
  * transparent voxel's color never bleeds). Opacity is given per OpacityUnitDistance d0 (default:
  * the smallest spacing) and corrected for the segment length l: a = 1 - (1 - alpha)^(l / d0),
- * computed as -expm1((l / d0) log1p(-alpha)) (for whole segments of l / d0 = 2^k, |k| <= 4, by k
- * squarings b (2 - b) or square roots b / (1 + sqrt(1 - b)) instead: no exp or log per sample). Compositing is front to
- * back and stops when the accumulated opacity A reaches EarlyRayTerminationThreshold (default 0.99; 1 turns it off). A
- * stopped ray is completed with its last sample's color c: C += (1 - A) c, A = 1 (what the ray
- * gives if the material goes on). Every channel then stays within (1 - A) max(c) <= 1 - threshold
- * of the unstopped ray, as before, but rays that end inside tissue (most of them) land far closer:
- * dropping the rest left a bias of up to 1 - threshold (2.5/255 at 0.99) on every opaque pixel.
+ * computed as -expm1((l / d0) log1p(-alpha)) (for whole segments of l / d0 = 2^k, |k| <= 4, by
+ * k squarings b (2 - b) or square roots b / (1 + sqrt(1 - b)) instead: no exp or log per sample).
+ * Compositing is front to back and stops when the accumulated opacity A reaches
+ * EarlyRayTerminationThreshold (default 0.99; 1 turns it off). A stopped ray is completed with its
+ * last sample's color c: C += (1 - A) c, A = 1 (what the ray gives if the material goes on).
+ * Every channel then stays within (1 - A) max(c) <= 1 - threshold of the unstopped ray, as
+ * before, but rays that end inside tissue (most of them) land far closer: dropping the rest left a
+ * bias of up to 1 - threshold (2.5/255 at 0.99) on every opaque pixel.
  *
  * Illumination (ShadingOn, default on): ambient + Lambert diffuse (+ Blinn-Phong specular when
  * SpecularCoefficient > 0) with normals from the opacity gradient in physical space (pointing to
@@ -443,6 +444,9 @@ private:
   double m_PixelSize{ 1.0 }; // mm (orthographic) or tan-units (perspective) per pixel
   double m_Step{ 1.0 };
   double m_UnitDistance{ 1.0 };
+  // m_Step / m_UnitDistance = 2^m_StepPower when m_PowerOfTwoSteps (|m_StepPower| <= 4).
+  int m_StepPower{ 0 };
+  bool m_PowerOfTwoSteps{ true };
   double m_LightTowards[3]{}; // unit vector toward the light, physical
   double m_LightIndexStep[3]{};
   long m_Lo[3]{}, m_Hi[3]{}; // render region, inclusive index bounds

@@ -430,6 +430,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Compute
   double smallest = std::min({ color->GetSpacing()[0], color->GetSpacing()[1], color->GetSpacing()[2] });
   m_Step = m_SampleDistance > 0.0 ? m_SampleDistance : smallest;
   m_UnitDistance = m_OpacityUnitDistance > 0.0 ? m_OpacityUnitDistance : smallest;
+  m_PowerOfTwoSteps = RayCastDetail::PowerOfTwoExponent(m_Step / m_UnitDistance, m_StepPower);
 
   // Light.
   if (m_Headlight)
@@ -996,8 +997,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   // Whole segments all have the length of one step: their opacity correction is one exponent,
   // and for steps of 2^k unit distances (1/16 ... 16) k squarings or square roots.
   const double stepOverUnit = step / m_UnitDistance;
-  int stepPower = 0; // whole segments of 2^stepPower unit distances: no exp or log
-  const bool powerOfTwoSteps = PowerOfTwoExponent(stepOverUnit, stepPower);
+  const bool powerOfTwoSteps = m_PowerOfTwoSteps; // whole segments of 2^m_StepPower unit distances
+  const int stepPower = m_StepPower;
   const bool unitSteps = powerOfTwoSteps && stepPower == 0;
   const float stepExponent = static_cast<float>(stepOverUnit);
   const double lo[3] = { double(m_Lo[0] - VoxelPadLow), double(m_Lo[1] - VoxelPadLow), double(m_Lo[2] - VoxelPadLow) };
