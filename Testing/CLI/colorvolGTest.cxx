@@ -589,12 +589,18 @@ TEST(colorvol, AKilledRunLeavesThePreviousOutputAndNoPartialFile)
 {
   // SIGTERM part-way (computing, writing the temporary file or reading it back): the previous
   // output is unchanged and the handler removes the temporary file. Killed runs end by the signal.
+  // A signal that arrives after the rename, in the moment before the process exits, ends it by the
+  // signal too, with the complete new file in place: a killed run leaves the previous output or the
+  // complete new one (the phantom is deterministic), never anything else.
   const std::string dir = Out("cli_killed");
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  ASSERT_EQ(RunColorvol("phantom -o cli_killed/complete.mha --size 320,320,120").code, 0);
+  const std::string complete = Slurp(Out("cli_killed/complete.mha"));
   ASSERT_EQ(RunColorvol("phantom -o cli_killed/keep.mha --size 8,8,4").code, 0);
   const std::string before = Slurp(Out("cli_killed/keep.mha"));
+  ASSERT_FALSE(complete == before);
   int killed = 0;
-  for (const char * delay : { "0.3", "1", "2" })
+  for (const char * delay : { "0.05", "0.3", "1", "2" })
   {
     const std::string cmd = "cd '" + ColorVolumeTest::OutputDir() + "' && { '" + COLORVOL_CLI +
                             "' phantom -o cli_killed/keep.mha --size 320,320,120 > /dev/null 2>&1 & pid=$!; sleep " +
@@ -606,16 +612,25 @@ TEST(colorvol, AKilledRunLeavesThePreviousOutputAndNoPartialFile)
     EXPECT_EQ(Slurp(Out("cli_killed_listing.txt")).find("partial"), std::string::npos) << "after " << delay << " s";
     if (r.code == 128 + SIGTERM)
     {
-      ++killed;
-      EXPECT_TRUE(Slurp(Out("cli_killed/keep.mha")) == before) << "keep.mha changed by a killed run";
+      const std::string after = Slurp(Out("cli_killed/keep.mha"));
+      if (after == before)
+      {
+        ++killed; // killed before the rename
+      }
+      else
+      {
+        EXPECT_TRUE(after == complete) << "keep.mha changed by a killed run and is not the complete new file";
+        break; // killed after the rename: the previous output is gone, so later delays test nothing
+      }
     }
     else
     {
       EXPECT_EQ(r.code, 0) << r.err; // finished before the signal: the new file replaced the old one
-      return;
+      EXPECT_TRUE(Slurp(Out("cli_killed/keep.mha")) == complete);
+      break;
     }
   }
-  EXPECT_GT(killed, 0);
+  EXPECT_GT(killed, 0) << "no run was killed before it finished";
 }
 
 TEST(colorvol, RankTransferFunctionsOnThePhantom)
