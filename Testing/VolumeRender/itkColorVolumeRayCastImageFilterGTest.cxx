@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 
 namespace
 {
@@ -541,6 +542,138 @@ TEST(ColorVolumeRayCastImageFilter, OpacityCorrectionForPowerOfTwoStepsMatchesTh
   EXPECT_FALSE(D::PowerOfTwoExponent(0.75, k));
   EXPECT_FALSE(D::PowerOfTwoExponent(32.0, k));
   EXPECT_FALSE(D::PowerOfTwoExponent(1.0 + 1e-9, k));
+}
+
+namespace
+{
+/** Converts \a n (a multiple of 8) halves with HalvesToFloats<VF16C>, for the dispatch. */
+template <bool VF16C>
+struct HalvesKernel
+{
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const uint16_t * in, float * out, size_t n)
+  {
+    for (size_t i = 0; i < n; i += 8)
+    {
+      itk::RayCastDetail::Float8 v;
+      itk::RayCastDetail::HalvesToFloats<VF16C>(in + i, v);
+      std::memcpy(out + i, &v, sizeof(v));
+    }
+  }
+};
+
+/** The value of the finite binary16 \a h from its fields. */
+double
+HalfValue(uint16_t h)
+{
+  const int exponent = (h >> 10) & 0x1f;
+  const double significand = double(h & 0x3ff) / 1024.0;
+  const double magnitude = exponent == 0 ? std::ldexp(significand, -14) : std::ldexp(1.0 + significand, exponent - 15);
+  return (h & 0x8000) ? -magnitude : magnitude;
+}
+} // namespace
+
+TEST(ColorVolumeRayCastImageFilter, ShadingRecordsAreHalfFloatsRoundedToNearestEven)
+{
+  namespace D = itk::RayCastDetail;
+  // Every finite half, subnormals and both zeros: decoded exactly, encoded back to itself.
+  std::vector<uint16_t> halves;
+  for (uint32_t h = 0; h < 65536; ++h)
+  {
+    if (((h >> 10) & 0x1f) != 0x1f)
+    {
+      halves.push_back(uint16_t(h));
+    }
+  }
+  int wrong = 0;
+  for (const uint16_t h : halves)
+  {
+    const float f = D::HalfToFloat(h);
+    wrong += (double(f) != HalfValue(h)) + (D::FloatToHalf(f) != h);
+    wrong += std::signbit(f) != bool(h & 0x8000);
+  }
+  EXPECT_EQ(wrong, 0);
+  // Between two neighbours: below the midpoint to the lower, above to the upper, on it to the even
+  // one (a truncating or round-half-up conversion fails here).
+  int misrounded = 0;
+  for (uint16_t h = 0; h < 0x7bff; ++h)
+  {
+    const float lo = D::HalfToFloat(h), hi = D::HalfToFloat(uint16_t(h + 1));
+    const float mid = 0.5f * (lo + hi); // exact in float
+    const uint16_t even = (h & 1) ? uint16_t(h + 1) : h;
+    misrounded += D::FloatToHalf(std::nextafter(mid, 0.0f)) != h;
+    misrounded += D::FloatToHalf(std::nextafter(mid, std::numeric_limits<float>::infinity())) != uint16_t(h + 1);
+    misrounded += D::FloatToHalf(mid) != even;
+    misrounded += D::FloatToHalf(-mid) != uint16_t(even | 0x8000);
+  }
+  EXPECT_EQ(misrounded, 0);
+  // The portable vector decoding, and F16C's where this CPU has it, give the same floats.
+  std::vector<float> portable(halves.size() - halves.size() % 8), f16c(portable.size());
+  HalvesKernel<false>::Run(halves.data(), portable.data(), portable.size());
+  for (size_t i = 0; i < portable.size(); ++i)
+  {
+    ASSERT_EQ(double(portable[i]), HalfValue(halves[i])) << "half " << halves[i];
+  }
+#if ITK_COLORVOLUME_DISPATCH
+  if (itk::ColorVolumeMath::GetSupportedInstructionSet() != itk::ColorVolumeMath::InstructionSet::Baseline)
+  {
+    itk::ColorVolumeMath::Detail::RunAVX2<HalvesKernel<true>>(halves.data(), f16c.data(), f16c.size());
+    EXPECT_EQ(std::memcmp(portable.data(), f16c.data(), portable.size() * sizeof(float)), 0);
+  }
+#endif
+
+  // A shaded, specular, oblique render is the same on every instruction set (F16C or portable).
+  {
+    const Phantom p =
+      MakePhantom({ { 21, 19, 17 } }, V(1, 1.5, 2), [](const itk::Index<3> & i, ColorF & col, float & a) {
+        const double r = std::sqrt(std::pow(i[0] - 10.0, 2) + std::pow(i[1] - 9.0, 2) + std::pow(i[2] - 8.0, 2));
+        a = float(std::max(0.0, std::min(0.8, (8.0 - r) / 3.0)));
+        col = Color(float(i[0]) / 20.0f, float(i[1]) / 18.0f, 0.5f);
+      });
+    auto caster = MakeCaster(p, 33);
+    caster->ShadingOn();
+    caster->SetSpecularCoefficient(0.3);
+    caster->SetViewDirection(V(0.3, 1.0, -0.4));
+    caster->SetSampleDistance(0.7);
+    caster->Update();
+    const std::vector<RGBAF> best(caster->GetOutput()->GetBufferPointer(),
+                                  caster->GetOutput()->GetBufferPointer() + 33 * 33);
+    itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::Baseline);
+    caster->Modified();
+    caster->Update();
+    itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::AVX512);
+    EXPECT_EQ(std::memcmp(best.data(), caster->GetOutput()->GetBufferPointer(), best.size() * sizeof(RGBAF)), 0);
+    EXPECT_GT(Center(caster->GetOutput())[3], 0.5f);
+  }
+
+  // In a render: a homogeneous shaded volume (ambient light only, so that the lit term is 1 on the
+  // faces too) keeps Beer-Lambert to 1e-4 (alpha is held by two halves) and the color to 1e-5
+  // plus the half's unit roundoff, 2^-11 of the value (the alpha-weighted color is one half).
+  // Float color from 0.001 to 1 and opacities from 0.002 to 0.5.
+  for (const double alpha : { 0.002, 0.1, 0.5 })
+  {
+    const ColorF c = Color(1.0f, 0.3337f, 0.001f);
+    const Phantom p = MakePhantom({ { 17, 17, 17 } }, V(1, 1, 1), [&](const itk::Index<3> &, ColorF & col, float & a) {
+      col = c;
+      a = float(alpha);
+    });
+    auto caster = MakeCaster(p, 17);
+    caster->ShadingOn();
+    caster->SetAmbientCoefficient(1.0);
+    caster->SetDiffuseCoefficient(0.0);
+    caster->SetOpacityUnitDistance(1.0);
+    caster->SetEarlyRayTerminationThreshold(1.0);
+    caster->SetView(View::Anterior);
+    caster->Update();
+    const double expected = 1.0 - std::pow(1.0 - double(float(alpha)), 16.0);
+    const RGBAF px = Center(caster->GetOutput());
+    EXPECT_NEAR(px[3], expected, 1e-4) << "alpha " << alpha;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double value = double(c[k]) * expected;
+      EXPECT_NEAR(px[k], value, 1e-5 + std::ldexp(value, -11)) << "alpha " << alpha << " channel " << k;
+    }
+  }
 }
 
 TEST(ColorVolumeRayCastImageFilter, EarlyTerminationCompletesTheRayWithItsLastColor)

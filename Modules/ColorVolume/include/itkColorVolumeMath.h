@@ -58,8 +58,8 @@ constexpr double CIEKappa = 24389.0 / 27.0;
 enum class InstructionSet : int
 {
   Baseline = 0, ///< the target's baseline (SSE2 on x86-64)
-  AVX2 = 1,     ///< AVX2 + FMA
-  AVX512 = 2    ///< AVX-512 F/VL/BW/DQ
+  AVX2 = 1,     ///< AVX2 + FMA (+ F16C)
+  AVX512 = 2    ///< AVX-512 F/VL/BW/DQ (+ F16C)
 };
 
 /** The best level this CPU supports (Baseline where dispatch is compiled out). */
@@ -69,12 +69,15 @@ GetSupportedInstructionSet()
 #if ITK_COLORVOLUME_DISPATCH
   static const InstructionSet supported = [] {
     __builtin_cpu_init();
+    // F16C (half-float conversion, which the ray caster's records use) comes with every AVX2 CPU;
+    // it is checked all the same.
+    const bool f16c = __builtin_cpu_supports("f16c");
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-        __builtin_cpu_supports("avx512dq"))
+        __builtin_cpu_supports("avx512dq") && f16c)
     {
       return InstructionSet::AVX512;
     }
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && f16c)
     {
       return InstructionSet::AVX2;
     }

@@ -113,14 +113,16 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * computed independently (rays in tiles of 8 x 8 for cache reuse), so the output is bit-identical
  * for any number of threads, and no input produces NaN.
  *
- * Precision: the voxels are kept as 16-bit records (alpha in 1/65535, so an opacity below 2^-17
- * reads as 0; the color not premultiplied, 8-bit color exactly as c * 257, float color in
- * 1/65535 of its largest finite component, at least 1, with negatives read as 0; the gradient as
- * the difference of the 16-bit alphas): with shading 16 bytes per voxel, half of float records.
- * Without shading the same values are kept as float alpha and alpha-weighted color (16 bytes per
- * voxel), which interpolate with one multiply-add per corner. Ray set-up and sample positions
- * are double; interpolation, shading and compositing are float, compiled for the CPU's best
- * instruction set (ColorVolumeMath::Dispatch).
+ * Precision: the voxels are first quantised to 16 bits (alpha in 1/65535, so an opacity below
+ * 2^-17 reads as 0; 8-bit color exactly as c * 257, float color in 1/65535 of its largest finite
+ * component, at least 1, with negatives read as 0; the gradient as the difference of the 16-bit
+ * alphas). Without shading they are kept as float alpha and alpha-weighted color (16 bytes per
+ * voxel); with shading as eight half floats (16 bytes): alpha in two halves (to 2^-22), the
+ * alpha-weighted color to a half's unit roundoff (2^-11 relative, 1/8 of an 8-bit step at full
+ * scale) and the gradient. Either interpolates with one multiply-add per corner (and one F16C
+ * conversion). Ray set-up and sample positions are double; interpolation, shading and
+ * compositing are float, compiled for the CPU's best instruction set (AVX2 or AVX-512 with F16C,
+ * or the baseline with the same floats).
  *
  * \ingroup VolumeRender
  */
@@ -378,9 +380,11 @@ private:
   template <unsigned int VChannels>
   bool
   Interpolate(const double p[3], float out[VChannels]) const;
-  /** The same at padded cell \a cell with fractions \a f, in record units (alpha and color in
-   * 1/65535, the gradient offset removed); true when the opacity is positive. */
-  template <unsigned int VChannels>
+  /** The same at padded cell \a cell with fractions \a f, in record units (with shading: alpha,
+   * alpha-weighted color and gradient times HalfScale; without: alpha and alpha-weighted color);
+   * true when the opacity is positive. VF16C: the half-float records are converted with F16C
+   * (only in code compiled for AVX2 or AVX-512), otherwise in portable code (the same floats). */
+  template <unsigned int VChannels, bool VF16C = false>
   bool
   InterpolateCell(const long cell[3], const float f[3], float out[VChannels]) const;
   /** Transmittance from continuous index \a p toward the light. */
@@ -389,19 +393,22 @@ private:
   bool
   InsideClipPlanes(const double p[3]) const;
   /** Renders one pixel (premultiplied RGBA before the background). */
-  template <bool VShading>
+  template <bool VShading, bool VF16C>
   void
   RenderPixel(const Index<2> & pixel, float rgba[4]) const;
   /** Renders \a region of \a output in tiles of 8 x 8 pixels. */
+  template <bool VF16C>
   void
   RenderTiles(const OutputImageRegionType & region, OutputImageType * output) const;
-  /** RenderTiles for ColorVolumeMath::Dispatch (compiled for the CPU's best instruction set). */
+  /** RenderTiles compiled for one instruction set (ColorVolumeMath::Detail::RunAVX2/RunAVX512 with
+   * VF16C, which those levels guarantee; the baseline without). */
+  template <bool VF16C>
   struct RenderKernel
   {
     static ITK_COLORVOLUME_ALWAYS_INLINE void
     Run(const Self * self, const OutputImageRegionType * region, OutputImageType * output)
     {
-      self->RenderTiles(*region, output);
+      self->template RenderTiles<VF16C>(*region, output);
     }
   };
 
@@ -458,9 +465,16 @@ private:
    * differences gx, gy, gz and a pad), so that trilinear interpolation needs no bounds checks. */
   static constexpr long VoxelPadLow = 2;
   static constexpr long VoxelPadHigh = 3;
+  /** With shading: half floats (IEEE binary16) times HalfScale: alpha, the alpha-weighted color,
+   * the gradient and the rest of alpha (alpha minus its half, so that the two hold it to 2^-22;
+   * 16 bytes). */
   std::vector<uint16_t> m_Voxels;
-  /** Without shading: the same records as float alpha and alpha-weighted color (m_Voxels empty). */
+  /** Without shading: the records as float alpha and alpha-weighted color (m_Voxels empty). */
   std::vector<float> m_PremultipliedVoxels;
+  /** The half-float records hold values times 2^10, so that alpha and alpha-weighted color down
+   * to 6e-8 stay normal halves (11 significant bits) and the largest (1024) stays far from the
+   * half range (65504). */
+  static constexpr float HalfScale = 1024.0f;
   /** Offset of the records' gradient channels (an unsigned 16-bit record holds a signed difference). */
   static constexpr int GradientOffset = 32768;
   /** Float color in record units is c / m_ColorScale (1 for integer color). */

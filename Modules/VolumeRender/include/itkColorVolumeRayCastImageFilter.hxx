@@ -115,6 +115,73 @@ CorrectOpacity(double alpha, double lengthOverUnit)
   }
   return -std::expm1(lengthOverUnit * std::log1p(-alpha));
 }
+/** \a x (finite, |x| < 65520) as an IEEE binary16, rounded to nearest even, subnormals included
+ * (branch-free, so that a loop over many values vectorises). */
+inline uint16_t
+FloatToHalf(float x)
+{
+  uint32_t f;
+  std::memcpy(&f, &x, sizeof(f));
+  const uint32_t sign = (f >> 16) & 0x8000u;
+  f &= 0x7fffffffu;
+  float magnitude;
+  std::memcpy(&magnitude, &f, sizeof(f));
+  // Below 2^-14 the half is subnormal: adding 0.5 leaves its 10-bit significand, rounded by the
+  // float addition, in the low bits.
+  const float shifted = magnitude + 0.5f;
+  uint32_t shiftedBits;
+  std::memcpy(&shiftedBits, &shifted, sizeof(shiftedBits));
+  const uint32_t subnormal = shiftedBits - 0x3f000000u;
+  // Otherwise rebias the exponent (127 -> 15) and round the 13 dropped bits to nearest even.
+  const uint32_t normal = (f + 0xc8000fffu + ((f >> 13) & 1u)) >> 13;
+  return static_cast<uint16_t>((f < 0x38800000u ? subnormal : normal) | sign);
+}
+
+/** The binary16 \a h as a float (exact; finite halves). */
+inline float
+HalfToFloat(uint16_t h)
+{
+  const uint32_t magnitude = uint32_t(h & 0x7fffu) << 13;
+  float f;
+  std::memcpy(&f, &magnitude, sizeof(f));
+  f *= 0x1p112f; // the exponent rebiased, subnormal halves normalised exactly
+  uint32_t bits;
+  std::memcpy(&bits, &f, sizeof(bits));
+  bits |= uint32_t(h & 0x8000u) << 16;
+  std::memcpy(&f, &bits, sizeof(f));
+  return f;
+}
+
+using Float8 = float __attribute__((vector_size(32)));
+
+/** Eight binary16 values at \a p as floats: one F16C instruction where VF16C (the caller is
+ * compiled for AVX2 or AVX-512, which imply F16C: inline assembly, since the F16C intrinsics
+ * cannot be inlined through the untargeted template code), otherwise the portable HalfToFloat
+ * per lane. Both are exact, so every instruction set renders the same floats. */
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+HalvesToFloats(const uint16_t * p, Float8 & v)
+{
+  using Half8 = uint16_t __attribute__((vector_size(16)));
+  using Int8 = int32_t __attribute__((vector_size(32)));
+  Half8 h;
+  std::memcpy(&h, p, sizeof(h));
+#if ITK_COLORVOLUME_DISPATCH
+  if constexpr (VF16C)
+  {
+    __asm__("vcvtph2ps %1, %0" : "=x"(v) : "x"(h));
+    return;
+  }
+#endif
+  const Int8 i = __builtin_convertvector(h, Int8);
+  const Int8 magnitude = (i & 0x7fff) << 13;
+  std::memcpy(&v, &magnitude, sizeof(v));
+  v *= 0x1p112f;
+  Int8 bits;
+  std::memcpy(&bits, &v, sizeof(bits));
+  bits |= (i & 0x8000) << 16;
+  std::memcpy(&v, &bits, sizeof(v));
+}
 } // namespace RayCastDetail
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
@@ -686,6 +753,40 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
     },
     nullptr);
 
+  if (recordSize == 8)
+  {
+    // With shading the records become half floats (the same 16 bytes), times HalfScale: alpha,
+    // alpha-weighted color, the gradient, and what alpha's half leaves (alpha = the sum of the first
+    // and last channels, to 2^-22 instead of the half's 2^-12: Beer-Lambert needs it). Interpolation
+    // is then one conversion and one multiply-add per corner, as for float records, at half
+    // their size.
+    threader->ParallelizeArray(
+      0,
+      SizeValueType(pz),
+      [&](SizeValueType z) {
+        const size_t first = size_t(z) * size_t(px) * size_t(py), last = first + size_t(px) * size_t(py);
+        constexpr float unit = 1.0f / 65535.0f;
+        for (size_t i = first; i < last; ++i)
+        {
+          uint16_t * r = out + 8 * i;
+          const float a = float(r[0]) * unit;
+          const uint16_t alphaHigh = RayCastDetail::FloatToHalf(a * HalfScale);
+          const float values[7] = { a * (float(r[1]) * unit) * HalfScale,
+                                    a * (float(r[2]) * unit) * HalfScale,
+                                    a * (float(r[3]) * unit) * HalfScale,
+                                    float(int(r[4]) - GradientOffset) * unit * HalfScale,
+                                    float(int(r[5]) - GradientOffset) * unit * HalfScale,
+                                    float(int(r[6]) - GradientOffset) * unit * HalfScale,
+                                    a * HalfScale - RayCastDetail::HalfToFloat(alphaHigh) }; // exact
+          r[0] = alphaHigh;
+          for (unsigned int k = 0; k < 7; ++k)
+          {
+            r[1 + k] = RayCastDetail::FloatToHalf(values[k]);
+          }
+        }
+      },
+      nullptr);
+  }
   if (recordSize == 4)
   {
     // Without shading the records are kept as float alpha and alpha-weighted color (16 bytes per
@@ -721,7 +822,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
-template <unsigned int VChannels>
+template <unsigned int VChannels, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::InterpolateCell(const long cell[3],
                                                                                          const float f[3],
@@ -729,11 +830,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
 {
   static_assert(VChannels == 1 || VChannels == 4 || VChannels == 8, "1, 4 or 8 channels");
   using F4 = float __attribute__((vector_size(16)));
-  using F8 = float __attribute__((vector_size(32)));
-  using I4 = int32_t __attribute__((vector_size(16)));
-  using I8 = int32_t __attribute__((vector_size(32)));
-  using U4 = uint16_t __attribute__((vector_size(8)));
-  using U8 = uint16_t __attribute__((vector_size(16)));
+  using F8 = RayCastDetail::Float8;
   const size_t R = m_RecordSize;
   const size_t sy = size_t(m_Padded[0]) * R, sz = size_t(m_Padded[0]) * size_t(m_Padded[1]) * R;
   const size_t first = size_t(cell[2]) * sz + size_t(cell[1]) * sy + size_t(cell[0]) * R;
@@ -743,58 +840,43 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
   const size_t offsets[8] = { 0, R, sy, sy + R, sz, sz + R, sz + sy, sz + sy + R };
   if constexpr (VChannels == 1)
   {
+    // The half-float alpha of the shading records (shadows): its two parts.
     const uint16_t * base = m_Voxels.data() + first;
     float a = 0.0f;
     for (int c = 0; c < 8; ++c)
     {
-      a += w[c] * float(base[offsets[c]]);
+      a += w[c] * (RayCastDetail::HalfToFloat(base[offsets[c]]) + RayCastDetail::HalfToFloat(base[offsets[c] + 7]));
     }
     result[0] = a;
     return a > 0.0f;
   }
   else if constexpr (VChannels == 4)
   {
+    // Float records: alpha and the alpha-weighted color.
     F4 acc = { 0.0f, 0.0f, 0.0f, 0.0f };
-    if (!m_PremultipliedVoxels.empty())
-    {
-      // Float records: alpha (not 1/65535) and the alpha-weighted color.
-      const float * fbase = m_PremultipliedVoxels.data() + first;
-      for (int c = 0; c < 8; ++c)
-      {
-        F4 v;
-        std::memcpy(&v, fbase + offsets[c], sizeof(v));
-        acc += w[c] * v;
-      }
-      std::memcpy(result, &acc, sizeof(acc));
-      return acc[0] > 0.0f;
-    }
-    const uint16_t * base = m_Voxels.data() + first;
+    const float * fbase = m_PremultipliedVoxels.data() + first;
     for (int c = 0; c < 8; ++c)
     {
-      U4 u;
-      std::memcpy(&u, base + offsets[c], sizeof(u));
-      const F4 v = __builtin_convertvector(__builtin_convertvector(u, I4), F4);
-      const float wa = w[c] * v[0] * (1.0f / 65535.0f);
-      const F4 weight = { w[c], wa, wa, wa };
-      acc += weight * v; // alpha, then alpha-weighted color
+      F4 v;
+      std::memcpy(&v, fbase + offsets[c], sizeof(v));
+      acc += w[c] * v;
     }
     std::memcpy(result, &acc, sizeof(acc));
     return acc[0] > 0.0f;
   }
   else
   {
+    // Half-float records: alpha, the alpha-weighted color, the gradient and the rest of alpha,
+    // times HalfScale; out: alpha (both parts), the alpha-weighted color, the gradient.
     const uint16_t * base = m_Voxels.data() + first;
-    const I8 offset = { 0, 0, 0, 0, GradientOffset, GradientOffset, GradientOffset, 0 };
     F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
     for (int c = 0; c < 8; ++c)
     {
-      U8 u;
-      std::memcpy(&u, base + offsets[c], sizeof(u));
-      const F8 v = __builtin_convertvector(__builtin_convertvector(u, I8) - offset, F8);
-      const float wa = w[c] * v[0] * (1.0f / 65535.0f);
-      const F8 weight = { w[c], wa, wa, wa, w[c], w[c], w[c], w[c] };
-      acc += weight * v; // alpha, alpha-weighted color, gradient
+      F8 v;
+      RayCastDetail::HalvesToFloats<VF16C>(base + offsets[c], v);
+      acc += w[c] * v;
     }
+    acc[0] += acc[7];
     std::memcpy(result, &acc, sizeof(acc));
     return acc[0] > 0.0f;
   }
@@ -868,7 +950,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
     }
     float sample[1];
     Interpolate<1>(q, sample);
-    const double alpha = double(sample[0]) * (1.0 / 65535.0);
+    const double alpha = double(sample[0]) * (1.0 / double(HalfScale));
     if (alpha > 0.0)
     {
       transmittance *= 1.0 - RayCastDetail::CorrectOpacity(alpha, stepOverUnit);
@@ -882,7 +964,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
-template <bool VShading>
+template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderPixel(const Index<2> & pixel,
                                                                                      float rgba[4]) const
@@ -967,14 +1049,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
   const bool terminate = m_EarlyRayTerminationThreshold < 1.0;
   // Shading in float: the normal is N g for the interpolated record's gradient channels g, with
-  // N = -(physical-to-index)^T / 65535 (index-space half differences in 1/65535 to a physical
-  // gradient, negated to point toward decreasing opacity).
+  // N = -(physical-to-index)^T / HalfScale (index-space half differences times HalfScale to a
+  // physical gradient, negated to point toward decreasing opacity).
   float N[3][3];
   for (int r = 0; r < 3; ++r)
   {
     for (int c = 0; c < 3; ++c)
     {
-      N[r][c] = static_cast<float>(-m_PhysicalToIndex[c][r] * (1.0 / 65535.0));
+      N[r][c] = static_cast<float>(-m_PhysicalToIndex[c][r] * (1.0 / double(HalfScale)));
     }
   }
   const float light[3] = { float(m_LightTowards[0]), float(m_LightTowards[1]), float(m_LightTowards[2]) };
@@ -992,8 +1074,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const float ambient = float(m_AmbientCoefficient), diffuseK = float(m_DiffuseCoefficient);
   const float specularK = float(m_SpecularCoefficient), specularPower = float(m_SpecularPower);
   const float colorScale = m_ColorScale;
-  // Of the records' alpha: 16-bit records with shading, float premultiplied ones without.
-  constexpr float alphaUnit = VShading ? 1.0f / 65535.0f : 1.0f;
+  // Of the records' alpha: half floats times HalfScale with shading, float without.
+  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
   // Whole segments all have the length of one step: their opacity correction is one exponent,
   // and for steps of 2^k unit distances (1/16 ... 16) k squarings or square roots.
   const double stepOverUnit = step / m_UnitDistance;
@@ -1078,7 +1160,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     bool opaque;
     if constexpr (VShading)
     {
-      opaque = this->InterpolateCell<8>(cell, f, sample);
+      opaque = this->template InterpolateCell<8, VF16C>(cell, f, sample);
     }
     else
     {
@@ -1100,7 +1182,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     {
       a = static_cast<float>(CorrectOpacity(double(alpha), length / m_UnitDistance));
     }
-    const float toColor = colorScale / sample[0]; // alpha-weighted color (both in 1/65535) to color
+    const float toColor = colorScale / sample[0]; // alpha-weighted color (both in record units) to color
     float rgb[3] = { sample[1] * toColor, sample[2] * toColor, sample[3] * toColor };
     if constexpr (VShading)
     {
@@ -1160,6 +1242,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderTiles(
   const OutputImageRegionType & region,
@@ -1186,11 +1269,11 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
           float rgba[4];
           if (shading)
           {
-            this->RenderPixel<true>(pixel, rgba);
+            this->template RenderPixel<true, VF16C>(pixel, rgba);
           }
           else
           {
-            this->RenderPixel<false>(pixel, rgba);
+            this->template RenderPixel<false, VF16C>(pixel, rgba);
           }
           // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
           const double rest = 1.0 - double(rgba[3]);
@@ -1227,7 +1310,21 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Dynamic
 {
   OutputImageType * output = this->GetOutput();
   TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
-  ColorVolumeMath::Dispatch<RenderKernel>(this, &outputRegionForThread, output);
+#if ITK_COLORVOLUME_DISPATCH
+  switch (ColorVolumeMath::GetInstructionSet())
+  {
+    case ColorVolumeMath::InstructionSet::AVX512:
+      ColorVolumeMath::Detail::RunAVX512<RenderKernel<true>>(this, &outputRegionForThread, output);
+      break;
+    case ColorVolumeMath::InstructionSet::AVX2:
+      ColorVolumeMath::Detail::RunAVX2<RenderKernel<true>>(this, &outputRegionForThread, output);
+      break;
+    default:
+      RenderKernel<false>::Run(this, &outputRegionForThread, output);
+  }
+#else
+  RenderKernel<false>::Run(this, &outputRegionForThread, output);
+#endif
   progress.Completed(outputRegionForThread.GetNumberOfPixels());
 }
 
