@@ -21,6 +21,7 @@
 #if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&                         \
   !defined(ITK_COLORVOLUME_NO_DISPATCH)
 #  define ITK_COLORVOLUME_DISPATCH 1
+#  include <cpuid.h>
 #  define ITK_COLORVOLUME_ALWAYS_INLINE inline __attribute__((always_inline))
 #  define ITK_COLORVOLUME_TARGET_AVX2 __attribute__((target("avx2,fma")))
 #  define ITK_COLORVOLUME_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma")))
@@ -70,8 +71,10 @@ GetSupportedInstructionSet()
   static const InstructionSet supported = [] {
     __builtin_cpu_init();
     // F16C (half-float conversion, which the ray caster's records use) comes with every AVX2 CPU;
-    // it is checked all the same.
-    const bool f16c = __builtin_cpu_supports("f16c");
+    // it is checked all the same (CPUID leaf 1, ECX bit 29; Clang's __builtin_cpu_supports does
+    // not know "f16c").
+    unsigned int eax = 0, ebx = 0, ecx = 0, edx = 0;
+    const bool f16c = __get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx & (1u << 29)) != 0;
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
         __builtin_cpu_supports("avx512dq") && f16c)
     {

@@ -169,7 +169,18 @@ HalvesToFloats(const uint16_t * p, Float8 & v)
 #if ITK_COLORVOLUME_DISPATCH
   if constexpr (VF16C)
   {
+#  if defined(__clang__)
+    // Clang checks the operand sizes before inlining, in the untargeted template: two 128-bit
+    // conversions of four halves each.
+    using Float4 = float __attribute__((vector_size(16)));
+    Float4 low, high;
+    const Half8 upper = __builtin_shufflevector(h, h, 4, 5, 6, 7, 4, 5, 6, 7);
+    __asm__("vcvtph2ps %1, %0" : "=x"(low) : "x"(h));
+    __asm__("vcvtph2ps %1, %0" : "=x"(high) : "x"(upper));
+    v = __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7);
+#  else
     __asm__("vcvtph2ps %1, %0" : "=x"(v) : "x"(h));
+#  endif
     return;
   }
 #endif
