@@ -1097,6 +1097,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const double lo[3] = { double(m_Lo[0] - VoxelPadLow), double(m_Lo[1] - VoxelPadLow), double(m_Lo[2] - VoxelPadLow) };
   const double cellLimit[3] = { double(m_Padded[0] - 1), double(m_Padded[1] - 1), double(m_Padded[2] - 1) };
 
+  // Prefetching pays where the ray crosses rows or slices (a quarter voxel or more per sample);
+  // along x the next records are in the same or the next line.
+  const bool prefetch = std::abs(d[1]) * step >= 0.25 || std::abs(d[2]) * step >= 0.25;
   float C[3] = { 0.0f, 0.0f, 0.0f };
   float A = 0.0f;
   const long kFirst = static_cast<long>(std::floor(r0 / step));
@@ -1167,6 +1170,32 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       }
     }
 
+    if (prefetch)
+    {
+      // Prefetch the cell PrefetchSamples ahead: a ray across rows or slices needs lines of a new
+      // row or slice (4 MB away for 512^2) at every sample, which no hardware prefetcher predicts.
+      constexpr double PrefetchSamples = 6.0;
+      const double tp = t + PrefetchSamples * step;
+      bool ahead = true;
+      size_t index[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const double q = o[a] + tp * d[a] - lo[a];
+        ahead = ahead && q >= 0.0 && q < cellLimit[a];
+        index[a] = ahead ? static_cast<size_t>(q) : 0;
+      }
+      if (ahead)
+      {
+        const uintptr_t base = VShading ? reinterpret_cast<uintptr_t>(m_Voxels.data())
+                                        : reinterpret_cast<uintptr_t>(m_PremultipliedVoxels.data());
+        const size_t rowBytes = size_t(m_Padded[0]) * 16, sliceBytes = rowBytes * size_t(m_Padded[1]);
+        const uintptr_t at = base + index[2] * sliceBytes + index[1] * rowBytes + index[0] * 16;
+        // Its upper slice: the lower one was an earlier sample's upper slice (at most one slice
+        // per sample) or is close to it.
+        __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes));
+        __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes + rowBytes));
+      }
+    }
     alignas(32) float sample[8];
     bool opaque;
     if constexpr (VShading)
