@@ -676,6 +676,44 @@ TEST(ColorVolumeRayCastImageFilter, ShadingRecordsAreHalfFloatsRoundedToNearestE
   }
 }
 
+TEST(ColorVolumeRayCastImageFilter, ShadingIsTheSameAtAnyUniformSpacing)
+{
+  // The records keep the physical normal as half floats: at a spacing of 1 micrometre it would be
+  // 5e5 per unit of opacity, beyond the half range (65504), unless scaled. Scaling the spacing
+  // uniformly scales the camera and the unit distance with it, so the image must not change.
+  const auto render = [](double spacing) {
+    const Phantom p = MakePhantom(
+      { { 21, 19, 17 } }, V(spacing, spacing, spacing), [](const itk::Index<3> & i, ColorF & col, float & a) {
+        const double r = std::sqrt(std::pow(i[0] - 10.0, 2) + std::pow(i[1] - 9.0, 2) + std::pow(i[2] - 8.0, 2));
+        a = float(std::max(0.0, std::min(0.9, (8.0 - r) / 2.0)));
+        col = Color(0.8f, float(i[1]) / 18.0f, 0.3f);
+      });
+    auto caster = MakeCaster(p, 33);
+    caster->ShadingOn();
+    caster->SetSpecularCoefficient(0.4);
+    caster->SetViewDirection(V(0.3, 1.0, -0.4));
+    caster->Update();
+    return std::vector<RGBAF>(caster->GetOutput()->GetBufferPointer(),
+                              caster->GetOutput()->GetBufferPointer() + 33 * 33);
+  };
+  const std::vector<RGBAF> unit = render(1.0);
+  for (const double spacing : { 1e-3, 1e3 })
+  {
+    const std::vector<RGBAF> scaled = render(spacing);
+    double worst = 0.0;
+    for (size_t i = 0; i < unit.size(); ++i)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        ASSERT_TRUE(std::isfinite(scaled[i][c])) << "spacing " << spacing;
+        worst = std::max(worst, std::abs(double(scaled[i][c]) - double(unit[i][c])));
+      }
+    }
+    EXPECT_LT(worst, 5e-4) << "spacing " << spacing; // the halves' rounding (1.8e-4 seen)
+  }
+  EXPECT_GT(unit[16 * 33 + 16][3], 0.5f);
+}
+
 TEST(ColorVolumeRayCastImageFilter, EarlyTerminationCompletesTheRayWithItsLastColor)
 {
   // A slab of constant color and opacity 0.5 per voxel seen along z: a stopped ray ends with

@@ -466,8 +466,8 @@ private:
   static constexpr long VoxelPadLow = 2;
   static constexpr long VoxelPadHigh = 3;
   /** With shading: half floats (IEEE binary16) times HalfScale: alpha, the alpha-weighted color,
-   * the gradient and the rest of alpha (alpha minus its half, so that the two hold it to 2^-22;
-   * 16 bytes). */
+   * the physical normal (times m_NormalScale) and the rest of alpha (alpha minus its half, so
+   * that the two hold it to 2^-22; 16 bytes). */
   std::vector<uint16_t> m_Voxels;
   /** Without shading: the records as float alpha and alpha-weighted color (m_Voxels empty). */
   std::vector<float> m_PremultipliedVoxels;
@@ -475,6 +475,8 @@ private:
    * to 6e-8 stay normal halves (11 significant bits) and the largest (1024) stays far from the
    * half range (65504). */
   static constexpr float HalfScale = 1024.0f;
+  /** The records' normal channels are the physical normal times this (see BeforeThreadedGenerateData). */
+  float m_NormalScale{ HalfScale };
   /** Offset of the records' gradient channels (an unsigned 16-bit record holds a signed difference). */
   static constexpr int GradientOffset = 32768;
   /** Float color in record units is c / m_ColorScale (1 for integer color). */

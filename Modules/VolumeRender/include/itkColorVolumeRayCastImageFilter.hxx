@@ -771,6 +771,23 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
     // and last channels, to 2^-22 instead of the half's 2^-12: Beer-Lambert needs it). Interpolation
     // is then one conversion and one multiply-add per corner, as for float records, at half
     // their size.
+    // The gradient is kept as the normal in physical space, -(physical-to-index)^T g for the index
+    // space half differences g (alpha per voxel), times m_NormalScale: HalfScale, less where the
+    // spacing is so fine that the normal would leave the half range.
+    float normalMatrix[3][3];
+    double largestRow = 1.0;
+    for (int r = 0; r < 3; ++r)
+    {
+      double row = 0.0;
+      for (int c = 0; c < 3; ++c)
+      {
+        normalMatrix[r][c] = static_cast<float>(-m_PhysicalToIndex[c][r]);
+        row += std::abs(m_PhysicalToIndex[c][r]);
+      }
+      largestRow = std::max(largestRow, row);
+    }
+    m_NormalScale = static_cast<float>(double(HalfScale) / largestRow); // |normal| <= HalfScale / 2
+    const float normalScale = m_NormalScale;
     threader->ParallelizeArray(
       0,
       SizeValueType(pz),
@@ -780,14 +797,22 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
         for (size_t i = first; i < last; ++i)
         {
           uint16_t * r = out + 8 * i;
+          const float g[3] = { float(int(r[4]) - GradientOffset) * unit,
+                               float(int(r[5]) - GradientOffset) * unit,
+                               float(int(r[6]) - GradientOffset) * unit };
+          float n[3];
+          for (int k = 0; k < 3; ++k)
+          {
+            n[k] = (normalMatrix[k][0] * g[0] + normalMatrix[k][1] * g[1] + normalMatrix[k][2] * g[2]) * normalScale;
+          }
           const float a = float(r[0]) * unit;
           const uint16_t alphaHigh = RayCastDetail::FloatToHalf(a * HalfScale);
           const float values[7] = { a * (float(r[1]) * unit) * HalfScale,
                                     a * (float(r[2]) * unit) * HalfScale,
                                     a * (float(r[3]) * unit) * HalfScale,
-                                    float(int(r[4]) - GradientOffset) * unit * HalfScale,
-                                    float(int(r[5]) - GradientOffset) * unit * HalfScale,
-                                    float(int(r[6]) - GradientOffset) * unit * HalfScale,
+                                    n[0],
+                                    n[1],
+                                    n[2],
                                     a * HalfScale - RayCastDetail::HalfToFloat(alphaHigh) }; // exact
           r[0] = alphaHigh;
           for (unsigned int k = 0; k < 7; ++k)
@@ -1059,17 +1084,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const double step = m_Step;
   const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
   const bool terminate = m_EarlyRayTerminationThreshold < 1.0;
-  // Shading in float: the normal is N g for the interpolated record's gradient channels g, with
-  // N = -(physical-to-index)^T / HalfScale (index-space half differences times HalfScale to a
-  // physical gradient, negated to point toward decreasing opacity).
-  float N[3][3];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      N[r][c] = static_cast<float>(-m_PhysicalToIndex[c][r] * (1.0 / double(HalfScale)));
-    }
-  }
+  // Shading in float: the records' normal channels are the physical normal (the opacity's
+  // gradient negated, pointing toward decreasing opacity) times m_NormalScale.
   const float light[3] = { float(m_LightTowards[0]), float(m_LightTowards[1]), float(m_LightTowards[2]) };
   float half[3] = { 0.0f, 0.0f, 0.0f };
   if (VShading && m_SpecularCoefficient != 0.0)
@@ -1081,7 +1097,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       half[c] = float(halfway[c]);
     }
   }
-  const float normThreshold = static_cast<float>(1e-6 / m_UnitDistance);
+  const float normThreshold = static_cast<float>(1e-6 / m_UnitDistance * double(m_NormalScale));
   const float ambient = float(m_AmbientCoefficient), diffuseK = float(m_DiffuseCoefficient);
   const float specularK = float(m_SpecularCoefficient), specularPower = float(m_SpecularPower);
   const float colorScale = m_ColorScale;
@@ -1226,11 +1242,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     float rgb[3] = { sample[1] * toColor, sample[2] * toColor, sample[3] * toColor };
     if constexpr (VShading)
     {
-      float n[3];
-      for (int r = 0; r < 3; ++r)
-      {
-        n[r] = N[r][0] * sample[4] + N[r][1] * sample[5] + N[r][2] * sample[6];
-      }
+      const float n[3] = { sample[4], sample[5], sample[6] };
       const float norm2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       float shadow = 1.0f;
       if (m_Shadows)
