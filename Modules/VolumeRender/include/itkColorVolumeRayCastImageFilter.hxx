@@ -1121,27 +1121,52 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const long kFirst = static_cast<long>(std::floor(r0 / step));
   const long kLast = static_cast<long>(std::floor(r1 / step));
   long blockCheckFrom = kFirst; // samples before it lie in an occupied block already looked up
+  // Segments k with kWholeFirst <= k <= kWholeLast lie inside D (a sample or two to spare for
+  // rounding): their samples sit at (k + 1/2) step, in padded coordinates base + k stepAxis, one
+  // multiply-add per axis. The others are clipped to D.
+  const long kWholeFirst = static_cast<long>(std::floor(t0 / step)) + 1;
+  const long kWholeLast = static_cast<long>(std::floor(t1 / step)) - 2;
+  const double base[3] = { o[0] + 0.5 * step * d[0] - lo[0],
+                           o[1] + 0.5 * step * d[1] - lo[1],
+                           o[2] + 0.5 * step * d[2] - lo[2] };
+  const double stepAxis[3] = { step * d[0], step * d[1], step * d[2] };
   for (long k = kFirst; k <= kLast; ++k)
   {
-    // Segment [k step, (k + 1) step] clipped to D; its sample sits at the middle of what remains.
-    const double s0 = std::max(double(k) * step, t0);
-    const double s1 = std::min(double(k + 1) * step, t1);
-    const double length = s1 - s0;
-    if (!(length > 0.0))
+    const bool whole = k >= kWholeFirst && k <= kWholeLast;
+    double length = step;
+    double q[3];
+    if (whole)
     {
-      continue;
+      for (int a = 0; a < 3; ++a)
+      {
+        q[a] = base[a] + double(k) * stepAxis[a];
+      }
     }
-    const double t = 0.5 * (s0 + s1);
+    else
+    {
+      // Segment [k step, (k + 1) step] clipped to D; its sample sits at the middle of what remains.
+      const double s0 = std::max(double(k) * step, t0);
+      const double s1 = std::min(double(k + 1) * step, t1);
+      length = s1 - s0;
+      if (!(length > 0.0))
+      {
+        continue;
+      }
+      const double t = 0.5 * (s0 + s1);
+      for (int a = 0; a < 3; ++a)
+      {
+        q[a] = o[a] + t * d[a] - lo[a];
+      }
+    }
     // Padded coordinates: the records' cell and the fractions within it.
     long cell[3];
     float f[3];
     bool inside = true;
     for (int a = 0; a < 3; ++a)
     {
-      const double q = o[a] + t * d[a] - lo[a];
-      inside = inside && q >= 0.0 && q < cellLimit[a];
-      cell[a] = inside ? static_cast<long>(q) : 0;
-      f[a] = static_cast<float>(q - double(cell[a]));
+      inside = inside && q[a] >= 0.0 && q[a] < cellLimit[a];
+      cell[a] = inside ? static_cast<long>(q[a]) : 0;
+      f[a] = static_cast<float>(q[a] - double(cell[a]));
     }
     if (!inside)
     {
@@ -1191,14 +1216,13 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       // Prefetch the cell PrefetchSamples ahead: a ray across rows or slices needs lines of a new
       // row or slice (4 MB away for 512^2) at every sample, which no hardware prefetcher predicts.
       constexpr double PrefetchSamples = 6.0;
-      const double tp = t + PrefetchSamples * step;
       bool ahead = true;
       size_t index[3];
       for (int a = 0; a < 3; ++a)
       {
-        const double q = o[a] + tp * d[a] - lo[a];
-        ahead = ahead && q >= 0.0 && q < cellLimit[a];
-        index[a] = ahead ? static_cast<size_t>(q) : 0;
+        const double qa = q[a] + PrefetchSamples * stepAxis[a];
+        ahead = ahead && qa >= 0.0 && qa < cellLimit[a];
+        index[a] = ahead ? static_cast<size_t>(qa) : 0;
       }
       if (ahead)
       {
@@ -1228,7 +1252,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     }
     const float alpha = std::min(sample[0] * alphaUnit, 1.0f);
     float a;
-    if (length >= step * (1.0 - 1e-12))
+    if (whole || length >= step * (1.0 - 1e-12))
     {
       a = unitSteps         ? alpha
           : powerOfTwoSteps ? CorrectOpacityPowerOfTwo(alpha, stepPower)
@@ -1250,7 +1274,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         double p[3];
         for (int c = 0; c < 3; ++c)
         {
-          p[c] = o[c] + t * d[c];
+          p[c] = q[c] + lo[c]; // the sample's continuous index
         }
         shadow = static_cast<float>(ShadowTransmittance(p));
       }
