@@ -34,7 +34,10 @@ def load(folder, name):
                                                               "family_index", "per_family_instance_index"):
                 row[key] = value
         row["time_unit"] = b.get("time_unit", "")
+        # Registration order, whatever order the (randomly interleaved) repetitions ran in.
+        row["order"] = (b.get("family_index", 0), b.get("per_family_instance_index", 0))
         rows.append(row)
+    rows.sort(key=lambda r: r.pop("order", (0, 0)))
     return rows, data.get("context", {})
 
 
@@ -98,9 +101,11 @@ def main():
 
     md = ["# ColorVol benchmarks\n"]
     ctx = contexts.get("luv") or next(iter(c for c in contexts.values() if c), {})
-    md.append("Machine: %s CPUs at %s MHz, %s; medians of %s repetitions. Ratios are between figures of the "
-              "same run.\n" % (ctx.get("num_cpus", "?"), ctx.get("mhz_per_cpu", "?"), ctx.get("date", ""),
-                               os.environ.get("COLORVOL_BENCHMARK_REPETITIONS", "5")))
+    md.append("Machine: %s CPUs at %s MHz; medians of %s repetitions. Ratios are between figures of the "
+              "same program's run.\n" % (ctx.get("num_cpus", "?"), ctx.get("mhz_per_cpu", "?"),
+                                          os.environ.get("COLORVOL_BENCHMARK_REPETITIONS", "5")))
+    md.append("Runs: " + ", ".join("%s %s" % (p, contexts[p].get("date", "?")) for p in programs if contexts[p]) +
+              ".\n")
     floors = []
 
     # Bandwidth.

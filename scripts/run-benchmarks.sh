@@ -29,7 +29,10 @@ run() { # name program [args...]
   echo "== $name" >&2
   "$@" --benchmark_out="$out/$name.json" --benchmark_out_format=json | tee "$out/$name.txt"
 }
-reps=(--benchmark_repetitions="${COLORVOL_BENCHMARK_REPETITIONS:-5}" --benchmark_report_aggregates_only=true)
+# Repetitions in random order across a program's benchmarks: this VM has slow phases of tens of
+# seconds, which would otherwise fall on whole benchmarks (and on one side of a ratio).
+reps=(--benchmark_repetitions="${COLORVOL_BENCHMARK_REPETITIONS:-5}" --benchmark_report_aggregates_only=true
+  --benchmark_enable_random_interleaving=true)
 run luv "$bin/ColorVolumeLuvBenchmark" "${reps[@]}"
 run opacity "$bin/ColorVolumeOpacityBenchmark" "${reps[@]}"
 if command -v xvfb-run > /dev/null; then
