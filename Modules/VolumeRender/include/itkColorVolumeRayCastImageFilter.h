@@ -373,15 +373,17 @@ private:
   ComputeRenderRegion() const;
   /** Trilinear interpolation of the first \a VChannels channels of the voxel records at a
    * continuous index \a p (0 outside the render region): opacity, then the opacity-weighted
-   * color, then (with shading) half the central difference of the opacity along each index axis.
-   * Interpolating the grid's central differences gives exactly the central difference of the
-   * interpolated opacity at p +- one voxel (trilinear interpolation is linear and a shift by one
-   * voxel keeps the weights), at the cost of one lookup instead of six. */
+   * color, then (with shading) the normal from half the central difference of the opacity along
+   * each index axis. Interpolating the grid's central differences gives exactly the central
+   * difference of the interpolated opacity at p +- one voxel (trilinear interpolation is linear
+   * and a shift by one voxel keeps the weights), at the cost of one lookup instead of six; so does
+   * interpolating their linear map to a physical normal. */
   template <unsigned int VChannels>
   bool
   Interpolate(const double p[3], float out[VChannels]) const;
-  /** The same at padded cell \a cell with fractions \a f, in record units (with shading: alpha,
-   * alpha-weighted color and gradient times HalfScale; without: alpha and alpha-weighted color);
+  /** The same at padded cell \a cell with fractions \a f, in record units (with shading: alpha and
+   * alpha-weighted color times HalfScale, the normal times m_NormalScale; without: alpha and
+   * alpha-weighted color);
    * true when the opacity is positive. VF16C: the half-float records are converted with F16C
    * (only in code compiled for AVX2 or AVX-512), otherwise in portable code (the same floats). */
   template <unsigned int VChannels, bool VF16C = false>
@@ -462,7 +464,8 @@ private:
   unsigned int m_NumberOfIndexPlanes{ 0 };
   /** Voxel records on the render region padded by VoxelPadLow below and VoxelPadHigh above (zero
    * there): alpha, alpha r, alpha g, alpha b (and, with shading, the opacity's half central
-   * differences gx, gy, gz and a pad), so that trilinear interpolation needs no bounds checks. */
+   * differences as the physical normal, and the rest of alpha), so that trilinear interpolation
+   * needs no bounds checks. */
   static constexpr long VoxelPadLow = 2;
   static constexpr long VoxelPadHigh = 3;
   /** With shading: half floats (IEEE binary16) times HalfScale: alpha, the alpha-weighted color,

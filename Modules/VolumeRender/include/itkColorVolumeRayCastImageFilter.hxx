@@ -163,7 +163,7 @@ ITK_COLORVOLUME_ALWAYS_INLINE void
 HalvesToFloats(const uint16_t * p, Float8 & v)
 {
   using Half8 = uint16_t __attribute__((vector_size(16)));
-  using Int8 = int32_t __attribute__((vector_size(32)));
+  using UInt8 = uint32_t __attribute__((vector_size(32))); // unsigned: the sign shifts into bit 31
   Half8 h;
   std::memcpy(&h, p, sizeof(h));
 #if ITK_COLORVOLUME_DISPATCH
@@ -184,13 +184,13 @@ HalvesToFloats(const uint16_t * p, Float8 & v)
     return;
   }
 #endif
-  const Int8 i = __builtin_convertvector(h, Int8);
-  const Int8 magnitude = (i & 0x7fff) << 13;
+  const UInt8 i = __builtin_convertvector(h, UInt8);
+  const UInt8 magnitude = (i & 0x7fffu) << 13;
   std::memcpy(&v, &magnitude, sizeof(v));
   v *= 0x1p112f;
-  Int8 bits;
+  UInt8 bits;
   std::memcpy(&bits, &v, sizeof(bits));
-  bits |= (i & 0x8000) << 16;
+  bits |= (i & 0x8000u) << 16;
   std::memcpy(&v, &bits, sizeof(v));
 }
 } // namespace RayCastDetail
@@ -767,8 +767,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   if (recordSize == 8)
   {
     // With shading the records become half floats (the same 16 bytes), times HalfScale: alpha,
-    // alpha-weighted color, the gradient, and what alpha's half leaves (alpha = the sum of the first
-    // and last channels, to 2^-22 instead of the half's 2^-12: Beer-Lambert needs it). Interpolation
+    // alpha-weighted color, the normal, and what alpha's half leaves (alpha = the sum of the first
+    // and last channels, to 2^-22 instead of a half's 2^-11: Beer-Lambert needs it). Interpolation
     // is then one conversion and one multiply-add per corner, as for float records, at half
     // their size.
     // The gradient is kept as the normal in physical space, -(physical-to-index)^T g for the index
@@ -902,8 +902,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
   }
   else
   {
-    // Half-float records: alpha, the alpha-weighted color, the gradient and the rest of alpha,
-    // times HalfScale; out: alpha (both parts), the alpha-weighted color, the gradient.
+    // Half-float records: alpha, the alpha-weighted color, the normal and the rest of alpha;
+    // out: alpha (both parts), the alpha-weighted color, the normal.
     const uint16_t * base = m_Voxels.data() + first;
     F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
     for (int c = 0; c < 8; ++c)
