@@ -151,6 +151,29 @@ RunAVX2(TArgs... args)
 } // namespace Detail
 #endif
 
+/** As Dispatch, but with TVectorKernel on the AVX2 and AVX-512 levels and TKernel on the baseline:
+ * for a kernel that uses, in inline assembly, instructions those levels guarantee (F16C) and
+ * the baseline lacks. */
+template <typename TKernel, typename TVectorKernel, typename... TArgs>
+inline void
+DispatchWithVectorKernel(TArgs... args)
+{
+#if ITK_COLORVOLUME_DISPATCH
+  switch (GetInstructionSet())
+  {
+    case InstructionSet::AVX512:
+      Detail::RunAVX512<TVectorKernel>(args...);
+      return;
+    case InstructionSet::AVX2:
+      Detail::RunAVX2<TVectorKernel>(args...);
+      return;
+    default:
+      break;
+  }
+#endif
+  TKernel::Run(args...);
+}
+
 /** Calls TKernel::Run(args...) compiled for GetInstructionSet(): the body of an
  * ITK_COLORVOLUME_ALWAYS_INLINE Run (and of the always-inline functions it calls) is compiled once
  * per level, in a function with that level's target attribute. Arguments are passed by value. */
@@ -158,20 +181,7 @@ template <typename TKernel, typename... TArgs>
 inline void
 Dispatch(TArgs... args)
 {
-#if ITK_COLORVOLUME_DISPATCH
-  switch (GetInstructionSet())
-  {
-    case InstructionSet::AVX512:
-      Detail::RunAVX512<TKernel>(args...);
-      return;
-    case InstructionSet::AVX2:
-      Detail::RunAVX2<TKernel>(args...);
-      return;
-    default:
-      break;
-  }
-#endif
-  TKernel::Run(args...);
+  DispatchWithVectorKernel<TKernel, TKernel>(args...);
 }
 
 /** Cube root of a positive, normal float \a x. A bit-level first guess (x's bits, as an integer,

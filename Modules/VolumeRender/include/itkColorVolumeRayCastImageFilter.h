@@ -402,8 +402,8 @@ private:
   template <bool VF16C>
   void
   RenderTiles(const OutputImageRegionType & region, OutputImageType * output) const;
-  /** RenderTiles compiled for one instruction set (ColorVolumeMath::Detail::RunAVX2/RunAVX512 with
-   * VF16C, which those levels guarantee; the baseline without). */
+  /** RenderTiles for ColorVolumeMath::DispatchWithVectorKernel: with VF16C on AVX2 and AVX-512,
+   * which guarantee F16C, without on the baseline. */
   template <bool VF16C>
   struct RenderKernel
   {

@@ -1228,8 +1228,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       {
         const uintptr_t base = VShading ? reinterpret_cast<uintptr_t>(m_Voxels.data())
                                         : reinterpret_cast<uintptr_t>(m_PremultipliedVoxels.data());
-        const size_t rowBytes = size_t(m_Padded[0]) * 16, sliceBytes = rowBytes * size_t(m_Padded[1]);
-        const uintptr_t at = base + index[2] * sliceBytes + index[1] * rowBytes + index[0] * 16;
+        constexpr size_t RecordBytes = 16; // either record: eight halves or four floats
+        const size_t rowBytes = size_t(m_Padded[0]) * RecordBytes, sliceBytes = rowBytes * size_t(m_Padded[1]);
+        const uintptr_t at = base + index[2] * sliceBytes + index[1] * rowBytes + index[0] * RecordBytes;
         // Its upper slice: the lower one was an earlier sample's upper slice (at most one slice
         // per sample) or is close to it.
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes));
@@ -1386,21 +1387,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Dynamic
 {
   OutputImageType * output = this->GetOutput();
   TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
-#if ITK_COLORVOLUME_DISPATCH
-  switch (ColorVolumeMath::GetInstructionSet())
-  {
-    case ColorVolumeMath::InstructionSet::AVX512:
-      ColorVolumeMath::Detail::RunAVX512<RenderKernel<true>>(this, &outputRegionForThread, output);
-      break;
-    case ColorVolumeMath::InstructionSet::AVX2:
-      ColorVolumeMath::Detail::RunAVX2<RenderKernel<true>>(this, &outputRegionForThread, output);
-      break;
-    default:
-      RenderKernel<false>::Run(this, &outputRegionForThread, output);
-  }
-#else
-  RenderKernel<false>::Run(this, &outputRegionForThread, output);
-#endif
+  ColorVolumeMath::DispatchWithVectorKernel<RenderKernel<false>, RenderKernel<true>>(
+    this, &outputRegionForThread, output);
   progress.Completed(outputRegionForThread.GetNumberOfPixels());
 }
 
