@@ -601,6 +601,16 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
     EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF)))
       << M::InstructionSetName(level);
   }
+  // Runs of every length from 1 to 999 at every alignment (the AVX-512 kernel converts 32 pixels
+  // per step and leaves the rest to the portable loop) give the same bits as one whole run.
+  std::vector<LuvF> pieces(in.size());
+  const itk::Functor::RGBToLuv<RGB8, LuvF> functor;
+  for (size_t start = 0, length = 1; start < in.size(); start += length, length = length % 999 + 1)
+  {
+    const size_t m = std::min(length, in.size() - start);
+    functor.Convert(in.data() + start, pieces.data() + start, m);
+  }
+  EXPECT_EQ(0, std::memcmp(baseF.data(), pieces.data(), baseF.size() * sizeof(LuvF)));
   // Negative control: the comparison sees a one-ulp change.
   levelF = baseF;
   levelF[12345][1] = std::nextafter(levelF[12345][1], 1e9f);

@@ -184,23 +184,32 @@ Dispatch(TArgs... args)
   DispatchWithVectorKernel<TKernel, TKernel>(args...);
 }
 
-/** Cube root of a positive, normal float \a x. A bit-level first guess (x's bits, as an integer,
- * divided by 3 through a float multiply so that it vectorises with plain SSE2) is refined by two
- * Halley steps; the relative error is below 2e-7, the same as a correctly rounded cube root to
- * within two ulps. Callers clamp the argument to a positive range first (L* only needs x >= epsilon). */
+/** Cube root of a positive, normal float \a x, without a division. A bit-level first guess of
+ * x^(-1/3) (x's bits, as an integer, divided by 3 through a float multiply so that it vectorises
+ * with plain SSE2; relative error below 3.5 %) is refined by three Newton steps for the inverse
+ * cube root, y <- y + y (1 - x y^3) / 3 (the error e becomes about 2 e^2: 3.5e-2, 2.4e-3, 1.2e-5,
+ * 3e-10 before rounding), and x y^2 is the cube root. Over every float in [epsilon, 1e7] the
+ * relative error is below 2.6e-7 (about two ulps), up to FLT_MAX below 3.6e-7 (Testing/Benchmarks
+ * measures it against libm).
+ * Only multiplies and adds: a division costs as much as the whole refinement on AVX-512.
+ * Callers clamp the argument to a positive range first (L* only needs x >= epsilon). */
 ITK_COLORVOLUME_ALWAYS_INLINE float
 FastCbrt(float x)
 {
   int32_t bits;
   std::memcpy(&bits, &x, sizeof(bits));
-  bits = static_cast<int32_t>(static_cast<float>(bits) * (1.0f / 3.0f)) + 709921077;
+  bits = 0x54a21d2a - static_cast<int32_t>(static_cast<float>(bits) * (1.0f / 3.0f));
   float y;
   std::memcpy(&y, &bits, sizeof(y));
+  const float x3 = x * (1.0f / 3.0f);
   float y3 = y * y * y;
-  y = y * (y3 + 2.0f * x) / (2.0f * y3 + x);
+  y = y * ((4.0f / 3.0f) - x3 * y3);
   y3 = y * y * y;
-  y = y * (y3 + 2.0f * x) / (2.0f * y3 + x);
-  return y;
+  y = y * ((4.0f / 3.0f) - x3 * y3);
+  // The last step as a small correction (1 - x y^3 is nearly exact), which halves its rounding.
+  y3 = y * y * y;
+  y = y + y * ((1.0f - x * y3) * (1.0f / 3.0f));
+  return (x * y) * y;
 }
 
 /** Cube root of a positive double \a x with x in float's normal range: the float result refined

@@ -14,6 +14,9 @@
 
 #include <memory>
 #include <type_traits>
+#if ITK_COLORVOLUME_DISPATCH
+#  include <immintrin.h>
+#endif
 #include <vector>
 
 namespace itk
@@ -156,8 +159,27 @@ public:
   void
   Convert(const TInput * in, TOutput * out, size_t n) const
   {
-    ColorVolumeMath::Dispatch<ConvertKernel>(this, in, out, n);
+#if ITK_COLORVOLUME_DISPATCH
+    if constexpr (HasEightBitAVX512Kernel)
+    {
+      if (n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+      {
+        const size_t done = this->ConvertEightBitAVX512(in, out, n);
+        in += done;
+        out += done;
+        n -= done;
+      }
+    }
+#endif
+    if (n > 0)
+    {
+      ColorVolumeMath::Dispatch<ConvertKernel>(this, in, out, n);
+    }
   }
+
+  /** Whether Convert has a hand-vectorised AVX-512 kernel for this pixel pair (8-bit in, float out). */
+  static constexpr bool HasEightBitAVX512Kernel =
+    std::is_same<InputComponentType, unsigned char>::value && std::is_same<RealType, float>::value;
 
   /** ConvertBlocks for ColorVolumeMath::Dispatch. */
   struct ConvertKernel
@@ -246,11 +268,23 @@ public:
       // with -fno-trapping-math, which the ColorVolume target adds: IEEE results are unchanged.
       const RealType c = ColorVolumeMath::FastCbrt(t > eps ? t : eps);
       const RealType L = t > eps ? RealType(116) * c - RealType(16) : kappa * t;
-      // Two divisions rather than a reciprocal: 1/d overflows for denormal d, nu/d does not.
       const bool zero = d == RealType(0);
       const RealType divisor = zero ? RealType(1) : d;
-      RealType qu = zero ? RealType(0) : nu / divisor;
-      RealType qv = zero ? RealType(0) : nv / divisor;
+      RealType qu, qv;
+      if constexpr (InputIsInteger)
+      {
+        // One division: integer input gives d = 0 or |d| far above the denormals (sums of table
+        // values of at least 2^-24 times the rows' coefficients), so 1/d is finite.
+        const RealType inverse = RealType(1) / divisor;
+        qu = zero ? RealType(0) : nu * inverse;
+        qv = zero ? RealType(0) : nv * inverse;
+      }
+      else
+      {
+        // Two divisions rather than a reciprocal: 1/d overflows for denormal d, nu/d does not.
+        qu = zero ? RealType(0) : nu / divisor;
+        qv = zero ? RealType(0) : nv / divisor;
+      }
       qu = qu < -qmax ? -qmax : (qu > qmax ? qmax : qu);
       qv = qv < -qmax ? -qmax : (qv > qmax ? qmax : qv);
       Lout[i] = L;
@@ -260,6 +294,197 @@ public:
   }
 
 private:
+#if ITK_COLORVOLUME_DISPATCH
+  /** FastCbrt on 16 lanes: the same operations in the same order, hence the same bits. */
+  static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
+  FastCbrt16(__m512 x)
+  {
+    const __m512i guess = _mm512_sub_epi32(
+      _mm512_set1_epi32(0x54a21d2a),
+      _mm512_cvttps_epi32(_mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_castps_si512(x)), _mm512_set1_ps(1.0f / 3.0f))));
+    __m512 y = _mm512_castsi512_ps(guess);
+    const __m512 third = _mm512_set1_ps(1.0f / 3.0f);
+    const __m512 fourThirds = _mm512_set1_ps(4.0f / 3.0f);
+    const __m512 x3 = _mm512_mul_ps(x, third);
+    __m512 y3 = _mm512_mul_ps(_mm512_mul_ps(y, y), y);
+    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(x3, y3)));
+    y3 = _mm512_mul_ps(_mm512_mul_ps(y, y), y);
+    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(x3, y3)));
+    y3 = _mm512_mul_ps(_mm512_mul_ps(y, y), y);
+    y = _mm512_add_ps(
+      y, _mm512_mul_ps(y, _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(1.0f), _mm512_mul_ps(x, y3)), third)));
+    return _mm512_mul_ps(_mm512_mul_ps(x, y), y);
+  }
+
+  /** The broadcast constants of the AVX-512 kernel, kept in registers across its loop. */
+  struct Constants16
+  {
+    __m512 t[3], d[3], nu[3], nv[3];
+  };
+
+  /** The table lookup of 32 lanes of 16-bit byte values (0..255), as the high and the low 16 bits
+   * of the 256 floats, each half in eight registers of 32 words: vpermt2w picks among 64 entries
+   * by the index's low six bits and two blends on bits 6 and 7 choose among the four results.
+   * A 16-lane gather costs more (measured), and the lookup of whole floats (vpermt2ps, 32 entries
+   * per instruction) twice as much. */
+  static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512i
+  LookupHalves(const __m512i * half, __m512i index, __mmask32 bit6, __mmask32 bit7)
+  {
+    const __m512i q0 = _mm512_mask_blend_epi16(
+      bit6, _mm512_permutex2var_epi16(half[0], index, half[1]), _mm512_permutex2var_epi16(half[2], index, half[3]));
+    const __m512i q1 = _mm512_mask_blend_epi16(
+      bit6, _mm512_permutex2var_epi16(half[4], index, half[5]), _mm512_permutex2var_epi16(half[6], index, half[7]));
+    return _mm512_mask_blend_epi16(bit7, q0, q1);
+  }
+
+  /** (row[0] r + row[1] g) + row[2] b, as the portable loop evaluates it. */
+  static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
+  Dot16(const __m512 * row, __m512 r, __m512 g, __m512 b)
+  {
+    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(row[0], r), _mm512_mul_ps(row[1], g)), _mm512_mul_ps(row[2], b));
+  }
+
+  /** LinearToLuv of 16 pixels, then their interleaved store at \a q (48 floats). */
+  static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
+  LuvOf16(const Constants16 & k,
+          const __m512i * fromLu,
+          const __m512i * fromV,
+          const __mmask16 * vLanes,
+          __m512 R,
+          __m512 G,
+          __m512 B,
+          float * q)
+  {
+    const __m512 t = Dot16(k.t, R, G, B);
+    const __m512 d = Dot16(k.d, R, G, B);
+    const __m512 nu = Dot16(k.nu, R, G, B);
+    const __m512 nv = Dot16(k.nv, R, G, B);
+    const __m512 eps = _mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEEpsilon));
+    const __m512 one = _mm512_set1_ps(1.0f);
+    const __m512 qmax = _mm512_set1_ps(static_cast<float>(ChromaticitySaturation));
+    const __m512 minusQmax = _mm512_set1_ps(-static_cast<float>(ChromaticitySaturation));
+    // t > eps ? t : eps is max_ps(t, eps) (which returns its second operand when unordered).
+    const __m512 c = FastCbrt16(_mm512_max_ps(t, eps));
+    const __mmask16 above = _mm512_cmp_ps_mask(t, eps, _CMP_GT_OQ);
+    const __m512 L =
+      _mm512_mask_blend_ps(above,
+                           _mm512_mul_ps(_mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEKappa)), t),
+                           _mm512_sub_ps(_mm512_mul_ps(_mm512_set1_ps(116.0f), c), _mm512_set1_ps(16.0f)));
+    const __mmask16 nonzero = _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_NEQ_UQ);
+    const __m512 inverse = _mm512_div_ps(one, _mm512_mask_blend_ps(nonzero, one, d));
+    // qu > qmax ? qmax : qu is min_ps(qmax, qu); qu < -qmax ? -qmax : qu is max_ps(-qmax, qu).
+    const __m512 qu = _mm512_max_ps(minusQmax, _mm512_min_ps(qmax, _mm512_maskz_mul_ps(nonzero, nu, inverse)));
+    const __m512 qv = _mm512_max_ps(minusQmax, _mm512_min_ps(qmax, _mm512_maskz_mul_ps(nonzero, nv, inverse)));
+    const __m512 L13 = _mm512_mul_ps(_mm512_set1_ps(13.0f), L);
+    const __m512 u = _mm512_mul_ps(L13, qu);
+    const __m512 v = _mm512_mul_ps(L13, qv);
+    for (int j = 0; j < 3; ++j)
+    {
+      const __m512 lu = _mm512_permutex2var_ps(L, fromLu[j], u);
+      _mm512_storeu_ps(q + 16 * j, _mm512_mask_permutexvar_ps(lu, vLanes[j], fromV[j], v));
+    }
+  }
+
+  /** 8-bit RGB -> float L*u*v* on AVX-512, 32 pixels per step; returns how many pixels it
+   * converted (a multiple of 32; Convert does the rest). Every operation is the portable loop's
+   * (ConvertBlocks with LinearToLuv), in the same order and without FMA, so every level gives the
+   * same bits. What the compiler made of the portable loop spent most of its time on the table
+   * lookups (lane by lane) and on staging the planar arrays. Here each channel's 32 bytes are
+   * taken out of the 96 input bytes as 16-bit words by one two-source word permute, a shift and a
+   * mask, looked up (LookupHalves), and the halves joined into floats by two unpacks; the word
+   * lanes are ordered so that the unpacks give pixels 0..15 and 16..31 in order. The results are
+   * interleaved by two permutes per output vector. */
+  ITK_COLORVOLUME_TARGET_AVX512 size_t
+  ConvertEightBitAVX512(const TInput * in, TOutput * out, size_t n) const
+  {
+    const unsigned char * src = reinterpret_cast<const unsigned char *>(in);
+    float * dst = reinterpret_cast<float *>(out);
+    __m512i hi[8], lo[8];
+    for (unsigned int r = 0; r < 8; ++r)
+    {
+      alignas(64) uint16_t h[32], l[32];
+      for (unsigned int i = 0; i < 32; ++i)
+      {
+        uint32_t bits;
+        std::memcpy(&bits, m_Table->data() + 32 * r + i, sizeof(bits));
+        h[i] = static_cast<uint16_t>(bits >> 16);
+        l[i] = static_cast<uint16_t>(bits & 0xffffu);
+      }
+      hi[r] = _mm512_load_si512(h);
+      lo[r] = _mm512_load_si512(l);
+    }
+    // Word lane w = 8 j + m (j: 128-bit lane, m < 8) carries pixel 4 j + m for m < 4 and
+    // 16 + 4 j + m - 4 otherwise, which the unpacks (within 128-bit lanes) put in order. Channel c
+    // of pixel p is byte 3 p + c: word (3 p + c) / 2 of the 96 bytes, shifted by 8 if odd.
+    __m512i word[3], shift[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      alignas(64) uint16_t wd[32], sh[32];
+      for (int w = 0; w < 32; ++w)
+      {
+        const int j = w / 8, m = w % 8;
+        const int pixel = m < 4 ? 4 * j + m : 16 + 4 * j + m - 4;
+        wd[w] = static_cast<uint16_t>((3 * pixel + c) / 2);
+        sh[w] = static_cast<uint16_t>(8 * ((3 * pixel + c) % 2));
+      }
+      word[c] = _mm512_load_si512(wd);
+      shift[c] = _mm512_load_si512(sh);
+    }
+    // Output vector j, lane i holds component (16 j + i) mod 3 of pixel (16 j + i) / 3: L* or u*
+    // by one two-source permute (index bit 4 picks u*), then v* into its lanes by a masked one.
+    __m512i fromLu[3], fromV[3];
+    __mmask16 vLanes[3];
+    for (int j = 0; j < 3; ++j)
+    {
+      alignas(64) int32_t a[16], b[16];
+      unsigned int mask = 0;
+      for (int i = 0; i < 16; ++i)
+      {
+        const int e = 16 * j + i, pixel = e / 3, component = e % 3;
+        a[i] = pixel + (component == 1 ? 16 : 0);
+        b[i] = pixel;
+        mask |= (component == 2 ? 1u : 0u) << i;
+      }
+      fromLu[j] = _mm512_load_si512(a);
+      fromV[j] = _mm512_load_si512(b);
+      vLanes[j] = static_cast<__mmask16>(mask);
+    }
+    Constants16 k;
+    for (int c = 0; c < 3; ++c)
+    {
+      k.t[c] = _mm512_set1_ps(m_T[c]);
+      k.d[c] = _mm512_set1_ps(m_D[c]);
+      k.nu[c] = _mm512_set1_ps(m_NU[c]);
+      k.nv[c] = _mm512_set1_ps(m_NV[c]);
+    }
+    const __m512i byteMask = _mm512_set1_epi16(255);
+    const size_t steps = n / 32;
+    for (size_t step = 0; step < steps; ++step)
+    {
+      // 96 bytes of input: 64, then 32 by a masked load that reads no byte beyond them.
+      const unsigned char * p = src + 96 * step;
+      const __m512i first = _mm512_loadu_si512(p);
+      const __m512i second = _mm512_maskz_loadu_epi32(0x00ff, p + 64);
+      __m512 low[3], high[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        const __m512i code =
+          _mm512_and_si512(_mm512_srlv_epi16(_mm512_permutex2var_epi16(first, word[c], second), shift[c]), byteMask);
+        const __mmask32 bit6 = _mm512_test_epi16_mask(code, _mm512_set1_epi16(64));
+        const __mmask32 bit7 = _mm512_test_epi16_mask(code, _mm512_set1_epi16(128));
+        const __m512i h = LookupHalves(hi, code, bit6, bit7);
+        const __m512i l = LookupHalves(lo, code, bit6, bit7);
+        low[c] = _mm512_castsi512_ps(_mm512_unpacklo_epi16(l, h));
+        high[c] = _mm512_castsi512_ps(_mm512_unpackhi_epi16(l, h));
+      }
+      float * q = dst + 96 * step;
+      LuvOf16(k, fromLu, fromV, vLanes, low[0], low[1], low[2], q);
+      LuvOf16(k, fromLu, fromV, vLanes, high[0], high[1], high[2], q + 48);
+    }
+    return 32 * steps;
+  }
+#endif
+
   ColorProfile m_Profile;
   RealType m_T[3]{};
   RealType m_D[3]{};
