@@ -394,10 +394,11 @@ private:
   ShadowTransmittance(const double p[3]) const;
   bool
   InsideClipPlanes(const double p[3]) const;
-  /** Renders one pixel (premultiplied RGBA before the background). */
+  /** Renders one pixel (premultiplied RGBA before the background); with \a fetchAcross it also
+   * prefetches the records that the ray one tile to the right will read. */
   template <bool VShading, bool VF16C>
   void
-  RenderPixel(const Index<2> & pixel, float rgba[4]) const;
+  RenderPixel(const Index<2> & pixel, float rgba[4], bool fetchAcross) const;
   /** Renders \a region of \a output in tiles of 8 x 8 pixels. */
   template <bool VF16C>
   void
@@ -458,6 +459,12 @@ private:
   bool m_PowerOfTwoSteps{ true };
   double m_LightTowards[3]{}; // unit vector toward the light, physical
   double m_LightIndexStep[3]{};
+  // Rays are cast in tiles of TileSize x TileSize pixels; m_TileAcross is one tile to the right
+  // in index space, and every m_FetchEvery-th ray of a tile's row prefetches the records that the
+  // ray m_TileAcross away will read.
+  static constexpr unsigned int TileSize = 8;
+  double m_TileAcross[3]{};
+  IndexValueType m_FetchEvery{ 1 };
   long m_Lo[3]{}, m_Hi[3]{}; // render region, inclusive index bounds
   long m_VolumeHi[3]{};
   double m_IndexPlanes[MaximumNumberOfClipPlanes][4]{}; // n . p + c >= 0 in index space

@@ -529,6 +529,21 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Compute
   const double lightStep[3] = { m_LightTowards[0] * m_Step, m_LightTowards[1] * m_Step, m_LightTowards[2] * m_Step };
   MatVec(m_PhysicalToIndex, lightStep, m_LightIndexStep);
 
+  // One pixel and one tile to the right, in index space (RenderTiles, RenderPixel): exact for
+  // orthographic views, what the prefetching needs for perspective ones.
+  const double pixelRight[3] = { m_PixelSize * m_Right[0], m_PixelSize * m_Right[1], m_PixelSize * m_Right[2] };
+  double pixelAcross[3];
+  MatVec(m_PhysicalToIndex, pixelRight, pixelAcross);
+  for (int k = 0; k < 3; ++k)
+  {
+    m_TileAcross[k] = double(TileSize) * pixelAcross[k];
+  }
+  // Where a pixel step moves along the records' rows by at most a voxel, neighbouring rays share
+  // 64-byte lines (four 16-byte records): every fourth ray fetching the next tile's records is
+  // enough (fetching from every ray cost more than it saved); otherwise each ray needs its own.
+  m_FetchEvery =
+    std::abs(pixelAcross[1]) < 0.25 && std::abs(pixelAcross[2]) < 0.25 && std::abs(pixelAcross[0]) <= 1.0 ? 4 : 1;
+
   // Clip planes in index space: n . (M p + o - q) >= 0  <=>  (M^T n) . p + n . (o - q) >= 0.
   m_NumberOfIndexPlanes = static_cast<unsigned int>(m_ClipPlanes.size());
   for (unsigned int i = 0; i < m_NumberOfIndexPlanes; ++i)
@@ -1003,7 +1018,8 @@ template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderPixel(const Index<2> & pixel,
-                                                                                     float rgba[4]) const
+                                                                                     float rgba[4],
+                                                                                     bool fetchAcross) const
 {
   using namespace RayCastDetail;
   rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
@@ -1211,28 +1227,30 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       }
     }
 
-    if (prefetch)
+    if (prefetch && fetchAcross)
     {
-      // Prefetch the cell PrefetchSamples ahead: a ray across rows or slices needs lines of a new
-      // row or slice (4 MB away for 512^2) at every sample, which no hardware prefetcher predicts.
-      constexpr double PrefetchSamples = 6.0;
+      // The records of this sample's cell for the ray one tile to the right: a ray across rows or
+      // slices needs lines of a new row or slice (4 MB away for 512^2) at every sample, which no
+      // hardware prefetcher predicts; the rays of this tile find them in cache (fetched by the
+      // tile on their left), and this fetches them for the next one, a tile ahead. (Fetching the
+      // cell a few samples ahead on the same ray, as before, ran later than that: measured slower.)
       bool ahead = true;
       size_t index[3];
       for (int a = 0; a < 3; ++a)
       {
-        const double qa = q[a] + PrefetchSamples * stepAxis[a];
+        const double qa = q[a] + m_TileAcross[a];
         ahead = ahead && qa >= 0.0 && qa < cellLimit[a];
         index[a] = ahead ? static_cast<size_t>(qa) : 0;
       }
       if (ahead)
       {
-        const uintptr_t base = VShading ? reinterpret_cast<uintptr_t>(m_Voxels.data())
-                                        : reinterpret_cast<uintptr_t>(m_PremultipliedVoxels.data());
+        const uintptr_t records = VShading ? reinterpret_cast<uintptr_t>(m_Voxels.data())
+                                           : reinterpret_cast<uintptr_t>(m_PremultipliedVoxels.data());
         constexpr size_t RecordBytes = 16; // either record: eight halves or four floats
         const size_t rowBytes = size_t(m_Padded[0]) * RecordBytes, sliceBytes = rowBytes * size_t(m_Padded[1]);
-        const uintptr_t at = base + index[2] * sliceBytes + index[1] * rowBytes + index[0] * RecordBytes;
-        // Its upper slice: the lower one was an earlier sample's upper slice (at most one slice
-        // per sample) or is close to it.
+        const uintptr_t at = records + index[2] * sliceBytes + index[1] * rowBytes + index[0] * RecordBytes;
+        __builtin_prefetch(reinterpret_cast<const void *>(at));
+        __builtin_prefetch(reinterpret_cast<const void *>(at + rowBytes));
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes));
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes + rowBytes));
       }
@@ -1331,7 +1349,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
   OutputPixelType * buffer = output->GetBufferPointer();
   // Tiles of 8 x 8 rays: neighbouring rays read the same voxel records, so a tile's rays find
   // most of them in cache.
-  constexpr IndexValueType Tile = 8;
+  constexpr IndexValueType Tile = TileSize;
   const IndexValueType x0 = region.GetIndex(0), y0 = region.GetIndex(1);
   const IndexValueType x1 = x0 + IndexValueType(region.GetSize(0)), y1 = y0 + IndexValueType(region.GetSize(1));
   for (IndexValueType ty = y0; ty < y1; ty += Tile)
@@ -1346,11 +1364,11 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
           float rgba[4];
           if (shading)
           {
-            this->template RenderPixel<true, VF16C>(pixel, rgba);
+            this->template RenderPixel<true, VF16C>(pixel, rgba, (x - tx) % m_FetchEvery == 0);
           }
           else
           {
-            this->template RenderPixel<false, VF16C>(pixel, rgba);
+            this->template RenderPixel<false, VF16C>(pixel, rgba, (x - tx) % m_FetchEvery == 0);
           }
           // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
           const double rest = 1.0 - double(rgba[3]);
