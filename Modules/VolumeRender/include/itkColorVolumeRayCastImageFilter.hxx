@@ -903,15 +903,20 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Interpo
   }
   else if constexpr (VChannels == 4)
   {
-    // Float records: alpha and the alpha-weighted color.
-    F4 acc = { 0.0f, 0.0f, 0.0f, 0.0f };
+    // Float records: alpha and the alpha-weighted color. The two corners along x are adjacent
+    // (32 bytes): one 8-float load per row, the four rows weighted by their (y, z) weights and
+    // summed as a tree, then by (1 - fx, fx) and the halves added (half the loads and
+    // multiplies of one corner at a time, and a shorter chain of additions).
     const float * fbase = m_PremultipliedVoxels.data() + first;
-    for (int c = 0; c < 8; ++c)
+    const float wyz[4] = { gy * gz, f[1] * gz, gy * f[2], f[1] * f[2] };
+    F8 row[4];
+    for (int j = 0; j < 4; ++j)
     {
-      F4 v;
-      std::memcpy(&v, fbase + offsets[c], sizeof(v));
-      acc += w[c] * v;
+      std::memcpy(&row[j], fbase + offsets[2 * j], sizeof(F8));
     }
+    const F8 wx = { gx, gx, gx, gx, f[0], f[0], f[0], f[0] };
+    const F8 sum = wx * ((wyz[0] * row[0] + wyz[1] * row[1]) + (wyz[2] * row[2] + wyz[3] * row[3]));
+    const F4 acc = F4{ sum[0], sum[1], sum[2], sum[3] } + F4{ sum[4], sum[5], sum[6], sum[7] };
     std::memcpy(result, &acc, sizeof(acc));
     return acc[0] > 0.0f;
   }
@@ -1098,6 +1103,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   }
 
   const double step = m_Step;
+  const double inverseStep = 1.0 / step;
   const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
   const bool terminate = m_EarlyRayTerminationThreshold < 1.0;
   // Shading in float: the records' normal channels are the physical normal (the opacity's
@@ -1213,7 +1219,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         // A margin far above the rounding of the positions: a sample that close to the face is
         // looked at again.
         const double margin = 1e-9 * (std::abs(exit) + step);
-        const long next = static_cast<long>(std::floor((exit - margin) / step - 0.5)) + 1;
+        // (A multiply by 1 / step: its rounding is far below the margin, and the division's
+        // latency held up every skip.)
+        const long next = static_cast<long>(std::floor((exit - margin) * inverseStep - 0.5)) + 1;
         if (!m_BlockOccupied[size_t((b[2] * m_BlockCount[1] + b[1]) * m_BlockCount[0] + b[0])])
         {
           // Empty: every sample up to the exit has opacity exactly 0.
