@@ -36,7 +36,8 @@ namespace Functor
  * Writing u' - u'n as nu/d (one dot product) avoids the cancellation of 4X/d - u'n, so white
  * maps to u* = v* = 0 to rounding. Computation is in the output's component type (float or
  * double); the cube root is ColorVolumeMath::FastCbrt (measured against std::cbrt in
- * Testing/Benchmarks).
+ * Testing/Benchmarks). 8-bit input with float output has a hand-vectorised AVX-512 kernel
+ * (ConvertEightBitAVX512) with the same operations in the same order, hence the same bits.
  *
  * Numerical policy:
  * - Integer input is normalised by its type's maximum (255, 65535) through a table.
@@ -505,8 +506,9 @@ private:
  * constants, black -> (0, 0, 0), no NaN or Inf for any input, float input not clamped.
  *
  * Each thread converts whole scanlines with Functor::RGBToLuv::Convert (table linearisation for
- * 8/16-bit input, then a vectorisable loop), so the output is bit-identical for any number of
- * threads and stream divisions.
+ * 8/16-bit input, then a vectorisable loop; for 8-bit input and float output on AVX-512, a
+ * hand-vectorised kernel giving the same bits), so the output is bit-identical for any number of
+ * threads, stream divisions and instruction sets.
  *
  * \sa LuvToRGBImageFilter, ColorProfile
  * \ingroup ColorVolume
