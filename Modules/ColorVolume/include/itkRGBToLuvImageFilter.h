@@ -274,8 +274,10 @@ public:
       RealType qu, qv;
       if constexpr (InputIsInteger)
       {
-        // One division: integer input gives d = 0 or |d| far above the denormals (sums of table
-        // values of at least 2^-24 times the rows' coefficients), so 1/d is finite.
+        // One division: integer input gives d = 0 or |d| far above the denormals (a sum of three
+        // table values times the rows' coefficients; the smallest non-zero value is about 3e-11,
+        // a 16-bit code of 1 under gamma 2.2, and a cancellation leaves at least its rounding,
+        // some 1e-18), so 1/d is finite.
         const RealType inverse = RealType(1) / divisor;
         qu = zero ? RealType(0) : nu * inverse;
         qv = zero ? RealType(0) : nv * inverse;
