@@ -102,6 +102,19 @@ public:
         (*table)[i] = static_cast<RealType>(profile.ToLinear(static_cast<double>(i) / static_cast<double>(maxValue)));
       }
       m_Table = table;
+      if constexpr (HasEightBitAVX512Kernel)
+      {
+        // For ConvertEightBitAVX512: the table's floats split into their high and low 16 bits.
+        auto halves = std::make_shared<EightBitTableHalves>();
+        for (size_t i = 0; i < 256; ++i)
+        {
+          uint32_t bits;
+          std::memcpy(&bits, table->data() + i, sizeof(bits));
+          halves->high[i] = static_cast<uint16_t>(bits >> 16);
+          halves->low[i] = static_cast<uint16_t>(bits & 0xffffu);
+        }
+        m_TableHalves = halves;
+      }
     }
   }
 
@@ -388,6 +401,43 @@ private:
     }
   }
 
+  /** The permute indices of ConvertEightBitAVX512, computed at compile time (the kernel is called
+   * once per scanline: nothing is built per call but the broadcasts).
+   * - word, shift: word lane w = 8 j + m (j: 128-bit lane, m < 8) carries pixel 4 j + m for m < 4
+   *   and 16 + 4 j + m - 4 otherwise, which the unpacks (within 128-bit lanes) put in order.
+   *   Channel c of pixel p is byte 3 p + c: word (3 p + c) / 2 of the 96 bytes, shifted by 8 if odd.
+   * - fromLu, fromV, vLanes: output vector j, lane i holds component (16 j + i) mod 3 of pixel
+   *   (16 j + i) / 3: L* or u* by one two-source permute (index bit 4 picks u*), then v* into its
+   *   lanes by a masked one. */
+  struct KernelIndices
+  {
+    alignas(64) uint16_t word[3][32]{};
+    alignas(64) uint16_t shift[3][32]{};
+    alignas(64) int32_t fromLu[3][16]{};
+    alignas(64) int32_t fromV[3][16]{};
+    uint32_t vLanes[3]{};
+    constexpr KernelIndices()
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        for (int w = 0; w < 32; ++w)
+        {
+          const int j = w / 8, m = w % 8;
+          const int pixel = m < 4 ? 4 * j + m : 16 + 4 * j + m - 4;
+          word[c][w] = static_cast<uint16_t>((3 * pixel + c) / 2);
+          shift[c][w] = static_cast<uint16_t>(8 * ((3 * pixel + c) % 2));
+        }
+        for (int i = 0; i < 16; ++i)
+        {
+          const int e = 16 * c + i, pixel = e / 3, component = e % 3;
+          fromLu[c][i] = pixel + (component == 1 ? 16 : 0);
+          fromV[c][i] = pixel;
+          vLanes[c] |= (component == 2 ? 1u : 0u) << i;
+        }
+      }
+    }
+  };
+
   /** 8-bit RGB -> float L*u*v* on AVX-512, 32 pixels per step; returns how many pixels it
    * converted (a multiple of 32; Convert does the rest). Every operation is the portable loop's
    * (ConvertBlocks with LinearToLuv), in the same order and without FMA, so every level gives the
@@ -405,52 +455,19 @@ private:
     __m512i hi[8], lo[8];
     for (unsigned int r = 0; r < 8; ++r)
     {
-      alignas(64) uint16_t h[32], l[32];
-      for (unsigned int i = 0; i < 32; ++i)
-      {
-        uint32_t bits;
-        std::memcpy(&bits, m_Table->data() + 32 * r + i, sizeof(bits));
-        h[i] = static_cast<uint16_t>(bits >> 16);
-        l[i] = static_cast<uint16_t>(bits & 0xffffu);
-      }
-      hi[r] = _mm512_load_si512(h);
-      lo[r] = _mm512_load_si512(l);
+      hi[r] = _mm512_load_si512(m_TableHalves->high + 32 * r);
+      lo[r] = _mm512_load_si512(m_TableHalves->low + 32 * r);
     }
-    // Word lane w = 8 j + m (j: 128-bit lane, m < 8) carries pixel 4 j + m for m < 4 and
-    // 16 + 4 j + m - 4 otherwise, which the unpacks (within 128-bit lanes) put in order. Channel c
-    // of pixel p is byte 3 p + c: word (3 p + c) / 2 of the 96 bytes, shifted by 8 if odd.
-    __m512i word[3], shift[3];
+    static constexpr KernelIndices indices{};
+    __m512i word[3], shift[3], fromLu[3], fromV[3];
+    __mmask16 vLanes[3];
     for (int c = 0; c < 3; ++c)
     {
-      alignas(64) uint16_t wd[32], sh[32];
-      for (int w = 0; w < 32; ++w)
-      {
-        const int j = w / 8, m = w % 8;
-        const int pixel = m < 4 ? 4 * j + m : 16 + 4 * j + m - 4;
-        wd[w] = static_cast<uint16_t>((3 * pixel + c) / 2);
-        sh[w] = static_cast<uint16_t>(8 * ((3 * pixel + c) % 2));
-      }
-      word[c] = _mm512_load_si512(wd);
-      shift[c] = _mm512_load_si512(sh);
-    }
-    // Output vector j, lane i holds component (16 j + i) mod 3 of pixel (16 j + i) / 3: L* or u*
-    // by one two-source permute (index bit 4 picks u*), then v* into its lanes by a masked one.
-    __m512i fromLu[3], fromV[3];
-    __mmask16 vLanes[3];
-    for (int j = 0; j < 3; ++j)
-    {
-      alignas(64) int32_t a[16], b[16];
-      unsigned int mask = 0;
-      for (int i = 0; i < 16; ++i)
-      {
-        const int e = 16 * j + i, pixel = e / 3, component = e % 3;
-        a[i] = pixel + (component == 1 ? 16 : 0);
-        b[i] = pixel;
-        mask |= (component == 2 ? 1u : 0u) << i;
-      }
-      fromLu[j] = _mm512_load_si512(a);
-      fromV[j] = _mm512_load_si512(b);
-      vLanes[j] = static_cast<__mmask16>(mask);
+      word[c] = _mm512_load_si512(indices.word[c]);
+      shift[c] = _mm512_load_si512(indices.shift[c]);
+      fromLu[c] = _mm512_load_si512(indices.fromLu[c]);
+      fromV[c] = _mm512_load_si512(indices.fromV[c]);
+      vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
     }
     Constants16 k;
     for (int c = 0; c < 3; ++c)
@@ -494,6 +511,12 @@ private:
   RealType m_NU[3]{};
   RealType m_NV[3]{};
   std::shared_ptr<const std::vector<RealType>> m_Table;
+  struct EightBitTableHalves
+  {
+    alignas(64) uint16_t high[256];
+    alignas(64) uint16_t low[256];
+  };
+  std::shared_ptr<const EightBitTableHalves> m_TableHalves;
 };
 } // end namespace Functor
 
