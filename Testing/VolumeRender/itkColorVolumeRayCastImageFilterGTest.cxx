@@ -356,6 +356,51 @@ TEST(ColorVolumeRayCastImageFilter, LambertShadingLitFromPlusX)
   EXPECT_NEAR(caster->GetOutput()->GetPixel({ { 31, 20 } })[0], caster->GetOutput()->GetPixel({ { 9, 20 } })[0], 1e-5);
 }
 
+TEST(ColorVolumeRayCastImageFilter, LambertTermIsTheCosineAndFullLightWhereTheGradientVanishes)
+{
+  // Opacity rising along x (normal -x everywhere) or constant (no normal), seen along y through
+  // clip planes at y = 8 and 24 so that the ray never meets the volume's faces (whose zero padding
+  // gives a normal of its own). Against the same render unshaded, every channel is scaled by
+  // ambient + diffuse max(0, n . l): the cosine of the light's angle to the normal on the ramp,
+  // and 1 where the gradient vanishes, from whatever side the light comes.
+  const double ambient = 0.25, diffuse = 0.75;
+  for (const bool ramp : { true, false })
+  {
+    const Phantom p =
+      MakePhantom({ { 33, 33, 33 } }, V(1, 1, 1), [&](const itk::Index<3> & i, ColorF & col, float & a) {
+        a = ramp ? float(0.02 + 0.01 * double(i[0])) : 0.15f;
+        col = Color(0.9f, 0.5f, 0.2f);
+      });
+    auto caster = MakeCaster(p, 33);
+    caster->SetViewDirection(V(0, 1, 0));
+    caster->AddClipPlane(itk::Point<double, 3>(8.0), V(0, 1, 0));
+    caster->AddClipPlane(itk::Point<double, 3>(24.0), V(0, -1, 0));
+    caster->SetAmbientCoefficient(ambient);
+    caster->SetDiffuseCoefficient(diffuse);
+    caster->ShadingOff();
+    caster->Update();
+    const RGBAF unshaded = Center(caster->GetOutput());
+    ASSERT_GT(unshaded[3], 0.5f);
+    caster->ShadingOn();
+    for (const double degrees : { 0.0, 60.0, 120.0, 180.0 })
+    {
+      // The light travels along (cos, 0, sin): toward the light is -(cos, 0, sin), and n = -x.
+      const double phi = degrees * itk::Math::pi / 180.0;
+      caster->SetLightDirection(V(std::cos(phi), 0.0, std::sin(phi)));
+      caster->Update();
+      const RGBAF shaded = Center(caster->GetOutput());
+      const double lit = ambient + diffuse * (ramp ? std::max(0.0, std::cos(phi)) : 1.0);
+      EXPECT_NEAR(shaded[3], unshaded[3], 1e-5) << "ramp " << ramp << ", light at " << degrees;
+      for (int c = 0; c < 3; ++c)
+      {
+        // The color is one half float in the shading records: 2^-11 of the value.
+        EXPECT_NEAR(shaded[c], lit * unshaded[c], 2e-3 * unshaded[c])
+          << "ramp " << ramp << ", light at " << degrees << ", channel " << c;
+      }
+    }
+  }
+}
+
 TEST(ColorVolumeRayCastImageFilter, ShadowsOfAnOccluder)
 {
   // An opaque box above a plate, lit from above. Seen obliquely, the plate under the box is in its

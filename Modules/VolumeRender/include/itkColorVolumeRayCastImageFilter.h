@@ -98,7 +98,11 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  *
  * Illumination (ShadingOn, default on): ambient + Lambert diffuse (+ Blinn-Phong specular when
  * SpecularCoefficient > 0) with normals from the opacity gradient in physical space (pointing to
- * decreasing opacity); where the gradient vanishes the sample is lit as if facing the light. One
+ * decreasing opacity). Each voxel keeps its unit normal (0 where the gradient vanishes); a sample
+ * interpolates them without renormalising, n with m = |n| <= 1, and is lit by
+ * max(0, n . l) + (1 - m): the interpolated Lambert term where the voxels' normals agree, full
+ * light (as if facing it) where they vanish, and a smooth blend where they disagree, so that the
+ * lit term varies along a ray as smoothly as the color (specular: m (n . h / m)^power). One
  * directional light, a headlight by default (SetLightDirection() gives the direction the light
  * travels). ShadowsOn attenuates the light by the opacity between the sample and the light. With
  * shading off the result is plain emission-absorption.
@@ -382,7 +386,7 @@ private:
   bool
   Interpolate(const double p[3], float out[VChannels]) const;
   /** The same at padded cell \a cell with fractions \a f, in record units (with shading: alpha and
-   * alpha-weighted color times HalfScale, the normal times m_NormalScale; without: alpha and
+   * alpha-weighted color and the unit normal times HalfScale; without: alpha and
    * alpha-weighted color);
    * true when the opacity is positive. VF16C: the half-float records are converted with F16C
    * (only in code compiled for AVX2 or AVX-512), otherwise in portable code (the same floats). */
@@ -476,7 +480,7 @@ private:
   static constexpr long VoxelPadLow = 2;
   static constexpr long VoxelPadHigh = 3;
   /** With shading: half floats (IEEE binary16) times HalfScale: alpha, the alpha-weighted color,
-   * the physical normal (times m_NormalScale) and the rest of alpha (alpha minus its half, so
+   * the physical unit normal (0 where the gradient vanishes) and the rest of alpha (alpha minus its half, so
    * that the two hold it to 2^-22; 16 bytes). */
   std::vector<uint16_t> m_Voxels;
   /** Without shading: the records as float alpha and alpha-weighted color (m_Voxels empty). */
@@ -485,8 +489,6 @@ private:
    * to 6e-8 stay normal halves (11 significant bits) and the largest (1024) stays far from the
    * half range (65504). */
   static constexpr float HalfScale = 1024.0f;
-  /** The records' normal channels are the physical normal times this (see BeforeThreadedGenerateData). */
-  float m_NormalScale{ HalfScale };
   /** Offset of the records' gradient channels (an unsigned 16-bit record holds a signed difference). */
   static constexpr int GradientOffset = 32768;
   /** Float color in record units is c / m_ColorScale (1 for integer color). */

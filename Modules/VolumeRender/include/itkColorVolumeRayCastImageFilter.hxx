@@ -787,8 +787,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
     // is then one conversion and one multiply-add per corner, as for float records, at half
     // their size.
     // The gradient is kept as the normal in physical space, -(physical-to-index)^T g for the index
-    // space half differences g (alpha per voxel), times m_NormalScale: HalfScale, less where the
-    // spacing is so fine that the normal would leave the half range.
+    // space half differences g (alpha per voxel), first scaled so that it stays finite in float
+    // at any spacing (|normal| <= HalfScale / 2), then made a unit vector times HalfScale.
     float normalMatrix[3][3];
     double largestRow = 1.0;
     for (int r = 0; r < 3; ++r)
@@ -801,8 +801,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
       }
       largestRow = std::max(largestRow, row);
     }
-    m_NormalScale = static_cast<float>(double(HalfScale) / largestRow); // |normal| <= HalfScale / 2
-    const float normalScale = m_NormalScale;
+    const float normalScale = static_cast<float>(double(HalfScale) / largestRow); // |normal| <= HalfScale / 2
     threader->ParallelizeArray(
       0,
       SizeValueType(pz),
@@ -819,6 +818,15 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
           for (int k = 0; k < 3; ++k)
           {
             n[k] = (normalMatrix[k][0] * g[0] + normalMatrix[k][1] * g[1] + normalMatrix[k][2] * g[2]) * normalScale;
+          }
+          // Kept as the unit normal (times HalfScale), or 0 where the gradient vanishes: the samples
+          // interpolate unit normals, so that the lit term varies as smoothly along a ray as the
+          // color does (see RenderPixel).
+          const float norm2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+          const float toUnit = norm2 > 0.0f ? HalfScale / std::sqrt(norm2) : 0.0f;
+          for (int k = 0; k < 3; ++k)
+          {
+            n[k] *= toUnit;
           }
           const float a = float(r[0]) * unit;
           const uint16_t alphaHigh = RayCastDetail::FloatToHalf(a * HalfScale);
@@ -1106,8 +1114,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   const double inverseStep = 1.0 / step;
   const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
   const bool terminate = m_EarlyRayTerminationThreshold < 1.0;
-  // Shading in float: the records' normal channels are the physical normal (the opacity's
-  // gradient negated, pointing toward decreasing opacity) times m_NormalScale.
+  // Shading in float: the records' normal channels are the physical unit normal (the opacity's
+  // gradient negated, pointing toward decreasing opacity) times HalfScale, or 0.
   const float light[3] = { float(m_LightTowards[0]), float(m_LightTowards[1]), float(m_LightTowards[2]) };
   float half[3] = { 0.0f, 0.0f, 0.0f };
   if (VShading && m_SpecularCoefficient != 0.0)
@@ -1119,7 +1127,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       half[c] = float(halfway[c]);
     }
   }
-  const float normThreshold = static_cast<float>(1e-6 / m_UnitDistance * double(m_NormalScale));
+  const float normThreshold = 1e-6f * HalfScale; // below it no specular direction (|n| < 1e-6)
   const float ambient = float(m_AmbientCoefficient), diffuseK = float(m_DiffuseCoefficient);
   const float specularK = float(m_SpecularCoefficient), specularPower = float(m_SpecularPower);
   const float colorScale = m_ColorScale;
@@ -1305,16 +1313,22 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         }
         shadow = static_cast<float>(ShadowTransmittance(p));
       }
-      float diffuse = 1.0f, specular = 0.0f;
-      if (norm2 > normThreshold * normThreshold)
+      // n: the voxels' unit normals (or 0) interpolated, not renormalised; m = |n| <= 1, 1 where
+      // they agree. Diffuse is the interpolated Lambert term max(0, n . l), plus full light for
+      // the rest, 1 - m: where the corners' normals vanish (homogeneous material) or disagree
+      // (noise), the sample is lit as if facing the light, blended smoothly. Renormalising the
+      // interpolated gradient instead made the lit term jump with whichever corner had the largest
+      // gradient: at one sample per voxel that aliased to 4.97/255 RMSE on the phantom against
+      // the 1/16-voxel reference (2.74/255 this way, and 1.29 -> 0.52 at two samples per voxel).
+      const float m = std::min(1.0f, std::sqrt(norm2) * (1.0f / HalfScale));
+      float diffuse =
+        1.0f - m + std::max(0.0f, (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) * (1.0f / HalfScale));
+      float specular = 0.0f;
+      if (specularK != 0.0f && norm2 > normThreshold * normThreshold)
       {
         const float inverseNorm = 1.0f / std::sqrt(norm2);
-        diffuse = std::max(0.0f, (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) * inverseNorm);
-        if (specularK != 0.0f)
-        {
-          specular =
-            std::pow(std::max(0.0f, (n[0] * half[0] + n[1] * half[1] + n[2] * half[2]) * inverseNorm), specularPower);
-        }
+        specular =
+          m * std::pow(std::max(0.0f, (n[0] * half[0] + n[1] * half[1] + n[2] * half[2]) * inverseNorm), specularPower);
       }
       const float lit = ambient + diffuseK * diffuse * shadow;
       for (int c = 0; c < 3; ++c)
