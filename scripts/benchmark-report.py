@@ -110,12 +110,16 @@ def main():
 
     # Bandwidth.
     luv = loaded["luv"]
-    bw = [r for r in luv if r["name"].startswith("BM_Bandwidth")]
+    bw = [(p, r) for p in programs for r in loaded[p] if r["name"].startswith("BM_Bandwidth")]
     if bw:
         md.append("## Memory bandwidth (STREAM, 256 MB arrays)\n")
-        md.append(table(["threads", "copy GB/s", "triad GB/s", "bound GB/s"],
-                        [[r["name"].split("threads:")[1].split("/")[0], r.get("copy_GBps"), r.get("triad_GBps"),
-                          r.get("bound_GBps")] for r in bw]))
+        md.append("Each program measures its own bound once (median of 5 runs of each kernel) and computes "
+                  "its fractions of the bound with it; the last column is the bound measured again at the "
+                  "end of that program (median of its repetitions), to show how far this shared machine "
+                  "drifted in between.\n")
+        md.append(table(["program", "threads", "copy GB/s", "triad GB/s", "bound GB/s (used)", "re-measured GB/s"],
+                        [[p, r["name"].split("threads:")[1].split("/")[0], r.get("copy_GBps"), r.get("triad_GBps"),
+                          r.get("bound_GBps"), r.get("recheck_bound_GBps")] for p, r in bw]))
 
     # L*u*v*.
     if luv:

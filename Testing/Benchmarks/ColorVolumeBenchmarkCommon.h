@@ -141,7 +141,9 @@ BandwidthFor(unsigned int threads)
   return threads <= 1 ? one : two;
 }
 
-/** Registers BM_Bandwidth/threads:{1,2} so that every program's output carries its own bound. */
+/** Registers BM_Bandwidth/threads:{1,2} so that every program's output carries its own bound: the
+ * figures that its fractions of the bound were computed with (BandwidthFor), and the bound measured
+ * again at this point of the run (recheck_bound_GBps), which shows how far the machine drifted. */
 inline void
 RegisterBandwidthBenchmarks()
 {
@@ -149,14 +151,16 @@ RegisterBandwidthBenchmarks()
   {
     benchmark::RegisterBenchmark(("BM_Bandwidth/threads:" + std::to_string(threads)).c_str(),
                                  [threads](benchmark::State & state) {
-                                   Bandwidth bw;
+                                   const Bandwidth & used = BandwidthFor(threads);
+                                   Bandwidth again;
                                    for (auto _ : state)
                                    {
-                                     bw = MeasureBandwidth(threads);
+                                     again = MeasureBandwidth(threads);
                                    }
-                                   state.counters["copy_GBps"] = bw.copy * 1e-9;
-                                   state.counters["triad_GBps"] = bw.triad * 1e-9;
-                                   state.counters["bound_GBps"] = bw.Bound() * 1e-9;
+                                   state.counters["copy_GBps"] = used.copy * 1e-9;
+                                   state.counters["triad_GBps"] = used.triad * 1e-9;
+                                   state.counters["bound_GBps"] = used.Bound() * 1e-9;
+                                   state.counters["recheck_bound_GBps"] = again.Bound() * 1e-9;
                                  })
       ->Iterations(1)
       ->Unit(benchmark::kMillisecond)
