@@ -353,6 +353,12 @@ protected:
   GenerateInputRequestedRegion() override;
   void
   BeforeThreadedGenerateData() override;
+  /** AllocateOutputs, BeforeThreadedGenerateData, then the rows of tiles (8 image rows each) are
+   * handed out one at a time to the work units as each finishes the last (an equal split of the
+   * image left one thread waiting for the other where the halves differ in work), then
+   * AfterThreadedGenerateData. Every pixel is computed alone: the same bits for any split. */
+  void
+  GenerateData() override;
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & outputRegionForThread) override;
   void

@@ -13,6 +13,7 @@
 #include "itkTotalProgressReporter.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -1418,6 +1419,35 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
       }
     }
   }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GenerateData()
+{
+  this->AllocateOutputs();
+  this->BeforeThreadedGenerateData();
+  const OutputImageRegionType region = this->GetOutput()->GetRequestedRegion();
+  const SizeValueType bands = (region.GetSize(1) + TileSize - 1) / TileSize;
+  const SizeValueType units = std::max<SizeValueType>(
+    1, std::min<SizeValueType>(SizeValueType(std::max(this->GetNumberOfWorkUnits(), 1u)), bands));
+  std::atomic<SizeValueType> next{ 0 };
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(static_cast<ThreadIdType>(units));
+  threader->ParallelizeArray(
+    0,
+    units,
+    [&](SizeValueType) {
+      for (SizeValueType band = next++; band < bands; band = next++)
+      {
+        OutputImageRegionType part = region;
+        part.SetIndex(1, region.GetIndex(1) + IndexValueType(band * TileSize));
+        part.SetSize(1, std::min<SizeValueType>(TileSize, region.GetSize(1) - band * TileSize));
+        this->DynamicThreadedGenerateData(part);
+      }
+    },
+    nullptr);
+  this->AfterThreadedGenerateData();
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
