@@ -113,13 +113,13 @@ def main():
     bw = [(p, r) for p in programs for r in loaded[p] if r["name"].startswith("BM_Bandwidth")]
     if bw:
         md.append("## Memory bandwidth (STREAM, 256 MB arrays)\n")
-        md.append("Each program measures its own bound once (median of 5 runs of each kernel) and computes "
-                  "its fractions of the bound with it; the last column is the bound measured again at the "
-                  "end of that program (median of its repetitions), to show how far this shared machine "
-                  "drifted in between.\n")
-        md.append(table(["program", "threads", "copy GB/s", "triad GB/s", "bound GB/s (used)", "re-measured GB/s"],
+        md.append("Measured by each program on its own (median of its repetitions). The fractions of the bound "
+                  "in the tables below do not use these figures: each benchmark measures the bound again right "
+                  "after its own timing (column bound GB/s), so that a fraction compares two figures of the "
+                  "same moment on this VM, whose bandwidth drifts by 20-30 % between phases of a run.\n")
+        md.append(table(["program", "threads", "copy GB/s", "triad GB/s", "bound GB/s"],
                         [[p, r["name"].split("threads:")[1].split("/")[0], r.get("copy_GBps"), r.get("triad_GBps"),
-                          r.get("bound_GBps"), r.get("recheck_bound_GBps")] for p, r in bw]))
+                          r.get("bound_GBps")] for p, r in bw]))
 
     # L*u*v*.
     if luv:
@@ -127,9 +127,10 @@ def main():
         body = []
         for r in luv:
             if r["name"].startswith(("BM_RGBToLuv", "BM_OpenCV")):
-                body.append([r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_fraction"),
-                             r.get("maxDeltaE"), r.get("meanDeltaE")])
-        md.append(table(["benchmark", "ms", "Mvoxel/s", "fraction of bound", "max dE*uv", "mean dE*uv"], body))
+                body.append([r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_GBps"),
+                             r.get("bound_fraction"), r.get("maxDeltaE"), r.get("meanDeltaE")])
+        md.append(table(["benchmark", "ms", "Mvoxel/s", "bound GB/s", "fraction of bound", "max dE*uv", "mean dE*uv"],
+                        body))
         for t in (1, 2):
             ours = one(luv, r"RGBToLuvImageFilter<RGB8, LuvF>/threads:%d/" % t)
             cv = one(luv, r"OpenCV_RGB2Luv_8bitToFloat/threads:%d/" % t)
@@ -150,9 +151,9 @@ def main():
     op = loaded["opacity"]
     if op:
         md.append("## Opacity stages (256 x 256 x 128 phantom, float L\\*u\\*v\\*)\n")
-        body = [[r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_fraction"), r.get("peak_MB")]
-                for r in op if not r["name"].startswith("BM_Bandwidth")]
-        md.append(table(["benchmark", "ms", "Mvoxel/s", "fraction of bound", "peak MB"], body))
+        body = [[r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_GBps"), r.get("bound_fraction"),
+                 r.get("peak_MB")] for r in op if not r["name"].startswith("BM_Bandwidth")]
+        md.append(table(["benchmark", "ms", "Mvoxel/s", "bound GB/s", "fraction of bound", "peak MB"], body))
         for t in (1, 2):
             g = one(op, r"^ColorDistanceGradient/threads:%d/" % t)
             nonpc = one(op, r"^VectorGradientMagnitude_NonPC/threads:%d/" % t)

@@ -69,7 +69,7 @@ Parallel(unsigned int threads, size_t n, F && f)
 }
 
 /** STREAM copy (c = a) and triad (a = b + s c) on \a threads threads, in bytes/s counted as STREAM
- * does (reads + writes, no write-allocate traffic). Median of 5 after one warm-up. */
+ * does (reads + writes, no write-allocate traffic). */
 struct Bandwidth
 {
   double copy = 0;
@@ -81,22 +81,39 @@ struct Bandwidth
   }
 };
 
-inline Bandwidth
-MeasureBandwidth(unsigned int threads)
+/** The three STREAM arrays, allocated and first touched once per program (a fresh first touch of
+ * 768 MB would cost seconds on this kind of VM at every measurement). */
+struct StreamArrays
 {
-  const size_t n = StreamBytes / sizeof(double);
-  Buffer<double> a(n), b(n), c(n);
-  Parallel(threads, n, [&](size_t lo, size_t hi) {
-    for (size_t i = lo; i < hi; ++i)
+  static constexpr size_t Count = StreamBytes / sizeof(double);
+  Buffer<double> a{ Count }, b{ Count }, c{ Count };
+  StreamArrays()
+  {
+    for (size_t i = 0; i < Count; ++i)
     {
       a.data[i] = 1.0;
       b.data[i] = 2.0;
       c.data[i] = 0.5;
     }
-  });
+  }
+};
+
+inline StreamArrays &
+Arrays()
+{
+  static StreamArrays arrays;
+  return arrays;
+}
+
+/** The median of \a runs timed runs of each kernel, after one warm-up. */
+inline Bandwidth
+MeasureBandwidth(unsigned int threads, int runs = 5)
+{
+  const size_t n = StreamArrays::Count;
+  StreamArrays & arrays = Arrays();
   const auto time = [&](auto && kernel) {
     std::vector<double> seconds;
-    for (int rep = 0; rep < 6; ++rep)
+    for (int rep = 0; rep <= runs; ++rep)
     {
       const auto t0 = std::chrono::steady_clock::now();
       Parallel(threads, n, kernel);
@@ -111,39 +128,29 @@ MeasureBandwidth(unsigned int threads)
   };
   Bandwidth bw;
   bw.copy = 2.0 * double(StreamBytes) / time([&](size_t lo, size_t hi) {
-              double * __restrict dst = c.data;
-              const double * __restrict src = a.data;
+              double * __restrict dst = arrays.c.data;
+              const double * __restrict src = arrays.a.data;
               for (size_t i = lo; i < hi; ++i)
               {
                 dst[i] = src[i];
               }
             });
   bw.triad = 3.0 * double(StreamBytes) / time([&](size_t lo, size_t hi) {
-               double * __restrict dst = a.data;
-               const double * __restrict x = b.data;
-               const double * __restrict y = c.data;
+               double * __restrict dst = arrays.a.data;
+               const double * __restrict x = arrays.b.data;
+               const double * __restrict y = arrays.c.data;
                for (size_t i = lo; i < hi; ++i)
                {
                  dst[i] = x[i] + 3.0 * y[i];
                }
              });
-  benchmark::DoNotOptimize(a.data);
-  benchmark::DoNotOptimize(c.data);
+  benchmark::DoNotOptimize(arrays.a.data);
+  benchmark::DoNotOptimize(arrays.c.data);
   return bw;
 }
 
-/** The bandwidth for 1 and 2 threads, measured once per program run (at first use). */
-inline const Bandwidth &
-BandwidthFor(unsigned int threads)
-{
-  static const Bandwidth one = MeasureBandwidth(1);
-  static const Bandwidth two = MeasureBandwidth(2);
-  return threads <= 1 ? one : two;
-}
-
-/** Registers BM_Bandwidth/threads:{1,2} so that every program's output carries its own bound: the
- * figures that its fractions of the bound were computed with (BandwidthFor), and the bound measured
- * again at this point of the run (recheck_bound_GBps), which shows how far the machine drifted. */
+/** Registers BM_Bandwidth/threads:{1,2}: the machine's bandwidth at that point of the program's run
+ * (the filters' fractions use their own measurement, taken right after their timing). */
 inline void
 RegisterBandwidthBenchmarks()
 {
@@ -151,16 +158,14 @@ RegisterBandwidthBenchmarks()
   {
     benchmark::RegisterBenchmark(("BM_Bandwidth/threads:" + std::to_string(threads)).c_str(),
                                  [threads](benchmark::State & state) {
-                                   const Bandwidth & used = BandwidthFor(threads);
-                                   Bandwidth again;
+                                   Bandwidth bw;
                                    for (auto _ : state)
                                    {
-                                     again = MeasureBandwidth(threads);
+                                     bw = MeasureBandwidth(threads);
                                    }
-                                   state.counters["copy_GBps"] = used.copy * 1e-9;
-                                   state.counters["triad_GBps"] = used.triad * 1e-9;
-                                   state.counters["bound_GBps"] = used.Bound() * 1e-9;
-                                   state.counters["recheck_bound_GBps"] = again.Bound() * 1e-9;
+                                   state.counters["copy_GBps"] = bw.copy * 1e-9;
+                                   state.counters["triad_GBps"] = bw.triad * 1e-9;
+                                   state.counters["bound_GBps"] = bw.Bound() * 1e-9;
                                  })
       ->Iterations(1)
       ->Unit(benchmark::kMillisecond)
@@ -170,15 +175,21 @@ RegisterBandwidthBenchmarks()
 
 /** Sets the counters of a filter run over \a voxels voxels per iteration, moving \a bytesPerVoxel
  * bytes (in + out): Mvoxel/s, the bandwidth bound in Mvoxel/s for \a threads threads, and the
- * fraction of that bound reached. Uses the real time per iteration (the benchmarks UseRealTime). */
+ * fraction of that bound reached. The bound is measured here, right after the timed iterations
+ * (median of 3 runs of each STREAM kernel), so that each repetition's fraction compares two
+ * figures of the same moment: this VM's bandwidth drifts by 20-30 % between phases of a run, and
+ * a bound measured once per program made the fractions follow the phase in which it fell. Uses
+ * the real time per iteration (the benchmarks UseRealTime). */
 inline void
 SetThroughputCounters(benchmark::State & state, double voxels, double bytesPerVoxel, unsigned int threads)
 {
-  const double bound = BandwidthFor(threads).Bound() / bytesPerVoxel;
+  const Bandwidth now = MeasureBandwidth(threads, 3);
+  const double bound = now.Bound() / bytesPerVoxel;
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(voxels));
   state.SetBytesProcessed(int64_t(double(state.iterations()) * voxels * bytesPerVoxel));
   state.counters["threads"] = threads;
   state.counters["bytes_per_voxel"] = bytesPerVoxel;
+  state.counters["bound_GBps"] = now.Bound() * 1e-9;
   state.counters["bound_Mvoxps"] = bound * 1e-6;
   // Filled in per iteration by the rate counter, then divided by the bound below.
   state.counters["Mvoxps"] = benchmark::Counter(voxels * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
