@@ -11,8 +11,14 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <new>
 #include <sstream>
+#if defined(__linux__)
+#  include <sys/mman.h>
+#endif
 
 /** Runtime dispatch of the vectorisable kernels (x86-64 with GCC or Clang): each kernel body is
  * compiled three times, for the x86-64 baseline (SSE2), for AVX2 + FMA and for AVX-512, and the
@@ -309,6 +315,75 @@ public:
 
 private:
   typename TImage::PixelContainerPointer m_Container;
+};
+
+/** An allocator for a filter's large internal buffers (the ray caster's voxel records): blocks of
+ * 2 MiB or more are 2 MiB aligned and, on Linux, marked for transparent huge pages
+ * (madvise(MADV_HUGEPAGE), which the default THP setting "madvise" honours). Records read across
+ * slices touch a new 4 KB page at nearly every sample (a slice of 512^2 records is 4 MB), so TLB
+ * misses and the first touch (3.5 s/GB in 4 KB faults on a VM, 0.08 s/GB in 2 MB ones) cost more
+ * than the reads; glibc's hugetlb tunable does the same for every malloc block, but only when the
+ * user's process sets it. Smaller blocks come from operator new. */
+template <typename T>
+struct HugePageAllocator
+{
+  using value_type = T;
+  static constexpr std::size_t HugePage = std::size_t(1) << 21;
+
+  HugePageAllocator() noexcept = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U> &) noexcept
+  {}
+
+  T *
+  allocate(std::size_t n)
+  {
+    if (n > std::numeric_limits<std::size_t>::max() / sizeof(T) - HugePage)
+    {
+      throw std::bad_alloc();
+    }
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < HugePage)
+    {
+      return static_cast<T *>(::operator new(bytes));
+    }
+    const std::size_t rounded = (bytes + HugePage - 1) / HugePage * HugePage;
+    void * p = std::aligned_alloc(HugePage, rounded);
+    if (p == nullptr)
+    {
+      throw std::bad_alloc();
+    }
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded, MADV_HUGEPAGE); // advice only: without THP the pages are 4 KB, as before
+#endif
+    return static_cast<T *>(p);
+  }
+
+  void
+  deallocate(T * p, std::size_t n) noexcept
+  {
+    if (n * sizeof(T) < HugePage)
+    {
+      ::operator delete(p);
+    }
+    else
+    {
+      std::free(p);
+    }
+  }
+
+  template <typename U>
+  bool
+  operator==(const HugePageAllocator<U> &) const noexcept
+  {
+    return true;
+  }
+  template <typename U>
+  bool
+  operator!=(const HugePageAllocator<U> &) const noexcept
+  {
+    return false;
+  }
 };
 } // end namespace ColorVolumeDetail
 } // end namespace itk

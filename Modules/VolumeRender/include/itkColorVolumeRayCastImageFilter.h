@@ -488,9 +488,9 @@ private:
   /** With shading: half floats (IEEE binary16) times HalfScale: alpha, the alpha-weighted color,
    * the physical unit normal (0 where the gradient vanishes) and the rest of alpha (alpha minus its half, so
    * that the two hold it to 2^-22; 16 bytes). */
-  std::vector<uint16_t> m_Voxels;
+  std::vector<uint16_t, ColorVolumeDetail::HugePageAllocator<uint16_t>> m_Voxels;
   /** Without shading: the records as float alpha and alpha-weighted color (m_Voxels empty). */
-  std::vector<float> m_PremultipliedVoxels;
+  std::vector<float, ColorVolumeDetail::HugePageAllocator<float>> m_PremultipliedVoxels;
   /** The half-float records hold values times 2^10, so that alpha and alpha-weighted color down
    * to 6e-8 stay normal halves (11 significant bits) and the largest (1024) stays far from the
    * half range (65504). */

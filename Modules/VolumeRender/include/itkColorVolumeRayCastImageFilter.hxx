@@ -631,7 +631,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   // color; 8-bit color exactly, as c * 257), the gradient channels offset by 32768. The color is
   // not premultiplied (its precision would then fall with alpha); interpolation weights each
   // corner's color by its alpha. An empty record (the padding) is alpha = color = 0, gradient 0.
-  std::vector<uint16_t> voxels(records * recordSize, uint16_t(0));
+  std::vector<uint16_t, ColorVolumeDetail::HugePageAllocator<uint16_t>> voxels(records * recordSize, uint16_t(0));
   if (recordSize == 8)
   {
     for (size_t i = 0; i < records; ++i)
@@ -851,7 +851,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   {
     // Without shading the records are kept as float alpha and alpha-weighted color (16 bytes per
     // voxel, from the same 16-bit values): interpolation is then one multiply-add per corner.
-    std::vector<float> premultiplied(records * 4);
+    std::vector<float, ColorVolumeDetail::HugePageAllocator<float>> premultiplied(records * 4);
     float * f = premultiplied.data();
     threader->ParallelizeArray(
       0,
@@ -870,7 +870,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
       },
       nullptr);
     m_PremultipliedVoxels.swap(premultiplied);
-    std::vector<uint16_t>().swap(voxels);
+    decltype(voxels)().swap(voxels);
   }
   m_Voxels.swap(voxels);
   m_VoxelsColorTime = color->GetMTime();
