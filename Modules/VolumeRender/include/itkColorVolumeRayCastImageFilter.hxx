@@ -1425,6 +1425,9 @@ template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GenerateData()
 {
+  // Progress: 0 here, then what the bands done on this (the updating) thread add (ITK invokes
+  // ProgressEvent only from it), 1 in AfterThreadedGenerateData.
+  this->UpdateProgress(0.0f);
   this->AllocateOutputs();
   this->BeforeThreadedGenerateData();
   const OutputImageRegionType region = this->GetOutput()->GetRequestedRegion();
