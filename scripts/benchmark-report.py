@@ -195,10 +195,15 @@ def main():
                 ours = one(rc, r"^RayCast/phantom512x512x64/spv:1/ert:0.99/skip:1/shade:%d/shadows:0/threads:%d/" % (shade, t))
                 vtk = one(rc, r"^VTKFixedPointRayCast/phantom512x512x64/spv:1/shade:%d/threads:%d/" % (shade, t))
                 if ours and vtk:
-                    ratio = ms(ours) / ms(vtk)
-                    md.append("- shading %s, %d thread(s): %.0f ms vs VTK %.0f ms (ratio %.2f); RMSE x 255 against "
-                              "the reference: ours %s, VTK's %s.\n"
-                              % ("on" if shade else "off", t, ms(ours), ms(vtk), ratio, fmt(ours.get("rmse_x255")),
+                    # The paired ratio (our frame right after each of VTK's, median over repetitions)
+                    # where the run has it; the ratio of the two benchmarks' medians otherwise.
+                    separate = ms(ours) / ms(vtk)
+                    ratio = vtk.get("ours_over_vtk") or separate
+                    md.append("- shading %s, %d thread(s): ours %.2fx VTK's time, frame by frame (%.0f ms vs VTK %.0f "
+                              "ms; the two benchmarks' medians give %.2f); RMSE x 255 against the reference: ours %s, "
+                              "VTK's %s.\n"
+                              % ("on" if shade else "off", t, ratio, vtk.get("ours_ms", ms(ours)), ms(vtk), separate,
+                                 fmt(ours.get("rmse_x255")),
                                  fmt(vtk.get("rmse_x255")) if "rmse_x255" in vtk
                                  else "not scored (its own lighting model)"))
                     floors.append(("ray caster / VTK, shading %s, %d thread" % ("on" if shade else "off", t), "<= 0.5",

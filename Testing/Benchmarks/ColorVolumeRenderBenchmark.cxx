@@ -349,11 +349,28 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   camera->SetParallelScale(0.5 * double(scene.size) * pixelSize);
   renderer->ResetCameraClippingRange();
   window->Render();
+  // Our caster on the same scene and thread count, one frame after each of VTK's: the ratio of the
+  // two sums compares frames rendered seconds apart, which this VM's slow and fast phases (up to
+  // 30 % apart, tens of seconds long) cannot split as they can split two benchmarks' medians.
+  auto paired = MakeCaster(scene, ours, threads);
+  paired->Update(); // builds its voxel records, outside the timing
+  double vtkSeconds = 0.0, ourSeconds = 0.0;
   for (auto _ : state)
   {
+    const auto t0 = std::chrono::steady_clock::now();
     volume->Modified();
     window->Render();
+    const auto t1 = std::chrono::steady_clock::now();
+    state.PauseTiming();
+    paired->Modified();
+    paired->Update();
+    const auto t2 = std::chrono::steady_clock::now();
+    state.ResumeTiming();
+    vtkSeconds += std::chrono::duration<double>(t1 - t0).count();
+    ourSeconds += std::chrono::duration<double>(t2 - t1).count();
   }
+  state.counters["ours_ms"] = 1e3 * ourSeconds / double(state.iterations());
+  state.counters["ours_over_vtk"] = vtkSeconds > 0.0 ? ourSeconds / vtkSeconds : 0.0;
   state.counters["threads"] = threads;
   state.counters["samples_per_voxel"] = 1.0;
   state.counters["shading"] = shading;
