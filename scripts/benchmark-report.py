@@ -152,7 +152,7 @@ def main():
     if op:
         md.append("## Opacity stages (256 x 256 x 128 phantom, float L\\*u\\*v\\*)\n")
         body = [[r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_GBps"), r.get("bound_fraction"),
-                 r.get("peak_MB")] for r in op if not r["name"].startswith("BM_Bandwidth")]
+                 r.get("peak_MB")] for r in op if not r["name"].startswith(("BM_Bandwidth", "SpeedUp/"))]
         md.append(table(["benchmark", "ms", "Mvoxel/s", "bound GB/s", "fraction of bound", "peak MB"], body))
         for t in (1, 2):
             g = one(op, r"^ColorDistanceGradient/threads:%d/" % t)
@@ -173,8 +173,13 @@ def main():
                                d.get("Mvoxps", 0) >= 200))
         for name in ("ColorDistanceGradient", "GradientDot_WeightedAlignment"):
             a, b = one(op, r"^%s/threads:1/" % name), one(op, r"^%s/threads:2/" % name)
-            if a and b:
-                s = a["real_time"] / b["real_time"]
+            paired = one(op, r"^SpeedUp/%s/" % name)
+            if paired or (a and b):
+                # Paired (1 and 2 threads in turn, median over repetitions) where the run has it.
+                s = paired["speedup"] if paired else a["real_time"] / b["real_time"]
+                if paired and a and b:
+                    md.append("- 2-thread speed-up of %s: %.2f frame by frame (the two benchmarks' medians give "
+                              "%.2f).\n" % (name, s, a["real_time"] / b["real_time"]))
                 floors.append(("2-thread speed-up, %s" % name, ">= 1.8", s, s >= 1.8))
 
     # Ray caster.

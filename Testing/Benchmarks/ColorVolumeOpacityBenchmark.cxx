@@ -158,6 +158,33 @@ BM_Filter(benchmark::State & state, const std::string & name)
   state.counters["peak_MB"] = peak / double(1 << 20);
 }
 
+/** The 2-thread speed-up of \a name, frame by frame: the filter on one thread and a second one on
+ * two threads update in turn, and the ratio of the two sums is reported (speedup). Two separate
+ * benchmarks' medians can fall into different phases of this VM (20-30 % apart). */
+void
+BM_SpeedUp(benchmark::State & state, const std::string & name)
+{
+  auto one = MakeFilter(name), two = MakeFilter(name);
+  UseThreads(one, 1);
+  UseThreads(two, 2);
+  one->Update();
+  two->Update();
+  double oneSeconds = 0.0, twoSeconds = 0.0;
+  for (auto _ : state)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    one->Modified();
+    one->Update();
+    const auto t1 = std::chrono::steady_clock::now();
+    two->Modified();
+    two->Update();
+    const auto t2 = std::chrono::steady_clock::now();
+    oneSeconds += std::chrono::duration<double>(t1 - t0).count();
+    twoSeconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["speedup"] = twoSeconds > 0.0 ? oneSeconds / twoSeconds : 0.0;
+}
+
 } // namespace
 
 int
@@ -175,6 +202,12 @@ main(int argc, char ** argv)
       ->ArgName("threads")
       ->Arg(1)
       ->Arg(2)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  }
+  for (const char * name : { "ColorDistanceGradient", "GradientDot_WeightedAlignment" })
+  {
+    benchmark::RegisterBenchmark((std::string("SpeedUp/") + name).c_str(), BM_SpeedUp, std::string(name))
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   }
