@@ -1298,6 +1298,29 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     {
       a = static_cast<float>(CorrectOpacity(double(alpha), length / m_UnitDistance));
     }
+    if constexpr (!VShading)
+    {
+      if (unitSteps && alpha == sample[0] && (whole || length >= step * (1.0 - 1e-12)))
+      {
+        // a = alpha: w c = (1 - A) alpha (premultiplied / alpha) colorScale, so no division (the
+        // one on every other sample; its latency held up the next sample's weights).
+        const float k = (1.0f - A) * colorScale;
+        C[0] += k * sample[1];
+        C[1] += k * sample[2];
+        C[2] += k * sample[3];
+        A += (1.0f - A) * a;
+        if (terminate && A >= threshold)
+        {
+          const float rest = (1.0f - A) * (colorScale / sample[0]);
+          C[0] += rest * sample[1];
+          C[1] += rest * sample[2];
+          C[2] += rest * sample[3];
+          A = 1.0f;
+          break;
+        }
+        continue;
+      }
+    }
     const float toColor = colorScale / sample[0]; // alpha-weighted color (both in record units) to color
     float rgb[3] = { sample[1] * toColor, sample[2] * toColor, sample[3] * toColor };
     if constexpr (VShading)
