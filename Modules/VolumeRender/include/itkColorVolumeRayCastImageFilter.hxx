@@ -1302,8 +1302,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     {
       if (unitSteps && alpha == sample[0] && (whole || length >= step * (1.0 - 1e-12)))
       {
-        // a = alpha: w c = (1 - A) alpha (premultiplied / alpha) colorScale, so no division (the
-        // one on every other sample; its latency held up the next sample's weights).
+        // a = alpha: w c = (1 - A) alpha (premultiplied / alpha) colorScale, and the division by
+        // alpha cancels (it stays only for the color that completes a stopped ray, and for the
+        // other segments, whose a differs from alpha).
         const float k = (1.0f - A) * colorScale;
         C[0] += k * sample[1];
         C[1] += k * sample[2];
