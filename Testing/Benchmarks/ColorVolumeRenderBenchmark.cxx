@@ -104,6 +104,7 @@ struct Settings
   bool shading{ true };
   bool shadows{ false };
   unsigned int size{ 0 }; // output size; 0: the scene's
+  bool oblique{ false };  // the view tilted off the scene's axis
 };
 
 FloatCaster::Pointer
@@ -113,6 +114,16 @@ MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
   caster->SetColorImage(scene.rgb);
   caster->SetOpacityImage(scene.opacity);
   caster->SetView(scene.top ? FloatCaster::ViewEnum::Superior : FloatCaster::ViewEnum::Left);
+  if (s.oblique)
+  {
+    // Tilted off the index axes (about 22 degrees): every ray crosses voxel planes of all three
+    // axes, so the caster samples at the middles of its segments (no sub-sampled segments).
+    itk::Vector<double, 3> view = caster->GetViewDirection();
+    view[0] += 0.3;
+    view[1] += 0.2;
+    view.Normalize();
+    caster->SetViewDirection(view);
+  }
   const unsigned int size = s.size ? s.size : scene.size;
   caster->SetOutputSize({ { size, size } });
   itk::FixedArray<double, 4> background;
@@ -164,11 +175,16 @@ MaybeWrite(const FloatRender * image, const std::string & name)
 
 /** The reference of a scene, lighting and size: 16 samples per voxel, no early termination. */
 const FloatRender *
-Reference(const std::string & sceneName, const Scene & scene, bool shading, bool shadows, unsigned int size)
+Reference(const std::string & sceneName,
+          const Scene & scene,
+          bool shading,
+          bool shadows,
+          unsigned int size,
+          bool oblique)
 {
   static std::map<std::string, FloatRender::Pointer> cache;
-  const std::string key =
-    sceneName + (shading ? "+shading" : "") + (shadows ? "+shadows" : "") + (size ? "+" + std::to_string(size) : "");
+  const std::string key = sceneName + (shading ? "+shading" : "") + (shadows ? "+shadows" : "") +
+                          (size ? "+" + std::to_string(size) : "") + (oblique ? "+oblique" : "");
   auto & image = cache[key];
   if (!image)
   {
@@ -180,6 +196,7 @@ Reference(const std::string & sceneName, const Scene & scene, bool shading, bool
     fine.ert = 1.0;
     fine.shading = shading;
     fine.shadows = shadows;
+    fine.oblique = oblique;
     auto caster = MakeCaster(scene, fine, 2);
     caster->Update();
     image = caster->GetOutput();
@@ -238,7 +255,8 @@ BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
     return;
   }
   const Scene & scene = sceneName == "vhp-head" ? HeadScene() : PhantomScene();
-  const FloatRender * reference = Reference(sceneName, scene, settings.shading, settings.shadows, settings.size);
+  const FloatRender * reference =
+    Reference(sceneName, scene, settings.shading, settings.shadows, settings.size, settings.oblique);
   auto caster = MakeCaster(scene, settings, threads);
   // The first update also builds the caster's voxel records (kept while the inputs do not change,
   // so that a new camera, lighting or sampling only re-renders): reported apart.
@@ -395,7 +413,7 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   auto image = FloatRender::New();
   image->SetRegions(FloatRender::SizeType{ { scene.size, scene.size } });
   image->Allocate();
-  const FloatRender * reference = Reference("phantom512x512x64", scene, shading, false, 0);
+  const FloatRender * reference = Reference("phantom512x512x64", scene, shading, false, 0, false);
   for (unsigned int j = 0; j < scene.size; ++j)
   {
     for (unsigned int i = 0; i < scene.size; ++i)
@@ -464,6 +482,13 @@ main(int argc, char ** argv)
       Settings s = base;
       s.skipping = false;
       Register(scene, Label(s), s, false);
+    }
+    for (const bool shading : { true, false })
+    {
+      Settings s = base;
+      s.shading = shading;
+      s.oblique = true;
+      Register(scene, Label(s) + "/view:oblique", s, false);
     }
     if (scene == "vhp-head")
     {

@@ -401,6 +401,116 @@ TEST(ColorVolumeRayCastImageFilter, LambertTermIsTheCosineAndFullLightWhereTheGr
   }
 }
 
+/** RMSE over the RGBA channels of two renders of the same size. */
+double
+RenderRMSE(const OutImage * a, const OutImage * b)
+{
+  const size_t n = a->GetBufferedRegion().GetNumberOfPixels();
+  double sq = 0.0;
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      sq += std::pow(double(a->GetBufferPointer()[i][c]) - double(b->GetBufferPointer()[i][c]), 2);
+    }
+  }
+  return std::sqrt(sq / double(4 * n));
+}
+
+TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineReference)
+{
+  // Voxel-scale texture (opacity and color from a hash of the index) in a ball: the normals, hence
+  // the lit term, change from voxel to voxel, which one sample per voxel at the segments' middles
+  // does not resolve. Along an index axis with shading (no shadows or specular) the caster
+  // composites each segment as four samples, their records interpolated between the segment's
+  // ends (exact there: the trilinear interpolant is linear along an axis-parallel ray inside a
+  // cell). Against the 1/16-voxel reference that is several times closer than the same render
+  // through the general path (taken here by a specular coefficient too small to add light).
+  const auto hash = [](const itk::Index<3> & i) {
+    uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
+    h ^= h >> 13;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15;
+    return double(h & 0xffffu) / 65535.0;
+  };
+  const Phantom p = MakePhantom({ { 28, 26, 24 } }, V(1, 1, 1), [&](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r = std::sqrt(std::pow(i[0] - 13.5, 2) + std::pow(i[1] - 12.5, 2) + std::pow(i[2] - 11.5, 2));
+    const double t = hash(i);
+    a = r < 10.0 ? float(0.05 + 0.3 * t) : 0.0f;
+    col = Color(float(0.3 + 0.6 * t), 0.6f, float(0.9 - 0.5 * t));
+  });
+  struct Case
+  {
+    View view;
+    double step;
+    bool clip;
+  };
+  for (const Case & k : { Case{ View::Superior, 1.0, false },
+                          Case{ View::Left, 1.0, false },
+                          Case{ View::Anterior, 1.0, true },
+                          Case{ View::Inferior, 0.5, false } })
+  {
+    auto caster = MakeCaster(p, 40);
+    caster->SetView(k.view);
+    caster->ShadingOn();
+    caster->SetLightDirection(V(0.4, -0.5, 0.6));
+    if (k.clip)
+    {
+      // A cut 0.3 voxel off the planes: the segments at the cut are clipped.
+      caster->AddClipPlane(itk::Point<double, 3>(11.8), caster->GetViewDirection());
+    }
+    caster->SetSampleDistance(1.0 / 16);
+    caster->Update();
+    auto fine = ColorVolumeTest::DeepCopy(caster->GetOutput());
+    caster->SetSampleDistance(k.step);
+    caster->Update();
+    auto subSampled = ColorVolumeTest::DeepCopy(caster->GetOutput());
+    const double subSampledError = RenderRMSE(subSampled.GetPointer(), fine.GetPointer());
+    caster->SetSpecularCoefficient(1e-30);
+    caster->SetSampleDistance(1.0 / 16);
+    caster->Update();
+    auto fineGeneral = ColorVolumeTest::DeepCopy(caster->GetOutput());
+    caster->SetSampleDistance(k.step);
+    caster->Update();
+    const double generalError = RenderRMSE(caster->GetOutput(), fineGeneral.GetPointer());
+    // The two references are the same model: they agree to far less than either error.
+    std::cout << "view " << k.view << " step " << k.step << ": RMSE " << subSampledError << " sub-sampled, "
+              << generalError << " general\n";
+    EXPECT_LT(RenderRMSE(fine.GetPointer(), fineGeneral.GetPointer()), 0.25 * subSampledError)
+      << "view " << k.view << " step " << k.step;
+    EXPECT_LT(subSampledError, 0.25 * generalError) << "view " << k.view << " step " << k.step;
+    EXPECT_LT(subSampledError, 1e-3 * k.step * k.step) << "view " << k.view << " step " << k.step;
+    EXPECT_GT(generalError, 2e-3 * k.step * k.step) << "view " << k.view << " step " << k.step; // a hard case
+    EXPECT_GT(Center(subSampled.GetPointer())[3], 0.8f);
+
+    // The same bits with and without empty-space skipping, on every instruction set, for any
+    // number of threads, and with early termination the ray completed as before.
+    caster->SetSpecularCoefficient(0.0);
+    caster->EmptySpaceSkippingOff();
+    caster->Update();
+    EXPECT_TRUE(ColorVolumeTest::BitIdentical(subSampled.GetPointer(), caster->GetOutput())) << "view " << k.view;
+    caster->EmptySpaceSkippingOn();
+    itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::Baseline);
+    caster->Modified();
+    caster->Update();
+    itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::AVX512);
+    EXPECT_TRUE(ColorVolumeTest::BitIdentical(subSampled.GetPointer(), caster->GetOutput())) << "view " << k.view;
+    ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 3);
+    // Stopped at 0.95, the ray is completed (alpha 1; one that never gets there is unchanged) and
+    // its color differs from the whole ray's by at most what was left, 0.05 of a lit color <= 1
+    // (ambient + diffuse (1 - |n| + n . l) <= 1).
+    caster->SetEarlyRayTerminationThreshold(0.95);
+    caster->UpdateLargestPossibleRegion();
+    const RGBAF stopped = Center(caster->GetOutput());
+    EXPECT_EQ(stopped[3], Center(subSampled.GetPointer())[3] >= 0.95f ? 1.0f : Center(subSampled.GetPointer())[3])
+      << "view " << k.view;
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_NEAR(stopped[c], Center(subSampled.GetPointer())[c], 0.05) << "view " << k.view;
+    }
+  }
+}
+
 TEST(ColorVolumeRayCastImageFilter, ShadowsOfAnOccluder)
 {
   // An opaque box above a plate, lit from above. Seen obliquely, the plate under the box is in its

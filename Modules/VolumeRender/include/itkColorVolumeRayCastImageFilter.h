@@ -22,6 +22,11 @@
 
 namespace itk
 {
+namespace RayCastDetail
+{
+struct FaceRay;
+} // namespace RayCastDetail
+
 /** \class ColorVolumeRayCastImageFilterEnums
  * \brief Enums for ColorVolumeRayCastImageFilter.
  * \ingroup VolumeRender
@@ -399,6 +404,54 @@ private:
   template <unsigned int VChannels, bool VF16C = false>
   bool
   InterpolateCell(const long cell[3], const float f[3], float out[VChannels]) const;
+  /** InterpolateCell<8> at ray parameter \a t of the ray o + t d (padded coordinates o - lo), or
+   * the bilinear interpolation in the voxel plane of \a axis where the point lies on one (to
+   * 1e-6 voxel); 0 beyond the padded records. */
+  template <bool VF16C>
+  void
+  SampleAt(const double o[3],
+           const double d[3],
+           const double lo[3],
+           const double cellLimit[3],
+           int axis,
+           double t,
+           float out[8]) const;
+  /** The records of \a face's ray on voxel plane \a plane: the plane's four records weighted. */
+  template <bool VF16C>
+  void
+  FacePlane(const RayCastDetail::FaceRay & face, long plane, float out[8]) const;
+  /** SampleAt for a ray parallel to an index axis: on a voxel plane, the plane's four records of
+   * \a face (to 1e-6 voxel); elsewhere SampleAt. */
+  template <bool VF16C>
+  void
+  FaceSample(const RayCastDetail::FaceRay & face,
+             const double o[3],
+             const double d[3],
+             const double lo[3],
+             const double cellLimit[3],
+             double t,
+             float out[8]) const;
+  /** Composites one segment of a sub-sampled ray (RenderPixel) onto \a C, \a A: SubSamples samples at
+   * the middles of equal parts of the segment, their records interpolated linearly between the
+   * records at its ends \a s0 and \a s1, lit and composited as RenderPixel lights and composites a
+   * sample. Each part's opacity is corrected for \a partOverUnit unit distances (by 2^partPower
+   * when \a powerOfTwo). True when \a A reached \a threshold (the ray is then completed). */
+  template <bool VF16C>
+  static bool
+  CompositeSubSamples(const float s0[8],
+                      const float s1[8],
+                      bool powerOfTwo,
+                      int partPower,
+                      double partOverUnit,
+                      const float light[3],
+                      float ambient,
+                      float diffuseK,
+                      float colorScale,
+                      float threshold,
+                      float C[3],
+                      float & A);
+  /** Samples per segment of a sub-sampled ray. */
+  static constexpr unsigned int SubSamples = 4;
   /** Transmittance from continuous index \a p toward the light. */
   double
   ShadowTransmittance(const double p[3]) const;

@@ -17,6 +17,9 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#if defined(__SSE__)
+#  include <xmmintrin.h>
+#endif
 
 namespace itk
 {
@@ -91,6 +94,38 @@ CorrectOpacityPowerOfTwo(float alpha, int k)
   return b;
 }
 
+/** A ray parallel to index axis \a axis (RenderPixel's sub-sampled rays): its cell and fractions
+ * along the other two axes are fixed, hence the four records of each voxel plane it crosses
+ * (\a base + plane * planeStride + offsets) and their bilinear weights. The plane coordinate at
+ * ray parameter t is origin + t slope (padded coordinates, below \a planes). */
+struct FaceRay
+{
+  const uint16_t * base{ nullptr };
+  size_t planeStride{ 0 };
+  size_t offsets[4]{ 0, 0, 0, 0 };
+  float weights[4]{ 0.0f, 0.0f, 0.0f, 0.0f };
+  double origin{ 0.0 };
+  double slope{ 0.0 };
+  double planes{ 0.0 };
+  int axis{ 0 };
+  int minor[2]{ 0, 0 };               // the other two axes
+  long cell[2]{ 0, 0 };               // the ray's cell along them
+  const uint16_t * across{ nullptr }; // base of the ray one tile to the right (prefetch), or null
+};
+
+/** Four floats (GCC/Clang vector extension) and their square roots (SSE where there is SSE). */
+using Float4 = float __attribute__((vector_size(16)));
+using Float8 = float __attribute__((vector_size(32)));
+ITK_COLORVOLUME_ALWAYS_INLINE Float4
+Sqrt4(Float4 x)
+{
+#if defined(__SSE__)
+  return _mm_sqrt_ps(x);
+#else
+  return Float4{ std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3]) };
+#endif
+}
+
 /** The k with l / d0 = 2^k (within rounding) for |k| <= 4, else 0 and false. */
 inline bool
 PowerOfTwoExponent(double lengthOverUnit, int & k)
@@ -153,7 +188,6 @@ HalfToFloat(uint16_t h)
   return f;
 }
 
-using Float8 = float __attribute__((vector_size(32)));
 
 /** Eight binary16 values at \a p as floats: one F16C instruction where VF16C (the caller is
  * compiled for AVX2 or AVX-512, which imply F16C: inline assembly, since the F16C intrinsics
@@ -1029,6 +1063,207 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowT
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::FacePlane(const RayCastDetail::FaceRay & face,
+                                                                                   long plane,
+                                                                                   float out[8]) const
+{
+  using F8 = RayCastDetail::Float8;
+  const uint16_t * p = face.base + size_t(plane) * face.planeStride;
+  F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+  for (int c = 0; c < 4; ++c)
+  {
+    F8 v;
+    RayCastDetail::HalvesToFloats<VF16C>(p + face.offsets[c], v);
+    acc += face.weights[c] * v;
+  }
+  acc[0] += acc[7];
+  std::memcpy(out, &acc, sizeof(acc));
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::FaceSample(const RayCastDetail::FaceRay & face,
+                                                                                    const double o[3],
+                                                                                    const double d[3],
+                                                                                    const double lo[3],
+                                                                                    const double cellLimit[3],
+                                                                                    double t,
+                                                                                    float out[8]) const
+{
+  const double q = face.origin + t * face.slope;
+  const double plane = std::round(q);
+  if (face.base && std::abs(q - plane) <= 1e-6 && plane >= 0.0 && plane < face.planes)
+  {
+    this->template FacePlane<VF16C>(face, static_cast<long>(plane), out);
+  }
+  else
+  {
+    this->template SampleAt<VF16C>(o, d, lo, cellLimit, face.axis, t, out);
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::SampleAt(const double o[3],
+                                                                                  const double d[3],
+                                                                                  const double lo[3],
+                                                                                  const double cellLimit[3],
+                                                                                  int axis,
+                                                                                  double t,
+                                                                                  float out[8]) const
+{
+  long cell[3];
+  float f[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double q = o[a] + t * d[a] - lo[a];
+    if (!(q >= 0.0 && q < cellLimit[a]))
+    {
+      std::fill(out, out + 8, 0.0f);
+      return;
+    }
+    cell[a] = static_cast<long>(q);
+    f[a] = static_cast<float>(q - double(cell[a]));
+  }
+  // On a voxel plane of \a axis (to rounding: the ends of whole segments are): the bilinear
+  // interpolation in that plane, four records instead of eight.
+  const double q = o[axis] + t * d[axis] - lo[axis];
+  const double plane = std::round(q);
+  if (std::abs(q - plane) <= 1e-6 && plane < cellLimit[axis])
+  {
+    const size_t R = m_RecordSize;
+    const size_t stride[3] = { R, size_t(m_Padded[0]) * R, size_t(m_Padded[0]) * size_t(m_Padded[1]) * R };
+    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
+    cell[axis] = static_cast<long>(plane);
+    const size_t first = size_t(cell[0]) * stride[0] + size_t(cell[1]) * stride[1] + size_t(cell[2]) * stride[2];
+    const float g1 = 1.0f - f[a1], g2 = 1.0f - f[a2];
+    const float w[4] = { g1 * g2, f[a1] * g2, g1 * f[a2], f[a1] * f[a2] };
+    const size_t offsets[4] = { 0, stride[a1], stride[a2], stride[a1] + stride[a2] };
+    using F8 = RayCastDetail::Float8;
+    const uint16_t * base = m_Voxels.data() + first;
+    F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+    for (int c = 0; c < 4; ++c)
+    {
+      F8 v;
+      RayCastDetail::HalvesToFloats<VF16C>(base + offsets[c], v);
+      acc += w[c] * v;
+    }
+    acc[0] += acc[7];
+    std::memcpy(out, &acc, sizeof(acc));
+    return;
+  }
+  this->template InterpolateCell<8, VF16C>(cell, f, out);
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::CompositeSubSamples(const float s0[8],
+                                                                                             const float s1[8],
+                                                                                             bool powerOfTwo,
+                                                                                             int partPower,
+                                                                                             double partOverUnit,
+                                                                                             const float light[3],
+                                                                                             float ambient,
+                                                                                             float diffuseK,
+                                                                                             float colorScale,
+                                                                                             float threshold,
+                                                                                             float C[3],
+                                                                                             float & A)
+{
+  static_assert(SubSamples == 4, "four lanes");
+  using RayCastDetail::Float4;
+  const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
+  // The parts' middles; lane j is part j, front to back. Between the ends every record channel is
+  // s0 + (s1 - s0) u.
+  const Float4 u = { 0.125f, 0.375f, 0.625f, 0.875f };
+  const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
+  const Float4 alphaRecord = at(0);
+  const Float4 nx = at(4), ny = at(5), nz = at(6);
+  // The lit term of RenderPixel: max(0, n . l) + 1 - |n| for the interpolated unit normals n.
+  Float4 m = RayCastDetail::Sqrt4(nx * nx + ny * ny + nz * nz) * (1.0f / HalfScale);
+  m = m < 1.0f ? m : ones;
+  Float4 cosine = (nx * light[0] + ny * light[1] + nz * light[2]) * (1.0f / HalfScale);
+  cosine = cosine > 0.0f ? cosine : Float4{};
+  const Float4 lit = ambient + diffuseK * ((1.0f - m) + cosine);
+  Float4 alpha = alphaRecord * (1.0f / HalfScale);
+  const auto clamped = alpha >= 1.0f;
+  alpha =
+    clamped ? ones : alpha; // a: each part's opacity; ratio = a / alpha (record units), which takes the alpha-weighted
+  // color to the part's color times its opacity (0 where alpha is 0: such a part adds nothing).
+  Float4 a, ratio;
+  if (powerOfTwo && partPower < 0)
+  {
+    // 1 - (1 - b)^(2^-n) = b / ((1 + s_1) ... (1 + s_n)), s_1 = sqrt(1 - b), s_i+1 = sqrt(s_i):
+    // CorrectOpacityPowerOfTwo's n square-root steps, whose divisions telescope (1 - b / (1 + s)
+    // = s), without cancellation. So a / alpha is one division, and alpha's cancels.
+    Float4 root = RayCastDetail::Sqrt4(1.0f - alpha);
+    Float4 product = 1.0f + root;
+    if (partPower == -2)
+    {
+      product *= 1.0f + RayCastDetail::Sqrt4(root); // one sample per voxel
+    }
+    else
+    {
+      for (int n = partPower + 1; n < 0; ++n)
+      {
+        root = RayCastDetail::Sqrt4(root);
+        product *= 1.0f + root;
+      }
+    }
+    const Float4 divisor = clamped ? alphaRecord : HalfScale * product; // clamped: a = 1
+    ratio = alphaRecord > 0.0f ? ones / divisor : Float4{};
+    a = alphaRecord * ratio;
+  }
+  else
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      a[j] = powerOfTwo ? RayCastDetail::CorrectOpacityPowerOfTwo(alpha[j], partPower)
+                        : static_cast<float>(RayCastDetail::CorrectOpacity(double(alpha[j]), partOverUnit));
+      ratio[j] = alphaRecord[j] > 0.0f ? a[j] / alphaRecord[j] : 0.0f;
+    }
+  }
+  // Transmittance through the parts in front of each part (exclusive products), and all four.
+  const Float4 keep = 1.0f - a;
+  const float t1 = keep[0], t2 = t1 * keep[1], t3 = t2 * keep[2], t4 = t3 * keep[3];
+  const float front = 1.0f - A;
+  // Part j adds front T_j ratio_j lit_j colorScale (alpha-weighted color at u_j): with the color
+  // linear in u, the sum is the start's color times the weights' sum plus the color's change times
+  // their first moment (two sums instead of three channels of four parts).
+  const Float4 weight = (front * colorScale) * (Float4{ 1.0f, t1, t2, t3 } * (ratio * lit));
+  const Float4 moment = weight * u;
+  const float sum0 = (weight[0] + weight[1]) + (weight[2] + weight[3]);
+  const float sum1 = (moment[0] + moment[1]) + (moment[2] + moment[3]);
+  for (int c = 0; c < 3; ++c)
+  {
+    C[c] += s0[1 + c] * sum0 + (s1[1 + c] - s0[1 + c]) * sum1;
+  }
+  A += front * (1.0f - t4);
+  if (A >= threshold)
+  {
+    // Completed with the color of the last part with material, as RenderPixel completes a ray.
+    int last = 3;
+    while (last > 0 && !(alphaRecord[last] > 0.0f))
+    {
+      --last;
+    }
+    const float rest = (1.0f - A) * colorScale * ratio[last] * lit[last] / a[last];
+    for (int c = 0; c < 3; ++c)
+    {
+      C[c] += rest * (s0[1 + c] + (s1[1 + c] - s0[1 + c]) * u[last]);
+    }
+    A = 1.0f;
+    return true;
+  }
+  return false;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderPixel(const Index<2> & pixel,
@@ -1113,6 +1348,45 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
 
   const double step = m_Step;
   const double inverseStep = 1.0 / step;
+  // Sub-sampled segments (shading without shadows or specular, a ray parallel to an index axis,
+  // a whole number of segments per voxel along it): the segments' ends are moved onto the voxel
+  // planes (the ray's origin shifted along it by less than a voxel), so that every segment lies
+  // in one cell, where the trilinear interpolant is linear along the ray: the records at the two
+  // ends (the end of one segment is the start of the next) give the records anywhere between
+  // them exactly, and the segment is composited as SubSamples samples (see below).
+  bool subSampled = false;
+  bool onePerVoxel = false;
+  int sliceAxis = 0;
+  if (VShading && !m_Shadows && m_SpecularCoefficient == 0.0)
+  {
+    int & major = sliceAxis;
+    for (int a = 1; a < 3; ++a)
+    {
+      major = std::abs(d[a]) > std::abs(d[major]) ? a : major;
+    }
+    const double along = std::abs(d[major]);
+    bool axial = along > 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      axial = axial && (a == major || std::abs(d[a]) <= 1e-9 * along);
+    }
+    const double perVoxel = 1.0 / (along * step); // segments per voxel along the ray
+    const double whole = std::round(perVoxel);
+    if (axial && whole >= 1.0 && std::abs(perVoxel - whole) <= 1e-9 * perVoxel)
+    {
+      const double shift = (std::round(o[major]) - o[major]) / d[major];
+      for (int a = 0; a < 3; ++a)
+      {
+        o[a] += shift * d[a];
+      }
+      t0 -= shift;
+      t1 -= shift;
+      r0 -= shift;
+      r1 -= shift;
+      subSampled = true;
+      onePerVoxel = whole == 1.0;
+    }
+  }
   const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
   const bool terminate = m_EarlyRayTerminationThreshold < 1.0;
   // Shading in float: the records' normal channels are the physical unit normal (the opacity's
@@ -1161,6 +1435,163 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
                            o[1] + 0.5 * step * d[1] - lo[1],
                            o[2] + 0.5 * step * d[2] - lo[2] };
   const double stepAxis[3] = { step * d[0], step * d[1], step * d[2] };
+  // Sub-sampled segments: the records at the start of the next segment (the end of the last one),
+  // at ray parameter startAt (NaN: none yet).
+  alignas(32) float records[2][8];
+  float * start = records[0];
+  float * end = records[1];
+  double startAt = std::numeric_limits<double>::quiet_NaN();
+  // The ray parallel to axis sliceAxis keeps its cell and fractions along the other two: the
+  // four records of a plane and their bilinear weights are fixed for the ray.
+  RayCastDetail::FaceRay face;
+  face.axis = sliceAxis;
+  face.origin = o[sliceAxis] - lo[sliceAxis];
+  face.slope = d[sliceAxis];
+  face.planes = cellLimit[sliceAxis];
+  if (subSampled)
+  {
+    const size_t R = m_RecordSize;
+    const size_t stride[3] = { R, size_t(m_Padded[0]) * R, size_t(m_Padded[0]) * size_t(m_Padded[1]) * R };
+    const int a1 = sliceAxis == 0 ? 1 : 0, a2 = sliceAxis == 2 ? 1 : 2;
+    const double middle = 0.5 * (std::max(r0, t0) + std::min(r1, t1));
+    const double q1 = o[a1] + middle * d[a1] - lo[a1], q2 = o[a2] + middle * d[a2] - lo[a2];
+    if (q1 >= 0.0 && q1 < cellLimit[a1] && q2 >= 0.0 && q2 < cellLimit[a2])
+    {
+      const long c1 = static_cast<long>(q1), c2 = static_cast<long>(q2);
+      const float f1 = static_cast<float>(q1 - double(c1)), f2 = static_cast<float>(q2 - double(c2));
+      const float g1 = 1.0f - f1, g2 = 1.0f - f2;
+      face.weights[0] = g1 * g2;
+      face.weights[1] = f1 * g2;
+      face.weights[2] = g1 * f2;
+      face.weights[3] = f1 * f2;
+      face.offsets[1] = stride[a1];
+      face.offsets[2] = stride[a2];
+      face.offsets[3] = stride[a1] + stride[a2];
+      face.planeStride = stride[sliceAxis];
+      face.base = m_Voxels.data() + size_t(c1) * stride[a1] + size_t(c2) * stride[a2];
+      face.minor[0] = a1;
+      face.minor[1] = a2;
+      face.cell[0] = c1;
+      face.cell[1] = c2;
+      const double n1 = q1 + m_TileAcross[a1], n2 = q2 + m_TileAcross[a2];
+      if (n1 >= 0.0 && n1 < cellLimit[a1] && n2 >= 0.0 && n2 < cellLimit[a2])
+      {
+        face.across = m_Voxels.data() + size_t(n1) * stride[a1] + size_t(n2) * stride[a2];
+      }
+    }
+  }
+  if (subSampled && onePerVoxel && face.base)
+  {
+    // One segment per voxel along a ray parallel to an index axis: segment k runs from plane
+    // plane0 + sigma k to the next, whose four records are all it reads.
+    const long sigma = face.slope > 0.0 ? 1 : -1;
+    const long plane0 = std::lround(face.origin);
+    const size_t planeBytes = face.planeStride * sizeof(uint16_t), rowBytes = face.offsets[2] * sizeof(uint16_t);
+    // Empty-space skipping: the ray's blocks along the other two axes are fixed.
+    const long bm1 = (face.cell[0] - VoxelPadLow) >> 3, bm2 = (face.cell[1] - VoxelPadLow) >> 3;
+    const bool blocks = m_EmptySpaceSkipping && face.cell[0] >= VoxelPadLow && face.cell[1] >= VoxelPadLow &&
+                        bm1 < m_BlockCount[face.minor[0]] && bm2 < m_BlockCount[face.minor[1]];
+    long checkFrom = kFirst;
+    for (long k = kFirst; k <= kLast; ++k)
+    {
+      if (k < kWholeFirst || k > kWholeLast)
+      {
+        // A segment clipped to D (or beyond it): its ends wherever they are.
+        const double sA = std::max(double(k) * step, t0);
+        const double sB = std::min(double(k + 1) * step, t1);
+        if (!(sB > sA))
+        {
+          continue;
+        }
+        if (!(startAt == sA))
+        {
+          this->template FaceSample<VF16C>(face, o, d, lo, cellLimit, sA, start);
+        }
+        this->template FaceSample<VF16C>(face, o, d, lo, cellLimit, sB, end);
+        startAt = sB;
+        const bool stopped =
+          (start[0] > 0.0f || end[0] > 0.0f) && CompositeSubSamples<VF16C>(start,
+                                                                           end,
+                                                                           false,
+                                                                           0,
+                                                                           (sB - sA) / (SubSamples * m_UnitDistance),
+                                                                           light,
+                                                                           ambient,
+                                                                           diffuseK,
+                                                                           colorScale,
+                                                                           terminate ? threshold : 2.0f,
+                                                                           C,
+                                                                           A);
+        std::swap(start, end);
+        if (stopped)
+        {
+          break;
+        }
+        continue;
+      }
+      const long pA = plane0 + sigma * k, pB = pA + sigma;
+      if (blocks && k >= checkFrom)
+      {
+        const long c = std::min(pA, pB) - VoxelPadLow; // the segment's cell
+        const int axis = face.axis;
+        if (c >= 0 && (c >> 3) < m_BlockCount[axis])
+        {
+          long b[3];
+          b[axis] = c >> 3;
+          b[face.minor[0]] = bm1;
+          b[face.minor[1]] = bm2;
+          // The first segment whose cell lies in the next block.
+          const long next = sigma > 0 ? 8 * (b[axis] + 1) + VoxelPadLow - plane0 : plane0 - VoxelPadLow - 8 * b[axis];
+          if (!m_BlockOccupied[size_t((b[2] * m_BlockCount[1] + b[1]) * m_BlockCount[0] + b[0])])
+          {
+            k = std::max(k, next - 1); // the loop's ++k lands on next
+            continue;
+          }
+          checkFrom = next;
+        }
+      }
+      if (prefetch && fetchAcross && face.across)
+      {
+        const char * at = reinterpret_cast<const char *>(face.across) + size_t(pB) * planeBytes;
+        __builtin_prefetch(at);
+        __builtin_prefetch(at + rowBytes);
+      }
+      const double sA = double(k) * step;
+      if (!(startAt == sA))
+      {
+        this->template FacePlane<VF16C>(face, pA, start);
+      }
+      this->template FacePlane<VF16C>(face, pB, end);
+      startAt = sA + step;
+      if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
+      {
+        std::swap(start, end);
+        continue; // alpha >= 0 is linear between the ends: 0 all along
+      }
+      const bool stopped = CompositeSubSamples<VF16C>(start,
+                                                      end,
+                                                      powerOfTwoSteps,
+                                                      stepPower - 2,
+                                                      stepOverUnit / SubSamples,
+                                                      light,
+                                                      ambient,
+                                                      diffuseK,
+                                                      colorScale,
+                                                      terminate ? threshold : 2.0f,
+                                                      C,
+                                                      A);
+      std::swap(start, end);
+      if (stopped)
+      {
+        break;
+      }
+    }
+    rgba[0] = C[0];
+    rgba[1] = C[1];
+    rgba[2] = C[2];
+    rgba[3] = A;
+    return;
+  }
   for (long k = kFirst; k <= kLast; ++k)
   {
     const bool whole = k >= kWholeFirst && k <= kWholeLast;
@@ -1270,6 +1701,43 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         __builtin_prefetch(reinterpret_cast<const void *>(at + rowBytes));
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes));
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes + rowBytes));
+      }
+    }
+    if constexpr (VShading)
+    {
+      if (subSampled)
+      {
+        const double sA = whole ? double(k) * step : std::max(double(k) * step, t0);
+        const double sB = whole ? double(k + 1) * step : std::min(double(k + 1) * step, t1);
+        if (!(startAt == sA))
+        {
+          this->template FaceSample<VF16C>(face, o, d, lo, cellLimit, sA, start);
+        }
+        this->template FaceSample<VF16C>(face, o, d, lo, cellLimit, sB, end);
+        startAt = sB;
+        if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
+        {
+          std::swap(start, end);
+          continue; // alpha >= 0 is linear between the ends: 0 all along
+        }
+        const bool stopped = CompositeSubSamples<VF16C>(start,
+                                                        end,
+                                                        whole && powerOfTwoSteps,
+                                                        stepPower - 2,
+                                                        (sB - sA) / (SubSamples * m_UnitDistance),
+                                                        light,
+                                                        ambient,
+                                                        diffuseK,
+                                                        colorScale,
+                                                        terminate ? threshold : 2.0f,
+                                                        C,
+                                                        A);
+        std::swap(start, end);
+        if (stopped)
+        {
+          break;
+        }
+        continue;
       }
     }
     alignas(32) float sample[8];
