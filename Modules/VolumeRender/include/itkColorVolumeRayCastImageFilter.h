@@ -112,6 +112,22 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * travels). ShadowsOn attenuates the light by the opacity between the sample and the light. With
  * shading off the result is plain emission-absorption.
  *
+ * Sub-sampled segments: the lit term changes from voxel to voxel where the normals do (textured
+ * tissue), which one sample per segment at its middle does not resolve (2.7/255 RMSE at one
+ * sample per voxel on the 512 x 512 x 64 phantom against a 1/16-voxel reference, 4.5/255 on the
+ * head). With shading and neither shadows nor specular, a ray parallel to an index axis (the
+ * anatomical views of an unrotated volume, orthographic; within 1e-9) with a whole number of
+ * segments per voxel along it has its sample grid moved (by less than a step) so that the
+ * segments' ends lie on voxel planes: each segment then lies in one cell, where the trilinear
+ * interpolant is linear along the ray, so the records at its two ends give them anywhere between
+ * exactly. Each segment is composited as SubSamples (4) samples at the middles of its quarters,
+ * their opacity corrected for a quarter of the segment, lit and composited as above: the result
+ * of four times the samples for the cost of one interpolation per segment, and one sample per
+ * voxel reads each voxel plane's four records once (0.33/255 and 0.72/255 on the scenes above, in
+ * about the time the middles took, 1.0-1.1x). Other rays (oblique, perspective, shadows, specular) sample the
+ * middles of their segments. Segments clipped by the volume or a clip plane are sub-sampled
+ * between their clipped ends.
+ *
  * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
  * lies inside is rendered, as if the outside had opacity 0) and up to 6 clip planes (each keeps
  * the half-space its normal points into).
