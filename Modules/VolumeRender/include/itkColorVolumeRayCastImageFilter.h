@@ -124,9 +124,9 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * their opacity corrected for a quarter of the segment, lit and composited as above: the result
  * of four times the samples for the cost of one interpolation per segment, and one sample per
  * voxel reads each voxel plane's four records once (0.33/255 and 0.72/255 on the scenes above, in
- * about the time the middles took, 1.0-1.1x). Other rays (oblique, perspective, shadows, specular) sample the
- * middles of their segments. Segments clipped by the volume or a clip plane are sub-sampled
- * between their clipped ends.
+ * 1.0-1.1 times the time the middles took). Other rays (oblique, perspective, shadows, specular)
+ * sample the middles of their segments. Segments clipped by the volume or a clip plane are
+ * sub-sampled between their clipped ends.
  *
  * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
  * lies inside is rendered, as if the outside had opacity 0) and up to 6 clip planes (each keeps
