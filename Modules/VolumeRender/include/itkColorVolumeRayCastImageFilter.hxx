@@ -1355,7 +1355,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
   // ends (the end of one segment is the start of the next) give the records anywhere between
   // them exactly, and the segment is composited as SubSamples samples (see below).
   bool subSampled = false;
-  bool onePerVoxel = false;
+  long segmentsPerVoxel = 0; // of a sub-sampled ray
   int sliceAxis = 0;
   if (VShading && !m_Shadows && m_SpecularCoefficient == 0.0)
   {
@@ -1384,7 +1384,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       r0 -= shift;
       r1 -= shift;
       subSampled = true;
-      onePerVoxel = whole == 1.0;
+      segmentsPerVoxel = static_cast<long>(whole);
     }
   }
   const float threshold = static_cast<float>(m_EarlyRayTerminationThreshold);
@@ -1480,10 +1480,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       }
     }
   }
-  if (subSampled && onePerVoxel && face.base)
+  if (subSampled && face.base)
   {
-    // One segment per voxel along a ray parallel to an index axis: segment k runs from plane
-    // plane0 + sigma k to the next, whose four records are all it reads.
+    // A ray parallel to an index axis, m whole segments per voxel: segment k lies in the cell
+    // between planes plane0 + sigma (k / m) and the next, whose four records each are all it
+    // reads; its ends are at (k mod m) / m and (k mod m + 1) / m of the way (for m = 1 the planes).
+    const long m = segmentsPerVoxel;
     const long sigma = face.slope > 0.0 ? 1 : -1;
     const long plane0 = std::lround(face.origin);
     const size_t planeBytes = face.planeStride * sizeof(uint16_t), rowBytes = face.offsets[2] * sizeof(uint16_t);
@@ -1492,6 +1494,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
     const bool blocks = m_EmptySpaceSkipping && face.cell[0] >= VoxelPadLow && face.cell[1] >= VoxelPadLow &&
                         bm1 < m_BlockCount[face.minor[0]] && bm2 < m_BlockCount[face.minor[1]];
     long checkFrom = kFirst;
+    alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
+    long planesOf = std::numeric_limits<long>::min();
     for (long k = kFirst; k <= kLast; ++k)
     {
       if (k < kWholeFirst || k > kWholeLast)
@@ -1529,7 +1533,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         }
         continue;
       }
-      const long pA = plane0 + sigma * k, pB = pA + sigma;
+      const long cellK = k / m, part = k % m; // whole segments have k >= 0
+      const long pA = plane0 + sigma * cellK, pB = pA + sigma;
       if (blocks && k >= checkFrom)
       {
         const long c = std::min(pA, pB) - VoxelPadLow; // the segment's cell
@@ -1541,7 +1546,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
           b[face.minor[0]] = bm1;
           b[face.minor[1]] = bm2;
           // The first segment whose cell lies in the next block.
-          const long next = sigma > 0 ? 8 * (b[axis] + 1) + VoxelPadLow - plane0 : plane0 - VoxelPadLow - 8 * b[axis];
+          const long next =
+            m * (sigma > 0 ? 8 * (b[axis] + 1) + VoxelPadLow - plane0 : plane0 - VoxelPadLow - 8 * b[axis]);
           if (!m_BlockOccupied[size_t((b[2] * m_BlockCount[1] + b[1]) * m_BlockCount[0] + b[0])])
           {
             k = std::max(k, next - 1); // the loop's ++k lands on next
@@ -1557,11 +1563,27 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         __builtin_prefetch(at + rowBytes);
       }
       const double sA = double(k) * step;
+      if (planesOf != cellK)
+      {
+        this->template FacePlane<VF16C>(face, pA, planes[0]);
+        this->template FacePlane<VF16C>(face, pB, planes[1]);
+        planesOf = cellK;
+      }
       if (!(startAt == sA))
       {
-        this->template FacePlane<VF16C>(face, pA, start);
+        const float u = float(part) / float(m);
+        for (int c = 0; c < 8; ++c)
+        {
+          start[c] = part == 0 ? planes[0][c] : planes[0][c] + (planes[1][c] - planes[0][c]) * u;
+        }
       }
-      this->template FacePlane<VF16C>(face, pB, end);
+      {
+        const float u = float(part + 1) / float(m);
+        for (int c = 0; c < 8; ++c)
+        {
+          end[c] = part + 1 == m ? planes[1][c] : planes[0][c] + (planes[1][c] - planes[0][c]) * u;
+        }
+      }
       startAt = sA + step;
       if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
       {
