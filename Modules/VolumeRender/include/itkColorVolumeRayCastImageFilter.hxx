@@ -1495,6 +1495,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
                         bm1 < m_BlockCount[face.minor[0]] && bm2 < m_BlockCount[face.minor[1]];
     long checkFrom = kFirst;
     alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
+    float * near = planes[0];
+    float * far = planes[1];
     long planesOf = std::numeric_limits<long>::min();
     for (long k = kFirst; k <= kLast; ++k)
     {
@@ -1533,7 +1535,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         }
         continue;
       }
-      const long cellK = k / m, part = k % m; // whole segments have k >= 0
+      // (whole segments have k >= 0; no division for m = 1, the usual case)
+      const long cellK = m == 1 ? k : k / m, part = m == 1 ? 0 : k % m;
       const long pA = plane0 + sigma * cellK, pB = pA + sigma;
       if (blocks && k >= checkFrom)
       {
@@ -1563,25 +1566,39 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         __builtin_prefetch(at + rowBytes);
       }
       const double sA = double(k) * step;
-      if (planesOf != cellK)
+      if (__builtin_expect(m == 1, 1))
       {
-        this->template FacePlane<VF16C>(face, pA, planes[0]);
-        this->template FacePlane<VF16C>(face, pB, planes[1]);
-        planesOf = cellK;
-      }
-      if (!(startAt == sA))
-      {
-        const float u = float(part) / float(m);
-        for (int c = 0; c < 8; ++c)
+        // The segment's ends are its cell's planes (the start, usually, the last segment's end).
+        if (!(startAt == sA))
         {
-          start[c] = part == 0 ? planes[0][c] : planes[0][c] + (planes[1][c] - planes[0][c]) * u;
+          this->template FacePlane<VF16C>(face, pA, start);
         }
+        this->template FacePlane<VF16C>(face, pB, end);
       }
+      else
       {
-        const float u = float(part + 1) / float(m);
+        // m segments per cell: the cell's two planes once, the ends between them.
+        if (planesOf != cellK)
+        {
+          if (planesOf == cellK - 1)
+          {
+            std::swap(near, far); // the last cell's far plane is this one's near plane
+          }
+          else
+          {
+            this->template FacePlane<VF16C>(face, pA, near);
+          }
+          this->template FacePlane<VF16C>(face, pB, far);
+          planesOf = cellK;
+        }
+        const float u0 = float(part) / float(m), u1 = float(part + 1) / float(m);
         for (int c = 0; c < 8; ++c)
         {
-          end[c] = part + 1 == m ? planes[1][c] : planes[0][c] + (planes[1][c] - planes[0][c]) * u;
+          if (!(startAt == sA))
+          {
+            start[c] = part == 0 ? near[c] : near[c] + (far[c] - near[c]) * u0;
+          }
+          end[c] = part + 1 == m ? far[c] : near[c] + (far[c] - near[c]) * u1;
         }
       }
       startAt = sA + step;
