@@ -1192,9 +1192,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Composi
   const Float4 lit = ambient + diffuseK * ((1.0f - m) + cosine);
   Float4 alpha = alphaRecord * (1.0f / HalfScale);
   const auto clamped = alpha >= 1.0f;
-  alpha =
-    clamped ? ones : alpha; // a: each part's opacity; ratio = a / alpha (record units), which takes the alpha-weighted
-  // color to the part's color times its opacity (0 where alpha is 0: such a part adds nothing).
+  alpha = clamped ? ones : alpha;
+  // a: each part's opacity; ratio = a / alpha (record units), which takes the alpha-weighted color
+  // to the part's color times its opacity (0 where alpha is 0: such a part adds nothing).
   Float4 a, ratio;
   if (powerOfTwo && partPower < 0)
   {
@@ -1495,8 +1495,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
                         bm1 < m_BlockCount[face.minor[0]] && bm2 < m_BlockCount[face.minor[1]];
     long checkFrom = kFirst;
     alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
-    float * near = planes[0];
-    float * far = planes[1];
+    float * nearPlane = planes[0];
+    float * farPlane = planes[1];
     long planesOf = std::numeric_limits<long>::min();
     for (long k = kFirst; k <= kLast; ++k)
     {
@@ -1582,13 +1582,13 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         {
           if (planesOf == cellK - 1)
           {
-            std::swap(near, far); // the last cell's far plane is this one's near plane
+            std::swap(nearPlane, farPlane); // the last cell's far plane is this one's near plane
           }
           else
           {
-            this->template FacePlane<VF16C>(face, pA, near);
+            this->template FacePlane<VF16C>(face, pA, nearPlane);
           }
-          this->template FacePlane<VF16C>(face, pB, far);
+          this->template FacePlane<VF16C>(face, pB, farPlane);
           planesOf = cellK;
         }
         const float u0 = float(part) / float(m), u1 = float(part + 1) / float(m);
@@ -1596,9 +1596,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         {
           if (!(startAt == sA))
           {
-            start[c] = part == 0 ? near[c] : near[c] + (far[c] - near[c]) * u0;
+            start[c] = part == 0 ? nearPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u0;
           }
-          end[c] = part + 1 == m ? far[c] : near[c] + (far[c] - near[c]) * u1;
+          end[c] = part + 1 == m ? farPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u1;
         }
       }
       startAt = sA + step;
