@@ -1480,6 +1480,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
       }
     }
   }
+  // (Without face.base the ray's column lies outside the padded records: the loop below finds no
+  // sample inside them.)
   if (subSampled && face.base)
   {
     // A ray parallel to an index axis, m whole segments per voxel: segment k lies in the cell
@@ -1740,43 +1742,6 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderP
         __builtin_prefetch(reinterpret_cast<const void *>(at + rowBytes));
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes));
         __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes + rowBytes));
-      }
-    }
-    if constexpr (VShading)
-    {
-      if (subSampled)
-      {
-        const double sA = whole ? double(k) * step : std::max(double(k) * step, t0);
-        const double sB = whole ? double(k + 1) * step : std::min(double(k + 1) * step, t1);
-        if (!(startAt == sA))
-        {
-          this->template FaceSample<VF16C>(face, o, d, lo, cellLimit, sA, start);
-        }
-        this->template FaceSample<VF16C>(face, o, d, lo, cellLimit, sB, end);
-        startAt = sB;
-        if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
-        {
-          std::swap(start, end);
-          continue; // alpha >= 0 is linear between the ends: 0 all along
-        }
-        const bool stopped = CompositeSubSamples<VF16C>(start,
-                                                        end,
-                                                        whole && powerOfTwoSteps,
-                                                        stepPower - 2,
-                                                        (sB - sA) / (SubSamples * m_UnitDistance),
-                                                        light,
-                                                        ambient,
-                                                        diffuseK,
-                                                        colorScale,
-                                                        terminate ? threshold : 2.0f,
-                                                        C,
-                                                        A);
-        std::swap(start, end);
-        if (stopped)
-        {
-          break;
-        }
-        continue;
       }
     }
     alignas(32) float sample[8];
