@@ -380,11 +380,18 @@ ExpectEveryInstructionSetGivesTheSameBits3D(const itk::Size<3> & size, bool weig
       p[i][c] = 200.0f * next() - 100.0f;
     }
   }
-  const size_t sx = size[0], sxy = size[0] * size[1];
-  p[5 * sx + 20][0] = std::numeric_limits<float>::quiet_NaN();
-  p[sxy * 4 + 7 * sx + 30][1] = std::numeric_limits<float>::infinity();
-  p[sxy * 6 + 9 * sx + 17][2] = 3.0e38f;
-  p[sxy * 6 + 9 * sx + 19][2] = -3.0e38f;
+  // Voxel (x, y, z), wrapped into the image.
+  const auto at = [&](size_t x, size_t y, size_t z) -> LuvF & {
+    return p[((z % size[2]) * size[1] + (y % size[1])) * size[0] + (x % size[0])];
+  };
+  at(20, 5, 0)[0] = std::numeric_limits<float>::quiet_NaN();
+  at(30, 7, 4)[1] = std::numeric_limits<float>::infinity();
+  at(17, 9, 6)[2] = 3.0e38f;
+  at(19, 9, 6)[2] = -3.0e38f;
+  // On the clamped ends of lines, too.
+  at(0, 3, 2)[1] = -std::numeric_limits<float>::infinity();
+  at(size[0] - 1, 4, 3)[0] = std::numeric_limits<float>::quiet_NaN();
+  at(size[0] - 1, 2, 1)[2] = 3.0e38f;
   const auto run = [&](M::InstructionSet level) {
     M::SetInstructionSetLimit(level);
     auto filter = itk::ColorDistanceGradientFilter<ImageType>::New();
@@ -424,7 +431,7 @@ ExpectEveryInstructionSetGivesTheSameBits3D(const itk::Size<3> & size, bool weig
     }
   }
   // Negative control: one changed voxel changes the bits.
-  p[sxy * 5 + 10 * sx + 26][0] += 1.0f;
+  at(26, 10, 5)[0] += 1.0f;
   const auto changed = run(M::GetSupportedInstructionSet());
   EXPECT_NE(std::memcmp(changed->GetBufferPointer(), reference->GetBufferPointer(), bytes), 0);
 }
@@ -435,6 +442,13 @@ TEST(ColorDistanceGradientFilter, EveryInstructionSetGivesTheSameBits3D)
   ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 53, 19, 11 } }, true, false);
   ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 53, 19, 11 } }, false, false);
   ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 53, 19, 11 } }, false, true);
+  // Lines shorter than a block, of one block, and one block and a voxel (AVX-512 covers a line of
+  // at least 16 voxels with blocks, the clamped ends inside them).
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 15, 7, 5 } }, false, false);
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 16, 7, 5 } }, true, false);
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 17, 7, 5 } }, false, true);
   // 36 MB of output: streaming stores.
   ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 211, 150, 96 } }, false, false);
+  // 40 MB with lines of 1200 voxels: streamed in two chunks per line (1024 and 176).
+  ExpectEveryInstructionSetGivesTheSameBits3D(itk::Size<3>{ { 1200, 40, 70 } }, false, false);
 }

@@ -12,9 +12,12 @@
 #include "itkImageScanlineIterator.h"
 #include "itkTotalProgressReporter.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
+#include <vector>
 #if ITK_COLORVOLUME_DISPATCH
 #  include <immintrin.h>
 #endif
@@ -135,140 +138,202 @@ struct ColorDistanceGradientLineKernel
   }
 };
 #if ITK_COLORVOLUME_DISPATCH
-/** The interior line for 3-component float pixels in 3-D with float output, on AVX-512: the
+/** The permutes of ColorDistanceGradientBlockAVX512, as lane indices. */
+struct alignas(64) ColorDistanceGradientPermutes
+{
+  int32_t gatherLow[3][16], gatherHigh[3][16], scatterLow[3][16], scatterHigh[3][16];
+};
+
+constexpr ColorDistanceGradientPermutes
+MakeColorDistanceGradientPermutes()
+{
+  ColorDistanceGradientPermutes t{};
+  for (int j = 0; j < 3; ++j)
+  {
+    for (int l = 0; l < 16; ++l)
+    {
+      // Component j of pixel l is float 3 l + j of the 48: in (Q0, Q1) below 32, else Q2.
+      const int f = 3 * l + j;
+      t.gatherLow[j][l] = f < 32 ? f : 0;
+      t.gatherHigh[j][l] = f < 32 ? l : 16 + (f - 32);
+      // Output vector j, lane l holds component c = p % 3 of pixel v = p / 3, p = 16 j + l.
+      const int p = 16 * j + l, v = p / 3, c = p % 3;
+      t.scatterLow[j][l] = c == 0 ? v : (c == 1 ? 16 + v : 0);
+      t.scatterHigh[j][l] = c == 2 ? 16 + v : l;
+    }
+  }
+  return t;
+}
+
+/** The constants of ColorDistanceGradientLine3DFloat3AVX512, in registers for its blocks. */
+struct ColorDistanceGradientAVX512Constants
+{
+  __m512 W[3];
+  __m512i GL[3], GH[3], SL[3], SH[3];
+  __m512 Scale[3];
+};
+
+/** One block of 16 pixels of ColorDistanceGradientLine3DFloat3AVX512, from pixel \a i: the
  * component differences are taken on the interleaved pixels as they lie in memory (a pixel
  * difference is an element-wise difference, so no pixel is de-interleaved before it), weighted,
  * zeroed where not finite and squared; only the squares are gathered into one vector per
  * component (two two-source permutes each) and summed, and the three axes' results interleaved
- * back. The same operations in the same order as ColorDistanceGradientLine, so the same bits.
- * 16 pixels per step; the rest of the line goes through ColorDistanceGradientLine. */
+ * back. The same operations in the same order as ColorDistanceGradientLine, so the same bits. */
+template <bool VWeighted, bool VScaled>
+ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorDistanceGradientBlockAVX512(const float * in,
+                                 float * out,
+                                 OffsetValueType i,
+                                 const OffsetValueType (&hi)[3],
+                                 const OffsetValueType (&lo)[3],
+                                 const ColorDistanceGradientAVX512Constants & k3,
+                                 bool clampLow = false,
+                                 bool clampHigh = false)
+{
+  const __m512 largest = _mm512_set1_ps(std::numeric_limits<float>::max());
+  // NaN (quiet or signalling) or +-Inf, for _mm512_fpclass_ps_mask.
+  constexpr int NotFinite = 0x01 | 0x08 | 0x10 | 0x80;
+  __m512 r[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const float * a = in + 3 * (i + hi[k]);
+    const float * b = in + 3 * (i + lo[k]);
+    __m512 q[3];
+    for (int j = 0; j < 3; ++j)
+    {
+      // Clamped along x (the block's first pixel is the first of the buffered line, or its last
+      // pixel the last): that pixel's missing neighbour is the pixel itself, whose floats lie in the
+      // same lanes of the block's own pixels; the missing one is masked off, so never read.
+      const __m512 av = k == 0 && j == 2 && clampHigh
+                          ? _mm512_mask_loadu_ps(_mm512_loadu_ps(in + 3 * i + 32), 0x1fff, a + 32)
+                          : _mm512_loadu_ps(a + 16 * j);
+      const __m512 bv = k == 0 && j == 0 && clampLow ? _mm512_mask_loadu_ps(_mm512_loadu_ps(in + 3 * i), 0xfff8, b)
+                                                     : _mm512_loadu_ps(b + 16 * j);
+      __m512 d = _mm512_sub_ps(av, bv);
+      if constexpr (VWeighted)
+      {
+        d = _mm512_mul_ps(d, k3.W[j]);
+      }
+      // Squared where finite, else 0 (a finite d may still square to Inf: kept, as in the scalar
+      // kernel's |d| <= max test).
+      q[j] = _mm512_maskz_mul_ps(static_cast<__mmask16>(~_mm512_fpclass_ps_mask(d, NotFinite)), d, d);
+    }
+    __m512 p[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      p[c] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(q[0], k3.GL[c], q[1]), k3.GH[c], q[2]);
+    }
+    const __m512 m = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(p[0], p[1]), p[2]));
+    const __m512 saturated = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(m, largest, _CMP_LE_OQ), largest, m);
+    if constexpr (VScaled)
+    {
+      const __m512 v = _mm512_mul_ps(saturated, k3.Scale[k]);
+      r[k] = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, largest, _CMP_LE_OQ), largest, v);
+    }
+    else
+    {
+      r[k] = saturated;
+    }
+  }
+  float * o = out + 3 * i;
+  for (int j = 0; j < 3; ++j)
+  {
+    const __m512 v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(r[0], k3.SL[j], r[1]), k3.SH[j], r[2]);
+    _mm512_storeu_ps(o + 16 * j, v);
+  }
+}
+
+/** A line of 3-component float pixels in 3-D with float output, on AVX-512, 16 pixels per block
+ * (ColorDistanceGradientBlockAVX512). A line of at least 16 pixels is covered by blocks only:
+ * where the last block would run past the line, it starts 16 pixels before the line's end instead
+ * and computes again a few pixels of the block before it, which it overwrites with the same bits
+ * (the input is not the output). With \a clampLow the line's first pixel, with \a clampHigh its
+ * last, is on the end of the buffered line, its x neighbour clamped; both need n >= 16. Shorter
+ * lines go through ColorDistanceGradientLine. */
 template <bool VWeighted, bool VScaled, typename TInputPixel, typename TOutputPixel>
 ITK_COLORVOLUME_TARGET_AVX512 void
 ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
                                         TOutputPixel * outPixels,
                                         size_t n,
-                                        const OffsetValueType * hi,
-                                        const OffsetValueType * lo,
+                                        const OffsetValueType * hiOffsets,
+                                        const OffsetValueType * loOffsets,
                                         const float * weights,
                                         const float * scale,
-                                        bool stream)
+                                        bool clampLow = false,
+                                        bool clampHigh = false)
 {
   static_assert(sizeof(TInputPixel) == 3 * sizeof(float) && sizeof(TOutputPixel) == 3 * sizeof(float),
                 "packed 3-component float pixels");
-  // With \a stream (an output larger than the caches), up to 15 pixels one by one, so that the
-  // vector stores start on a 64-byte boundary (12-byte pixels reach one within 16 whenever the
-  // buffer is 4-byte aligned); streaming stores then write whole cache lines without first
-  // reading them (5-10 % here). A small output is stored normally, to stay in the cache for the
-  // filter after this one.
-  size_t head = 0;
-  while (stream && head < 16 && (reinterpret_cast<uintptr_t>(outPixels + head) & 63) != 0)
+  if (n < 16) // never with a clamped end
   {
-    ++head;
-  }
-  head = head == 16 ? 0 : std::min(head, n);
-  const bool streaming = stream && (reinterpret_cast<uintptr_t>(outPixels + head) & 63) == 0;
-  if (head > 0)
-  {
-    ColorDistanceGradientLine<float, 3, 3>(inPixels, outPixels, head, hi, lo, weights, scale);
+    ColorDistanceGradientLine<float, 3, 3>(inPixels, outPixels, n, hiOffsets, loOffsets, weights, scale);
+    return;
   }
   const float * in = reinterpret_cast<const float *>(inPixels);
   float * out = reinterpret_cast<float *>(outPixels);
+  // Local copies: the compiler cannot tell that the output stores leave the offsets alone.
+  const OffsetValueType hi[3] = { hiOffsets[0], hiOffsets[1], hiOffsets[2] };
+  const OffsetValueType lo[3] = { loOffsets[0], loOffsets[1], loOffsets[2] };
   alignas(64) float w[3][16];
-  alignas(64) int32_t gatherLow[3][16], gatherHigh[3][16], scatterLow[3][16], scatterHigh[3][16];
   for (int j = 0; j < 3; ++j)
   {
     for (int l = 0; l < 16; ++l)
     {
       w[j][l] = weights[(16 * j + l) % 3];
-      // Component j of pixel l is float 3 l + j of the 48: in (Q0, Q1) below 32, else Q2.
-      const int f = 3 * l + j;
-      gatherLow[j][l] = f < 32 ? f : 0;
-      gatherHigh[j][l] = f < 32 ? l : 16 + (f - 32);
-      // Output vector j, lane l holds component c = p % 3 of pixel v = p / 3, p = 16 j + l.
-      const int p = 16 * j + l, v = p / 3, c = p % 3;
-      scatterLow[j][l] = c == 0 ? v : (c == 1 ? 16 + v : 0);
-      scatterHigh[j][l] = c == 2 ? 16 + v : l;
     }
   }
-  __m512 W[3];
-  __m512i GL[3], GH[3], SL[3], SH[3];
+  static constexpr ColorDistanceGradientPermutes tables = MakeColorDistanceGradientPermutes();
+  ColorDistanceGradientAVX512Constants k3;
   for (int j = 0; j < 3; ++j)
   {
-    W[j] = _mm512_load_ps(w[j]);
-    GL[j] = _mm512_load_si512(gatherLow[j]);
-    GH[j] = _mm512_load_si512(gatherHigh[j]);
-    SL[j] = _mm512_load_si512(scatterLow[j]);
-    SH[j] = _mm512_load_si512(scatterHigh[j]);
+    k3.W[j] = _mm512_load_ps(w[j]);
+    k3.GL[j] = _mm512_load_si512(tables.gatherLow[j]);
+    k3.GH[j] = _mm512_load_si512(tables.gatherHigh[j]);
+    k3.SL[j] = _mm512_load_si512(tables.scatterLow[j]);
+    k3.SH[j] = _mm512_load_si512(tables.scatterHigh[j]);
+    k3.Scale[j] = _mm512_set1_ps(scale[j]);
   }
-  const __m512 largest = _mm512_set1_ps(std::numeric_limits<float>::max());
-  // NaN (quiet or signalling) or +-Inf, for _mm512_fpclass_ps_mask.
-  constexpr int NotFinite = 0x01 | 0x08 | 0x10 | 0x80;
-  constexpr OffsetValueType PrefetchFloats = 3 * 16 * 8; // 8 blocks of 16 pixels ahead
+  const OffsetValueType last = OffsetValueType(n) - 16;
+  // The next slice's line (hi[2]) is the one stream that comes from memory (the others were read
+  // one or two lines ago): fetched 24 blocks ahead (into the next line at a line's end), as the
+  // hardware prefetcher restarts at every page. 8 blocks ahead took 1.07-1.10x the time, 16
+  // blocks 1.02-1.05x (interleaved A/B, one thread, out of cache).
+  constexpr OffsetValueType PrefetchFloats = 3 * 16 * 24;
+  const auto prefetch = [](const float * ahead) {
+    _mm_prefetch(reinterpret_cast<const char *>(ahead), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char *>(ahead) + 64, _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char *>(ahead) + 128, _MM_HINT_T0);
+  };
+  prefetch(in + 3 * hi[2] + PrefetchFloats);
+  ColorDistanceGradientBlockAVX512<VWeighted, VScaled>(in, out, 0, hi, lo, k3, clampLow, clampHigh && last == 0);
+  for (OffsetValueType i = 16; i < last; i += 16)
+  {
+    prefetch(in + 3 * (i + hi[2]) + PrefetchFloats);
+    ColorDistanceGradientBlockAVX512<VWeighted, VScaled>(in, out, i, hi, lo, k3);
+  }
+  if (last > 0)
+  {
+    ColorDistanceGradientBlockAVX512<VWeighted, VScaled>(in, out, last, hi, lo, k3, false, clampHigh);
+  }
+}
+
+/** Copies \a bytes from \a source to \a destination, both at the same offset in a 64-byte line:
+ * the whole lines of the destination with streaming stores, which write them without first
+ * reading them from memory, the partial lines at its ends with normal stores (a line written by
+ * both kinds of store makes both slow: 22.7 against 14 ms for the gradient here). */
+ITK_COLORVOLUME_TARGET_AVX512 inline void
+StreamCopyAVX512(char * destination, const char * source, size_t bytes)
+{
+  size_t head = (64 - (reinterpret_cast<uintptr_t>(destination) & 63)) & 63;
+  head = std::min(head, bytes);
+  std::memcpy(destination, source, head);
   size_t i = head;
-  for (; i + 16 <= n; i += 16)
+  for (; i + 64 <= bytes; i += 64)
   {
-    // The next slice's line (hi[2]) is the one stream that comes from memory (the others were read
-    // one or two lines ago): fetched ahead, as the hardware prefetcher restarts at every page.
-    const char * ahead = reinterpret_cast<const char *>(in + 3 * (OffsetValueType(i) + hi[2]) + PrefetchFloats);
-    _mm_prefetch(ahead, _MM_HINT_T0);
-    _mm_prefetch(ahead + 64, _MM_HINT_T0);
-    _mm_prefetch(ahead + 128, _MM_HINT_T0);
-    __m512 r[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      const float * a = in + 3 * (OffsetValueType(i) + hi[k]);
-      const float * b = in + 3 * (OffsetValueType(i) + lo[k]);
-      __m512 q[3];
-      for (int j = 0; j < 3; ++j)
-      {
-        __m512 d = _mm512_sub_ps(_mm512_loadu_ps(a + 16 * j), _mm512_loadu_ps(b + 16 * j));
-        if constexpr (VWeighted)
-        {
-          d = _mm512_mul_ps(d, W[j]);
-        }
-        // Squared where finite, else 0 (a finite d may still square to Inf: kept, as in the
-        // scalar kernel's |d| <= max test).
-        q[j] = _mm512_maskz_mul_ps(static_cast<__mmask16>(~_mm512_fpclass_ps_mask(d, NotFinite)), d, d);
-      }
-      __m512 p[3];
-      for (int c = 0; c < 3; ++c)
-      {
-        p[c] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(q[0], GL[c], q[1]), GH[c], q[2]);
-      }
-      const __m512 m = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(p[0], p[1]), p[2]));
-      const __m512 saturated = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(m, largest, _CMP_LE_OQ), largest, m);
-      if constexpr (VScaled)
-      {
-        const __m512 v = _mm512_mul_ps(saturated, _mm512_set1_ps(scale[k]));
-        r[k] = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, largest, _CMP_LE_OQ), largest, v);
-      }
-      else
-      {
-        r[k] = saturated;
-      }
-    }
-    float * o = out + 3 * i;
-    for (int j = 0; j < 3; ++j)
-    {
-      const __m512 v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(r[0], SL[j], r[1]), SH[j], r[2]);
-      if (streaming)
-      {
-        _mm512_stream_ps(o + 16 * j, v);
-      }
-      else
-      {
-        _mm512_storeu_ps(o + 16 * j, v);
-      }
-    }
+    _mm512_stream_ps(reinterpret_cast<float *>(destination + i),
+                     _mm512_load_ps(reinterpret_cast<const float *>(source + i)));
   }
-  if (streaming)
-  {
-    _mm_sfence(); // the streamed lines are visible before anything that follows
-  }
-  if (i < n)
-  {
-    ColorDistanceGradientLine<float, 3, 3>(inPixels + i, outPixels + i, n - i, hi, lo, weights, scale);
-  }
+  std::memcpy(destination + i, source + i, bytes - i);
 }
 #endif
 
@@ -363,10 +428,6 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   // on the image boundary): along axes 1..N-1 the clamped neighbours are the same for a whole
   // line, so every line but its two ends goes through the vectorised line kernel; only the ends
   // of a line, clamped along axis 0, are computed one by one.
-  // Streaming stores for an output beyond the last-level cache (see the AVX-512 kernel).
-  constexpr size_t StreamingBytes = size_t(32) << 20;
-  [[maybe_unused]] const bool stream =
-    output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) > StreamingBytes;
   const auto & buffered = input->GetBufferedRegion();
   const auto & offsetTable = input->GetOffsetTable();
   const InputPixelType * inBuffer = input->GetBufferPointer();
@@ -383,9 +444,18 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   const IndexValueType x1 = x0 + static_cast<IndexValueType>(outputRegionForThread.GetSize(0)) - 1;
   const IndexValueType interiorX0 = std::max(x0, firstIndex[0] + 1);
   const IndexValueType interiorX1 = std::min(x1, lastIndex[0] - 1);
-  const auto line = [&](const typename OutputImageType::IndexType & index) {
+  [[maybe_unused]] bool avx512 = false;
+#if ITK_COLORVOLUME_DISPATCH
+  avx512 = ColorVolumeDetail::
+             UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType> &&
+           ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512;
+#endif
+  // Voxels [xa, xb] of the line at \a index (whose index[0] is x0), written from \a out.
+  const auto line = [&](const typename OutputImageType::IndexType & index,
+                        IndexValueType xa,
+                        IndexValueType xb,
+                        OutputPixelType * out) {
     const InputPixelType * in = inBuffer + input->ComputeOffset(index);
-    OutputPixelType * out = outBuffer + output->ComputeOffset(index);
     OffsetValueType hiOffset[ImageDimension], loOffset[ImageDimension];
     for (unsigned int k = 1; k < ImageDimension; ++k)
     {
@@ -403,38 +473,31 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
         {
           value[k] = ColorVolumeDetail::ScaledDistance<RealType>(distance(p[hiOffset[k]], p[loOffset[k]]), scale[k]);
         }
-        out[x - x0] = value;
+        out[x - xa] = value;
       }
     };
-    if (interiorX0 > interiorX1)
-    {
-      clamped(x0, x1);
-      return;
-    }
-    clamped(x0, interiorX0 - 1);
-    hiOffset[0] = 1;
-    loOffset[0] = -1;
-    const size_t n = size_t(interiorX1 - interiorX0 + 1);
-    const InputPixelType * inInterior = in + (interiorX0 - x0);
-    OutputPixelType * outInterior = out + (interiorX0 - x0);
 #if ITK_COLORVOLUME_DISPATCH
     if constexpr (ColorVolumeDetail::
                     UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType>)
     {
-      if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+      if (avx512 && xb - xa + 1 >= 16)
       {
-        // Unit weights and scales (the defaults) skip their multiplies: x * 1 is x, bit for bit.
+        // The whole line in blocks, its ends clamped in the kernel. Unit weights and scales (the
+        // defaults) skip their multiplies: x * 1 is x, bit for bit.
+        hiOffset[0] = 1;
+        loOffset[0] = -1;
         const auto run = [&](auto weighted, auto scaled) {
           ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512<decltype(weighted)::value,
                                                                      decltype(scaled)::value>(
-            inInterior,
-            outInterior,
-            n,
+            in + (xa - x0),
+            out,
+            size_t(xb - xa + 1),
             static_cast<const OffsetValueType *>(hiOffset),
             static_cast<const OffsetValueType *>(loOffset),
             weights,
             static_cast<const RealType *>(scale),
-            stream);
+            xa == firstIndex[0],
+            xb == lastIndex[0]);
         };
         const bool weighted = weights[0] != 1.0f || weights[1] != 1.0f || weights[2] != 1.0f;
         const bool scaled = scale[0] != 1.0f || scale[1] != 1.0f || scale[2] != 1.0f;
@@ -446,11 +509,23 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
         {
           scaled ? run(std::false_type{}, std::true_type{}) : run(std::false_type{}, std::false_type{});
         }
-        clamped(interiorX1 + 1, x1);
         return;
       }
     }
 #endif
+    const IndexValueType ia = std::max(xa, interiorX0);
+    const IndexValueType ib = std::min(xb, interiorX1);
+    if (ia > ib)
+    {
+      clamped(xa, xb);
+      return;
+    }
+    clamped(xa, ia - 1);
+    hiOffset[0] = 1;
+    loOffset[0] = -1;
+    const size_t n = size_t(ib - ia + 1);
+    const InputPixelType * inInterior = in + (ia - x0);
+    OutputPixelType * outInterior = out + (ia - xa);
     ColorVolumeMath::Dispatch<
       ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
       inInterior,
@@ -460,7 +535,45 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
       static_cast<const OffsetValueType *>(loOffset),
       static_cast<const RealType *>(weights),
       static_cast<const RealType *>(scale));
-    clamped(interiorX1 + 1, x1);
+    clamped(ib + 1, xb);
+  };
+
+  // An output larger than the caches (32 MB) goes to memory with streaming stores, which write
+  // whole 64-byte lines without first reading them: on AVX-512 each line is computed into a buffer
+  // that stays in the first-level cache (up to Chunk + 64 voxels at a time, at the output's offset
+  // in a 64-byte line) and copied from there (StreamCopyAVX512). Streaming the blocks themselves
+  // leaves the partial 64-byte lines at a line's ends to normal stores, one by one: the ends and
+  // the clamped voxels computed one by one took 1.3x the time of this (interleaved A/B, one thread,
+  // 256 x 256 x 128; chunks of 48 or 128 voxels were slower still). A small output is stored
+  // normally, to stay in the cache for the filter after this one.
+  constexpr size_t StreamingBytes = size_t(32) << 20;
+  constexpr IndexValueType Chunk = 1024;
+  const bool stream =
+    avx512 && output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) > StreamingBytes;
+  struct alignas(64) CacheLine
+  {
+    char bytes[64];
+  };
+  std::vector<CacheLine> staging(stream ? ((Chunk + 64) * sizeof(OutputPixelType)) / 64 + 2 : 0);
+  const auto row = [&](const typename OutputImageType::IndexType & index) {
+    OutputPixelType * out = outBuffer + output->ComputeOffset(index);
+    if (!stream)
+    {
+      line(index, x0, x1, out);
+      return;
+    }
+#if ITK_COLORVOLUME_DISPATCH
+    for (IndexValueType xa = x0; xa <= x1; xa += Chunk)
+    {
+      // The last chunk takes the rest up to Chunk + 64 voxels, so that no chunk is shorter than a
+      // block.
+      const IndexValueType xb = x1 - xa + 1 <= Chunk + 64 ? x1 : xa + Chunk - 1;
+      char * destination = reinterpret_cast<char *>(out + (xa - x0));
+      char * source = staging.front().bytes + (reinterpret_cast<uintptr_t>(destination) & 63);
+      line(index, xa, xb, reinterpret_cast<OutputPixelType *>(source));
+      ColorVolumeDetail::StreamCopyAVX512(destination, source, size_t(xb - xa + 1) * sizeof(OutputPixelType));
+    }
+#endif
   };
 
   const SizeValueType lineLength = outputRegionForThread.GetSize(0);
@@ -483,7 +596,7 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
       {
         for (IndexValueType y = band; y < std::min(band + Band, y1); ++y)
         {
-          line(typename OutputImageType::IndexType{ { x0, y, z } });
+          row(typename OutputImageType::IndexType{ { x0, y, z } });
         }
         progress.Completed(lineLength * SizeValueType(std::min(band + Band, y1) - band));
       }
@@ -494,11 +607,17 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     ImageScanlineIterator<OutputImageType> it(output, outputRegionForThread);
     while (!it.IsAtEnd())
     {
-      line(it.GetIndex());
+      row(it.GetIndex());
       it.NextLine();
       progress.Completed(lineLength);
     }
   }
+#if ITK_COLORVOLUME_DISPATCH
+  if (stream)
+  {
+    _mm_sfence(); // the streamed lines are visible before the threads join
+  }
+#endif
 }
 
 template <typename TInputImage, typename TOutputImage>
