@@ -214,9 +214,13 @@ ColorDistanceGradientBlockAVX512(const float * in,
       {
         d = _mm512_mul_ps(d, k3.W[j]);
       }
-      // Squared where finite, else 0 (a finite d may still square to Inf: kept, as in the scalar
-      // kernel's |d| <= max test).
-      q[j] = _mm512_maskz_mul_ps(static_cast<__mmask16>(~_mm512_fpclass_ps_mask(d, NotFinite)), d, d);
+      // Squared, and 0 where d is not finite (a finite d may still square to Inf: kept, as in the
+      // scalar kernel's |d| <= max test). The square and the class test run side by side: out of
+      // cache the loop waits on memory, and a shorter chain per block lets more blocks, and so
+      // more loads, be in flight. Squaring under the inverted class mask took 1.16x the time
+      // (interleaved A/B, one thread); _mm512_fixupimm_ps, fewer instructions but a longer
+      // chain, 1.4x.
+      q[j] = _mm512_mask_mov_ps(_mm512_mul_ps(d, d), _mm512_fpclass_ps_mask(d, NotFinite), _mm512_setzero_ps());
     }
     __m512 p[3];
     for (int c = 0; c < 3; ++c)
@@ -224,11 +228,12 @@ ColorDistanceGradientBlockAVX512(const float * in,
       p[c] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(q[0], k3.GL[c], q[1]), k3.GH[c], q[2]);
     }
     const __m512 m = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(p[0], p[1]), p[2]));
-    const __m512 saturated = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(m, largest, _CMP_LE_OQ), largest, m);
+    // Saturated at the largest float: the minimum is the scalar kernel's v <= max ? v : max, as
+    // it returns its second operand where the first is NaN (0 times an infinite scale).
+    const __m512 saturated = _mm512_min_ps(m, largest);
     if constexpr (VScaled)
     {
-      const __m512 v = _mm512_mul_ps(saturated, k3.Scale[k]);
-      r[k] = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, largest, _CMP_LE_OQ), largest, v);
+      r[k] = _mm512_min_ps(_mm512_mul_ps(saturated, k3.Scale[k]), largest);
     }
     else
     {
