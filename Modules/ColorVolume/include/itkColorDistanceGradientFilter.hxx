@@ -16,8 +16,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <type_traits>
-#include <vector>
 #if ITK_COLORVOLUME_DISPATCH
 #  include <immintrin.h>
 #endif
@@ -322,24 +322,6 @@ ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
   }
 }
 
-/** Copies \a bytes from \a source to \a destination, both at the same offset in a 64-byte line:
- * the whole lines of the destination with streaming stores, which write them without first
- * reading them from memory, the partial lines at its ends with normal stores (a line written by
- * both kinds of store makes both slow: 22.7 against 14 ms for the gradient here). */
-ITK_COLORVOLUME_TARGET_AVX512 inline void
-StreamCopyAVX512(char * destination, const char * source, size_t bytes)
-{
-  size_t head = (64 - (reinterpret_cast<uintptr_t>(destination) & 63)) & 63;
-  head = std::min(head, bytes);
-  std::memcpy(destination, source, head);
-  size_t i = head;
-  for (; i + 64 <= bytes; i += 64)
-  {
-    _mm512_stream_ps(reinterpret_cast<float *>(destination + i),
-                     _mm512_load_ps(reinterpret_cast<const float *>(source + i)));
-  }
-  std::memcpy(destination + i, source + i, bytes - i);
-}
 #endif
 
 /** Whether ColorDistanceGradientLine3DFloat3AVX512 applies to these types. */
@@ -545,40 +527,34 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
 
   // An output larger than the caches (32 MB) goes to memory with streaming stores, which write
   // whole 64-byte lines without first reading them: on AVX-512 each line is computed into a buffer
-  // that stays in the first-level cache (up to Chunk + 64 voxels at a time, at the output's offset
-  // in a 64-byte line) and copied from there (StreamCopyAVX512). Streaming the blocks themselves
-  // leaves the partial 64-byte lines at a line's ends to normal stores, one by one: the ends and
-  // the clamped voxels computed one by one took 1.3x the time of this (interleaved A/B, one thread,
-  // 256 x 256 x 128; chunks of 48 or 128 voxels were slower still). A small output is stored
-  // normally, to stay in the cache for the filter after this one.
+  // that stays in the first-level cache and copied from there (StreamingLineWriter). Streaming
+  // the blocks themselves leaves the partial 64-byte lines at a line's ends to normal stores, one
+  // by one: the ends and the clamped voxels computed one by one took 1.3x the time of this
+  // (interleaved A/B, one thread, 256 x 256 x 128; chunks of 48 or 128 voxels instead of 1024 were
+  // slower still). A small output is stored normally, to stay in the cache for the filter after
+  // this one.
   constexpr size_t StreamingBytes = size_t(32) << 20;
-  constexpr IndexValueType Chunk = 1024;
   const bool stream =
     avx512 && output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) > StreamingBytes;
-  struct alignas(64) CacheLine
+#if ITK_COLORVOLUME_DISPATCH
+  std::unique_ptr<ColorVolumeDetail::StreamingLineWriter> writer;
+  if (stream)
   {
-    char bytes[64];
-  };
-  std::vector<CacheLine> staging(stream ? ((Chunk + 64) * sizeof(OutputPixelType)) / 64 + 2 : 0);
+    writer = std::make_unique<ColorVolumeDetail::StreamingLineWriter>(sizeof(OutputPixelType));
+  }
+#endif
   const auto row = [&](const typename OutputImageType::IndexType & index) {
     OutputPixelType * out = outBuffer + output->ComputeOffset(index);
-    if (!stream)
+#if ITK_COLORVOLUME_DISPATCH
+    if (stream)
     {
-      line(index, x0, x1, out);
+      writer->Write(out, size_t(x1 - x0 + 1), [&](size_t first, size_t count, OutputPixelType * to) {
+        line(index, x0 + IndexValueType(first), x0 + IndexValueType(first + count) - 1, to);
+      });
       return;
     }
-#if ITK_COLORVOLUME_DISPATCH
-    for (IndexValueType xa = x0; xa <= x1; xa += Chunk)
-    {
-      // The last chunk takes the rest up to Chunk + 64 voxels, so that no chunk is shorter than a
-      // block.
-      const IndexValueType xb = x1 - xa + 1 <= Chunk + 64 ? x1 : xa + Chunk - 1;
-      char * destination = reinterpret_cast<char *>(out + (xa - x0));
-      char * source = staging.front().bytes + (reinterpret_cast<uintptr_t>(destination) & 63);
-      line(index, xa, xb, reinterpret_cast<OutputPixelType *>(source));
-      ColorVolumeDetail::StreamCopyAVX512(destination, source, size_t(xb - xa + 1) * sizeof(OutputPixelType));
-    }
 #endif
+    line(index, x0, x1, out);
   };
 
   const SizeValueType lineLength = outputRegionForThread.GetSize(0);
