@@ -21,6 +21,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <string>
 
 namespace
 {
@@ -134,13 +135,15 @@ BM_RGBToLuvImageFilter(benchmark::State & state)
 }
 
 /** Functor::RGBToLuv<RGB8, LuvF>::Convert on one thread with the dispatch capped at one level
- * (0 baseline, 1 AVX2, 2 AVX-512): what each instruction-set level gives, in the same run. */
+ * (0 baseline, 1 AVX2, 2 AVX-512 without VBMI, 3 AVX-512 with VBMI, the default where the CPU
+ * has it): what each instruction-set level gives, in the same run. */
 void
 BM_RGBToLuv_u8ToFloat_Level(benchmark::State & state)
 {
   namespace M = itk::ColorVolumeMath;
-  const auto level = static_cast<M::InstructionSet>(state.range(0));
-  if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()))
+  const bool vbmi = state.range(0) == 3;
+  const auto level = static_cast<M::InstructionSet>(std::min<int64_t>(state.range(0), 2));
+  if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()) || (vbmi && !M::UseAVX512VBMI()))
   {
     state.SkipWithError("this CPU lacks the instruction set");
     return;
@@ -149,6 +152,7 @@ BM_RGBToLuv_u8ToFloat_Level(benchmark::State & state)
   std::vector<LuvF> out(Voxels);
   const RGB8 * in = Input8()->GetBufferPointer();
   M::SetInstructionSetLimit(level);
+  M::SetAVX512VBMIAllowed(vbmi);
   for (auto _ : state)
   {
     functor.Convert(in, out.data(), Voxels);
@@ -156,7 +160,8 @@ BM_RGBToLuv_u8ToFloat_Level(benchmark::State & state)
     benchmark::ClobberMemory();
   }
   M::SetInstructionSetLimit(M::InstructionSet::AVX512);
-  state.SetLabel(M::InstructionSetName(level));
+  M::SetAVX512VBMIAllowed(true);
+  state.SetLabel(std::string(M::InstructionSetName(level)) + (vbmi ? " VBMI" : ""));
   SetThroughputCounters(state, double(Voxels), double(sizeof(RGB8) + sizeof(LuvF)), 1);
   SetErrorCounters(state, [&out](size_t i, double * luv) {
     for (unsigned int c = 0; c < 3; ++c)
@@ -342,6 +347,7 @@ BENCHMARK(BM_RGBToLuv_u8ToFloat_Level)
   ->Arg(0)
   ->Arg(1)
   ->Arg(2)
+  ->Arg(3)
   ->UseRealTime()
   ->Unit(benchmark::kMillisecond);
 #ifdef COLORVOL_HAVE_OPENCV

@@ -14,6 +14,8 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
+#include <utility>
 
 namespace
 {
@@ -588,21 +590,33 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   std::vector<LuvD> baseD(in.size()), levelD(in.size());
   std::vector<LuvF> baseFF(inF.size()), levelFF(inF.size());
   convert(M::InstructionSet::Baseline, baseF, baseD, baseFF);
-  for (auto level : { M::InstructionSet::AVX2, M::InstructionSet::AVX512 })
+  // AVX-512 twice: with the VBMI kernel where the CPU has VBMI, and with the plain AVX-512 one.
+  const bool hasVBMI = M::UseAVX512VBMI();
+  std::cout << "AVX-512 VBMI: " << (hasVBMI ? "yes" : "no") << std::endl;
+  for (const auto & [level, vbmi] : { std::pair{ M::InstructionSet::AVX2, false },
+                                      std::pair{ M::InstructionSet::AVX512, false },
+                                      std::pair{ M::InstructionSet::AVX512, true } })
   {
     if (static_cast<int>(level) > static_cast<int>(M::GetSupportedInstructionSet()))
     {
       std::cout << M::InstructionSetName(level) << " not supported here, not compared" << std::endl;
       continue;
     }
+    if (vbmi && !hasVBMI)
+    {
+      std::cout << "no AVX-512 VBMI here: its kernel is not compared" << std::endl;
+      continue;
+    }
+    M::SetAVX512VBMIAllowed(vbmi);
+    const std::string name = std::string(M::InstructionSetName(level)) + (vbmi ? " with VBMI" : "");
     convert(level, levelF, levelD, levelFF);
-    EXPECT_EQ(0, std::memcmp(baseF.data(), levelF.data(), baseF.size() * sizeof(LuvF))) << M::InstructionSetName(level);
-    EXPECT_EQ(0, std::memcmp(baseD.data(), levelD.data(), baseD.size() * sizeof(LuvD))) << M::InstructionSetName(level);
-    EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF)))
-      << M::InstructionSetName(level);
+    M::SetAVX512VBMIAllowed(true);
+    EXPECT_EQ(0, std::memcmp(baseF.data(), levelF.data(), baseF.size() * sizeof(LuvF))) << name;
+    EXPECT_EQ(0, std::memcmp(baseD.data(), levelD.data(), baseD.size() * sizeof(LuvD))) << name;
+    EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF))) << name;
   }
-  // Runs of every length from 1 to 999 at every alignment (the AVX-512 kernel converts 32 pixels
-  // per step and leaves the rest to the portable loop) give the same bits as one whole run.
+  // Runs of every length from 1 to 999 at every alignment (the AVX-512 kernels convert 32 or 64
+  // pixels per step and leave the rest to the portable loop) give the same bits as one whole run.
   std::vector<LuvF> pieces(in.size());
   const itk::Functor::RGBToLuv<RGB8, LuvF> functor;
   for (size_t start = 0, length = 1; start < in.size(); start += length, length = length % 999 + 1)

@@ -34,11 +34,14 @@
 #  define ITK_COLORVOLUME_ALWAYS_INLINE inline __attribute__((always_inline))
 #  define ITK_COLORVOLUME_TARGET_AVX2 __attribute__((target("avx2,fma")))
 #  define ITK_COLORVOLUME_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma")))
+#  define ITK_COLORVOLUME_TARGET_AVX512VBMI                                                                            \
+    __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma")))
 #else
 #  define ITK_COLORVOLUME_DISPATCH 0
 #  define ITK_COLORVOLUME_ALWAYS_INLINE inline
 #  define ITK_COLORVOLUME_TARGET_AVX2
 #  define ITK_COLORVOLUME_TARGET_AVX512
+#  define ITK_COLORVOLUME_TARGET_AVX512VBMI
 #endif
 
 /** Put before a loop whose iterations are independent (no store of one iteration is read by
@@ -126,6 +129,42 @@ inline void
 SetInstructionSetLimit(InstructionSet limit)
 {
   Detail::InstructionSetLimit().store(static_cast<int>(limit), std::memory_order_relaxed);
+}
+
+namespace Detail
+{
+inline std::atomic<bool> &
+AVX512VBMIAllowed()
+{
+  static std::atomic<bool> allowed{ true };
+  return allowed;
+}
+} // namespace Detail
+
+/** Whether the kernels that have an AVX-512 VBMI (byte permute) variant use it: on the AVX-512
+ * level, where the CPU has VBMI (CPUID leaf 7, ECX bit 1: Ice Lake, Zen 4 and later) and
+ * SetAVX512VBMIAllowed has not turned it off. */
+inline bool
+UseAVX512VBMI()
+{
+#if ITK_COLORVOLUME_DISPATCH
+  static const bool supported = [] {
+    unsigned int eax = 0, ebx = 0, ecx = 0, edx = 0;
+    return __get_cpuid_count(7, 0, &eax, &ebx, &ecx, &edx) && (ecx & (1u << 1)) != 0;
+  }();
+  return supported && GetInstructionSet() == InstructionSet::AVX512 &&
+         Detail::AVX512VBMIAllowed().load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
+
+/** Turns the VBMI variants off and on (process-wide; for tests and benchmarks that compare them
+ * with the plain AVX-512 kernels). */
+inline void
+SetAVX512VBMIAllowed(bool allowed)
+{
+  Detail::AVX512VBMIAllowed().store(allowed, std::memory_order_relaxed);
 }
 
 inline const char *

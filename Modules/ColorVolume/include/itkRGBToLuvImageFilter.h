@@ -112,6 +112,10 @@ public:
           std::memcpy(&bits, table->data() + i, sizeof(bits));
           halves->high[i] = static_cast<uint16_t>(bits >> 16);
           halves->low[i] = static_cast<uint16_t>(bits & 0xffffu);
+          for (unsigned int k = 0; k < 4; ++k)
+          {
+            halves->planes[k][i] = static_cast<uint8_t>(bits >> (8 * k));
+          }
         }
         m_TableHalves = halves;
       }
@@ -178,7 +182,8 @@ public:
     {
       if (n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
       {
-        const size_t done = this->ConvertEightBitAVX512(in, out, n);
+        const size_t done = ColorVolumeMath::UseAVX512VBMI() ? this->ConvertEightBitVBMI(in, out, n)
+                                                             : this->ConvertEightBitAVX512(in, out, n);
         in += done;
         out += done;
         n -= done;
@@ -503,6 +508,105 @@ private:
     }
     return 32 * steps;
   }
+
+  /** The byte permutes of ConvertEightBitVBMI. The four byte planes of the looked-up floats are
+   * joined by byte and then word unpacks, which work within 128-bit lanes: float vector k, lane
+   * 4 j + i (j: 128-bit lane) comes from plane position 16 j + 4 k + i. So channel c's byte of
+   * pixel 16 k + 4 j + i is put at that position, and the floats come out in pixel order. */
+  struct VBMIIndices
+  {
+    alignas(64) uint8_t channel[3][64]{};
+    constexpr VBMIIndices()
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        for (int position = 0; position < 64; ++position)
+        {
+          const int j = position / 16, k = (position % 16) / 4, i = position % 4;
+          channel[c][position] = static_cast<uint8_t>(3 * (16 * k + 4 * j + i) + c);
+        }
+      }
+    }
+  };
+
+  /** As ConvertEightBitAVX512 (the same arithmetic, LuvOf16, so the same bits), 64 pixels per
+   * step, on CPUs with AVX-512 VBMI (byte permutes): each channel's 64 bytes come out of the 192
+   * input bytes by a two-source byte permute, a one-source one and a blend; the table is looked up
+   * as four byte planes of 256 entries (two two-source byte permutes of 128 entries and a blend on
+   * the index's top bit each), and the planes joined into floats by four byte and four word
+   * unpacks: 24 instructions per channel and 64 pixels instead of 42. */
+  ITK_COLORVOLUME_TARGET_AVX512VBMI size_t
+  ConvertEightBitVBMI(const TInput * in, TOutput * out, size_t n) const
+  {
+    const unsigned char * src = reinterpret_cast<const unsigned char *>(in);
+    float * dst = reinterpret_cast<float *>(out);
+    __m512i plane[4][4];
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      for (unsigned int r = 0; r < 4; ++r)
+      {
+        plane[k][r] = _mm512_load_si512(m_TableHalves->planes[k] + 64 * r);
+      }
+    }
+    static constexpr KernelIndices indices{};
+    static constexpr VBMIIndices bytes{};
+    __m512i fromLu[3], fromV[3], channel[3];
+    __mmask64 third[3];
+    __mmask16 vLanes[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      fromLu[c] = _mm512_load_si512(indices.fromLu[c]);
+      fromV[c] = _mm512_load_si512(indices.fromV[c]);
+      vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
+      channel[c] = _mm512_load_si512(bytes.channel[c]);
+      // The bytes that come from the third 64 input bytes (index 128 and above).
+      third[c] = _mm512_movepi8_mask(channel[c]);
+    }
+    Constants16 k;
+    for (int c = 0; c < 3; ++c)
+    {
+      k.t[c] = _mm512_set1_ps(m_T[c]);
+      k.d[c] = _mm512_set1_ps(m_D[c]);
+      k.nu[c] = _mm512_set1_ps(m_NU[c]);
+      k.nv[c] = _mm512_set1_ps(m_NV[c]);
+    }
+    const size_t steps = n / 64;
+    for (size_t step = 0; step < steps; ++step)
+    {
+      const unsigned char * p = src + 192 * step;
+      const __m512i v0 = _mm512_loadu_si512(p);
+      const __m512i v1 = _mm512_loadu_si512(p + 64);
+      const __m512i v2 = _mm512_loadu_si512(p + 128);
+      __m512 f[3][4];
+      for (int c = 0; c < 3; ++c)
+      {
+        const __m512i code = _mm512_mask_blend_epi8(
+          third[c], _mm512_permutex2var_epi8(v0, channel[c], v1), _mm512_permutexvar_epi8(channel[c], v2));
+        const __mmask64 top = _mm512_movepi8_mask(code);
+        __m512i b[4];
+        for (int q = 0; q < 4; ++q)
+        {
+          b[q] = _mm512_mask_blend_epi8(top,
+                                        _mm512_permutex2var_epi8(plane[q][0], code, plane[q][1]),
+                                        _mm512_permutex2var_epi8(plane[q][2], code, plane[q][3]));
+        }
+        const __m512i w01lo = _mm512_unpacklo_epi8(b[0], b[1]);
+        const __m512i w01hi = _mm512_unpackhi_epi8(b[0], b[1]);
+        const __m512i w23lo = _mm512_unpacklo_epi8(b[2], b[3]);
+        const __m512i w23hi = _mm512_unpackhi_epi8(b[2], b[3]);
+        f[c][0] = _mm512_castsi512_ps(_mm512_unpacklo_epi16(w01lo, w23lo));
+        f[c][1] = _mm512_castsi512_ps(_mm512_unpackhi_epi16(w01lo, w23lo));
+        f[c][2] = _mm512_castsi512_ps(_mm512_unpacklo_epi16(w01hi, w23hi));
+        f[c][3] = _mm512_castsi512_ps(_mm512_unpackhi_epi16(w01hi, w23hi));
+      }
+      float * q = dst + 192 * step;
+      for (int g = 0; g < 4; ++g)
+      {
+        LuvOf16(k, fromLu, fromV, vLanes, f[0][g], f[1][g], f[2][g], q + 48 * g);
+      }
+    }
+    return 64 * steps;
+  }
 #endif
 
   ColorProfile m_Profile;
@@ -515,6 +619,7 @@ private:
   {
     alignas(64) uint16_t high[256];
     alignas(64) uint16_t low[256];
+    alignas(64) uint8_t planes[4][256]; // byte k of each float, for ConvertEightBitVBMI
   };
   std::shared_ptr<const EightBitTableHalves> m_TableHalves;
 };
