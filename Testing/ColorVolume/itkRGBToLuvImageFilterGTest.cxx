@@ -747,6 +747,50 @@ TEST(RGBToLuvImageFilter, ThreadAndStreamInvariance2D)
   }
 }
 
+TEST(RGBToLuvImageFilter, RequestedRegionNarrowerThanTheInputGivesTheSameValues)
+{
+  // The filter converts lines that follow each other in memory as one run; here the requested
+  // region is narrower than the input's buffer, so every input line starts a new run (and the
+  // 64-pixel kernel steps and the portable loop's rest fall elsewhere on each line).
+  using InImage = itk::Image<RGB8, 3>;
+  using OutImage = itk::Image<LuvF, 3>;
+  auto image = InImage::New();
+  image->SetRegions(InImage::SizeType{ { 141, 9, 5 } });
+  image->Allocate();
+  std::mt19937 rng(11);
+  for (RGB8 *p = image->GetBufferPointer(), *end = p + image->GetBufferedRegion().GetNumberOfPixels(); p != end; ++p)
+  {
+    p->Set(static_cast<unsigned char>(rng()), static_cast<unsigned char>(rng()), static_cast<unsigned char>(rng()));
+  }
+  auto whole = itk::RGBToLuvImageFilter<InImage, OutImage>::New();
+  whole->SetInput(image);
+  whole->Update();
+  auto part = itk::RGBToLuvImageFilter<InImage, OutImage>::New();
+  part->SetInput(image);
+  part->SetNumberOfWorkUnits(1);
+  const OutImage::RegionType box(OutImage::IndexType{ { 5, 1, 0 } }, OutImage::SizeType{ { 130, 7, 5 } });
+  part->GetOutput()->SetRequestedRegion(box);
+  part->Update();
+  ASSERT_EQ(part->GetOutput()->GetBufferedRegion(), box);
+  itk::ImageRegionConstIterator<OutImage> a(whole->GetOutput(), box), b(part->GetOutput(), box);
+  size_t compared = 0;
+  for (; !a.IsAtEnd(); ++a, ++b, ++compared)
+  {
+    ASSERT_EQ(a.Get(), b.Get()) << a.GetIndex();
+  }
+  EXPECT_EQ(compared, box.GetNumberOfPixels());
+  // Negative control: the same comparison shifted by one voxel fails.
+  OutImage::RegionType shifted = box;
+  shifted.SetIndex(0, 4);
+  itk::ImageRegionConstIterator<OutImage> c(whole->GetOutput(), shifted);
+  bool differs = false;
+  for (b.GoToBegin(); !c.IsAtEnd(); ++c, ++b)
+  {
+    differs = differs || c.Get() != b.Get();
+  }
+  EXPECT_TRUE(differs);
+}
+
 TEST(RGBToLuvImageFilter, ThreadAndStreamInvariance3D)
 {
   using InImage = itk::Image<RGB8, 3>;
