@@ -637,8 +637,9 @@ private:
  *
  * Each thread converts whole scanlines with Functor::RGBToLuv::Convert (table linearisation for
  * 8/16-bit input, then a vectorisable loop; for 8-bit input and float output on AVX-512, a
- * hand-vectorised kernel giving the same bits), so the output is bit-identical for any number of
- * threads, stream divisions and instruction sets.
+ * hand-vectorised kernel, with byte permutes where the CPU has AVX-512 VBMI, giving the same
+ * bits), scanlines that follow each other in memory as one run, so the output is bit-identical
+ * for any number of threads, stream divisions and instruction sets.
  *
  * \sa LuvToRGBImageFilter, ColorProfile
  * \ingroup ColorVolume
