@@ -327,13 +327,10 @@ private:
     const __m512 third = _mm512_set1_ps(1.0f / 3.0f);
     const __m512 fourThirds = _mm512_set1_ps(4.0f / 3.0f);
     const __m512 x3 = _mm512_mul_ps(x, third);
-    __m512 y3 = _mm512_mul_ps(_mm512_mul_ps(y, y), y);
-    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(x3, y3)));
-    y3 = _mm512_mul_ps(_mm512_mul_ps(y, y), y);
-    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(x3, y3)));
-    y3 = _mm512_mul_ps(_mm512_mul_ps(y, y), y);
-    y = _mm512_add_ps(
-      y, _mm512_mul_ps(y, _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(1.0f), _mm512_mul_ps(x, y3)), third)));
+    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(_mm512_mul_ps(x3, y), _mm512_mul_ps(y, y))));
+    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(_mm512_mul_ps(x3, y), _mm512_mul_ps(y, y))));
+    const __m512 xy3 = _mm512_mul_ps(_mm512_mul_ps(x, y), _mm512_mul_ps(y, y));
+    y = _mm512_add_ps(y, _mm512_mul_ps(y, _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(1.0f), xy3), third)));
     return _mm512_mul_ps(_mm512_mul_ps(x, y), y);
   }
 
