@@ -334,10 +334,13 @@ private:
     return _mm512_mul_ps(_mm512_mul_ps(x, y), y);
   }
 
-  /** The broadcast constants of the AVX-512 kernel, kept in registers across its loop. */
+  /** The constants of LuvOf16, kept in registers across the AVX-512 kernels' loops: the
+   * broadcast matrix rows and the interleaving permutes (KernelIndices). */
   struct Constants16
   {
     __m512 t[3], d[3], nu[3], nv[3];
+    __m512i fromLu[3], fromV[3];
+    __mmask16 vLanes[3];
   };
 
   /** The table lookup of 32 lanes of 16-bit byte values (0..255), as the high and the low 16 bits
@@ -364,14 +367,7 @@ private:
 
   /** LinearToLuv of 16 pixels, then their interleaved store at \a q (48 floats). */
   static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
-  LuvOf16(const Constants16 & k,
-          const __m512i * fromLu,
-          const __m512i * fromV,
-          const __mmask16 * vLanes,
-          __m512 R,
-          __m512 G,
-          __m512 B,
-          float * q)
+  LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q)
   {
     const __m512 t = Dot16(k.t, R, G, B);
     const __m512 d = Dot16(k.d, R, G, B);
@@ -398,8 +394,8 @@ private:
     const __m512 v = _mm512_mul_ps(L13, qv);
     for (int j = 0; j < 3; ++j)
     {
-      const __m512 lu = _mm512_permutex2var_ps(L, fromLu[j], u);
-      _mm512_storeu_ps(q + 16 * j, _mm512_mask_permutexvar_ps(lu, vLanes[j], fromV[j], v));
+      const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
+      _mm512_storeu_ps(q + 16 * j, _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v));
     }
   }
 
@@ -440,6 +436,25 @@ private:
     }
   };
 
+  /** The constants of LuvOf16 for this functor's profile. */
+  ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE Constants16
+  MakeConstants16() const
+  {
+    static constexpr KernelIndices indices{};
+    Constants16 k;
+    for (int c = 0; c < 3; ++c)
+    {
+      k.t[c] = _mm512_set1_ps(m_T[c]);
+      k.d[c] = _mm512_set1_ps(m_D[c]);
+      k.nu[c] = _mm512_set1_ps(m_NU[c]);
+      k.nv[c] = _mm512_set1_ps(m_NV[c]);
+      k.fromLu[c] = _mm512_load_si512(indices.fromLu[c]);
+      k.fromV[c] = _mm512_load_si512(indices.fromV[c]);
+      k.vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
+    }
+    return k;
+  }
+
   /** 8-bit RGB -> float L*u*v* on AVX-512, 32 pixels per step; returns how many pixels it
    * converted (a multiple of 32; Convert does the rest). Every operation is the portable loop's
    * (ConvertBlocks with LinearToLuv), in the same order and without FMA, so every level gives the
@@ -461,24 +476,13 @@ private:
       lo[r] = _mm512_load_si512(m_TableHalves->low + 32 * r);
     }
     static constexpr KernelIndices indices{};
-    __m512i word[3], shift[3], fromLu[3], fromV[3];
-    __mmask16 vLanes[3];
+    __m512i word[3], shift[3];
     for (int c = 0; c < 3; ++c)
     {
       word[c] = _mm512_load_si512(indices.word[c]);
       shift[c] = _mm512_load_si512(indices.shift[c]);
-      fromLu[c] = _mm512_load_si512(indices.fromLu[c]);
-      fromV[c] = _mm512_load_si512(indices.fromV[c]);
-      vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
     }
-    Constants16 k;
-    for (int c = 0; c < 3; ++c)
-    {
-      k.t[c] = _mm512_set1_ps(m_T[c]);
-      k.d[c] = _mm512_set1_ps(m_D[c]);
-      k.nu[c] = _mm512_set1_ps(m_NU[c]);
-      k.nv[c] = _mm512_set1_ps(m_NV[c]);
-    }
+    const Constants16 k = MakeConstants16();
     const __m512i byteMask = _mm512_set1_epi16(255);
     const size_t steps = n / 32;
     for (size_t step = 0; step < steps; ++step)
@@ -500,8 +504,8 @@ private:
         high[c] = _mm512_castsi512_ps(_mm512_unpackhi_epi16(l, h));
       }
       float * q = dst + 96 * step;
-      LuvOf16(k, fromLu, fromV, vLanes, low[0], low[1], low[2], q);
-      LuvOf16(k, fromLu, fromV, vLanes, high[0], high[1], high[2], q + 48);
+      LuvOf16(k, low[0], low[1], low[2], q);
+      LuvOf16(k, high[0], high[1], high[2], q + 48);
     }
     return 32 * steps;
   }
@@ -545,28 +549,16 @@ private:
         plane[k][r] = _mm512_load_si512(m_TableHalves->planes[k] + 64 * r);
       }
     }
-    static constexpr KernelIndices indices{};
     static constexpr VBMIIndices bytes{};
-    __m512i fromLu[3], fromV[3], channel[3];
+    __m512i channel[3];
     __mmask64 third[3];
-    __mmask16 vLanes[3];
     for (int c = 0; c < 3; ++c)
     {
-      fromLu[c] = _mm512_load_si512(indices.fromLu[c]);
-      fromV[c] = _mm512_load_si512(indices.fromV[c]);
-      vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
       channel[c] = _mm512_load_si512(bytes.channel[c]);
       // The bytes that come from the third 64 input bytes (index 128 and above).
       third[c] = _mm512_movepi8_mask(channel[c]);
     }
-    Constants16 k;
-    for (int c = 0; c < 3; ++c)
-    {
-      k.t[c] = _mm512_set1_ps(m_T[c]);
-      k.d[c] = _mm512_set1_ps(m_D[c]);
-      k.nu[c] = _mm512_set1_ps(m_NU[c]);
-      k.nv[c] = _mm512_set1_ps(m_NV[c]);
-    }
+    const Constants16 k = MakeConstants16();
     const size_t steps = n / 64;
     for (size_t step = 0; step < steps; ++step)
     {
@@ -599,7 +591,7 @@ private:
       float * q = dst + 192 * step;
       for (int g = 0; g < 4; ++g)
       {
-        LuvOf16(k, fromLu, fromV, vLanes, f[0][g], f[1][g], f[2][g], q + 48 * g);
+        LuvOf16(k, f[0][g], f[1][g], f[2][g], q + 48 * g);
       }
     }
     return 64 * steps;
