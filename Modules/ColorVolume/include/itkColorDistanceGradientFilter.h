@@ -45,16 +45,15 @@ namespace itk
  * too). The output is always finite.
  *
  * The input is read in place (no float copy of the volume): each thread walks its region's
- * scanlines with raw pointer offsets (neighbours clamped to the buffered region per line; only a
- * line's two ends one by one), in 3-D in bands of rows through every slice so that rows are
- * still in cache when they are read again as the next slices' neighbours; 3-component float
- * input with float output on AVX-512 takes the differences on the interleaved pixels in blocks
- * of 16 that cover the whole line (its clamped ends included), fetches the next slice's line
- * ahead in software and, for an output beyond 32 MB, computes each line into a buffer in the
- * first-level cache and writes it out with streaming stores. The output buffer is reused across updates
- * (ColorVolumeDetail::OutputBufferRecycler). The same operations in the same order everywhere, so the output is
- * bit-identical for any number of threads, stream divisions and instruction sets. Differences are taken in the output's
- * component type.
+ * scanlines with raw pointer offsets (neighbours clamped to the buffered region per line; a
+ * line's two ends one by one, except in the AVX-512 kernel below), in 3-D in bands of rows through every slice so that
+ * rows are still in cache when they are read again as the next slices' neighbours; 3-component float input with float
+ * output on AVX-512 takes the differences on the interleaved pixels in blocks of 16 that cover the whole line (its
+ * clamped ends included), fetches the next slice's line ahead in software and, for an output beyond 32 MB, computes
+ * each line into a buffer in the first-level cache and writes it out with streaming stores. The output buffer is reused
+ * across updates (ColorVolumeDetail::OutputBufferRecycler). The same operations in the same order everywhere, so the
+ * output is bit-identical for any number of threads, stream divisions and instruction sets. Differences are taken in
+ * the output's component type.
  *
  * \ingroup ColorVolume
  */

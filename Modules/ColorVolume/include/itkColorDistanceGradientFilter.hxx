@@ -414,7 +414,8 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   // it (zero-flux Neumann; the buffered region reaches the largest region wherever a voxel lies
   // on the image boundary): along axes 1..N-1 the clamped neighbours are the same for a whole
   // line, so every line but its two ends goes through the vectorised line kernel; only the ends
-  // of a line, clamped along axis 0, are computed one by one.
+  // of a line, clamped along axis 0, are computed one by one (the AVX-512 kernel for 3-component
+  // float pixels clamps them itself and takes the whole line).
   const auto & buffered = input->GetBufferedRegion();
   const auto & offsetTable = input->GetOffsetTable();
   const InputPixelType * inBuffer = input->GetBufferPointer();
