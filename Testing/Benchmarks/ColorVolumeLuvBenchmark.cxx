@@ -296,6 +296,20 @@ BM_OpenCV_RGB2Luv_Float(benchmark::State & state)
 }
 #endif
 
+/** FastCbrt over an array, compiled for the CPU's level as the filters' loops are (on the SSE2
+ * baseline its std::fma is a libm call and nothing vectorises). */
+struct FastCbrtKernel
+{
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const float * x, float * y, size_t n)
+  {
+    for (size_t i = 0; i < n; ++i)
+    {
+      y[i] = itk::ColorVolumeMath::FastCbrt(x[i]);
+    }
+  }
+};
+
 void
 BM_Cbrt(benchmark::State & state)
 {
@@ -310,10 +324,7 @@ BM_Cbrt(benchmark::State & state)
   {
     if (fast)
     {
-      for (size_t i = 0; i < x.size(); ++i)
-      {
-        y[i] = itk::ColorVolumeMath::FastCbrt(x[i]);
-      }
+      itk::ColorVolumeMath::Dispatch<FastCbrtKernel>(x.data(), y.data(), x.size());
     }
     else
     {
@@ -332,7 +343,9 @@ BM_Cbrt(benchmark::State & state)
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(x.size()));
   state.counters["maxRelError"] = worst;
-  state.SetLabel(fast ? "ColorVolumeMath::FastCbrt" : "std::cbrt");
+  state.SetLabel(fast ? std::string("ColorVolumeMath::FastCbrt, ") +
+                          itk::ColorVolumeMath::InstructionSetName(itk::ColorVolumeMath::GetInstructionSet())
+                      : std::string("std::cbrt"));
 }
 } // namespace
 

@@ -499,6 +499,122 @@ TEST(RGBToLuvImageFilter, EverySixteenBitGrayAndRamp)
   EXPECT_LT(worst, 1e-9);
 }
 
+/** A user matrix whose Z row has a large negative blue coefficient: d = X + 15Y + 3Z changes sign
+ * among the 8-bit colors, so u' - u'n and v' - v'n saturate near d = 0. */
+itk::ColorProfile
+UnboundedProfile()
+{
+  itk::ColorProfile::MatrixType m;
+  const double rows[3][3] = { { 0.4124, 0.3576, 0.1805 }, { 0.2126, 0.7152, 0.0722 }, { 0.0193, 0.1192, -2.0 } };
+  itk::ColorProfile::XYZType white;
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    white[r] = 0;
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      m(r, c) = rows[r][c];
+      white[r] += rows[r][c];
+    }
+  }
+  white[2] = 1.089; // the white's Z positive, as D65's
+  return itk::ColorProfile::FromMatrix(m, white, itk::ColorProfile::TransferEnum::SRGB, 2.4, "unbounded test matrix");
+}
+
+TEST(RGBToLuvImageFilter, BoundedFormulasOnlyWhereTheyHold)
+{
+  // The bounded formulas (and the AVX-512 kernels) for integer input under the built-in
+  // profiles; the general path, with saturation, for float input and for a matrix that lets
+  // d = X + 15Y + 3Z vanish for colors other than black.
+  EXPECT_TRUE((itk::Functor::RGBToLuv<RGB8, LuvF>().IsBounded()));
+  EXPECT_TRUE((itk::Functor::RGBToLuv<RGB16, LuvD>().IsBounded()));
+  EXPECT_FALSE((itk::Functor::RGBToLuv<RGBF, LuvF>().IsBounded()));
+  for (const itk::ColorProfile & p : { itk::ColorProfile::NTSC1953(), itk::ColorProfile::NTSC1953Linear() })
+  {
+    itk::Functor::RGBToLuv<RGB8, LuvF> f;
+    f.SetProfile(p);
+    EXPECT_TRUE(f.IsBounded()) << p.GetName();
+  }
+  itk::Functor::RGBToLuv<RGB8, LuvF> f;
+  f.SetProfile(UnboundedProfile());
+  ASSERT_TRUE(f.GetProfile().IsValid());
+  EXPECT_FALSE(f.IsBounded());
+  // Every 8-bit color: finite, and some saturate (|u'-u'n| or |v'-v'n| = 1e4, so that
+  // |u*| or |v*| is 13e4 L*): the saturation is live on this path.
+  std::vector<RGB8> in(1u << 24);
+  for (unsigned int i = 0; i < (1u << 24); ++i)
+  {
+    in[i][0] = static_cast<unsigned char>(i & 255);
+    in[i][1] = static_cast<unsigned char>((i >> 8) & 255);
+    in[i][2] = static_cast<unsigned char>(i >> 16);
+  }
+  std::vector<LuvF> out(in.size());
+  f.Convert(in.data(), out.data(), in.size());
+  size_t saturated = 0, nonFinite = 0;
+  for (const LuvF & o : out)
+  {
+    nonFinite += AllFinite(o) ? 0 : 1;
+    const float limit = 13e4f * std::abs(o[0]) * (1.0f - 1e-6f);
+    saturated += (o[0] != 0.0f && (std::abs(o[1]) >= limit || std::abs(o[2]) >= limit)) ? 1 : 0;
+  }
+  EXPECT_EQ(nonFinite, 0u);
+  EXPECT_GT(saturated, 0u);
+  std::cout << saturated << " of 2^24 colors saturate under the unbounded matrix" << std::endl;
+}
+
+/** ColorVolumeMath::FastCbrt over an array, compiled for the CPU's level as in the filters. */
+struct FastCbrtKernel
+{
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const float * x, float * y, size_t n)
+  {
+    for (size_t i = 0; i < n; ++i)
+    {
+      y[i] = itk::ColorVolumeMath::FastCbrt(x[i]);
+    }
+  }
+};
+
+TEST(ColorVolumeMath, FastCbrtWithinOneUlpFromEpsilonToFloatMax)
+{
+  // Every 61st float from CIE epsilon (the smallest argument L* takes) to FLT_MAX, against the
+  // double cube root: relative error below 1e-7 (an ulp is 6e-8 to 1.2e-7 of the value), on
+  // every level, with the same bits on every level (the baseline's std::fma is libm's).
+  namespace M = itk::ColorVolumeMath;
+  const float eps = static_cast<float>(M::CIEEpsilon);
+  uint32_t first, last;
+  const float flt_max = std::numeric_limits<float>::max();
+  std::memcpy(&first, &eps, 4);
+  std::memcpy(&last, &flt_max, 4);
+  std::vector<float> x;
+  x.reserve((last - first) / 61 + 2);
+  for (uint64_t b = first; b <= last; b += 61)
+  {
+    const uint32_t bits = static_cast<uint32_t>(b);
+    float v;
+    std::memcpy(&v, &bits, 4);
+    x.push_back(v);
+  }
+  x.push_back(flt_max);
+  std::vector<float> y(x.size()), base(x.size());
+  M::SetInstructionSetLimit(M::InstructionSet::Baseline);
+  FastCbrtKernel::Run(x.data(), base.data(), x.size());
+  M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+  M::Dispatch<FastCbrtKernel>(x.data(), y.data(), x.size());
+  double worst = 0, worstOff = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+  {
+    const double exact = std::cbrt(double(x[i]));
+    worst = std::max(worst, std::abs(double(y[i]) / exact - 1.0));
+    worstOff = std::max(worstOff, std::abs(double(std::nextafter(y[i], 1e30f)) / exact - 1.0));
+  }
+  std::cout << "FastCbrt: max relative error " << worst << " over " << x.size() << " floats, level "
+            << M::InstructionSetName(M::GetInstructionSet()) << std::endl;
+  EXPECT_LT(worst, 1e-7);
+  EXPECT_EQ(0, std::memcmp(base.data(), y.data(), y.size() * sizeof(float)));
+  // Negative control: the same results one ulp up break the bound.
+  EXPECT_GT(worstOff, 1e-7);
+}
+
 TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
 {
   // Every one of the 2^24 8-bit colors: float output within dE*uv 2e-4, double within 1e-9 of the
@@ -558,9 +674,11 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
 
 TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
 {
-  // The kernel is dispatched at run time (baseline SSE2, AVX2, AVX-512); without FMA contraction
-  // every level must give the same bits, on all 2^24 8-bit colors (float and double output) and
-  // on float input (extreme values included), so results never depend on the machine.
+  // The kernel is dispatched at run time (baseline SSE2, AVX2, AVX-512); with the multiply-adds
+  // fused explicitly (std::fma) and no other contraction every level must give the same bits, on
+  // all 2^24 8-bit colors (float and double output; sRGB, and a profile that takes the general
+  // path with saturation) and on float input (extreme values included), so results never depend
+  // on the machine.
   namespace M = itk::ColorVolumeMath;
   std::cout << "supported: " << M::InstructionSetName(M::GetSupportedInstructionSet()) << std::endl;
   std::vector<RGB8> in(1u << 24);
@@ -579,17 +697,22 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   }
   inF[0].Set(1e30f, -1e30f, std::numeric_limits<float>::denorm_min());
   inF[1].Set(std::numeric_limits<float>::quiet_NaN(), 0.0f, std::numeric_limits<float>::infinity());
-  const auto convert = [&](M::InstructionSet level, auto & outF, auto & outD, auto & outFF) {
+  itk::Functor::RGBToLuv<RGB8, LuvF> unbounded;
+  unbounded.SetProfile(UnboundedProfile());
+  ASSERT_FALSE(unbounded.IsBounded());
+  const auto convert = [&](M::InstructionSet level, auto & outF, auto & outD, auto & outFF, auto & outU) {
     M::SetInstructionSetLimit(level);
     itk::Functor::RGBToLuv<RGB8, LuvF>().Convert(in.data(), outF.data(), in.size());
     itk::Functor::RGBToLuv<RGB8, LuvD>().Convert(in.data(), outD.data(), in.size());
     itk::Functor::RGBToLuv<RGBF, LuvF>().Convert(inF.data(), outFF.data(), inF.size());
+    unbounded.Convert(in.data(), outU.data(), in.size());
     M::SetInstructionSetLimit(M::InstructionSet::AVX512);
   };
   std::vector<LuvF> baseF(in.size()), levelF(in.size());
   std::vector<LuvD> baseD(in.size()), levelD(in.size());
   std::vector<LuvF> baseFF(inF.size()), levelFF(inF.size());
-  convert(M::InstructionSet::Baseline, baseF, baseD, baseFF);
+  std::vector<LuvF> baseU(in.size()), levelU(in.size());
+  convert(M::InstructionSet::Baseline, baseF, baseD, baseFF, baseU);
   // AVX-512 twice: with the VBMI kernel where the CPU has VBMI, and with the plain AVX-512 one.
   const bool hasVBMI = M::UseAVX512VBMI();
   std::cout << "AVX-512 VBMI: " << (hasVBMI ? "yes" : "no") << std::endl;
@@ -609,11 +732,12 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
     }
     M::SetAVX512VBMIAllowed(vbmi);
     const std::string name = std::string(M::InstructionSetName(level)) + (vbmi ? " with VBMI" : "");
-    convert(level, levelF, levelD, levelFF);
+    convert(level, levelF, levelD, levelFF, levelU);
     M::SetAVX512VBMIAllowed(true);
     EXPECT_EQ(0, std::memcmp(baseF.data(), levelF.data(), baseF.size() * sizeof(LuvF))) << name;
     EXPECT_EQ(0, std::memcmp(baseD.data(), levelD.data(), baseD.size() * sizeof(LuvD))) << name;
     EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF))) << name;
+    EXPECT_EQ(0, std::memcmp(baseU.data(), levelU.data(), baseU.size() * sizeof(LuvF))) << name;
   }
   // Runs of every length from 1 to 999 at every alignment (the AVX-512 kernels convert 32 or 64
   // pixels per step and leave the rest to the portable loop) give the same bits as one whole run.
@@ -869,8 +993,20 @@ TEST(OutputBufferRecycler, ReusesTheBufferOnlyWhenNobodyElseHoldsIt)
   image->Initialize();
   image->SetRegions(Image::RegionType(Image::SizeType{ { 32, 16, 3 } }));
   recycler.Allocate(image);
-  EXPECT_NE(second, image->GetPixelContainer());
+  // A new buffer (the old one is freed first, so its container's address may come back).
   EXPECT_EQ(32u * 16u * 3u, image->GetPixelContainer()->Capacity());
+  EXPECT_EQ(image->GetPixelContainer(), recycler.GetKeptContainer());
+  (void)second;
+
+  // Its buffers start at a 64-byte line, from 2 MiB on at a 2 MiB page (operator new[] gives 16
+  // bytes past a line); an import pointer given by the user is left to ImportImageContainer.
+  EXPECT_EQ(0u, reinterpret_cast<uintptr_t>(image->GetBufferPointer()) % 64);
+  image->Initialize();
+  image->SetRegions(Image::RegionType(Image::SizeType{ { 256, 256, 4 } })); // 3 MB
+  recycler.Allocate(image);
+  EXPECT_EQ(0u, reinterpret_cast<uintptr_t>(image->GetBufferPointer()) % (size_t(1) << 21));
+  image->GetPixelContainer()->SetImportPointer(new LuvF[10], 10, true); // freed by delete[]
+  EXPECT_EQ(10u, image->GetPixelContainer()->Size());
 
   // ReleaseDataFlag: the memory must go, so nothing is kept.
   image->ReleaseDataFlagOn();

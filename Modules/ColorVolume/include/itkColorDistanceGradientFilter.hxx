@@ -534,9 +534,8 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
   // (interleaved A/B, one thread, 256 x 256 x 128; chunks of 48 or 128 voxels instead of 1024 were
   // slower still). A small output is stored normally, to stay in the cache for the filter after
   // this one.
-  constexpr size_t StreamingBytes = size_t(32) << 20;
-  const bool stream =
-    avx512 && output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) > StreamingBytes;
+  const bool stream = avx512 && output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) >
+                                  ColorVolumeDetail::StreamingStoreBytes;
 #if ITK_COLORVOLUME_DISPATCH
   std::unique_ptr<ColorVolumeDetail::StreamingLineWriter> writer;
   if (stream)

@@ -8,13 +8,16 @@
 #define itkColorVolumeMath_h
 
 #include "itkMacro.h"
+#include "itkImportImageContainer.h"
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <new>
 #include <sstream>
 #include <vector>
@@ -234,13 +237,19 @@ Dispatch(TArgs... args)
 
 /** Cube root of a positive, normal float \a x, without a division. A bit-level first guess of
  * x^(-1/3) (x's bits, as an integer, divided by 3 through a float multiply so that it vectorises
- * with plain SSE2; relative error below 3.5 %) is refined by three Newton steps for the inverse
- * cube root, y <- y + y (1 - x y^3) / 3 (the error e becomes about 2 e^2: 3.5e-2, 2.4e-3, 1.2e-5,
- * 3e-10 before rounding), and x y^2 is the cube root. Over every float in [epsilon, FLT_MAX]
- * the relative error is below 2.5e-7 (about two ulps; checked against the double cube root on
- * every float of that range, and Testing/Benchmarks measures it against libm).
- * Only multiplies and adds: a division costs as much as the whole refinement on AVX-512.
- * Callers clamp the argument to a positive range first (L* only needs x >= epsilon). */
+ * with plain SSE2; relative error below 3.5 %, so e = 1 - x y^3 is below 0.11) is refined by one
+ * second-order step for the inverse cube root, y <- y (1 - e)^(-1/3) ~ y (1 + e/3 + 2 e^2/9)
+ * (e becomes about 0.5 e^3, below 7e-4), and the cube root c0 = x y^2 by one second-order step of
+ * its own, c0 (1 - e)^(-2/3) ~ c0 (1 + 2 e/3 + 5 e^2/9) with e = 1 - c0 y, which also removes
+ * two thirds of c0's rounding. Every e is formed by one fused multiply-add (std::fma), so it is
+ * nearly exact. Over every float in [epsilon, FLT_MAX] the relative error is below 1e-7 (under
+ * one ulp; checked against the double cube root on every float of that range, and
+ * Testing/Benchmarks measures it against libm). 16 operations, no division, a chain of 15: the
+ * three Newton steps before (no FMA) took 24 operations for 2.5e-7.
+ * std::fma is one instruction on the AVX2 and AVX-512 levels (and vectorises); on the SSE2
+ * baseline it is a call to libm's, which gives the same correctly rounded result, so every level
+ * gives the same bits. Callers clamp the argument to a positive range first (L* only needs
+ * x >= epsilon). */
 ITK_COLORVOLUME_ALWAYS_INLINE float
 FastCbrt(float x)
 {
@@ -249,15 +258,13 @@ FastCbrt(float x)
   bits = 0x54a21d2a - static_cast<int32_t>(static_cast<float>(bits) * (1.0f / 3.0f));
   float y;
   std::memcpy(&y, &bits, sizeof(y));
-  // x y^3 as (x y) (y y): two multiplies side by side, then one, instead of three in a row (the
-  // refinement is the kernels' longest chain; out of cache a shorter one overlaps more with the
-  // memory traffic: 0.97x the time of the L*u*v* conversion).
-  const float x3 = x * (1.0f / 3.0f);
-  y = y * ((4.0f / 3.0f) - (x3 * y) * (y * y));
-  y = y * ((4.0f / 3.0f) - (x3 * y) * (y * y));
-  // The last step as a small correction (1 - x y^3 is nearly exact), which halves its rounding.
-  y = y + y * ((1.0f - (x * y) * (y * y)) * (1.0f / 3.0f));
-  return (x * y) * y;
+  float e = std::fma(-(x * y), y * y, 1.0f);
+  float p = std::fma(e, 2.0f / 9.0f, 1.0f / 3.0f);
+  y = std::fma(y * p, e, y);
+  const float c0 = (x * y) * y;
+  e = std::fma(-c0, y, 1.0f);
+  p = std::fma(e, 5.0f / 9.0f, 2.0f / 3.0f);
+  return std::fma(c0 * p, e, c0);
 }
 
 /** Cube root of a positive double \a x with x in float's normal range: the float result refined
@@ -311,6 +318,99 @@ PadAndCropRequestedRegion(TInputImage * input, const TRegion & outputRequested, 
   input->SetRequestedRegion(requested);
 }
 
+/** An image pixel container whose own allocations start at a 64-byte line, and those of 2 MiB or
+ * more at a 2 MiB page marked for transparent huge pages (as HugePageAllocator's). operator new[]
+ * (ImportImageContainer's) returns blocks 16 bytes past a line, so every 64-byte vector store of a
+ * kernel spans two lines: the L*u*v* kernel took 1.04x the time on such a buffer. Pointers given
+ * by SetImportPointer are freed as ImportImageContainer frees them (delete[], when the container
+ * manages them). OutputBufferRecycler gives one to each output it allocates. */
+template <typename TElementIdentifier, typename TElement>
+class AlignedImportImageContainer : public ImportImageContainer<TElementIdentifier, TElement>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(AlignedImportImageContainer);
+
+  using Self = AlignedImportImageContainer;
+  using Superclass = ImportImageContainer<TElementIdentifier, TElement>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+  using ElementIdentifier = TElementIdentifier;
+
+  itkNewMacro(Self);
+  itkTypeMacro(AlignedImportImageContainer, ImportImageContainer);
+
+protected:
+  AlignedImportImageContainer() = default;
+
+  /** Frees this class's block before ImportImageContainer's destructor runs (its call to
+   * DeallocateManagedMemory would not reach this class's). */
+  ~AlignedImportImageContainer() override { this->DeallocateManagedMemory(); }
+
+  TElement *
+  AllocateElements(ElementIdentifier size, bool UseDefaultConstructor = false) const override
+  {
+    constexpr size_t Line = 64, HugePage = size_t(1) << 21;
+    const size_t count = static_cast<size_t>(size);
+    void * p = nullptr;
+    if (count <= (std::numeric_limits<size_t>::max() - HugePage) / sizeof(TElement))
+    {
+      const size_t bytes = std::max<size_t>(count * sizeof(TElement), 1);
+      const size_t alignment = bytes >= HugePage ? HugePage : Line;
+      const size_t rounded = (bytes + alignment - 1) / alignment * alignment;
+      p = std::aligned_alloc(alignment, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+      if (p != nullptr && alignment == HugePage)
+      {
+        madvise(p, rounded, MADV_HUGEPAGE); // advice only: without THP the pages are 4 KB
+      }
+#endif
+    }
+    if (p == nullptr)
+    {
+      // As ImportImageContainer: no message built when out of memory.
+      throw MemoryAllocationError(__FILE__, __LINE__, "Failed to allocate memory for image.", ITK_LOCATION);
+    }
+    TElement * data = static_cast<TElement *>(p);
+    if (UseDefaultConstructor)
+    {
+      std::uninitialized_value_construct_n(data, count); // POD types initialised to 0
+    }
+    else
+    {
+      std::uninitialized_default_construct_n(data, count);
+    }
+    m_Owned.emplace_back(data, count);
+    return data;
+  }
+
+  void
+  DeallocateManagedMemory() override
+  {
+    TElement * p = this->GetImportPointer();
+    const auto owned = std::find_if(
+      m_Owned.begin(), m_Owned.end(), [p](const std::pair<TElement *, size_t> & b) { return b.first == p; });
+    if (p == nullptr || owned == m_Owned.end())
+    {
+      Superclass::DeallocateManagedMemory();
+      return;
+    }
+    if (this->GetContainerManageMemory())
+    {
+      std::destroy_n(p, owned->second);
+      std::free(p);
+    }
+    m_Owned.erase(owned);
+    this->SetImportPointer(nullptr);
+    this->SetCapacity(0);
+    this->SetSize(0);
+  }
+
+private:
+  /** The blocks this class allocated and not yet freed (at most two: Reserve allocates the new
+   * one before it frees the old). */
+  mutable std::vector<std::pair<TElement *, size_t>> m_Owned;
+};
+
 /** Recycles a filter's output buffer across updates. ITK's pipeline drops the output's pixel
  * container before every update (Image::Initialize, called from PrepareOutputs), so a re-executed
  * filter (a parameter changed, or the next piece of a streamed pipeline) writes into freshly
@@ -322,8 +422,8 @@ PadAndCropRequestedRegion(TInputImage * input, const TRegion & outputRequested, 
  * - it manages its own memory and holds at least the new region's pixels, but not more than twice
  *   as many (a small piece after a whole volume gets its own, smaller buffer), and
  * - neither the output's ReleaseDataFlag nor the global one is on (then the memory must go).
- * Otherwise it allocates as ImageSource does. The pixel values are not initialised either way,
- * as in ImageSource::AllocateOutputs. */
+ * Otherwise it allocates as ImageSource does, into an AlignedImportImageContainer. The pixel values
+ * are not initialised either way, as in ImageSource::AllocateOutputs. */
 template <typename TImage>
 class OutputBufferRecycler
 {
@@ -341,6 +441,12 @@ public:
       output->SetPixelContainer(old);
     }
     m_Container = nullptr; // a buffer not reused is freed before the new one is allocated
+    if (output->GetPixelContainer() == nullptr || output->GetPixelContainer()->Capacity() < pixels)
+    {
+      // A fresh container (PrepareOutputs leaves the output an empty one): aligned allocation.
+      output->SetPixelContainer(AlignedImportImageContainer<typename TImage::PixelContainer::ElementIdentifier,
+                                                            typename TImage::PixelType>::New());
+    }
     output->Allocate();
     if (!release)
     {
@@ -427,6 +533,11 @@ struct HugePageAllocator
     return false;
   }
 };
+/** The output size (bytes, of the requested region) beyond which the filters write with streaming
+ * stores: larger than this machine's caches (32 MB of third-level cache). Below it, the output
+ * stays in the cache for the filter after this one. */
+constexpr size_t StreamingStoreBytes = size_t(32) << 20;
+
 #if ITK_COLORVOLUME_DISPATCH
 /** Copies \a bytes from \a source to \a destination, both at the same offset in a 64-byte line:
  * the whole lines of the destination with streaming stores, which write them without first

@@ -37,7 +37,8 @@ namespace Functor
  * maps to u* = v* = 0 to rounding. Computation is in the output's component type (float or
  * double); the cube root is ColorVolumeMath::FastCbrt (measured against std::cbrt in
  * Testing/Benchmarks). 8-bit input with float output has a hand-vectorised AVX-512 kernel
- * (ConvertEightBitAVX512) with the same operations in the same order, hence the same bits.
+ * (ConvertEightBitAVX512, ConvertEightBitVBMI) with the same operations in the same order, hence
+ * the same bits; the multiply-adds are fused (std::fma) on every level.
  *
  * Numerical policy:
  * - Integer input is normalised by its type's maximum (255, 65535) through a table.
@@ -90,9 +91,10 @@ public:
       const double dc = m(0, c) + 15.0 * m(1, c) + 3.0 * m(2, c);
       m_T[c] = static_cast<RealType>(m(1, c) / yn);
       m_D[c] = static_cast<RealType>(dc);
-      m_NU[c] = static_cast<RealType>(4.0 * m(0, c) - un * dc);
-      m_NV[c] = static_cast<RealType>(9.0 * m(1, c) - vn * dc);
+      m_NU[c] = static_cast<RealType>(13.0 * (4.0 * m(0, c) - un * dc));
+      m_NV[c] = static_cast<RealType>(13.0 * (9.0 * m(1, c) - vn * dc));
     }
+    m_Bounded = false;
     if constexpr (InputIsInteger)
     {
       constexpr size_t maxValue = std::numeric_limits<InputComponentType>::max();
@@ -102,6 +104,21 @@ public:
         (*table)[i] = static_cast<RealType>(profile.ToLinear(static_cast<double>(i) / static_cast<double>(maxValue)));
       }
       m_Table = table;
+      // Bounded (see LinearToLuv): the table's values are finite and >= 0, every d row is > 0
+      // and |13 nu|, |13 nv| rows are at most 13 * 1000 d rows. Then d = 0 only for black and
+      // |u' - u'n|, |v' - v'n| <= 1000 < ChromaticitySaturation for every integer input.
+      bool bounded = true;
+      for (RealType value : *table)
+      {
+        bounded = bounded && std::isfinite(value) && value >= RealType(0);
+      }
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        const RealType limit = RealType(13000) * m_D[c];
+        bounded = bounded && m_D[c] > RealType(0) && std::isfinite(limit) && std::abs(m_NU[c]) <= limit &&
+                  std::abs(m_NV[c]) <= limit;
+      }
+      m_Bounded = bounded;
       if constexpr (HasEightBitAVX512Kernel)
       {
         // For ConvertEightBitAVX512: the table's floats split into their high and low 16 bits.
@@ -126,6 +143,15 @@ public:
   GetProfile() const
   {
     return m_Profile;
+  }
+
+  /** Whether the profile and input type allow the bounded formulas (see LinearToLuv) and so the
+   * AVX-512 kernels: 8/16-bit input and a profile whose rows keep d > 0 for every color but black
+   * (every built-in profile). Other profiles take the general path, with saturation. */
+  bool
+  IsBounded() const
+  {
+    return m_Bounded;
   }
 
   bool
@@ -164,7 +190,14 @@ public:
     RealType g[1] = { Linearize(in[1]) };
     RealType b[1] = { Linearize(in[2]) };
     RealType L[1], u[1], v[1];
-    LinearToLuv(r, g, b, L, u, v, 1);
+    if (m_Bounded)
+    {
+      LinearToLuv<true>(r, g, b, L, u, v, 1);
+    }
+    else
+    {
+      LinearToLuv<false>(r, g, b, L, u, v, 1);
+    }
     TOutput out;
     out[0] = L[0];
     out[1] = u[0];
@@ -180,7 +213,7 @@ public:
 #if ITK_COLORVOLUME_DISPATCH
     if constexpr (HasEightBitAVX512Kernel)
     {
-      if (n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+      if (m_Bounded && n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
       {
         const size_t done = ColorVolumeMath::UseAVX512VBMI() ? this->ConvertEightBitVBMI(in, out, n)
                                                              : this->ConvertEightBitAVX512(in, out, n);
@@ -248,7 +281,14 @@ public:
           b[i] = Linearize(p[i][2]);
         }
       }
-      LinearToLuv(r, g, b, L, u, v, m);
+      if (m_Bounded)
+      {
+        LinearToLuv<true>(r, g, b, L, u, v, m);
+      }
+      else
+      {
+        LinearToLuv<false>(r, g, b, L, u, v, m);
+      }
       RealType * q = o + 3 * start;
       for (size_t i = 0; i < m; ++i)
       {
@@ -259,7 +299,14 @@ public:
     }
   }
 
-  /** Linear RGB -> L*u*v*, planar in and out. */
+  /** Linear RGB -> L*u*v*, planar in and out. The rows give t, d and 13 nu, 13 nv (13 folded
+   * into the rows). \a Bounded (m_Bounded: integer input through a table of values >= 0 and a
+   * profile whose d rows are positive and whose chromaticity rows are at most 1000 times them):
+   * then d = 0 only for black, u' - u'n and v' - v'n never come near ChromaticitySaturation, and
+   * u* = 13 nu (L* / d), v* = 13 nv (L* / d), one division and two multiplies. Otherwise the
+   * quotients 13 nu / d, 13 nv / d saturate at +-13 ChromaticitySaturation and are multiplied by
+   * L*. */
+  template <bool Bounded>
   ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearToLuv(const RealType * __restrict r,
               const RealType * __restrict g,
@@ -271,7 +318,7 @@ public:
   {
     constexpr RealType eps = static_cast<RealType>(ColorVolumeMath::CIEEpsilon);
     constexpr RealType kappa = static_cast<RealType>(ColorVolumeMath::CIEKappa);
-    constexpr RealType qmax = static_cast<RealType>(ChromaticitySaturation);
+    constexpr RealType qmax = static_cast<RealType>(13.0 * ChromaticitySaturation);
     const RealType t0 = m_T[0], t1 = m_T[1], t2 = m_T[2];
     const RealType d0 = m_D[0], d1 = m_D[1], d2 = m_D[2];
     const RealType u0 = m_NU[0], u1 = m_NU[1], u2 = m_NU[2];
@@ -279,38 +326,49 @@ public:
     for (size_t i = 0; i < n; ++i)
     {
       const RealType R = r[i], G = g[i], B = b[i];
-      const RealType t = t0 * R + t1 * G + t2 * B;
-      const RealType d = d0 * R + d1 * G + d2 * B;
-      const RealType nu = u0 * R + u1 * G + u2 * B;
-      const RealType nv = v0 * R + v1 * G + v2 * B;
+      // Fused multiply-adds (one instruction from AVX2 on, and the same bits on every level).
+      const RealType t = std::fma(t2, B, std::fma(t1, G, t0 * R));
+      const RealType d = std::fma(d2, B, std::fma(d1, G, d0 * R));
+      const RealType nu = std::fma(u2, B, std::fma(u1, G, u0 * R));
+      const RealType nv = std::fma(v2, B, std::fma(v1, G, v0 * R));
       // Plain selects on computed values. GCC if-converts (and so vectorises) this loop only
       // with -fno-trapping-math, which the ColorVolume target adds: IEEE results are unchanged.
       const RealType c = ColorVolumeMath::FastCbrt(t > eps ? t : eps);
-      const RealType L = t > eps ? RealType(116) * c - RealType(16) : kappa * t;
+      const RealType L = t > eps ? std::fma(RealType(116), c, RealType(-16)) : kappa * t;
       const bool zero = d == RealType(0);
       const RealType divisor = zero ? RealType(1) : d;
-      RealType qu, qv;
-      if constexpr (InputIsInteger)
+      if constexpr (Bounded)
       {
-        // One division: integer input gives d = 0 or |d| far above the denormals (a sum of three
-        // table values times the rows' coefficients; the smallest non-zero value is about 3e-11,
-        // a 16-bit code of 1 under gamma 2.2, and a cancellation leaves at least its rounding,
-        // some 1e-18), so 1/d is finite.
-        const RealType inverse = RealType(1) / divisor;
-        qu = zero ? RealType(0) : nu * inverse;
-        qv = zero ? RealType(0) : nv * inverse;
+        const RealType s = zero ? RealType(0) : L / divisor;
+        Lout[i] = L;
+        uout[i] = nu * s;
+        vout[i] = nv * s;
       }
       else
       {
-        // Two divisions rather than a reciprocal: 1/d overflows for denormal d, nu/d does not.
-        qu = zero ? RealType(0) : nu / divisor;
-        qv = zero ? RealType(0) : nv / divisor;
+        RealType qu, qv;
+        if constexpr (InputIsInteger)
+        {
+          // One division: integer input gives d = 0 or |d| far above the denormals (a sum of
+          // three table values times the rows' coefficients; the smallest non-zero value is about
+          // 3e-11, a 16-bit code of 1 under gamma 2.2, and a cancellation leaves at least its
+          // rounding, some 1e-18), so 1/d is finite.
+          const RealType inverse = RealType(1) / divisor;
+          qu = zero ? RealType(0) : nu * inverse;
+          qv = zero ? RealType(0) : nv * inverse;
+        }
+        else
+        {
+          // Two divisions rather than a reciprocal: 1/d overflows for denormal d, nu/d does not.
+          qu = zero ? RealType(0) : nu / divisor;
+          qv = zero ? RealType(0) : nv / divisor;
+        }
+        qu = qu < -qmax ? -qmax : (qu > qmax ? qmax : qu);
+        qv = qv < -qmax ? -qmax : (qv > qmax ? qmax : qv);
+        Lout[i] = L;
+        uout[i] = L * qu;
+        vout[i] = L * qv;
       }
-      qu = qu < -qmax ? -qmax : (qu > qmax ? qmax : qu);
-      qv = qv < -qmax ? -qmax : (qv > qmax ? qmax : qv);
-      Lout[i] = L;
-      uout[i] = RealType(13) * L * qu;
-      vout[i] = RealType(13) * L * qv;
     }
   }
 
@@ -324,14 +382,15 @@ private:
       _mm512_set1_epi32(0x54a21d2a),
       _mm512_cvttps_epi32(_mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_castps_si512(x)), _mm512_set1_ps(1.0f / 3.0f))));
     __m512 y = _mm512_castsi512_ps(guess);
-    const __m512 third = _mm512_set1_ps(1.0f / 3.0f);
-    const __m512 fourThirds = _mm512_set1_ps(4.0f / 3.0f);
-    const __m512 x3 = _mm512_mul_ps(x, third);
-    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(_mm512_mul_ps(x3, y), _mm512_mul_ps(y, y))));
-    y = _mm512_mul_ps(y, _mm512_sub_ps(fourThirds, _mm512_mul_ps(_mm512_mul_ps(x3, y), _mm512_mul_ps(y, y))));
-    const __m512 xy3 = _mm512_mul_ps(_mm512_mul_ps(x, y), _mm512_mul_ps(y, y));
-    y = _mm512_add_ps(y, _mm512_mul_ps(y, _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(1.0f), xy3), third)));
-    return _mm512_mul_ps(_mm512_mul_ps(x, y), y);
+    const __m512 one = _mm512_set1_ps(1.0f);
+    // fnmadd(a, b, c) = c - a b with one rounding: std::fma(-a, b, c).
+    __m512 e = _mm512_fnmadd_ps(_mm512_mul_ps(x, y), _mm512_mul_ps(y, y), one);
+    __m512 p = _mm512_fmadd_ps(e, _mm512_set1_ps(2.0f / 9.0f), _mm512_set1_ps(1.0f / 3.0f));
+    y = _mm512_fmadd_ps(_mm512_mul_ps(y, p), e, y);
+    const __m512 c0 = _mm512_mul_ps(_mm512_mul_ps(x, y), y);
+    e = _mm512_fnmadd_ps(c0, y, one);
+    p = _mm512_fmadd_ps(e, _mm512_set1_ps(5.0f / 9.0f), _mm512_set1_ps(2.0f / 3.0f));
+    return _mm512_fmadd_ps(_mm512_mul_ps(c0, p), e, c0);
   }
 
   /** The constants of LuvOf16, kept in registers across the AVX-512 kernels' loops: the
@@ -358,14 +417,18 @@ private:
     return _mm512_mask_blend_epi16(bit7, q0, q1);
   }
 
-  /** (row[0] r + row[1] g) + row[2] b, as the portable loop evaluates it. */
+  /** fma(row[2], b, fma(row[1], g, row[0] r)), as the portable loop evaluates it. */
   static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
   Dot16(const __m512 * row, __m512 r, __m512 g, __m512 b)
   {
-    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(row[0], r), _mm512_mul_ps(row[1], g)), _mm512_mul_ps(row[2], b));
+    return _mm512_fmadd_ps(row[2], b, _mm512_fmadd_ps(row[1], g, _mm512_mul_ps(row[0], r)));
   }
 
-  /** LinearToLuv of 16 pixels, then their interleaved store at \a q (48 floats). */
+  /** LinearToLuv<true> of 16 pixels (m_Bounded: the kernels run only then), then their
+   * interleaved store at \a q (48 floats).
+   * The cube root is taken of t itself: below epsilon (where the portable loop takes it of
+   * epsilon) it is not used, and t >= 0 keeps it finite. The masked division gives 0 for d = 0
+   * as the portable select does. */
   static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
   LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q)
   {
@@ -373,25 +436,17 @@ private:
     const __m512 d = Dot16(k.d, R, G, B);
     const __m512 nu = Dot16(k.nu, R, G, B);
     const __m512 nv = Dot16(k.nv, R, G, B);
-    const __m512 eps = _mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEEpsilon));
-    const __m512 one = _mm512_set1_ps(1.0f);
-    const __m512 qmax = _mm512_set1_ps(static_cast<float>(ChromaticitySaturation));
-    const __m512 minusQmax = _mm512_set1_ps(-static_cast<float>(ChromaticitySaturation));
-    // t > eps ? t : eps is max_ps(t, eps) (which returns its second operand when unordered).
-    const __m512 c = FastCbrt16(_mm512_max_ps(t, eps));
-    const __mmask16 above = _mm512_cmp_ps_mask(t, eps, _CMP_GT_OQ);
+    const __m512 c = FastCbrt16(t);
+    const __mmask16 above =
+      _mm512_cmp_ps_mask(t, _mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEEpsilon)), _CMP_GT_OQ);
     const __m512 L =
       _mm512_mask_blend_ps(above,
                            _mm512_mul_ps(_mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEKappa)), t),
-                           _mm512_sub_ps(_mm512_mul_ps(_mm512_set1_ps(116.0f), c), _mm512_set1_ps(16.0f)));
+                           _mm512_fmsub_ps(_mm512_set1_ps(116.0f), c, _mm512_set1_ps(16.0f)));
     const __mmask16 nonzero = _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_NEQ_UQ);
-    const __m512 inverse = _mm512_div_ps(one, _mm512_mask_blend_ps(nonzero, one, d));
-    // qu > qmax ? qmax : qu is min_ps(qmax, qu); qu < -qmax ? -qmax : qu is max_ps(-qmax, qu).
-    const __m512 qu = _mm512_max_ps(minusQmax, _mm512_min_ps(qmax, _mm512_maskz_mul_ps(nonzero, nu, inverse)));
-    const __m512 qv = _mm512_max_ps(minusQmax, _mm512_min_ps(qmax, _mm512_maskz_mul_ps(nonzero, nv, inverse)));
-    const __m512 L13 = _mm512_mul_ps(_mm512_set1_ps(13.0f), L);
-    const __m512 u = _mm512_mul_ps(L13, qu);
-    const __m512 v = _mm512_mul_ps(L13, qv);
+    const __m512 s = _mm512_maskz_div_ps(nonzero, L, d);
+    const __m512 u = _mm512_mul_ps(nu, s);
+    const __m512 v = _mm512_mul_ps(nv, s);
     for (int j = 0; j < 3; ++j)
     {
       const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
@@ -457,8 +512,8 @@ private:
 
   /** 8-bit RGB -> float L*u*v* on AVX-512, 32 pixels per step; returns how many pixels it
    * converted (a multiple of 32; Convert does the rest). Every operation is the portable loop's
-   * (ConvertBlocks with LinearToLuv), in the same order and without FMA, so every level gives the
-   * same bits. What the compiler made of the portable loop spent most of its time on the table
+   * (ConvertBlocks with LinearToLuv), in the same order, fused where it uses std::fma, so every
+   * level gives the same bits. What the compiler made of the portable loop spent most of its time on the table
    * lookups (lane by lane) and on staging the planar arrays. Here each channel's 32 bytes are
    * taken out of the 96 input bytes as 16-bit words by one two-source word permute, a shift and a
    * mask, looked up (LookupHalves), and the halves joined into floats by two unpacks; the word
@@ -603,6 +658,7 @@ private:
   RealType m_D[3]{};
   RealType m_NU[3]{};
   RealType m_NV[3]{};
+  bool m_Bounded = false;
   std::shared_ptr<const std::vector<RealType>> m_Table;
   struct EightBitTableHalves
   {
