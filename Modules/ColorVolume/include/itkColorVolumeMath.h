@@ -548,8 +548,13 @@ constexpr size_t StreamingStoreBytes = size_t(32) << 20;
 ITK_COLORVOLUME_TARGET_AVX512 inline void
 StreamCopyAVX512(char * destination, const char * source, size_t bytes)
 {
+  // A destination that starts at a line has its first line written with normal stores as well:
+  // rows of the gradient's output that are whole lines streamed end to end (a 64-byte aligned
+  // output, AlignedImportImageContainer) took 1.3x the time of rows that start and end in a
+  // partial line; one normal line per row gives the same time again (interleaved A/B, one
+  // thread, 256 x 256 x 128). Measured, not explained.
   size_t head = (64 - (reinterpret_cast<uintptr_t>(destination) & 63)) & 63;
-  head = std::min(head, bytes);
+  head = std::min(head == 0 ? size_t(64) : head, bytes);
   std::memcpy(destination, source, head);
   size_t i = head;
   for (; i + 64 <= bytes; i += 64)
