@@ -134,7 +134,7 @@ BM_RGBToLuvImageFilter(benchmark::State & state)
   });
 }
 
-/** Functor::RGBToLuv<RGB8, LuvF>::Convert on one thread with the dispatch capped at one level
+/** Functor::RGBToLuv<RGB8, LuvF>::Convert (streaming stores) on one thread with the dispatch capped at one level
  * (0 baseline, 1 AVX2, 2 AVX-512 without VBMI, 3 AVX-512 with VBMI, the default where the CPU
  * has it): what each instruction-set level gives, in the same run. */
 void
@@ -148,7 +148,8 @@ BM_RGBToLuv_u8ToFloat_Level(benchmark::State & state)
     state.SkipWithError("this CPU lacks the instruction set");
     return;
   }
-  const itk::Functor::RGBToLuv<RGB8, LuvF> functor;
+  itk::Functor::RGBToLuv<RGB8, LuvF> functor;
+  functor.SetStreamingStores(true); // as the filter for this 96 MB output
   std::vector<LuvF> out(Voxels);
   const RGB8 * in = Input8()->GetBufferPointer();
   M::SetInstructionSetLimit(level);

@@ -36,9 +36,12 @@ namespace Functor
  * Writing u' - u'n as nu/d (one dot product) avoids the cancellation of 4X/d - u'n, so white
  * maps to u* = v* = 0 to rounding. Computation is in the output's component type (float or
  * double); the cube root is ColorVolumeMath::FastCbrt (measured against std::cbrt in
- * Testing/Benchmarks). 8-bit input with float output has a hand-vectorised AVX-512 kernel
- * (ConvertEightBitAVX512, ConvertEightBitVBMI) with the same operations in the same order, hence
- * the same bits; the multiply-adds are fused (std::fma) on every level.
+ * Testing/Benchmarks); the multiply-adds are fused (std::fma) on every level. For integer input
+ * under a profile that keeps d > 0 for every color but black (IsBounded(): every built-in
+ * profile) u* and v* are 13 nu (L* / d) and 13 nv (L* / d), without the saturation below, which
+ * cannot act there. 8-bit input with float output has hand-vectorised AVX-512 kernels
+ * (ConvertEightBitAVX512, ConvertEightBitVBMI) for such profiles, with the same operations in the
+ * same order, hence the same bits.
  *
  * Numerical policy:
  * - Integer input is normalised by its type's maximum (255, 65535) through a table.
@@ -108,10 +111,19 @@ public:
       // and |13 nu|, |13 nv| rows are at most 13 * 1000 d rows. Then d = 0 only for black and
       // |u' - u'n|, |v' - v'n| <= 1000 < ChromaticitySaturation for every integer input.
       bool bounded = true;
+      RealType tableMax = 0;
       for (RealType value : *table)
       {
         bounded = bounded && std::isfinite(value) && value >= RealType(0);
+        tableMax = std::max(tableMax, value);
       }
+      // And t below 2 for every color (ColorVolumeMath::FastCbrtUnit's range; white gives 1).
+      RealType tMax = 0;
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        tMax += std::max(m_T[c], RealType(0)) * tableMax;
+      }
+      bounded = bounded && tMax <= RealType(1.99);
       for (unsigned int c = 0; c < 3; ++c)
       {
         const RealType limit = RealType(13000) * m_D[c];
@@ -143,6 +155,23 @@ public:
   GetProfile() const
   {
     return m_Profile;
+  }
+
+  /** Whether Convert's AVX-512 kernels write with streaming stores, which write whole 64-byte
+   * lines without reading them from memory first (one line in 16 still with normal stores, see
+   * ConvertEightBitVBMI): for an output larger than the caches. RGBToLuvImageFilter sets it for
+   * each update (ColorVolumeDetail::StreamingStoreBytes); a small output is better stored
+   * normally, to stay in the cache for the next filter. The values are the same either way.
+   * Default off. */
+  void
+  SetStreamingStores(bool streaming)
+  {
+    m_StreamingStores = streaming;
+  }
+  bool
+  GetStreamingStores() const
+  {
+    return m_StreamingStores;
   }
 
   /** Whether the profile and input type allow the bounded formulas (see LinearToLuv) and so the
@@ -215,8 +244,36 @@ public:
     {
       if (m_Bounded && n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
       {
-        const size_t done = ColorVolumeMath::UseAVX512VBMI() ? this->ConvertEightBitVBMI(in, out, n)
-                                                             : this->ConvertEightBitAVX512(in, out, n);
+        bool stream = false;
+        if (m_StreamingStores && n >= 256)
+        {
+          // The kernels stream whole 64-byte lines (16 pixels are 3 lines): the first pixels, up
+          // to 15, go to the portable loop so that the kernel starts at a line (a float's address
+          // is a multiple of 4, and 12 k mod 64 takes every such value for k < 16).
+          size_t head = 0;
+          while (head < 16 && (reinterpret_cast<uintptr_t>(out + head) & 63) != 0)
+          {
+            ++head;
+          }
+          stream = head < 16;
+          if (stream && head > 0)
+          {
+            ColorVolumeMath::Dispatch<ConvertKernel>(this, in, out, head);
+            in += head;
+            out += head;
+            n -= head;
+          }
+        }
+        size_t done;
+        if (ColorVolumeMath::UseAVX512VBMI())
+        {
+          done = stream ? this->ConvertEightBitVBMI<true>(in, out, n) : this->ConvertEightBitVBMI<false>(in, out, n);
+        }
+        else
+        {
+          done =
+            stream ? this->ConvertEightBitAVX512<true>(in, out, n) : this->ConvertEightBitAVX512<false>(in, out, n);
+        }
         in += done;
         out += done;
         n -= done;
@@ -303,7 +360,9 @@ public:
    * into the rows). \a Bounded (m_Bounded: integer input through a table of values >= 0 and a
    * profile whose d rows are positive and whose chromaticity rows are at most 1000 times them):
    * then d = 0 only for black, u' - u'n and v' - v'n never come near ChromaticitySaturation, and
-   * u* = 13 nu (L* / d), v* = 13 nv (L* / d), one division and two multiplies. Otherwise the
+   * u* = 13 nu (L* / d), v* = 13 nv (L* / d), one division and two multiplies; and t < 2, so
+   * that a float cube root is ColorVolumeMath::FastCbrtUnit (a table's first guess, one step).
+   * Otherwise the
    * quotients 13 nu / d, 13 nv / d saturate at +-13 ChromaticitySaturation and are multiplied by
    * L*. */
   template <bool Bounded>
@@ -333,7 +392,15 @@ public:
       const RealType nv = std::fma(v2, B, std::fma(v1, G, v0 * R));
       // Plain selects on computed values. GCC if-converts (and so vectorises) this loop only
       // with -fno-trapping-math, which the ColorVolume target adds: IEEE results are unchanged.
-      const RealType c = ColorVolumeMath::FastCbrt(t > eps ? t : eps);
+      RealType c;
+      if constexpr (Bounded && std::is_same<RealType, float>::value)
+      {
+        c = ColorVolumeMath::FastCbrtUnit(t > eps ? t : eps); // t < 2 here
+      }
+      else
+      {
+        c = ColorVolumeMath::FastCbrt(t > eps ? t : eps);
+      }
       const RealType L = t > eps ? std::fma(RealType(116), c, RealType(-16)) : kappa * t;
       const bool zero = d == RealType(0);
       const RealType divisor = zero ? RealType(1) : d;
@@ -374,32 +441,31 @@ public:
 
 private:
 #if ITK_COLORVOLUME_DISPATCH
-  /** FastCbrt on 16 lanes: the same operations in the same order, hence the same bits. */
+  /** ColorVolumeMath::FastCbrtUnit on 16 lanes, its table in four registers (Constants16): the
+   * same operations in the same order, hence the same bits. */
   static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
-  FastCbrt16(__m512 x)
+  CbrtUnit16(const __m512 * tableA, const __m512 * tableB, __m512 x)
   {
-    const __m512i guess = _mm512_sub_epi32(
-      _mm512_set1_epi32(0x54a21d2a),
-      _mm512_cvttps_epi32(_mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_castps_si512(x)), _mm512_set1_ps(1.0f / 3.0f))));
-    __m512 y = _mm512_castsi512_ps(guess);
-    const __m512 one = _mm512_set1_ps(1.0f);
-    // fnmadd(a, b, c) = c - a b with one rounding: std::fma(-a, b, c).
-    __m512 e = _mm512_fnmadd_ps(_mm512_mul_ps(x, y), _mm512_mul_ps(y, y), one);
-    __m512 p = _mm512_fmadd_ps(e, _mm512_set1_ps(2.0f / 9.0f), _mm512_set1_ps(1.0f / 3.0f));
-    y = _mm512_fmadd_ps(_mm512_mul_ps(y, p), e, y);
+    // vpermt2ps reads the index's low five bits: bits 21-25 of x.
+    const __m512i i = _mm512_srli_epi32(_mm512_castps_si512(x), 21);
+    const __m512 y = _mm512_fmadd_ps(
+      _mm512_permutex2var_ps(tableB[0], i, tableB[1]), x, _mm512_permutex2var_ps(tableA[0], i, tableA[1]));
     const __m512 c0 = _mm512_mul_ps(_mm512_mul_ps(x, y), y);
-    e = _mm512_fnmadd_ps(c0, y, one);
-    p = _mm512_fmadd_ps(e, _mm512_set1_ps(5.0f / 9.0f), _mm512_set1_ps(2.0f / 3.0f));
+    // fnmadd(a, b, c) = c - a b with one rounding: std::fma(-a, b, c).
+    const __m512 e = _mm512_fnmadd_ps(c0, y, _mm512_set1_ps(1.0f));
+    __m512 p = _mm512_fmadd_ps(e, _mm512_set1_ps(40.0f / 81.0f), _mm512_set1_ps(5.0f / 9.0f));
+    p = _mm512_fmadd_ps(e, p, _mm512_set1_ps(2.0f / 3.0f));
     return _mm512_fmadd_ps(_mm512_mul_ps(c0, p), e, c0);
   }
 
   /** The constants of LuvOf16, kept in registers across the AVX-512 kernels' loops: the
-   * broadcast matrix rows and the interleaving permutes (KernelIndices). */
+   * broadcast matrix rows, the interleaving permutes (KernelIndices) and the cube root's table. */
   struct Constants16
   {
     __m512 t[3], d[3], nu[3], nv[3];
     __m512i fromLu[3], fromV[3];
     __mmask16 vLanes[3];
+    __m512 cbrtA[2], cbrtB[2];
   };
 
   /** The table lookup of 32 lanes of 16-bit byte values (0..255), as the high and the low 16 bits
@@ -425,18 +491,18 @@ private:
   }
 
   /** LinearToLuv<true> of 16 pixels (m_Bounded: the kernels run only then), then their
-   * interleaved store at \a q (48 floats).
-   * The cube root is taken of t itself: below epsilon (where the portable loop takes it of
-   * epsilon) it is not used, and t >= 0 keeps it finite. The masked division gives 0 for d = 0
-   * as the portable select does. */
+   * interleaved store at \a q (48 floats; with streaming stores if \a stream, q then at a
+   * 64-byte line). The cube root is taken of t itself: below epsilon (where the portable loop
+   * takes it of epsilon) it is not used, and it is finite there. The masked division gives 0
+   * for d = 0 as the portable select does. */
   static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
-  LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q)
+  LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q, bool stream)
   {
     const __m512 t = Dot16(k.t, R, G, B);
     const __m512 d = Dot16(k.d, R, G, B);
     const __m512 nu = Dot16(k.nu, R, G, B);
     const __m512 nv = Dot16(k.nv, R, G, B);
-    const __m512 c = FastCbrt16(t);
+    const __m512 c = CbrtUnit16(k.cbrtA, k.cbrtB, t);
     const __mmask16 above =
       _mm512_cmp_ps_mask(t, _mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEEpsilon)), _CMP_GT_OQ);
     const __m512 L =
@@ -450,7 +516,15 @@ private:
     for (int j = 0; j < 3; ++j)
     {
       const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
-      _mm512_storeu_ps(q + 16 * j, _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v));
+      const __m512 luv = _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v);
+      if (stream)
+      {
+        _mm512_stream_ps(q + 16 * j, luv);
+      }
+      else
+      {
+        _mm512_storeu_ps(q + 16 * j, luv);
+      }
     }
   }
 
@@ -507,6 +581,11 @@ private:
       k.fromV[c] = _mm512_load_si512(indices.fromV[c]);
       k.vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
     }
+    for (int h = 0; h < 2; ++h)
+    {
+      k.cbrtA[h] = _mm512_load_ps(ColorVolumeMath::CbrtUnitTable::a + 16 * h);
+      k.cbrtB[h] = _mm512_load_ps(ColorVolumeMath::CbrtUnitTable::b + 16 * h);
+    }
     return k;
   }
 
@@ -519,6 +598,7 @@ private:
    * mask, looked up (LookupHalves), and the halves joined into floats by two unpacks; the word
    * lanes are ordered so that the unpacks give pixels 0..15 and 16..31 in order. The results are
    * interleaved by two permutes per output vector. */
+  template <bool Stream>
   ITK_COLORVOLUME_TARGET_AVX512 size_t
   ConvertEightBitAVX512(const TInput * in, TOutput * out, size_t n) const
   {
@@ -559,8 +639,14 @@ private:
         high[c] = _mm512_castsi512_ps(_mm512_unpackhi_epi16(l, h));
       }
       float * q = dst + 96 * step;
-      LuvOf16(k, low[0], low[1], low[2], q);
-      LuvOf16(k, high[0], high[1], high[2], q + 48);
+      // Streaming: the first 16 pixels of every eighth step (one of every 16 lines) with normal
+      // stores (see ConvertEightBitVBMI).
+      LuvOf16(k, low[0], low[1], low[2], q, Stream && step % 8 != 0);
+      LuvOf16(k, high[0], high[1], high[2], q + 48, Stream);
+    }
+    if constexpr (Stream)
+    {
+      _mm_sfence(); // the streaming stores are seen before the threads join
     }
     return 32 * steps;
   }
@@ -591,6 +677,7 @@ private:
    * as four byte planes of 256 entries (two two-source byte permutes of 128 entries and a blend on
    * the index's top bit each), and the planes joined into floats by four byte and four word
    * unpacks: 24 instructions per channel and 64 pixels instead of 42. */
+  template <bool Stream>
   ITK_COLORVOLUME_TARGET_AVX512VBMI size_t
   ConvertEightBitVBMI(const TInput * in, TOutput * out, size_t n) const
   {
@@ -646,8 +733,17 @@ private:
       float * q = dst + 192 * step;
       for (int g = 0; g < 4; ++g)
       {
-        LuvOf16(k, f[0][g], f[1][g], f[2][g], q + 48 * g);
+        // Streaming: the first 16 pixels of every fourth step (one of every 16 lines, every 3 KB)
+        // with normal stores. Streaming stores alone took 1.47x the time of normal ones; one
+        // normal line in every 1.5, 3 or 3.75 KB 0.96-0.97x, in every 6 KB 1.12x, in every 12 KB
+        // 1.23x (interleaved A/B, one thread; the gradient's rows show the same, see
+        // StreamCopyAVX512). Measured, not explained.
+        LuvOf16(k, f[0][g], f[1][g], f[2][g], q + 48 * g, Stream && (g != 0 || step % 4 != 0));
       }
+    }
+    if constexpr (Stream)
+    {
+      _mm_sfence(); // the streaming stores are seen before the threads join
     }
     return 64 * steps;
   }
@@ -659,6 +755,7 @@ private:
   RealType m_NU[3]{};
   RealType m_NV[3]{};
   bool m_Bounded = false;
+  bool m_StreamingStores = false;
   std::shared_ptr<const std::vector<RealType>> m_Table;
   struct EightBitTableHalves
   {

@@ -41,6 +41,11 @@ RGBToLuvImageFilter<TInputImage, TOutputImage>::BeforeThreadedGenerateData()
   {
     m_Functor.SetProfile(m_Profile);
   }
+  // An output larger than the caches goes to memory with streaming stores: the kernels then write
+  // each line without reading it first (0.96x the time on one thread, 0.95x on two, interleaved
+  // A/B).
+  m_Functor.SetStreamingStores(this->GetOutput()->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) >
+                               ColorVolumeDetail::StreamingStoreBytes);
 }
 
 template <typename TInputImage, typename TOutputImage>
