@@ -662,6 +662,14 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
   auto fd = itk::RGBToLuvImageFilter<InImage, itk::Image<LuvD, 2>>::New();
   fd->SetInput(image);
   fd->Update();
+  // The baseline level too: on AVX-512 the float path's cube root differs (FastCbrtUnit).
+  namespace M = itk::ColorVolumeMath;
+  auto fb = itk::RGBToLuvImageFilter<InImage, itk::Image<LuvF, 2>>::New();
+  fb->SetInput(image);
+  M::SetInstructionSetLimit(M::InstructionSet::Baseline);
+  fb->Update();
+  M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+  const LuvF * ob = fb->GetOutput()->GetBufferPointer();
   const LuvF * of = ff->GetOutput()->GetBufferPointer();
   const LuvD * od = fd->GetOutput()->GetBufferPointer();
 
@@ -671,7 +679,7 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
   {
     lin[c] = ref.Linear(c / 255.0L);
   }
-  double worstF = 0, worstD = 0;
+  double worstF = 0, worstD = 0, worstB = 0;
   unsigned int worstFIndex = 0;
   for (unsigned int i = 0; i < (1u << 24); ++i)
   {
@@ -679,6 +687,7 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
     long double e[3];
     ref.LuvFromLinear(rgb, e);
     const double dEf = DeltaE(of[i], e);
+    worstB = std::max(worstB, DeltaE(ob[i], e));
     if (dEf > worstF)
     {
       worstF = dEf;
@@ -691,9 +700,10 @@ TEST(RGBToLuvImageFilter, AllEightBitColorsAccuracy)
   }
   RecordProperty("MaxDeltaEFloat", std::to_string(worstF));
   RecordProperty("MaxErrorDouble", std::to_string(worstD));
-  std::cout << "max dE*uv float = " << worstF << " (at " << in[worstFIndex] << "), max |error| double = " << worstD
-            << std::endl;
+  std::cout << "max dE*uv float = " << worstF << " (at " << in[worstFIndex] << "; on the baseline level " << worstB
+            << "), max |error| double = " << worstD << std::endl;
   EXPECT_LE(worstF, 2e-4);
+  EXPECT_LE(worstB, 2e-4);
   EXPECT_LE(worstD, 1e-9);
 }
 
@@ -702,8 +712,10 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   // The kernel is dispatched at run time (baseline SSE2, AVX2, AVX-512); with the multiply-adds
   // fused explicitly (std::fma) and no other contraction every level must give the same bits, on
   // all 2^24 8-bit colors (float and double output; sRGB, and a profile that takes the general
-  // path with saturation) and on float input (extreme values included), so results never depend
-  // on the machine.
+  // path with saturation) and on float input (extreme values included). One exception: 8-bit
+  // input to float output under a bounded profile takes FastCbrtUnit on AVX-512 (FastCbrt below
+  // it), so there AVX2 must match the baseline, and both AVX-512 kernels (with and without VBMI)
+  // must match each other; each level's accuracy is AllEightBitColorsAccuracy's.
   namespace M = itk::ColorVolumeMath;
   std::cout << "supported: " << M::InstructionSetName(M::GetSupportedInstructionSet()) << std::endl;
   std::vector<RGB8> in(1u << 24);
@@ -738,6 +750,16 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   std::vector<LuvF> baseFF(inF.size()), levelFF(inF.size());
   std::vector<LuvF> baseU(in.size()), levelU(in.size());
   convert(M::InstructionSet::Baseline, baseF, baseD, baseFF, baseU);
+  // The 8-bit float results of the CPU's own level, which runs and pieces are compared with.
+  std::vector<LuvF> ownF(in.size());
+  itk::Functor::RGBToLuv<RGB8, LuvF>().Convert(in.data(), ownF.data(), in.size());
+  size_t differing = 0;
+  for (size_t i = 0; i < in.size(); ++i)
+  {
+    differing += std::memcmp(&ownF[i], &baseF[i], sizeof(LuvF)) != 0 ? 1 : 0;
+  }
+  std::cout << differing << " of 2^24 colors differ in some bit between the baseline and "
+            << M::InstructionSetName(M::GetInstructionSet()) << std::endl;
   // AVX-512 twice: with the VBMI kernel where the CPU has VBMI, and with the plain AVX-512 one.
   const bool hasVBMI = M::UseAVX512VBMI();
   std::cout << "AVX-512 VBMI: " << (hasVBMI ? "yes" : "no") << std::endl;
@@ -759,7 +781,8 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
     const std::string name = std::string(M::InstructionSetName(level)) + (vbmi ? " with VBMI" : "");
     convert(level, levelF, levelD, levelFF, levelU);
     M::SetAVX512VBMIAllowed(true);
-    EXPECT_EQ(0, std::memcmp(baseF.data(), levelF.data(), baseF.size() * sizeof(LuvF))) << name;
+    const auto & sameF = level == M::InstructionSet::AVX512 ? ownF : baseF;
+    EXPECT_EQ(0, std::memcmp(sameF.data(), levelF.data(), sameF.size() * sizeof(LuvF))) << name;
     EXPECT_EQ(0, std::memcmp(baseD.data(), levelD.data(), baseD.size() * sizeof(LuvD))) << name;
     EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF))) << name;
     EXPECT_EQ(0, std::memcmp(baseU.data(), levelU.data(), baseU.size() * sizeof(LuvF))) << name;
@@ -773,7 +796,7 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
     const size_t m = std::min(length, in.size() - start);
     functor.Convert(in.data() + start, pieces.data() + start, m);
   }
-  EXPECT_EQ(0, std::memcmp(baseF.data(), pieces.data(), baseF.size() * sizeof(LuvF)));
+  EXPECT_EQ(0, std::memcmp(ownF.data(), pieces.data(), ownF.size() * sizeof(LuvF)));
   // The same with streaming stores (for outputs beyond the caches): runs of 256 pixels and more
   // start with up to 15 pixels of the portable loop, up to the first whole 64-byte line, and the
   // pieces' starts take every alignment; with and without VBMI.
@@ -788,7 +811,7 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
       const size_t m = std::min(length, in.size() - start);
       streaming.Convert(in.data() + start, pieces.data() + start, m);
     }
-    EXPECT_EQ(0, std::memcmp(baseF.data(), pieces.data(), baseF.size() * sizeof(LuvF))) << "VBMI " << vbmi;
+    EXPECT_EQ(0, std::memcmp(ownF.data(), pieces.data(), ownF.size() * sizeof(LuvF))) << "VBMI " << vbmi;
   }
   M::SetAVX512VBMIAllowed(true);
   // Negative control: the comparison sees a one-ulp change.

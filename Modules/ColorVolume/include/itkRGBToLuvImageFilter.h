@@ -39,9 +39,13 @@ namespace Functor
  * Testing/Benchmarks); the multiply-adds are fused (std::fma) on every level. For integer input
  * under a profile that keeps d > 0 for every color but black (IsBounded(): every built-in
  * profile) u* and v* are 13 nu (L* / d) and 13 nv (L* / d), without the saturation below, which
- * cannot act there. 8-bit input with float output has hand-vectorised AVX-512 kernels
+ * cannot act there, and with float output on AVX-512 the cube root is
+ * ColorVolumeMath::FastCbrtUnit (a table's first guess: one permute there, a slow gather on
+ * AVX2). 8-bit input with float output has hand-vectorised AVX-512 kernels
  * (ConvertEightBitAVX512, ConvertEightBitVBMI) for such profiles, with the same operations in the
- * same order, hence the same bits.
+ * same order as the portable loop on that level, hence the same bits. So every level gives the
+ * same bits, except that this bounded float path on AVX-512 differs from the lower levels by its
+ * cube root (both under one ulp from the exact one; every level's accuracy is tested).
  *
  * Numerical policy:
  * - Integer input is normalised by its type's maximum (255, 65535) through a table.
@@ -219,14 +223,7 @@ public:
     RealType g[1] = { Linearize(in[1]) };
     RealType b[1] = { Linearize(in[2]) };
     RealType L[1], u[1], v[1];
-    if (m_Bounded)
-    {
-      LinearToLuv<true>(r, g, b, L, u, v, 1);
-    }
-    else
-    {
-      LinearToLuv<false>(r, g, b, L, u, v, 1);
-    }
+    this->LinearToLuvOf(r, g, b, L, u, v, 1);
     TOutput out;
     out[0] = L[0];
     out[1] = u[0];
@@ -338,14 +335,7 @@ public:
           b[i] = Linearize(p[i][2]);
         }
       }
-      if (m_Bounded)
-      {
-        LinearToLuv<true>(r, g, b, L, u, v, m);
-      }
-      else
-      {
-        LinearToLuv<false>(r, g, b, L, u, v, m);
-      }
+      this->LinearToLuvOf(r, g, b, L, u, v, m);
       RealType * q = o + 3 * start;
       for (size_t i = 0; i < m; ++i)
       {
@@ -356,16 +346,42 @@ public:
     }
   }
 
+  /** LinearToLuv with this functor's path: bounded or not, and for the bounded float path on the
+   * AVX-512 level FastCbrtUnit (whose table lookups are one permute there; the compiler's
+   * gathers for them on AVX2 took 2.2x the time of FastCbrt, so the lower levels keep it). The
+   * level is the one Dispatch runs (GetInstructionSet), so a run's kernel, head and tail agree. */
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  LinearToLuvOf(const RealType * r,
+                const RealType * g,
+                const RealType * b,
+                RealType * L,
+                RealType * u,
+                RealType * v,
+                size_t n) const
+  {
+    if (!m_Bounded)
+    {
+      LinearToLuv<false, false>(r, g, b, L, u, v, n);
+    }
+    else if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+    {
+      LinearToLuv<true, true>(r, g, b, L, u, v, n);
+    }
+    else
+    {
+      LinearToLuv<true, false>(r, g, b, L, u, v, n);
+    }
+  }
+
   /** Linear RGB -> L*u*v*, planar in and out. The rows give t, d and 13 nu, 13 nv (13 folded
    * into the rows). \a Bounded (m_Bounded: integer input through a table of values >= 0 and a
    * profile whose d rows are positive and whose chromaticity rows are at most 1000 times them):
    * then d = 0 only for black, u' - u'n and v' - v'n never come near ChromaticitySaturation, and
    * u* = 13 nu (L* / d), v* = 13 nv (L* / d), one division and two multiplies; and t < 2, so
-   * that a float cube root is ColorVolumeMath::FastCbrtUnit (a table's first guess, one step).
-   * Otherwise the
-   * quotients 13 nu / d, 13 nv / d saturate at +-13 ChromaticitySaturation and are multiplied by
-   * L*. */
-  template <bool Bounded>
+   * that with \a UnitCbrt a float cube root is ColorVolumeMath::FastCbrtUnit (a table's first
+   * guess, one step) instead of FastCbrt. Otherwise the quotients 13 nu / d, 13 nv / d saturate
+   * at +-13 ChromaticitySaturation and are multiplied by L*. */
+  template <bool Bounded, bool UnitCbrt>
   ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearToLuv(const RealType * __restrict r,
               const RealType * __restrict g,
@@ -393,7 +409,7 @@ public:
       // Plain selects on computed values. GCC if-converts (and so vectorises) this loop only
       // with -fno-trapping-math, which the ColorVolume target adds: IEEE results are unchanged.
       RealType c;
-      if constexpr (Bounded && std::is_same<RealType, float>::value)
+      if constexpr (Bounded && UnitCbrt && std::is_same<RealType, float>::value)
       {
         c = ColorVolumeMath::FastCbrtUnit(t > eps ? t : eps); // t < 2 here
       }
@@ -490,7 +506,7 @@ private:
     return _mm512_fmadd_ps(row[2], b, _mm512_fmadd_ps(row[1], g, _mm512_mul_ps(row[0], r)));
   }
 
-  /** LinearToLuv<true> of 16 pixels (m_Bounded: the kernels run only then), then their
+  /** LinearToLuv<true, true> of 16 pixels (m_Bounded: the kernels run only then), then their
    * interleaved store at \a q (48 floats; with streaming stores if \a stream, q then at a
    * 64-byte line). The cube root is taken of t itself: below epsilon (where the portable loop
    * takes it of epsilon) it is not used, and it is finite there. The masked division gives 0
@@ -591,13 +607,13 @@ private:
 
   /** 8-bit RGB -> float L*u*v* on AVX-512, 32 pixels per step; returns how many pixels it
    * converted (a multiple of 32; Convert does the rest). Every operation is the portable loop's
-   * (ConvertBlocks with LinearToLuv), in the same order, fused where it uses std::fma, so every
-   * level gives the same bits. What the compiler made of the portable loop spent most of its time on the table
-   * lookups (lane by lane) and on staging the planar arrays. Here each channel's 32 bytes are
-   * taken out of the 96 input bytes as 16-bit words by one two-source word permute, a shift and a
-   * mask, looked up (LookupHalves), and the halves joined into floats by two unpacks; the word
-   * lanes are ordered so that the unpacks give pixels 0..15 and 16..31 in order. The results are
-   * interleaved by two permutes per output vector. */
+   * (ConvertBlocks with LinearToLuv<true, true> on this level), in the same order, fused where
+   * it uses std::fma, so the kernel and the portable loop give the same bits. What the compiler made of the portable
+   * loop spent most of its time on the table lookups (lane by lane) and on staging the planar arrays. Here each
+   * channel's 32 bytes are taken out of the 96 input bytes as 16-bit words by one two-source word permute, a shift and
+   * a mask, looked up (LookupHalves), and the halves joined into floats by two unpacks; the word lanes are ordered so
+   * that the unpacks give pixels 0..15 and 16..31 in order. The results are interleaved by two permutes per output
+   * vector. */
   template <bool Stream>
   ITK_COLORVOLUME_TARGET_AVX512 size_t
   ConvertEightBitAVX512(const TInput * in, TOutput * out, size_t n) const
@@ -781,7 +797,8 @@ private:
  * 8/16-bit input, then a vectorisable loop; for 8-bit input and float output on AVX-512, a
  * hand-vectorised kernel, with byte permutes where the CPU has AVX-512 VBMI, giving the same
  * bits), scanlines that follow each other in memory as one run, so the output is bit-identical
- * for any number of threads, stream divisions and instruction sets.
+ * for any number of threads and stream divisions (and for the instruction sets, but for the
+ * cube root of the bounded float path on AVX-512, see Functor::RGBToLuv).
  *
  * \sa LuvToRGBImageFilter, ColorProfile
  * \ingroup ColorVolume
