@@ -712,7 +712,8 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   // The kernel is dispatched at run time (baseline SSE2, AVX2, AVX-512); with the multiply-adds
   // fused explicitly (std::fma) and no other contraction every level must give the same bits, on
   // all 2^24 8-bit colors (float and double output; sRGB, and a profile that takes the general
-  // path with saturation) and on float input (extreme values included). One exception: 8-bit
+  // path with saturation), on 16-bit input and on float input (extreme values included). One
+  // exception: 8-bit
   // input to float output under a bounded profile takes FastCbrtUnit on AVX-512 (FastCbrt below
   // it), so there AVX2 must match the baseline, and both AVX-512 kernels (with and without VBMI)
   // must match each other; each level's accuracy is AllEightBitColorsAccuracy's.
@@ -734,11 +735,18 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   }
   inF[0].Set(1e30f, -1e30f, std::numeric_limits<float>::denorm_min());
   inF[1].Set(std::numeric_limits<float>::quiet_NaN(), 0.0f, std::numeric_limits<float>::infinity());
+  std::vector<RGB16> in16(1u << 16);
+  std::uniform_int_distribution<unsigned int> code16(0, 65535);
+  for (auto & p : in16)
+  {
+    p.Set(code16(rng), code16(rng), code16(rng));
+  }
   itk::Functor::RGBToLuv<RGB8, LuvF> unbounded;
   unbounded.SetProfile(UnboundedProfile());
   ASSERT_FALSE(unbounded.IsBounded());
-  const auto convert = [&](M::InstructionSet level, auto & outF, auto & outD, auto & outFF, auto & outU) {
+  const auto convert = [&](M::InstructionSet level, auto & outF, auto & outD, auto & outFF, auto & outU, auto & out16) {
     M::SetInstructionSetLimit(level);
+    itk::Functor::RGBToLuv<RGB16, LuvF>().Convert(in16.data(), out16.data(), in16.size());
     itk::Functor::RGBToLuv<RGB8, LuvF>().Convert(in.data(), outF.data(), in.size());
     itk::Functor::RGBToLuv<RGB8, LuvD>().Convert(in.data(), outD.data(), in.size());
     itk::Functor::RGBToLuv<RGBF, LuvF>().Convert(inF.data(), outFF.data(), inF.size());
@@ -749,7 +757,8 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
   std::vector<LuvD> baseD(in.size()), levelD(in.size());
   std::vector<LuvF> baseFF(inF.size()), levelFF(inF.size());
   std::vector<LuvF> baseU(in.size()), levelU(in.size());
-  convert(M::InstructionSet::Baseline, baseF, baseD, baseFF, baseU);
+  std::vector<LuvF> base16(in16.size()), level16(in16.size());
+  convert(M::InstructionSet::Baseline, baseF, baseD, baseFF, baseU, base16);
   // The 8-bit float results of the CPU's own level, which runs and pieces are compared with.
   std::vector<LuvF> ownF(in.size());
   itk::Functor::RGBToLuv<RGB8, LuvF>().Convert(in.data(), ownF.data(), in.size());
@@ -779,13 +788,14 @@ TEST(RGBToLuvImageFilter, EveryInstructionSetLevelIsBitIdentical)
     }
     M::SetAVX512VBMIAllowed(vbmi);
     const std::string name = std::string(M::InstructionSetName(level)) + (vbmi ? " with VBMI" : "");
-    convert(level, levelF, levelD, levelFF, levelU);
+    convert(level, levelF, levelD, levelFF, levelU, level16);
     M::SetAVX512VBMIAllowed(true);
     const auto & sameF = level == M::InstructionSet::AVX512 ? ownF : baseF;
     EXPECT_EQ(0, std::memcmp(sameF.data(), levelF.data(), sameF.size() * sizeof(LuvF))) << name;
     EXPECT_EQ(0, std::memcmp(baseD.data(), levelD.data(), baseD.size() * sizeof(LuvD))) << name;
     EXPECT_EQ(0, std::memcmp(baseFF.data(), levelFF.data(), baseFF.size() * sizeof(LuvF))) << name;
     EXPECT_EQ(0, std::memcmp(baseU.data(), levelU.data(), baseU.size() * sizeof(LuvF))) << name;
+    EXPECT_EQ(0, std::memcmp(base16.data(), level16.data(), base16.size() * sizeof(LuvF))) << name;
   }
   // Runs of every length from 1 to 999 at every alignment (the AVX-512 kernels convert 32 or 64
   // pixels per step and leave the rest to the portable loop) give the same bits as one whole run.

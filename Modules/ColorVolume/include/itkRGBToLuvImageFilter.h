@@ -39,9 +39,9 @@ namespace Functor
  * Testing/Benchmarks); the multiply-adds are fused (std::fma) on every level. For integer input
  * under a profile that keeps d > 0 for every color but black (IsBounded(): every built-in
  * profile) u* and v* are 13 nu (L* / d) and 13 nv (L* / d), without the saturation below, which
- * cannot act there, and with float output on AVX-512 the cube root is
- * ColorVolumeMath::FastCbrtUnit (a table's first guess: one permute there, a slow gather on
- * AVX2). 8-bit input with float output has hand-vectorised AVX-512 kernels
+ * cannot act there, and for 8-bit input and float output on AVX-512 the cube root is
+ * ColorVolumeMath::FastCbrtUnit (a table's first guess: one permute in the kernels, a slow
+ * gather in compiled loops). 8-bit input with float output has hand-vectorised AVX-512 kernels
  * (ConvertEightBitAVX512, ConvertEightBitVBMI) for such profiles, with the same operations in the
  * same order as the portable loop on that level, hence the same bits. So every level gives the
  * same bits, except that this bounded float path on AVX-512 differs from the lower levels by its
@@ -346,10 +346,11 @@ public:
     }
   }
 
-  /** LinearToLuv with this functor's path: bounded or not, and for the bounded float path on the
-   * AVX-512 level FastCbrtUnit (whose table lookups are one permute there; the compiler's
-   * gathers for them on AVX2 took 2.2x the time of FastCbrt, so the lower levels keep it). The
-   * level is the one Dispatch runs (GetInstructionSet), so a run's kernel, head and tail agree. */
+  /** LinearToLuv with this functor's path: bounded or not, and where the AVX-512 kernels run (8-bit
+   * input, float output, the AVX-512 level) FastCbrtUnit, as in the kernels (whose table lookups
+   * are one permute each). Everywhere else FastCbrt: the compiler's gathers for the table took
+   * 2.2x the time on AVX2 and 2x for 16-bit input on AVX-512. The level is the one Dispatch runs
+   * (GetInstructionSet), so a run's kernel, head and tail agree. */
   ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearToLuvOf(const RealType * r,
                 const RealType * g,
@@ -363,7 +364,7 @@ public:
     {
       LinearToLuv<false, false>(r, g, b, L, u, v, n);
     }
-    else if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+    else if (HasEightBitAVX512Kernel && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
     {
       LinearToLuv<true, true>(r, g, b, L, u, v, n);
     }
