@@ -364,6 +364,31 @@ PadAndCropRequestedRegion(TInputImage * input, const TRegion & outputRequested, 
   input->SetRequestedRegion(requested);
 }
 
+/** A block of \a bytes for a filter's large buffers, to be freed with std::free: at a 64-byte line,
+ * and from 2 MiB on at a 2 MiB page marked for transparent huge pages (madvise(MADV_HUGEPAGE),
+ * which the default THP setting "madvise" honours). Null when out of memory. Shared by
+ * AlignedImportImageContainer and HugePageAllocator. */
+inline void *
+AllocateLinesOrHugePages(size_t bytes) noexcept
+{
+  constexpr size_t Line = 64, HugePage = size_t(1) << 21;
+  if (bytes > std::numeric_limits<size_t>::max() - HugePage)
+  {
+    return nullptr;
+  }
+  bytes = std::max<size_t>(bytes, 1);
+  const size_t alignment = bytes >= HugePage ? HugePage : Line;
+  const size_t rounded = (bytes + alignment - 1) / alignment * alignment;
+  void * p = std::aligned_alloc(alignment, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (p != nullptr && alignment == HugePage)
+  {
+    madvise(p, rounded, MADV_HUGEPAGE); // advice only: without THP the pages are 4 KB
+  }
+#endif
+  return p;
+}
+
 /** An image pixel container whose own allocations start at a 64-byte line, and those of 2 MiB or
  * more at a 2 MiB page marked for transparent huge pages (as HugePageAllocator's). operator new[]
  * (ImportImageContainer's) returns blocks 16 bytes past a line, so every 64-byte vector store of a
@@ -395,22 +420,10 @@ protected:
   TElement *
   AllocateElements(ElementIdentifier size, bool UseDefaultConstructor = false) const override
   {
-    constexpr size_t Line = 64, HugePage = size_t(1) << 21;
     const size_t count = static_cast<size_t>(size);
-    void * p = nullptr;
-    if (count <= (std::numeric_limits<size_t>::max() - HugePage) / sizeof(TElement))
-    {
-      const size_t bytes = std::max<size_t>(count * sizeof(TElement), 1);
-      const size_t alignment = bytes >= HugePage ? HugePage : Line;
-      const size_t rounded = (bytes + alignment - 1) / alignment * alignment;
-      p = std::aligned_alloc(alignment, rounded);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-      if (p != nullptr && alignment == HugePage)
-      {
-        madvise(p, rounded, MADV_HUGEPAGE); // advice only: without THP the pages are 4 KB
-      }
-#endif
-    }
+    void * p = count <= std::numeric_limits<size_t>::max() / sizeof(TElement)
+                 ? AllocateLinesOrHugePages(count * sizeof(TElement))
+                 : nullptr;
     if (p == nullptr)
     {
       // As ImportImageContainer: no message built when out of memory.
@@ -517,7 +530,7 @@ private:
  * slices touch a new 4 KB page at nearly every sample (a slice of 512^2 records is 4 MB), so TLB
  * misses and the first touch (3.5 s/GB in 4 KB faults on a VM, 0.08 s/GB in 2 MB ones) cost more
  * than the reads; glibc's hugetlb tunable does the same for every malloc block, but only when the
- * user's process sets it. Smaller blocks come from operator new. */
+ * user's process sets it. Smaller blocks start at a 64-byte line (AllocateLinesOrHugePages). */
 template <typename T>
 struct HugePageAllocator
 {
@@ -532,38 +545,19 @@ struct HugePageAllocator
   T *
   allocate(std::size_t n)
   {
-    if (n > std::numeric_limits<std::size_t>::max() / sizeof(T) - HugePage)
-    {
-      throw std::bad_alloc();
-    }
-    const std::size_t bytes = n * sizeof(T);
-    if (bytes < HugePage)
-    {
-      return static_cast<T *>(::operator new(bytes));
-    }
-    const std::size_t rounded = (bytes + HugePage - 1) / HugePage * HugePage;
-    void * p = std::aligned_alloc(HugePage, rounded);
+    void * p =
+      n <= std::numeric_limits<std::size_t>::max() / sizeof(T) ? AllocateLinesOrHugePages(n * sizeof(T)) : nullptr;
     if (p == nullptr)
     {
       throw std::bad_alloc();
     }
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE); // advice only: without THP the pages are 4 KB, as before
-#endif
     return static_cast<T *>(p);
   }
 
   void
-  deallocate(T * p, std::size_t n) noexcept
+  deallocate(T * p, std::size_t) noexcept
   {
-    if (n * sizeof(T) < HugePage)
-    {
-      ::operator delete(p);
-    }
-    else
-    {
-      std::free(p);
-    }
+    std::free(p);
   }
 
   template <typename U>

@@ -609,12 +609,13 @@ private:
   /** 8-bit RGB -> float L*u*v* on AVX-512, 32 pixels per step; returns how many pixels it
    * converted (a multiple of 32; Convert does the rest). Every operation is the portable loop's
    * (ConvertBlocks with LinearToLuv<true, true> on this level), in the same order, fused where
-   * it uses std::fma, so the kernel and the portable loop give the same bits. What the compiler made of the portable
-   * loop spent most of its time on the table lookups (lane by lane) and on staging the planar arrays. Here each
-   * channel's 32 bytes are taken out of the 96 input bytes as 16-bit words by one two-source word permute, a shift and
-   * a mask, looked up (LookupHalves), and the halves joined into floats by two unpacks; the word lanes are ordered so
-   * that the unpacks give pixels 0..15 and 16..31 in order. The results are interleaved by two permutes per output
-   * vector. */
+   * it uses std::fma, so the kernel and the portable loop give the same bits. What the compiler
+   * made of the portable loop spent most of its time on the table lookups (lane by lane) and on
+   * staging the planar arrays. Here each channel's 32 bytes are taken out of the 96 input bytes
+   * as 16-bit words by one two-source word permute, a shift and a mask, looked up
+   * (LookupHalves), and the halves joined into floats by two unpacks; the word lanes are ordered
+   * so that the unpacks give pixels 0..15 and 16..31 in order. The results are interleaved by two
+   * permutes per output vector. */
   template <bool Stream>
   ITK_COLORVOLUME_TARGET_AVX512 size_t
   ConvertEightBitAVX512(const TInput * in, TOutput * out, size_t n) const
