@@ -7,9 +7,8 @@
 #ifndef itkColorDistanceGradientFilter_h
 #define itkColorDistanceGradientFilter_h
 
-#include "itkImageToImageFilter.h"
-#include "itkColorVolumeMath.h"
-#include "itkDefaultConvertPixelTraits.h"
+#include "itkColorDistanceGradientKernels.h"
+#include "itkColorVolumeImageFilter.h"
 #include "itkFixedArray.h"
 #include "itkPixelTraits.h"
 #include "itkVector.h"
@@ -51,7 +50,7 @@ namespace itk
  * output on AVX-512 takes the differences on the interleaved pixels in blocks of 16 that cover the whole line (its
  * clamped ends included), fetches the next slice's line ahead in software and, for an output beyond 32 MB, computes
  * each line into a buffer in the first-level cache and writes it out with streaming stores. The output buffer is reused
- * across updates (ColorVolumeDetail::OutputBufferRecycler). The same operations in the same order everywhere, so the
+ * across updates (ColorVolumeRecycledOutputImageFilter). The same operations in the same order everywhere, so the
  * output is bit-identical for any number of threads, stream divisions and instruction sets. Differences are taken in
  * the output's component type.
  *
@@ -59,13 +58,14 @@ namespace itk
  */
 template <typename TInputImage,
           typename TOutputImage = Image<Vector<float, TInputImage::ImageDimension>, TInputImage::ImageDimension>>
-class ITK_TEMPLATE_EXPORT ColorDistanceGradientFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+class ITK_TEMPLATE_EXPORT ColorDistanceGradientFilter
+  : public ColorVolumeRecycledOutputImageFilter<TInputImage, TOutputImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(ColorDistanceGradientFilter);
 
   using Self = ColorDistanceGradientFilter;
-  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Superclass = ColorVolumeRecycledOutputImageFilter<TInputImage, TOutputImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
@@ -77,6 +77,7 @@ public:
   using InputPixelType = typename InputImageType::PixelType;
   using OutputPixelType = typename OutputImageType::PixelType;
   using OutputImageRegionType = typename OutputImageType::RegionType;
+  using OutputIndexType = typename OutputImageType::IndexType;
   using RealType = typename PixelTraits<OutputPixelType>::ValueType;
 
   static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
@@ -102,10 +103,6 @@ protected:
   ColorDistanceGradientFilter();
   ~ColorDistanceGradientFilter() override = default;
 
-  /** Pads the requested region by one pixel along every axis, cropped to the largest region. */
-  void
-  GenerateInputRequestedRegion() override;
-
   void
   VerifyPreconditions() ITKv5_CONST override;
 
@@ -116,28 +113,51 @@ protected:
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & outputRegionForThread) override;
 
-  /** Reports progress 1 from the calling thread (worker threads' reports may not reach observers). */
-  void
-  AfterThreadedGenerateData() override
-  {
-    this->UpdateProgress(1.0f);
-  }
-
-  /** Reuses the previous update's output buffer when nobody else holds it
-   * (ColorVolumeDetail::OutputBufferRecycler: no page faults on re-execution or the next piece). */
-  void
-  AllocateOutputs() override
-  {
-    m_OutputRecycler.Allocate(this->GetOutput());
-  }
-
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** What every line of a work unit shares: the input, its buffered region's bounds and strides,
+   * the work unit's x range and its interior (both x neighbours buffered), weights and scales. */
+  struct LineContext
+  {
+    const InputImageType * input;
+    const InputPixelType * inBuffer;
+    OffsetValueType strides[ImageDimension];
+    IndexValueType firstIndex[ImageDimension];
+    IndexValueType lastIndex[ImageDimension];
+    IndexValueType x0, x1, interiorX0, interiorX1;
+    RealType weights[NumberOfComponents];
+    RealType scale[ImageDimension];
+    bool avx512; // the AVX-512 line kernel applies and runs
+  };
+
+  LineContext
+  MakeLineContext(const OutputImageRegionType & region) const;
+
+  /** Voxels [xa, xb] of the line through \a index (whose index[0] is the work unit's x0), written
+   * from \a out. */
+  static void
+  ComputeLine(const LineContext & context,
+              const OutputIndexType & index,
+              IndexValueType xa,
+              IndexValueType xb,
+              OutputPixelType * out);
+
+  /** Voxels [from, to] of the line at \a in, one by one with their x neighbours clamped to the
+   * buffered region, written to out[x - xa]. */
+  static void
+  ComputeClampedVoxels(const LineContext & context,
+                       const InputPixelType * in,
+                       OffsetValueType * hiOffset,
+                       OffsetValueType * loOffset,
+                       IndexValueType from,
+                       IndexValueType to,
+                       IndexValueType xa,
+                       OutputPixelType * out);
+
   WeightsType m_ChannelWeights{ WeightsType::Filled(1.0) };
   bool m_UseImageSpacing{ false };
-  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
 };
 } // end namespace itk
 

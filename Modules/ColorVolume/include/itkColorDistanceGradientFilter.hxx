@@ -8,336 +8,21 @@
 #define itkColorDistanceGradientFilter_hxx
 
 #include "itkColorDistanceGradientFilter.h"
-#include "itkColorVolumeMath.h"
+#include "itkColorVolumeStreamingStores.h"
 #include "itkImageScanlineIterator.h"
 #include "itkTotalProgressReporter.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <limits>
 #include <memory>
-#include <type_traits>
-#if ITK_COLORVOLUME_DISPATCH
-#  include <immintrin.h>
-#endif
 
 namespace itk
 {
-namespace ColorVolumeDetail
-{
-/** Component c of a pixel, as \a TReal: FixedArray-like pixels are indexed, scalars are themselves. */
-template <typename TReal, typename TPixel>
-ITK_COLORVOLUME_ALWAYS_INLINE TReal
-Component(const TPixel & p, unsigned int c)
-{
-  if constexpr (std::is_arithmetic<TPixel>::value)
-  {
-    (void)c;
-    return static_cast<TReal>(p);
-  }
-  else
-  {
-    return static_cast<TReal>(p[c]);
-  }
-}
-
-/** A weighted component difference, or 0 where it is not finite (non-finite input, or finite input
- * whose difference overflows): a non-finite voxel adds no edge. Integer input needs no test. */
-template <typename TReal, typename TPixel>
-ITK_COLORVOLUME_ALWAYS_INLINE TReal
-FiniteDifference(const TPixel & a, const TPixel & b, unsigned int c, TReal weight)
-{
-  const TReal d = (Component<TReal>(a, c) - Component<TReal>(b, c)) * weight;
-  if constexpr (std::is_floating_point<typename NumericTraits<TPixel>::ValueType>::value)
-  {
-    return std::abs(d) <= NumericTraits<TReal>::max() ? d : TReal(0); // false for NaN
-  }
-  else
-  {
-    return d;
-  }
-}
-
-/** \a v where it is at most the type's maximum, else the maximum (Inf and overflow saturate). */
-template <typename TReal>
-ITK_COLORVOLUME_ALWAYS_INLINE TReal
-SaturateAtMax(TReal v)
-{
-  return v <= NumericTraits<TReal>::max() ? v : NumericTraits<TReal>::max();
-}
-
-/** |W (a - b)|, saturated at the type's maximum (infinite only when finite differences overflow
- * when squared): the one distance of the interior and the boundary faces. */
-template <typename TReal, unsigned int VComponents, typename TPixel>
-ITK_COLORVOLUME_ALWAYS_INLINE TReal
-ColorDistance(const TPixel & a, const TPixel & b, const TReal * weights)
-{
-  TReal acc = 0;
-  for (unsigned int c = 0; c < VComponents; ++c)
-  {
-    const TReal d = FiniteDifference<TReal>(a, b, c, weights[c]);
-    acc += d * d;
-  }
-  return SaturateAtMax(std::sqrt(acc));
-}
-
-/** A distance times the axis scale, saturated again (a scale above 1, a spacing below 0.5, would
- * take a saturated distance to Inf). */
-template <typename TReal>
-ITK_COLORVOLUME_ALWAYS_INLINE TReal
-ScaledDistance(TReal distance, TReal scale)
-{
-  return SaturateAtMax(distance * scale);
-}
-
-/** n voxels of one scanline: out[i][k] = scale[k] |W (in[i + hi_k] - in[i + lo_k])|, every
- * neighbour buffered (hi_k = s_k and lo_k = -s_k inside; 0 on a side clamped to the buffered
- * region). A plain loop that vectorises (dispatched below). */
-template <typename TReal,
-          unsigned int VDimension,
-          unsigned int VComponents,
-          typename TInputPixel,
-          typename TOutputPixel>
-ITK_COLORVOLUME_ALWAYS_INLINE void
-ColorDistanceGradientLine(const TInputPixel * in,
-                          TOutputPixel * out,
-                          size_t n,
-                          const OffsetValueType * hi,
-                          const OffsetValueType * lo,
-                          const TReal * weights,
-                          const TReal * scale)
-{
-  for (size_t i = 0; i < n; ++i)
-  {
-    for (unsigned int k = 0; k < VDimension; ++k)
-    {
-      const TInputPixel & a = in[OffsetValueType(i) + hi[k]];
-      const TInputPixel & b = in[OffsetValueType(i) + lo[k]];
-      out[i][k] = static_cast<typename TOutputPixel::ValueType>(
-        ScaledDistance<TReal>(ColorDistance<TReal, VComponents>(a, b, weights), scale[k]));
-    }
-  }
-}
-
-/** ColorDistanceGradientLine for ColorVolumeMath::Dispatch. */
-template <typename TReal, unsigned int VDimension, unsigned int VComponents>
-struct ColorDistanceGradientLineKernel
-{
-  template <typename TInputPixel, typename TOutputPixel>
-  static ITK_COLORVOLUME_ALWAYS_INLINE void
-  Run(const TInputPixel * in,
-      TOutputPixel * out,
-      size_t n,
-      const OffsetValueType * hi,
-      const OffsetValueType * lo,
-      const TReal * weights,
-      const TReal * scale)
-  {
-    ColorDistanceGradientLine<TReal, VDimension, VComponents>(in, out, n, hi, lo, weights, scale);
-  }
-};
-#if ITK_COLORVOLUME_DISPATCH
-/** The permutes of ColorDistanceGradientBlockAVX512, as lane indices. */
-struct alignas(64) ColorDistanceGradientPermutes
-{
-  int32_t gatherLow[3][16], gatherHigh[3][16], scatterLow[3][16], scatterHigh[3][16];
-};
-
-constexpr ColorDistanceGradientPermutes
-MakeColorDistanceGradientPermutes()
-{
-  ColorDistanceGradientPermutes t{};
-  for (int j = 0; j < 3; ++j)
-  {
-    for (int l = 0; l < 16; ++l)
-    {
-      // Component j of pixel l is float 3 l + j of the 48: in (Q0, Q1) below 32, else Q2.
-      const int f = 3 * l + j;
-      t.gatherLow[j][l] = f < 32 ? f : 0;
-      t.gatherHigh[j][l] = f < 32 ? l : 16 + (f - 32);
-      // Output vector j, lane l holds component c = p % 3 of pixel v = p / 3, p = 16 j + l.
-      const int p = 16 * j + l, v = p / 3, c = p % 3;
-      t.scatterLow[j][l] = c == 0 ? v : (c == 1 ? 16 + v : 0);
-      t.scatterHigh[j][l] = c == 2 ? 16 + v : l;
-    }
-  }
-  return t;
-}
-
-/** The constants of ColorDistanceGradientLine3DFloat3AVX512, in registers for its blocks. */
-struct ColorDistanceGradientAVX512Constants
-{
-  __m512 W[3];
-  __m512i GL[3], GH[3], SL[3], SH[3];
-  __m512 Scale[3];
-};
-
-/** One block of 16 pixels of ColorDistanceGradientLine3DFloat3AVX512, from pixel \a i: the
- * component differences are taken on the interleaved pixels as they lie in memory (a pixel
- * difference is an element-wise difference, so no pixel is de-interleaved before it), weighted,
- * zeroed where not finite and squared; only the squares are gathered into one vector per
- * component (two two-source permutes each) and summed, and the three axes' results interleaved
- * back. The same operations in the same order as ColorDistanceGradientLine, so the same bits. */
-template <bool VWeighted, bool VScaled>
-ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
-ColorDistanceGradientBlockAVX512(const float * in,
-                                 float * out,
-                                 OffsetValueType i,
-                                 const OffsetValueType (&hi)[3],
-                                 const OffsetValueType (&lo)[3],
-                                 const ColorDistanceGradientAVX512Constants & k3,
-                                 bool clampLow = false,
-                                 bool clampHigh = false)
-{
-  const __m512 largest = _mm512_set1_ps(std::numeric_limits<float>::max());
-  // NaN (quiet or signalling) or +-Inf, for _mm512_fpclass_ps_mask.
-  constexpr int NotFinite = 0x01 | 0x08 | 0x10 | 0x80;
-  __m512 r[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    const float * a = in + 3 * (i + hi[k]);
-    const float * b = in + 3 * (i + lo[k]);
-    __m512 q[3];
-    for (int j = 0; j < 3; ++j)
-    {
-      // Clamped along x (the block's first pixel is the first of the buffered line, or its last
-      // pixel the last): that pixel's missing neighbour is the pixel itself, whose floats lie in the
-      // same lanes of the block's own pixels; the missing one is masked off, so never read.
-      const __m512 av = k == 0 && j == 2 && clampHigh
-                          ? _mm512_mask_loadu_ps(_mm512_loadu_ps(in + 3 * i + 32), 0x1fff, a + 32)
-                          : _mm512_loadu_ps(a + 16 * j);
-      const __m512 bv = k == 0 && j == 0 && clampLow ? _mm512_mask_loadu_ps(_mm512_loadu_ps(in + 3 * i), 0xfff8, b)
-                                                     : _mm512_loadu_ps(b + 16 * j);
-      __m512 d = _mm512_sub_ps(av, bv);
-      if constexpr (VWeighted)
-      {
-        d = _mm512_mul_ps(d, k3.W[j]);
-      }
-      // Squared, and 0 where d is not finite (a finite d may still square to Inf: kept, as in the
-      // scalar kernel's |d| <= max test). The square and the class test run side by side: out of
-      // cache the loop waits on memory, and a shorter chain per block lets more blocks, and so
-      // more loads, be in flight. Squaring under the inverted class mask took 1.16x the time
-      // (interleaved A/B, one thread); _mm512_fixupimm_ps, fewer instructions but a longer
-      // chain, 1.4x.
-      q[j] = _mm512_mask_mov_ps(_mm512_mul_ps(d, d), _mm512_fpclass_ps_mask(d, NotFinite), _mm512_setzero_ps());
-    }
-    __m512 p[3];
-    for (int c = 0; c < 3; ++c)
-    {
-      p[c] = _mm512_permutex2var_ps(_mm512_permutex2var_ps(q[0], k3.GL[c], q[1]), k3.GH[c], q[2]);
-    }
-    const __m512 m = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(p[0], p[1]), p[2]));
-    // Saturated at the largest float: the minimum is the scalar kernel's v <= max ? v : max, as
-    // it returns its second operand where the first is NaN (0 times an infinite scale).
-    const __m512 saturated = _mm512_min_ps(m, largest);
-    if constexpr (VScaled)
-    {
-      r[k] = _mm512_min_ps(_mm512_mul_ps(saturated, k3.Scale[k]), largest);
-    }
-    else
-    {
-      r[k] = saturated;
-    }
-  }
-  float * o = out + 3 * i;
-  for (int j = 0; j < 3; ++j)
-  {
-    const __m512 v = _mm512_permutex2var_ps(_mm512_permutex2var_ps(r[0], k3.SL[j], r[1]), k3.SH[j], r[2]);
-    _mm512_storeu_ps(o + 16 * j, v);
-  }
-}
-
-/** A line of 3-component float pixels in 3-D with float output, on AVX-512, 16 pixels per block
- * (ColorDistanceGradientBlockAVX512). A line of at least 16 pixels is covered by blocks only:
- * where the last block would run past the line, it starts 16 pixels before the line's end instead
- * and computes again a few pixels of the block before it, which it overwrites with the same bits
- * (the input is not the output). With \a clampLow the line's first pixel, with \a clampHigh its
- * last, is on the end of the buffered line, its x neighbour clamped; both need n >= 16. Shorter
- * lines go through ColorDistanceGradientLine. */
-template <bool VWeighted, bool VScaled, typename TInputPixel, typename TOutputPixel>
-ITK_COLORVOLUME_TARGET_AVX512 void
-ColorDistanceGradientLine3DFloat3AVX512(const TInputPixel * inPixels,
-                                        TOutputPixel * outPixels,
-                                        size_t n,
-                                        const OffsetValueType * hiOffsets,
-                                        const OffsetValueType * loOffsets,
-                                        const float * weights,
-                                        const float * scale,
-                                        bool clampLow = false,
-                                        bool clampHigh = false)
-{
-  static_assert(sizeof(TInputPixel) == 3 * sizeof(float) && sizeof(TOutputPixel) == 3 * sizeof(float),
-                "packed 3-component float pixels");
-  if (n < 16) // never with a clamped end
-  {
-    ColorDistanceGradientLine<float, 3, 3>(inPixels, outPixels, n, hiOffsets, loOffsets, weights, scale);
-    return;
-  }
-  const float * in = reinterpret_cast<const float *>(inPixels);
-  float * out = reinterpret_cast<float *>(outPixels);
-  // Local copies: the compiler cannot tell that the output stores leave the offsets alone.
-  const OffsetValueType hi[3] = { hiOffsets[0], hiOffsets[1], hiOffsets[2] };
-  const OffsetValueType lo[3] = { loOffsets[0], loOffsets[1], loOffsets[2] };
-  alignas(64) float w[3][16];
-  for (int j = 0; j < 3; ++j)
-  {
-    for (int l = 0; l < 16; ++l)
-    {
-      w[j][l] = weights[(16 * j + l) % 3];
-    }
-  }
-  static constexpr ColorDistanceGradientPermutes tables = MakeColorDistanceGradientPermutes();
-  ColorDistanceGradientAVX512Constants k3;
-  for (int j = 0; j < 3; ++j)
-  {
-    k3.W[j] = _mm512_load_ps(w[j]);
-    k3.GL[j] = _mm512_load_si512(tables.gatherLow[j]);
-    k3.GH[j] = _mm512_load_si512(tables.gatherHigh[j]);
-    k3.SL[j] = _mm512_load_si512(tables.scatterLow[j]);
-    k3.SH[j] = _mm512_load_si512(tables.scatterHigh[j]);
-    k3.Scale[j] = _mm512_set1_ps(scale[j]);
-  }
-  const OffsetValueType last = OffsetValueType(n) - 16;
-  // The next slice's line (hi[2]) is the one stream that comes from memory (the others were read
-  // one or two lines ago): fetched 24 blocks ahead (into the next line at a line's end), as the
-  // hardware prefetcher restarts at every page. 8 blocks ahead took 1.07-1.10x the time, 16
-  // blocks 1.02-1.05x (interleaved A/B, one thread, out of cache).
-  constexpr OffsetValueType PrefetchFloats = 3 * 16 * 24;
-  const auto prefetch = [](const float * ahead) {
-    _mm_prefetch(reinterpret_cast<const char *>(ahead), _MM_HINT_T0);
-    _mm_prefetch(reinterpret_cast<const char *>(ahead) + 64, _MM_HINT_T0);
-    _mm_prefetch(reinterpret_cast<const char *>(ahead) + 128, _MM_HINT_T0);
-  };
-  prefetch(in + 3 * hi[2] + PrefetchFloats);
-  ColorDistanceGradientBlockAVX512<VWeighted, VScaled>(in, out, 0, hi, lo, k3, clampLow, clampHigh && last == 0);
-  for (OffsetValueType i = 16; i < last; i += 16)
-  {
-    prefetch(in + 3 * (i + hi[2]) + PrefetchFloats);
-    ColorDistanceGradientBlockAVX512<VWeighted, VScaled>(in, out, i, hi, lo, k3);
-  }
-  if (last > 0)
-  {
-    ColorDistanceGradientBlockAVX512<VWeighted, VScaled>(in, out, last, hi, lo, k3, false, clampHigh);
-  }
-}
-
-#endif
-
-/** Whether ColorDistanceGradientLine3DFloat3AVX512 applies to these types. */
-template <unsigned int VDimension, unsigned int VComponents, typename TInputPixel, typename TOutputPixel>
-constexpr bool UseInterleavedGradientKernel =
-  VDimension == 3 && VComponents == 3 &&
-  std::is_same<typename PixelTraits<TInputPixel>::ValueType, float>::value &&
-    std::is_same<typename PixelTraits<TOutputPixel>::ValueType, float>::value &&
-  sizeof(TInputPixel) == 12 && sizeof(TOutputPixel) == 12;
-} // namespace ColorVolumeDetail
 
 template <typename TInputImage, typename TOutputImage>
 ColorDistanceGradientFilter<TInputImage, TOutputImage>::ColorDistanceGradientFilter()
 {
-  this->DynamicMultiThreadingOn();
-  this->ThreaderUpdateProgressOff();
+  this->SetInputRadius(1);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -374,13 +59,127 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::VerifyInputInformation()
 }
 
 template <typename TInputImage, typename TOutputImage>
-void
-ColorDistanceGradientFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
+auto
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::MakeLineContext(const OutputImageRegionType & region) const
+  -> LineContext
 {
-  Superclass::GenerateInputRequestedRegion();
-  ColorVolumeDetail::VerifyInputNotEmpty(this);
-  ColorVolumeDetail::PadAndCropRequestedRegion(
-    const_cast<InputImageType *>(this->GetInput()), this->GetOutput()->GetRequestedRegion(), 1);
+  const InputImageType * input = this->GetInput();
+  LineContext c;
+  c.input = input;
+  c.inBuffer = input->GetBufferPointer();
+  for (unsigned int k = 0; k < NumberOfComponents; ++k)
+  {
+    c.weights[k] = static_cast<RealType>(m_ChannelWeights[k]);
+  }
+  const auto & buffered = input->GetBufferedRegion();
+  for (unsigned int k = 0; k < ImageDimension; ++k)
+  {
+    c.scale[k] = m_UseImageSpacing ? static_cast<RealType>(1.0 / (2.0 * input->GetSpacing()[k])) : RealType(1);
+    c.strides[k] = input->GetOffsetTable()[k];
+    c.firstIndex[k] = buffered.GetIndex(k);
+    c.lastIndex[k] = c.firstIndex[k] + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
+  }
+  c.x0 = region.GetIndex(0);
+  c.x1 = c.x0 + static_cast<IndexValueType>(region.GetSize(0)) - 1;
+  c.interiorX0 = std::max(c.x0, c.firstIndex[0] + 1);
+  c.interiorX1 = std::min(c.x1, c.lastIndex[0] - 1);
+  c.avx512 = false;
+#if ITK_COLORVOLUME_DISPATCH
+  c.avx512 = ColorVolumeDetail::
+               UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType> &&
+             ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512;
+#endif
+  return c;
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::ComputeClampedVoxels(const LineContext & c,
+                                                                             const InputPixelType * in,
+                                                                             OffsetValueType * hiOffset,
+                                                                             OffsetValueType * loOffset,
+                                                                             IndexValueType from,
+                                                                             IndexValueType to,
+                                                                             IndexValueType xa,
+                                                                             OutputPixelType * out)
+{
+  for (IndexValueType x = from; x <= to; ++x)
+  {
+    hiOffset[0] = x < c.lastIndex[0] ? 1 : 0;
+    loOffset[0] = x > c.firstIndex[0] ? -1 : 0;
+    const InputPixelType * p = in + (x - c.x0);
+    OutputPixelType value;
+    for (unsigned int k = 0; k < ImageDimension; ++k)
+    {
+      const RealType distance =
+        ColorVolumeDetail::ColorDistance<RealType, NumberOfComponents>(p[hiOffset[k]], p[loOffset[k]], c.weights);
+      value[k] = ColorVolumeDetail::ScaledDistance<RealType>(distance, c.scale[k]);
+    }
+    out[x - xa] = value;
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+ColorDistanceGradientFilter<TInputImage, TOutputImage>::ComputeLine(const LineContext & c,
+                                                                    const OutputIndexType & index,
+                                                                    IndexValueType xa,
+                                                                    IndexValueType xb,
+                                                                    OutputPixelType * out)
+{
+  // Neighbours outside the buffered region are clamped to it (zero-flux Neumann; the buffered
+  // region reaches the largest region wherever a voxel lies on the image boundary): along axes
+  // 1..N-1 the clamped neighbours are the same for the whole line, so every voxel but the line's
+  // two ends goes through the vectorised line kernel; the ends, clamped along axis 0, are computed
+  // one by one (the AVX-512 kernel for 3-component float pixels clamps them itself).
+  const InputPixelType * in = c.inBuffer + c.input->ComputeOffset(index);
+  OffsetValueType hiOffset[ImageDimension], loOffset[ImageDimension];
+  for (unsigned int k = 1; k < ImageDimension; ++k)
+  {
+    hiOffset[k] = index[k] < c.lastIndex[k] ? c.strides[k] : 0;
+    loOffset[k] = index[k] > c.firstIndex[k] ? -c.strides[k] : 0;
+  }
+#if ITK_COLORVOLUME_DISPATCH
+  if constexpr (ColorVolumeDetail::
+                  UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType>)
+  {
+    if (c.avx512 && xb - xa + 1 >= 16)
+    {
+      hiOffset[0] = 1;
+      loOffset[0] = -1;
+      ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512Any(in + (xa - c.x0),
+                                                                    out,
+                                                                    size_t(xb - xa + 1),
+                                                                    static_cast<const OffsetValueType *>(hiOffset),
+                                                                    static_cast<const OffsetValueType *>(loOffset),
+                                                                    c.weights,
+                                                                    c.scale,
+                                                                    xa == c.firstIndex[0],
+                                                                    xb == c.lastIndex[0]);
+      return;
+    }
+  }
+#endif
+  const IndexValueType ia = std::max(xa, c.interiorX0);
+  const IndexValueType ib = std::min(xb, c.interiorX1);
+  if (ia > ib)
+  {
+    ComputeClampedVoxels(c, in, hiOffset, loOffset, xa, xb, xa, out);
+    return;
+  }
+  ComputeClampedVoxels(c, in, hiOffset, loOffset, xa, ia - 1, xa, out);
+  hiOffset[0] = 1;
+  loOffset[0] = -1;
+  ColorVolumeMath::Dispatch<
+    ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
+    in + (ia - c.x0),
+    out + (ia - xa),
+    size_t(ib - ia + 1),
+    static_cast<const OffsetValueType *>(hiOffset),
+    static_cast<const OffsetValueType *>(loOffset),
+    static_cast<const RealType *>(c.weights),
+    static_cast<const RealType *>(c.scale));
+  ComputeClampedVoxels(c, in, hiOffset, loOffset, ib + 1, xb, xa, out);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -388,154 +187,22 @@ void
 ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
   const OutputImageRegionType & outputRegionForThread)
 {
-  const InputImageType * input = this->GetInput();
   OutputImageType * output = this->GetOutput();
   if (outputRegionForThread.GetNumberOfPixels() == 0)
   {
     return;
   }
   TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
-
-  RealType weights[NumberOfComponents];
-  for (unsigned int c = 0; c < NumberOfComponents; ++c)
-  {
-    weights[c] = static_cast<RealType>(m_ChannelWeights[c]);
-  }
-  RealType scale[ImageDimension];
-  for (unsigned int k = 0; k < ImageDimension; ++k)
-  {
-    scale[k] = m_UseImageSpacing ? static_cast<RealType>(1.0 / (2.0 * input->GetSpacing()[k])) : RealType(1);
-  }
-  const auto distance = [&weights](const InputPixelType & a, const InputPixelType & b) {
-    return ColorVolumeDetail::ColorDistance<RealType, NumberOfComponents>(a, b, static_cast<const RealType *>(weights));
-  };
-
-  // Scanline by scanline with raw offsets. Neighbours outside the buffered region are clamped to
-  // it (zero-flux Neumann; the buffered region reaches the largest region wherever a voxel lies
-  // on the image boundary): along axes 1..N-1 the clamped neighbours are the same for a whole
-  // line, so every line but its two ends goes through the vectorised line kernel; only the ends
-  // of a line, clamped along axis 0, are computed one by one (the AVX-512 kernel for 3-component
-  // float pixels clamps them itself and takes the whole line).
-  const auto & buffered = input->GetBufferedRegion();
-  const auto & offsetTable = input->GetOffsetTable();
-  const InputPixelType * inBuffer = input->GetBufferPointer();
+  const LineContext context = this->MakeLineContext(outputRegionForThread);
   OutputPixelType * outBuffer = output->GetBufferPointer();
-  OffsetValueType strides[ImageDimension];
-  IndexValueType firstIndex[ImageDimension], lastIndex[ImageDimension];
-  for (unsigned int k = 0; k < ImageDimension; ++k)
-  {
-    strides[k] = offsetTable[k];
-    firstIndex[k] = buffered.GetIndex(k);
-    lastIndex[k] = firstIndex[k] + static_cast<IndexValueType>(buffered.GetSize(k)) - 1;
-  }
-  const IndexValueType x0 = outputRegionForThread.GetIndex(0);
-  const IndexValueType x1 = x0 + static_cast<IndexValueType>(outputRegionForThread.GetSize(0)) - 1;
-  const IndexValueType interiorX0 = std::max(x0, firstIndex[0] + 1);
-  const IndexValueType interiorX1 = std::min(x1, lastIndex[0] - 1);
-  [[maybe_unused]] bool avx512 = false;
-#if ITK_COLORVOLUME_DISPATCH
-  avx512 = ColorVolumeDetail::
-             UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType> &&
-           ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512;
-#endif
-  // Voxels [xa, xb] of the line at \a index (whose index[0] is x0), written from \a out.
-  const auto line = [&](const typename OutputImageType::IndexType & index,
-                        IndexValueType xa,
-                        IndexValueType xb,
-                        OutputPixelType * out) {
-    const InputPixelType * in = inBuffer + input->ComputeOffset(index);
-    OffsetValueType hiOffset[ImageDimension], loOffset[ImageDimension];
-    for (unsigned int k = 1; k < ImageDimension; ++k)
-    {
-      hiOffset[k] = index[k] < lastIndex[k] ? strides[k] : 0;
-      loOffset[k] = index[k] > firstIndex[k] ? -strides[k] : 0;
-    }
-    const auto clamped = [&](IndexValueType from, IndexValueType to) { // [from, to]
-      for (IndexValueType x = from; x <= to; ++x)
-      {
-        hiOffset[0] = x < lastIndex[0] ? 1 : 0;
-        loOffset[0] = x > firstIndex[0] ? -1 : 0;
-        const InputPixelType * p = in + (x - x0);
-        OutputPixelType value;
-        for (unsigned int k = 0; k < ImageDimension; ++k)
-        {
-          value[k] = ColorVolumeDetail::ScaledDistance<RealType>(distance(p[hiOffset[k]], p[loOffset[k]]), scale[k]);
-        }
-        out[x - xa] = value;
-      }
-    };
-#if ITK_COLORVOLUME_DISPATCH
-    if constexpr (ColorVolumeDetail::
-                    UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType>)
-    {
-      if (avx512 && xb - xa + 1 >= 16)
-      {
-        // The whole line in blocks, its ends clamped in the kernel. Unit weights and scales (the
-        // defaults) skip their multiplies: x * 1 is x, bit for bit.
-        hiOffset[0] = 1;
-        loOffset[0] = -1;
-        const auto run = [&](auto weighted, auto scaled) {
-          ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512<decltype(weighted)::value,
-                                                                     decltype(scaled)::value>(
-            in + (xa - x0),
-            out,
-            size_t(xb - xa + 1),
-            static_cast<const OffsetValueType *>(hiOffset),
-            static_cast<const OffsetValueType *>(loOffset),
-            weights,
-            static_cast<const RealType *>(scale),
-            xa == firstIndex[0],
-            xb == lastIndex[0]);
-        };
-        const bool weighted = weights[0] != 1.0f || weights[1] != 1.0f || weights[2] != 1.0f;
-        const bool scaled = scale[0] != 1.0f || scale[1] != 1.0f || scale[2] != 1.0f;
-        if (weighted)
-        {
-          scaled ? run(std::true_type{}, std::true_type{}) : run(std::true_type{}, std::false_type{});
-        }
-        else
-        {
-          scaled ? run(std::false_type{}, std::true_type{}) : run(std::false_type{}, std::false_type{});
-        }
-        return;
-      }
-    }
-#endif
-    const IndexValueType ia = std::max(xa, interiorX0);
-    const IndexValueType ib = std::min(xb, interiorX1);
-    if (ia > ib)
-    {
-      clamped(xa, xb);
-      return;
-    }
-    clamped(xa, ia - 1);
-    hiOffset[0] = 1;
-    loOffset[0] = -1;
-    const size_t n = size_t(ib - ia + 1);
-    const InputPixelType * inInterior = in + (ia - x0);
-    OutputPixelType * outInterior = out + (ia - xa);
-    ColorVolumeMath::Dispatch<
-      ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
-      inInterior,
-      outInterior,
-      n,
-      static_cast<const OffsetValueType *>(hiOffset),
-      static_cast<const OffsetValueType *>(loOffset),
-      static_cast<const RealType *>(weights),
-      static_cast<const RealType *>(scale));
-    clamped(ib + 1, xb);
-  };
 
-  // An output larger than the caches (32 MB) goes to memory with streaming stores, which write
-  // whole 64-byte lines without first reading them: on AVX-512 each line is computed into a buffer
-  // that stays in the first-level cache and copied from there (StreamingLineWriter). Streaming
-  // the blocks themselves leaves the partial 64-byte lines at a line's ends to normal stores, one
-  // by one: the ends and the clamped voxels computed one by one took 1.3x the time of this
-  // (interleaved A/B, one thread, 256 x 256 x 128; chunks of 48 or 128 voxels instead of 1024 were
-  // slower still). A small output is stored normally, to stay in the cache for the filter after
-  // this one.
-  const bool stream = avx512 && output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) >
-                                  ColorVolumeDetail::StreamingStoreBytes;
+  // An output larger than the caches goes to memory with streaming stores, which write whole
+  // 64-byte lines without first reading them: on AVX-512 each line is computed into a buffer that
+  // stays in the first-level cache and copied from there (StreamingLineWriter), so that no line is
+  // written by both kinds of store. A small output is stored normally, to stay in the cache for
+  // the filter after this one.
+  const bool stream = context.avx512 && output->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) >
+                                          ColorVolumeDetail::StreamingStoreBytes;
 #if ITK_COLORVOLUME_DISPATCH
   std::unique_ptr<ColorVolumeDetail::StreamingLineWriter> writer;
   if (stream)
@@ -543,18 +210,19 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     writer = std::make_unique<ColorVolumeDetail::StreamingLineWriter>(sizeof(OutputPixelType));
   }
 #endif
-  const auto row = [&](const typename OutputImageType::IndexType & index) {
+  const IndexValueType x0 = context.x0, x1 = context.x1;
+  const auto row = [&](const OutputIndexType & index) {
     OutputPixelType * out = outBuffer + output->ComputeOffset(index);
 #if ITK_COLORVOLUME_DISPATCH
     if (stream)
     {
       writer->Write(out, size_t(x1 - x0 + 1), [&](size_t first, size_t count, OutputPixelType * to) {
-        line(index, x0 + IndexValueType(first), x0 + IndexValueType(first + count) - 1, to);
+        ComputeLine(context, index, x0 + IndexValueType(first), x0 + IndexValueType(first + count) - 1, to);
       });
       return;
     }
 #endif
-    line(index, x0, x1, out);
+    ComputeLine(context, index, x0, x1, out);
   };
 
   const SizeValueType lineLength = outputRegionForThread.GetSize(0);
@@ -563,8 +231,7 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
     // Bands of rows (about 96 KB of input each, 4 to 64 rows) through every slice: a row is read
     // as the z - 1, z and z + 1 neighbour of rows a band apart (three bands in cache) rather
     // than a whole slice apart.
-    const IndexValueType rowBytes =
-      static_cast<IndexValueType>(outputRegionForThread.GetSize(0) * sizeof(InputPixelType));
+    const IndexValueType rowBytes = static_cast<IndexValueType>(lineLength * sizeof(InputPixelType));
     const IndexValueType Band =
       std::min<IndexValueType>(64, std::max<IndexValueType>(4, 98304 / std::max<IndexValueType>(rowBytes, 1)));
     const IndexValueType y0 = outputRegionForThread.GetIndex(1);
@@ -577,7 +244,7 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateD
       {
         for (IndexValueType y = band; y < std::min(band + Band, y1); ++y)
         {
-          row(typename OutputImageType::IndexType{ { x0, y, z } });
+          row(OutputIndexType{ { x0, y, z } });
         }
         progress.Completed(lineLength * SizeValueType(std::min(band + Band, y1) - band));
       }

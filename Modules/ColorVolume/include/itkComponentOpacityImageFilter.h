@@ -7,8 +7,7 @@
 #ifndef itkComponentOpacityImageFilter_h
 #define itkComponentOpacityImageFilter_h
 
-#include "itkImageToImageFilter.h"
-#include "itkColorVolumeMath.h"
+#include "itkColorVolumeImageFilter.h"
 #include "itkVectorIndexSelectionCastImageFilter.h"
 #include "itkIntensityWindowingImageFilter.h"
 #include "itkProgressAccumulator.h"
@@ -39,13 +38,14 @@ namespace itk
  * \ingroup ColorVolume
  */
 template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
-class ITK_TEMPLATE_EXPORT ComponentOpacityImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+class ITK_TEMPLATE_EXPORT ComponentOpacityImageFilter
+  : public ColorVolumeImageFilter<ImageToImageFilter<TInputImage, TOutputImage>>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(ComponentOpacityImageFilter);
 
   using Self = ComponentOpacityImageFilter;
-  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Superclass = ColorVolumeImageFilter<ImageToImageFilter<TInputImage, TOutputImage>>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
@@ -105,14 +105,6 @@ protected:
     m_Window->SetOutputMaximum(1);
   }
   ~ComponentOpacityImageFilter() override = default;
-
-  /** An empty input is an error at Update(), not an empty image. */
-  void
-  GenerateInputRequestedRegion() override
-  {
-    Superclass::GenerateInputRequestedRegion();
-    ColorVolumeDetail::VerifyInputNotEmpty(this);
-  }
 
   void
   VerifyPreconditions() ITKv5_CONST override

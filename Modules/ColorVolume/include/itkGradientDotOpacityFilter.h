@@ -7,50 +7,17 @@
 #ifndef itkGradientDotOpacityFilter_h
 #define itkGradientDotOpacityFilter_h
 
-#include "itkImageToImageFilter.h"
-#include "itkColorVolumeMath.h"
+#include "itkColorVolumeImageFilter.h"
+#include "itkGradientDotOpacityFilterEnums.h"
+#include "itkGradientDotOpacityKernels.h"
 #include "itkPixelTraits.h"
+#include "itkTotalProgressReporter.h"
 #include "itkVector.h"
 
-#include <cstdint>
-#include <ostream>
+#include <vector>
 
 namespace itk
 {
-/** \class GradientDotOpacityFilterEnums
- * \brief Enums for GradientDotOpacityFilter.
- * \ingroup ColorVolume
- */
-class GradientDotOpacityFilterEnums
-{
-public:
-  /** \brief Which of the paper's gradient dot product transfer functions (section 6.3). */
-  enum class Mode : uint8_t
-  {
-    /** eq. 16: max_i (1 - G.G_i), the largest angular change, whatever the magnitude. */
-    AngularDifference,
-    /** eq. 17: max_i (1 - G.G_i) |g|, the largest angular change weighted by magnitude. */
-    WeightedAngularDifference,
-    /** eq. 18: max_i (G.G_i) |g|, magnitude where the gradient continues (oriented structure). */
-    WeightedAlignment
-  };
-};
-
-inline std::ostream &
-operator<<(std::ostream & out, const GradientDotOpacityFilterEnums::Mode value)
-{
-  switch (value)
-  {
-    case GradientDotOpacityFilterEnums::Mode::AngularDifference:
-      return out << "itk::GradientDotOpacityFilterEnums::Mode::AngularDifference";
-    case GradientDotOpacityFilterEnums::Mode::WeightedAngularDifference:
-      return out << "itk::GradientDotOpacityFilterEnums::Mode::WeightedAngularDifference";
-    case GradientDotOpacityFilterEnums::Mode::WeightedAlignment:
-      return out << "itk::GradientDotOpacityFilterEnums::Mode::WeightedAlignment";
-  }
-  return out << "INVALID VALUE FOR itk::GradientDotOpacityFilterEnums::Mode";
-}
-
 /** \class GradientDotOpacityFilter
  * \brief Opacity from the dot products of neighbouring color distance gradients (Ebert et al.
  * 2002, section 6.3, eq. 16-18).
@@ -81,18 +48,19 @@ operator<<(std::ostream & out, const GradientDotOpacityFilterEnums::Mode value)
  * Implementation: the unit vector G and |g| of each voxel are computed once into a small ring
  * table (three cross-sections of a band of rows, about 256 KB), then one vectorised loop per
  * line takes the 2N cosines G.G_i of each voxel with its running min and max in registers. The
- * output buffer is reused across updates (ColorVolumeDetail::OutputBufferRecycler).
+ * output buffer is reused across updates (ColorVolumeRecycledOutputImageFilter).
  *
  * \ingroup ColorVolume
  */
 template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
-class ITK_TEMPLATE_EXPORT GradientDotOpacityFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+class ITK_TEMPLATE_EXPORT GradientDotOpacityFilter
+  : public ColorVolumeRecycledOutputImageFilter<TInputImage, TOutputImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(GradientDotOpacityFilter);
 
   using Self = GradientDotOpacityFilter;
-  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Superclass = ColorVolumeRecycledOutputImageFilter<TInputImage, TOutputImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
@@ -104,6 +72,7 @@ public:
   using InputPixelType = typename InputImageType::PixelType;
   using OutputPixelType = typename OutputImageType::PixelType;
   using OutputImageRegionType = typename OutputImageType::RegionType;
+  using OutputIndexType = typename OutputImageType::IndexType;
   using RealType = typename PixelTraits<InputPixelType>::ValueType;
   using ModeEnum = GradientDotOpacityFilterEnums::Mode;
 
@@ -119,34 +88,49 @@ protected:
   GradientDotOpacityFilter();
   ~GradientDotOpacityFilter() override = default;
 
-  /** Pads the requested region by one pixel, cropped to the largest region. */
-  void
-  GenerateInputRequestedRegion() override;
-
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & outputRegionForThread) override;
-
-  /** Reports progress 1 from the calling thread (worker threads' reports may not reach observers). */
-  void
-  AfterThreadedGenerateData() override
-  {
-    this->UpdateProgress(1.0f);
-  }
-
-  /** Reuses the previous update's output buffer when nobody else holds it
-   * (ColorVolumeDetail::OutputBufferRecycler: no page faults on re-execution or the next piece). */
-  void
-  AllocateOutputs() override
-  {
-    m_OutputRecycler.Allocate(this->GetOutput());
-  }
 
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  static constexpr unsigned int Z = ImageDimension - 1;
+  static constexpr unsigned int C = NumberOfComponents;
+
+  /** The unit vectors and norms of the gradients a band of lines reads: three cross-sections of
+   * axis Z of the band's apron, each line a record of C + 1 planes of \a stride cells, and one
+   * record of no direction for the lines beyond the image. */
+  struct Ring
+  {
+    OutputImageRegionType apron;
+    size_t stride, record, linesPerSection;
+    OffsetValueType lineStride[ImageDimension];
+    RealType * data;
+    RealType * noDirection;
+    IndexValueType computedUpTo; // the cross-sections of axis Z computed so far
+
+    /** The record of the line through \a index (its cell for apron.GetIndex(0) - 1 first). */
+    RealType *
+    RecordOf(const OutputIndexType & index) const;
+    /** Cells [first, first + count) of \a rec have no direction. */
+    void
+    FillNoDirection(RealType * rec, size_t first, size_t count) const;
+  };
+
+  Ring
+  MakeRing(const OutputImageRegionType & band, size_t stride, std::vector<RealType> & storage) const;
+  /** Computes the ring's cross-sections up to \a z (clamped to the apron). */
+  void
+  ComputeRingThrough(Ring & ring, IndexValueType z) const;
+  /** The output of one band of lines. */
+  void
+  ProcessBand(const OutputImageRegionType & band,
+              size_t stride,
+              std::vector<RealType> & storage,
+              TotalProgressReporter & progress);
+
   ModeEnum m_Mode{ ModeEnum::WeightedAlignment };
-  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
 };
 } // end namespace itk
 

@@ -9,7 +9,8 @@
 
 #include "itkUnaryFunctorImageFilter.h"
 #include "itkColorProfile.h"
-#include "itkColorVolumeMath.h"
+#include "itkColorVolumeFastMath.h"
+#include "itkColorVolumeImageFilter.h"
 #include "itkPixelTraits.h"
 
 #include <type_traits>
@@ -127,16 +128,17 @@ private:
  */
 template <typename TInputImage, typename TOutputImage>
 class ITK_TEMPLATE_EXPORT LuvToRGBImageFilter
-  : public UnaryFunctorImageFilter<TInputImage,
-                                   TOutputImage,
-                                   Functor::LuvToRGB<typename TInputImage::PixelType, typename TOutputImage::PixelType>>
+  : public ColorVolumeImageFilter<
+      UnaryFunctorImageFilter<TInputImage,
+                              TOutputImage,
+                              Functor::LuvToRGB<typename TInputImage::PixelType, typename TOutputImage::PixelType>>>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(LuvToRGBImageFilter);
 
   using Self = LuvToRGBImageFilter;
   using FunctorType = Functor::LuvToRGB<typename TInputImage::PixelType, typename TOutputImage::PixelType>;
-  using Superclass = UnaryFunctorImageFilter<TInputImage, TOutputImage, FunctorType>;
+  using Superclass = ColorVolumeImageFilter<UnaryFunctorImageFilter<TInputImage, TOutputImage, FunctorType>>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
@@ -164,14 +166,6 @@ protected:
   LuvToRGBImageFilter() = default;
   ~LuvToRGBImageFilter() override = default;
 
-  /** An empty input is an error at Update(), not an empty image. */
-  void
-  GenerateInputRequestedRegion() override
-  {
-    Superclass::GenerateInputRequestedRegion();
-    ColorVolumeDetail::VerifyInputNotEmpty(this);
-  }
-
   void
   VerifyPreconditions() ITKv5_CONST override
   {
@@ -181,14 +175,6 @@ protected:
     {
       itkExceptionMacro(<< "Profile \"" << this->GetProfile().GetName() << "\" is invalid: " << why);
     }
-  }
-
-  /** Reports progress 1 from the calling thread (worker threads' reports may not reach observers). */
-  void
-  AfterThreadedGenerateData() override
-  {
-    Superclass::AfterThreadedGenerateData();
-    this->UpdateProgress(1.0f);
   }
 
   void

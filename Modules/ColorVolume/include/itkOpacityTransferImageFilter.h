@@ -7,8 +7,8 @@
 #ifndef itkOpacityTransferImageFilter_h
 #define itkOpacityTransferImageFilter_h
 
+#include "itkColorVolumeImageFilter.h"
 #include "itkUnaryFunctorImageFilter.h"
-#include "itkColorVolumeMath.h"
 
 #include <cmath>
 
@@ -92,17 +92,17 @@ private:
  */
 template <typename TInputImage, typename TOutputImage = TInputImage>
 class ITK_TEMPLATE_EXPORT OpacityTransferImageFilter
-  : public UnaryFunctorImageFilter<
+  : public ColorVolumeImageFilter<UnaryFunctorImageFilter<
       TInputImage,
       TOutputImage,
-      Functor::OpacityTransfer<typename TInputImage::PixelType, typename TOutputImage::PixelType>>
+      Functor::OpacityTransfer<typename TInputImage::PixelType, typename TOutputImage::PixelType>>>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(OpacityTransferImageFilter);
 
   using Self = OpacityTransferImageFilter;
   using FunctorType = Functor::OpacityTransfer<typename TInputImage::PixelType, typename TOutputImage::PixelType>;
-  using Superclass = UnaryFunctorImageFilter<TInputImage, TOutputImage, FunctorType>;
+  using Superclass = ColorVolumeImageFilter<UnaryFunctorImageFilter<TInputImage, TOutputImage, FunctorType>>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
@@ -142,14 +142,6 @@ protected:
   OpacityTransferImageFilter() = default;
   ~OpacityTransferImageFilter() override = default;
 
-  /** An empty input is an error at Update(), not an empty image. */
-  void
-  GenerateInputRequestedRegion() override
-  {
-    Superclass::GenerateInputRequestedRegion();
-    ColorVolumeDetail::VerifyInputNotEmpty(this);
-  }
-
   void
   VerifyPreconditions() ITKv5_CONST override
   {
@@ -164,14 +156,6 @@ protected:
     {
       itkExceptionMacro(<< "Exponent must be finite and > 0, got " << exponent);
     }
-  }
-
-  /** Reports progress 1 from the calling thread (worker threads' reports may not reach observers). */
-  void
-  AfterThreadedGenerateData() override
-  {
-    Superclass::AfterThreadedGenerateData();
-    this->UpdateProgress(1.0f);
   }
 
   void

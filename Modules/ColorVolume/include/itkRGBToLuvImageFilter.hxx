@@ -15,13 +15,6 @@ namespace itk
 {
 
 template <typename TInputImage, typename TOutputImage>
-RGBToLuvImageFilter<TInputImage, TOutputImage>::RGBToLuvImageFilter()
-{
-  this->DynamicMultiThreadingOn();
-  this->ThreaderUpdateProgressOff();
-}
-
-template <typename TInputImage, typename TOutputImage>
 void
 RGBToLuvImageFilter<TInputImage, TOutputImage>::VerifyPreconditions() ITKv5_CONST
 {
@@ -42,8 +35,7 @@ RGBToLuvImageFilter<TInputImage, TOutputImage>::BeforeThreadedGenerateData()
     m_Functor.SetProfile(m_Profile);
   }
   // An output larger than the caches goes to memory with streaming stores: the kernels then write
-  // each line without reading it first (0.96x the time on one thread, 0.95x on two, interleaved
-  // A/B).
+  // each line without reading it first.
   m_Functor.SetStreamingStores(this->GetOutput()->GetRequestedRegion().GetNumberOfPixels() * sizeof(OutputPixelType) >
                                ColorVolumeDetail::StreamingStoreBytes);
 }
@@ -68,7 +60,7 @@ RGBToLuvImageFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
   // Scanlines that follow each other in memory in both images (a region as wide as both buffers)
   // are converted as one run of up to about 2^20 pixels (progress and abort stay a few ms apart):
   // the kernel's set-up (its table and permutes in registers) then comes once per run instead of
-  // once per line, 0.97x the time for 256-pixel lines (interleaved A/B, one thread).
+  // once per line.
   const InputPixelType * runIn = nullptr;
   OutputPixelType * runOut = nullptr;
   size_t runLength = 0;

@@ -1,0 +1,117 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkColorVolumeFastMath_h
+#define itkColorVolumeFastMath_h
+
+#include "itkColorVolumeDispatch.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace itk
+{
+/** Small numerical kernels shared by the ColorVolume filters, written as plain branch-free code
+ * so that loops calling them vectorise on every dispatch level.
+ * \ingroup ColorVolume
+ */
+namespace ColorVolumeMath
+{
+/** CIE constants, exactly: epsilon = (6/29)^3, kappa = (29/3)^3. */
+constexpr double CIEEpsilon = 216.0 / 24389.0;
+constexpr double CIEKappa = 24389.0 / 27.0;
+
+/** Cube root of a positive, normal float \a x, without a division. A bit-level first guess of
+ * x^(-1/3) (x's bits, as an integer, divided by 3 through a float multiply so that it vectorises
+ * with plain SSE2; relative error below 3.5 %, so e = 1 - x y^3 is below 0.11) is refined by one
+ * second-order step for the inverse cube root, y <- y (1 - e)^(-1/3) ~ y (1 + e/3 + 2 e^2/9)
+ * (e becomes about 0.5 e^3, below 7e-4), and the cube root c0 = x y^2 by one second-order step of
+ * its own, c0 (1 - e)^(-2/3) ~ c0 (1 + 2 e/3 + 5 e^2/9) with e = 1 - c0 y, which also removes
+ * two thirds of c0's rounding. Every e is formed by one fused multiply-add (std::fma), so it is
+ * nearly exact. Over every float in [epsilon, FLT_MAX] the relative error is below 1e-7 (under
+ * one ulp; tested against the double cube root). 16 operations, no division.
+ * std::fma is one instruction on the AVX2 and AVX-512 levels (and vectorises); on the SSE2
+ * baseline it is a call to libm's, which gives the same correctly rounded result, so every level
+ * gives the same bits. Callers clamp the argument to a positive range first (L* only needs
+ * x >= epsilon). */
+ITK_COLORVOLUME_ALWAYS_INLINE float
+FastCbrt(float x)
+{
+  int32_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  bits = 0x54a21d2a - static_cast<int32_t>(static_cast<float>(bits) * (1.0f / 3.0f));
+  float y;
+  std::memcpy(&y, &bits, sizeof(y));
+  float e = std::fma(-(x * y), y * y, 1.0f);
+  float p = std::fma(e, 2.0f / 9.0f, 1.0f / 3.0f);
+  y = std::fma(y * p, e, y);
+  const float c0 = (x * y) * y;
+  e = std::fma(-c0, y, 1.0f);
+  p = std::fma(e, 5.0f / 9.0f, 2.0f / 3.0f);
+  return std::fma(c0 * p, e, c0);
+}
+
+/** The first guess of FastCbrtUnit: x^(-1/3) ~ a[i] + b[i] x on 32 intervals of [2^-7, 2), i
+ * being bits 21-25 of x (the last two bits of the exponent and the first two of the mantissa:
+ * 8 binades of 4 intervals each). The lines are least-squares fits of the relative error (their
+ * worst error 1.9e-3; a[i + 12] = a[i] / 2 and b[i + 12] = b[i] / 8, as x^(-1/3) scales). */
+struct CbrtUnitTable
+{
+  alignas(64) static constexpr float a[32] = {
+    0x1.9e06fap+2f, 0x1.8312fcp+2f, 0x1.6e051p+2f,  0x1.5ceabcp+2f, 0x1.489d18p+2f, 0x1.33389p+2f,  0x1.228294p+2f,
+    0x1.14ef82p+2f, 0x1.04d22p+2f,  0x1.e7aedp+1f,  0x1.cd27fp+1f,  0x1.b79b9ap+1f, 0x1.9e06fap+1f, 0x1.8312fcp+1f,
+    0x1.6e051p+1f,  0x1.5ceabcp+1f, 0x1.489d18p+1f, 0x1.33389p+1f,  0x1.228294p+1f, 0x1.14ef82p+1f, 0x1.04d22p+1f,
+    0x1.e7aedp+0f,  0x1.cd27fp+0f,  0x1.b79b9ap+0f, 0x1.9e06fap+0f, 0x1.8312fcp+0f, 0x1.6e051p+0f,  0x1.5ceabcp+0f,
+    0x1.489d18p+0f, 0x1.33389p+0f,  0x1.228294p+0f, 0x1.14ef82p+0f
+  };
+  alignas(64) static constexpr float b[32] = { -0x1.706de4p+7f, -0x1.19b73ap+7f, -0x1.c2b924p+6f, -0x1.745348p+6f,
+                                               -0x1.246c28p+6f, -0x1.bf3222p+5f, -0x1.65bd3ep+5f, -0x1.2783cap+5f,
+                                               -0x1.d03118p+4f, -0x1.62f086p+4f, -0x1.1bf016p+4f, -0x1.d519bap+3f,
+                                               -0x1.706de4p+3f, -0x1.19b73ap+3f, -0x1.c2b924p+2f, -0x1.745348p+2f,
+                                               -0x1.246c28p+2f, -0x1.bf3222p+1f, -0x1.65bd3ep+1f, -0x1.2783cap+1f,
+                                               -0x1.d03118p+0f, -0x1.62f086p+0f, -0x1.1bf016p+0f, -0x1.d519bap-1f,
+                                               -0x1.706de4p-1f, -0x1.19b73ap-1f, -0x1.c2b924p-2f, -0x1.745348p-2f,
+                                               -0x1.246c28p-2f, -0x1.bf3222p-3f, -0x1.65bd3ep-3f, -0x1.2783cap-3f };
+};
+
+/** Cube root of \a x in [2^-7, 2) (L*'s t from epsilon = 0.0089 up to white, 1, and beyond),
+ * for the bounded L*u*v* path: the first guess of x^(-1/3) from CbrtUnitTable (one table
+ * lookup pair and a multiply-add, error below 2e-3, so e = 1 - x y^3 is below 6e-3), then one
+ * third-order step for the cube root c0 = x y^2: c0 (1 - e)^(-2/3) ~ c0 (1 + 2e/3 + 5e^2/9 +
+ * 40e^3/81) with e = 1 - c0 y by one std::fma. Over every float of [epsilon, 2) the relative
+ * error is below 9.8e-8 (under one ulp; tested), as FastCbrt's, in 10 operations instead of 16
+ * (two of them table lookups: one permute each on AVX-512). For x in [0, 2^-7) or negative the
+ * result is finite but not the cube root (callers use it only above epsilon); x >= 2 is not
+ * supported. Every level gives the same bits. */
+ITK_COLORVOLUME_ALWAYS_INLINE float
+FastCbrtUnit(float x)
+{
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  const unsigned int i = (bits >> 21) & 31u;
+  const float y = std::fma(CbrtUnitTable::b[i], x, CbrtUnitTable::a[i]);
+  const float c0 = (x * y) * y;
+  const float e = std::fma(-c0, y, 1.0f);
+  float p = std::fma(e, 40.0f / 81.0f, 5.0f / 9.0f);
+  p = std::fma(e, p, 2.0f / 3.0f);
+  return std::fma(c0 * p, e, c0);
+}
+
+/** Cube root of a positive double \a x with x in float's normal range: the float result refined
+ * by one more Halley step in double (relative error below 1e-15). */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+FastCbrt(double x)
+{
+  double y = static_cast<double>(FastCbrt(static_cast<float>(x)));
+  const double y3 = y * y * y;
+  y = y * (y3 + 2.0 * x) / (2.0 * y3 + x);
+  return y;
+}
+} // end namespace ColorVolumeMath
+} // end namespace itk
+
+#endif
