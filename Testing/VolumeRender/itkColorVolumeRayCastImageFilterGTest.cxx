@@ -1140,6 +1140,62 @@ TEST(ColorVolumeRayCastImageFilter, BadInputAndParameters)
   EXPECT_TRUE(AllFinite(caster->GetOutput()));
 }
 
+TEST(ColorVolumeRayCastImageFilter, AVolumeWhoseIndexStartsAwayFromZeroRendersAsTheSameVolume)
+{
+  // The same voxels with the largest region starting at index 0 and at (4, -3, 6), the origin
+  // moved so that every voxel keeps its physical position (as ExtractImageFilter leaves a
+  // sub-volume): the renders are the same bits, shaded or not, whole or cropped.
+  const itk::Size<3> size = { { 15, 13, 11 } };
+  const Phantom zero = MakePhantom(size, V(1.0, 1.25, 1.5), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r = std::sqrt(std::pow(i[0] - 7.0, 2) + std::pow(i[1] - 6.0, 2) + std::pow(i[2] - 5.0, 2));
+    a = float(std::max(0.0, std::min(0.7, (5.5 - r) / 2.0)) * (1.0 + 0.3 * ((i[0] * 7 + i[1] * 3 + i[2]) % 5) / 4.0));
+    col = Color(float(i[0]) / 14.0f, float(i[1]) / 12.0f, float((i[2] * 5) % 11) / 10.0f);
+  });
+  const itk::Index<3> start = { { 4, -3, 6 } };
+  Phantom shifted;
+  shifted.color = ColorVolumeTest::DeepCopy(zero.color.GetPointer());
+  shifted.alpha = ColorVolumeTest::DeepCopy(zero.alpha.GetPointer());
+  for (auto * image : { static_cast<itk::ImageBase<3> *>(shifted.color.GetPointer()),
+                        static_cast<itk::ImageBase<3> *>(shifted.alpha.GetPointer()) })
+  {
+    itk::ImageRegion<3> region = image->GetLargestPossibleRegion();
+    region.SetIndex(start);
+    image->SetRegions(region);
+    double origin[3];
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      origin[k] = -double(start[k]) * image->GetSpacing()[k];
+    }
+    image->SetOrigin(origin);
+  }
+  ASSERT_EQ(shifted.color->GetBufferedRegion().GetIndex(), start);
+  for (const bool shading : { false, true })
+  {
+    for (const bool crop : { false, true })
+    {
+      auto a = MakeCaster(zero, 21);
+      auto b = MakeCaster(shifted, 21);
+      for (auto * c : { a.GetPointer(), b.GetPointer() })
+      {
+        c->SetShading(shading);
+        c->SetViewDirection(V(0.4, 1.0, -0.3));
+      }
+      if (crop)
+      {
+        itk::ImageRegion<3> box({ { 3, 2, 1 } }, { { 9, 8, 7 } });
+        a->SetCropRegion(box);
+        box.SetIndex({ { 3 + start[0], 2 + start[1], 1 + start[2] } });
+        b->SetCropRegion(box);
+      }
+      a->Update();
+      b->Update();
+      EXPECT_GT(Center(a->GetOutput())[3], 0.3f) << "shading " << shading << " crop " << crop;
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(a->GetOutput(), b->GetOutput()))
+        << "shading " << shading << " crop " << crop;
+    }
+  }
+}
+
 TEST(ColorVolumeRayCastImageFilter, HonoursImageDirectionAndOrigin)
 {
   // The same physical object stored two ways: identity direction, and flipped y and z axes with

@@ -7,68 +7,20 @@
 #ifndef itkColorVolumeRayCastImageFilter_h
 #define itkColorVolumeRayCastImageFilter_h
 
-#include "itkImageToImageFilter.h"
+#include "itkColorVolumeRayCastImageFilterEnums.h"
+#include "itkContinuousIndex.h"
 #include "itkImage.h"
+#include "itkImageToImageFilter.h"
 #include "itkPoint.h"
 #include "itkRGBAPixel.h"
 #include "itkRGBPixel.h"
+#include "itkRayCastScene.h"
 #include "itkVector.h"
-#include "itkContinuousIndex.h"
-#include "itkColorVolumeMath.h"
 
-#include <cstdint>
-#include <ostream>
 #include <vector>
 
 namespace itk
 {
-namespace RayCastDetail
-{
-struct FaceRay;
-} // namespace RayCastDetail
-
-/** \class ColorVolumeRayCastImageFilterEnums
- * \brief Enums for ColorVolumeRayCastImageFilter.
- * \ingroup VolumeRender
- */
-class ColorVolumeRayCastImageFilterEnums
-{
-public:
-  /** Projection of the camera. */
-  enum class Projection : uint8_t
-  {
-    Orthographic,
-    Perspective
-  };
-  /** The six anatomical views, in ITK's LPS physical space: the camera looks at the patient from
-   * the named side (Anterior: from the front, looking toward posterior; Superior: from above). */
-  enum class View : uint8_t
-  {
-    Anterior,
-    Posterior,
-    Left,
-    Right,
-    Superior,
-    Inferior
-  };
-};
-
-inline std::ostream &
-operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::Projection value)
-{
-  return out << (value == ColorVolumeRayCastImageFilterEnums::Projection::Orthographic
-                   ? "itk::ColorVolumeRayCastImageFilterEnums::Projection::Orthographic"
-                   : "itk::ColorVolumeRayCastImageFilterEnums::Projection::Perspective");
-}
-
-inline std::ostream &
-operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View value)
-{
-  const char * names[] = { "Anterior", "Posterior", "Left", "Right", "Superior", "Inferior" };
-  const auto i = static_cast<unsigned int>(value);
-  return out << "itk::ColorVolumeRayCastImageFilterEnums::View::" << (i < 6 ? names[i] : "INVALID");
-}
-
 /** \class ColorVolumeRayCastImageFilter
  * \brief Ray-casts a photographic color volume with a derived opacity volume into a 2-D RGBA
  * image (Ebert et al. 2002, sections 6-7: accumulation, attenuation, illumination, shadowing).
@@ -97,9 +49,8 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * Compositing is front to back and stops when the accumulated opacity A reaches
  * EarlyRayTerminationThreshold (default 0.99; 1 turns it off). A stopped ray is completed with its
  * last sample's color c: C += (1 - A) c, A = 1 (what the ray gives if the material goes on).
- * Every channel then stays within (1 - A) max(c) <= 1 - threshold of the unstopped ray, as
- * before, but rays that end inside tissue (most of them) land far closer: dropping the rest left a
- * bias of up to 1 - threshold (2.5/255 at 0.99) on every opaque pixel.
+ * Every channel then stays within (1 - A) max(c) <= 1 - threshold of the unstopped ray, and
+ * rays that end inside tissue (most of them) land far closer than if the rest were dropped.
  *
  * Illumination (ShadingOn, default on): ambient + Lambert diffuse (+ Blinn-Phong specular when
  * SpecularCoefficient > 0) with normals from the opacity gradient in physical space (pointing to
@@ -113,9 +64,8 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * shading off the result is plain emission-absorption.
  *
  * Sub-sampled segments: the lit term changes from voxel to voxel where the normals do (textured
- * tissue), which one sample per segment at its middle does not resolve (2.7/255 RMSE at one
- * sample per voxel on the 512 x 512 x 64 phantom against a 1/16-voxel reference, 4.5/255 on the
- * head). With shading and neither shadows nor specular, a ray parallel to an index axis (the
+ * tissue), which one sample per segment at its middle does not resolve. With shading and
+ * neither shadows nor specular, a ray parallel to an index axis (the
  * anatomical views of an unrotated volume, orthographic; within 1e-9) with a whole number of
  * segments per voxel along it has its sample grid moved (by less than a step) so that the
  * segments' ends lie on voxel planes: each segment then lies in one cell, where the trilinear
@@ -123,8 +73,8 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * exactly. Each segment is composited as SubSamples (4) samples at the middles of its quarters,
  * their opacity corrected for a quarter of the segment, lit and composited as above: the result
  * of four times the samples for the cost of one interpolation per segment, and one sample per
- * voxel reads each voxel plane's four records once (0.33/255 and 0.72/255 on the scenes above, in
- * 1.0-1.1 times the time the middles took). Other rays (oblique, perspective, shadows, specular)
+ * voxel reads each voxel plane's four records once (docs/performance.md has the errors against a
+ * 1/16-voxel reference, and the times). Other rays (oblique, perspective, shadows, specular)
  * sample the middles of their segments. Segments clipped by the volume or a clip plane are
  * sub-sampled between their clipped ends.
  *
@@ -148,6 +98,13 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
  * conversion). Ray set-up and sample positions are double; interpolation, shading and
  * compositing are float, compiled for the CPU's best instruction set (AVX2 or AVX-512 with F16C,
  * or the baseline with the same floats).
+ *
+ * The parts live in headers of their own (namespace RayCastDetail): the camera
+ * (itkRayCastCamera.h), the voxel records and their cache key (itkRayCastVoxelRecords.h), the
+ * empty-space map, the half-float codec, the opacity correction, the lighting, the clip planes,
+ * and the marches: general (itkRayCastGeneralMarch.h), axis-parallel sub-sampled
+ * (itkRayCastSubSampledMarch.h) and shadows (itkRayCastShadowMarch.h). This class keeps the
+ * parameters, the pipeline methods and the scheduling of the tiles.
  *
  * \ingroup VolumeRender
  */
@@ -185,7 +142,7 @@ public:
 
   static_assert(TColorImage::ImageDimension == 3 && TOpacityImage::ImageDimension == 3, "3-D inputs");
   static_assert(TOutputImage::ImageDimension == 2, "2-D output");
-  static constexpr unsigned int MaximumNumberOfClipPlanes = 6;
+  static constexpr unsigned int MaximumNumberOfClipPlanes = RayCastDetail::RayCastClipPlanes::Maximum;
   /** The finest SampleDistance allowed is the largest spacing divided by this (a finer one only
    * costs time; Update() throws). */
   static constexpr double MaximumSamplesPerVoxel = 1024.0;
@@ -397,90 +354,15 @@ private:
     VectorType normal;
   };
 
-  /** The camera frame and the image plane, computed from the parameters and the inputs. */
-  void
-  ComputeCamera();
   RegionType
   ComputeRenderRegion() const;
-  /** Trilinear interpolation of the first \a VChannels channels of the voxel records at a
-   * continuous index \a p (0 outside the render region): opacity, then the opacity-weighted
-   * color, then (with shading) the normal from half the central difference of the opacity along
-   * each index axis. Interpolating the grid's central differences gives exactly the central
-   * difference of the interpolated opacity at p +- one voxel (trilinear interpolation is linear
-   * and a shift by one voxel keeps the weights), at the cost of one lookup instead of six; so does
-   * interpolating their linear map to a physical normal. */
-  template <unsigned int VChannels>
-  bool
-  Interpolate(const double p[3], float out[VChannels]) const;
-  /** The same at padded cell \a cell with fractions \a f, in record units (with shading: alpha and
-   * alpha-weighted color and the unit normal times HalfScale; without: alpha and
-   * alpha-weighted color);
-   * true when the opacity is positive. VF16C: the half-float records are converted with F16C
-   * (only in code compiled for AVX2 or AVX-512), otherwise in portable code (the same floats). */
-  template <unsigned int VChannels, bool VF16C = false>
-  bool
-  InterpolateCell(const long cell[3], const float f[3], float out[VChannels]) const;
-  /** InterpolateCell<8> at ray parameter \a t of the ray o + t d (padded coordinates o - lo), or
-   * the bilinear interpolation in the voxel plane of \a axis where the point lies on one (to
-   * 1e-6 voxel); 0 beyond the padded records. */
-  template <bool VF16C>
+  /** Resolves the scene from the parameters and the inputs' geometry: camera, render region,
+   * sampling, lighting, clip planes and the tiles' prefetching. */
   void
-  SampleAt(const double o[3],
-           const double d[3],
-           const double lo[3],
-           const double cellLimit[3],
-           int axis,
-           double t,
-           float out[8]) const;
-  /** The records of \a face's ray on voxel plane \a plane: the plane's four records weighted. */
+  UpdateScene();
+  /** Renders \a region of \a output in tiles of TileSize x TileSize pixels. */
   template <bool VF16C>
-  void
-  FacePlane(const RayCastDetail::FaceRay & face, long plane, float out[8]) const;
-  /** SampleAt for a ray parallel to an index axis: on a voxel plane, the plane's four records of
-   * \a face (to 1e-6 voxel); elsewhere SampleAt. */
-  template <bool VF16C>
-  void
-  FaceSample(const RayCastDetail::FaceRay & face,
-             const double o[3],
-             const double d[3],
-             const double lo[3],
-             const double cellLimit[3],
-             double t,
-             float out[8]) const;
-  /** Composites one segment of a sub-sampled ray (RenderPixel) onto \a C, \a A: SubSamples samples at
-   * the middles of equal parts of the segment, their records interpolated linearly between the
-   * records at its ends \a s0 and \a s1, lit and composited as RenderPixel lights and composites a
-   * sample. Each part's opacity is corrected for \a partOverUnit unit distances (by 2^partPower
-   * when \a powerOfTwo). True when \a A reached \a threshold (the ray is then completed). */
-  template <bool VF16C>
-  static bool
-  CompositeSubSamples(const float s0[8],
-                      const float s1[8],
-                      bool powerOfTwo,
-                      int partPower,
-                      double partOverUnit,
-                      const float light[3],
-                      float ambient,
-                      float diffuseK,
-                      float colorScale,
-                      float threshold,
-                      float C[3],
-                      float & A);
-  /** Samples per segment of a sub-sampled ray. */
-  static constexpr unsigned int SubSamples = 4;
-  /** Transmittance from continuous index \a p toward the light. */
-  double
-  ShadowTransmittance(const double p[3]) const;
-  bool
-  InsideClipPlanes(const double p[3]) const;
-  /** Renders one pixel (premultiplied RGBA before the background); with \a fetchAcross it also
-   * prefetches the records that the ray one tile to the right will read. */
-  template <bool VShading, bool VF16C>
-  void
-  RenderPixel(const Index<2> & pixel, float rgba[4], bool fetchAcross) const;
-  /** Renders \a region of \a output in tiles of 8 x 8 pixels. */
-  template <bool VF16C>
-  void
+  ITK_COLORVOLUME_ALWAYS_INLINE void
   RenderTiles(const OutputImageRegionType & region, OutputImageType * output) const;
   /** RenderTiles for ColorVolumeMath::DispatchWithVectorKernel: with VF16C on AVX2 and AVX-512,
    * which guarantee F16C, without on the baseline. */
@@ -493,6 +375,7 @@ private:
       self->template RenderTiles<VF16C>(*region, output);
     }
   };
+  static constexpr unsigned int TileSize = RayCastDetail::RayCastScene::TileSize;
 
   // Parameters.
   VectorType m_ViewDirection{ MakeVector(0.0, 1.0, 0.0) }; // anterior view
@@ -523,62 +406,10 @@ private:
   bool m_UseCropBox{ false };
   std::vector<ClipPlane> m_ClipPlanes;
 
-  // Derived at GenerateOutputInformation / BeforeThreadedGenerateData.
+  // Derived at GenerateOutputInformation / BeforeThreadedGenerateData; the voxel records and the
+  // empty-space map in the scene are kept across updates while the inputs do not change.
   RegionType m_RenderRegion{};
-  double m_IndexToPhysical[3][3]{}; // direction * spacing
-  double m_PhysicalToIndex[3][3]{};
-  double m_Origin[3]{};
-  double m_Right[3]{}, m_Up[3]{}, m_Forward[3]{};
-  double m_Eye[3]{};
-  double m_PixelSize{ 1.0 }; // mm (orthographic) or tan-units (perspective) per pixel
-  double m_Step{ 1.0 };
-  double m_UnitDistance{ 1.0 };
-  // m_Step / m_UnitDistance = 2^m_StepPower when m_PowerOfTwoSteps (|m_StepPower| <= 4).
-  int m_StepPower{ 0 };
-  bool m_PowerOfTwoSteps{ true };
-  double m_LightTowards[3]{}; // unit vector toward the light, physical
-  double m_LightIndexStep[3]{};
-  // Rays are cast in tiles of TileSize x TileSize pixels; m_TileAcross is one tile to the right
-  // in index space, and every m_FetchEvery-th ray of a tile's row prefetches the records that the
-  // ray m_TileAcross away will read.
-  static constexpr unsigned int TileSize = 8;
-  double m_TileAcross[3]{};
-  IndexValueType m_FetchEvery{ 1 };
-  long m_Lo[3]{}, m_Hi[3]{}; // render region, inclusive index bounds
-  long m_VolumeHi[3]{};
-  double m_IndexPlanes[MaximumNumberOfClipPlanes][4]{}; // n . p + c >= 0 in index space
-  unsigned int m_NumberOfIndexPlanes{ 0 };
-  /** Voxel records on the render region padded by VoxelPadLow below and VoxelPadHigh above (zero
-   * there): alpha, alpha r, alpha g, alpha b (and, with shading, the opacity's half central
-   * differences as the physical normal, and the rest of alpha), so that trilinear interpolation
-   * needs no bounds checks. */
-  static constexpr long VoxelPadLow = 2;
-  static constexpr long VoxelPadHigh = 3;
-  /** With shading: half floats (IEEE binary16) times HalfScale: alpha, the alpha-weighted color,
-   * the physical unit normal (0 where the gradient vanishes) and the rest of alpha (alpha minus its half, so
-   * that the two hold it to 2^-22; 16 bytes). */
-  std::vector<uint16_t, ColorVolumeDetail::HugePageAllocator<uint16_t>> m_Voxels;
-  /** Without shading: the records as float alpha and alpha-weighted color (m_Voxels empty). */
-  std::vector<float, ColorVolumeDetail::HugePageAllocator<float>> m_PremultipliedVoxels;
-  /** The half-float records hold values times 2^10, so that alpha and alpha-weighted color down
-   * to 6e-8 stay normal halves (11 significant bits) and the largest (1024) stays far from the
-   * half range (65504). */
-  static constexpr float HalfScale = 1024.0f;
-  /** Offset of the records' gradient channels (an unsigned 16-bit record holds a signed difference). */
-  static constexpr int GradientOffset = 32768;
-  /** Float color in record units is c / m_ColorScale (1 for integer color). */
-  float m_ColorScale{ 1.0f };
-  unsigned int m_RecordSize{ 4 };
-  long m_Padded[3]{};
-  // What m_Voxels was built from, so that a new camera or lighting reuses it.
-  ModifiedTimeType m_VoxelsColorTime{ 0 };
-  ModifiedTimeType m_VoxelsOpacityTime{ 0 };
-  const void * m_VoxelsColorBuffer{ nullptr };
-  const void * m_VoxelsOpacityBuffer{ nullptr };
-  RegionType m_VoxelsRegion{};
-  unsigned int m_VoxelsRecordSize{ 0 };
-  std::vector<uint8_t> m_BlockOccupied; // 8^3 blocks with an apron of one voxel
-  long m_BlockCount[3]{};
+  RayCastDetail::RayCastScene m_Scene;
 
   static VectorType
   MakeVector(double x, double y, double z)

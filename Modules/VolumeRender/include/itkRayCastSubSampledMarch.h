@@ -1,0 +1,508 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkRayCastSubSampledMarch_h
+#define itkRayCastSubSampledMarch_h
+
+#include "itkRayCastRay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <utility>
+
+namespace itk
+{
+namespace RayCastDetail
+{
+/** The axis-parallel sub-sampled march. The lit term changes from voxel to voxel where the
+ * normals do (textured tissue), which one sample per segment at its middle does not resolve.
+ * With shading and neither shadows nor specular light, a ray parallel to an index axis (within
+ * 1e-9) with a whole number of segments per voxel along it has its sample grid moved by less than
+ * a step so that the segments' ends lie on voxel planes (AlignToVoxelPlanes): each segment then
+ * lies in one cell, where the trilinear interpolant is linear along the ray, so the records at its
+ * two ends (the end of one segment is the start of the next) give them anywhere between exactly.
+ * Each segment is composited as SubSamples samples at the middles of its parts
+ * (CompositeSubSamples): the result of SubSamples times the samples for the cost of one
+ * interpolation per segment. A voxel plane's records are the bilinear interpolation of four
+ * records, whose weights are fixed for the ray (FaceRay). Segments clipped by the volume or a
+ * clip plane are sub-sampled between their clipped ends. */
+constexpr unsigned int SubSamples = 4;
+
+/** A ray parallel to index axis \a axis: its cell and fractions along the other two axes are
+ * fixed, hence the four records of each voxel plane it crosses (\a base + plane * planeStride +
+ * offsets) and their bilinear weights. The plane coordinate at ray parameter t is
+ * origin + t slope (padded coordinates, below \a planes). */
+struct FaceRay
+{
+  // No default member initialisers: MakeFaceRay sets what each use reads (a face ray is made for
+  // every aligned ray, and zeroing all of it compiles to 512-bit stores on the AVX-512 level).
+  const uint16_t * base;
+  size_t planeStride;
+  size_t offsets[4];
+  float weights[4];
+  double origin;
+  double slope;
+  double planes;
+  int axis;
+  int minor[2];            // the other two axes
+  long cell[2];            // the ray's cell along them
+  const uint16_t * across; // base of the ray one tile to the right (prefetch), or null
+};
+
+/** Whether \a ray (shaded, without shadows or specular light) is parallel to an index axis with a
+ * whole number of segments per voxel along it; then its origin is moved along it onto a voxel
+ * plane of that axis, \a sliceAxis is the axis and \a segmentsPerVoxel the number. */
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+AlignToVoxelPlanes(RayCastRay & ray, double step, int & sliceAxis, long & segmentsPerVoxel)
+{
+  int & major = sliceAxis;
+  for (int a = 1; a < 3; ++a)
+  {
+    major = std::abs(ray.d[a]) > std::abs(ray.d[major]) ? a : major;
+  }
+  const double along = std::abs(ray.d[major]);
+  bool axial = along > 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    axial = axial && (a == major || std::abs(ray.d[a]) <= 1e-9 * along);
+  }
+  const double perVoxel = 1.0 / (along * step); // segments per voxel along the ray
+  const double whole = std::round(perVoxel);
+  if (!(axial && whole >= 1.0 && std::abs(perVoxel - whole) <= 1e-9 * perVoxel))
+  {
+    return false;
+  }
+  ray.Shift((std::round(ray.o[major]) - ray.o[major]) / ray.d[major]);
+  segmentsPerVoxel = static_cast<long>(whole);
+  return true;
+}
+
+/** The FaceRay of an aligned ray along \a sliceAxis; its base stays null where the ray's column
+ * lies outside the padded records (then no sample of it is inside them). */
+ITK_COLORVOLUME_ALWAYS_INLINE FaceRay
+MakeFaceRay(const RayCastScene & scene, const RayCastRay & ray, const MarchConstants & mc, int sliceAxis)
+{
+  const RayCastVoxelRecords & records = scene.records;
+  FaceRay face;
+  face.base = nullptr;
+  face.across = nullptr;
+  face.axis = sliceAxis;
+  face.origin = ray.o[sliceAxis] - mc.lo[sliceAxis];
+  face.slope = ray.d[sliceAxis];
+  face.planes = mc.cellLimit[sliceAxis];
+  const size_t R = records.GetRecordSize();
+  const size_t stride[3] = { R,
+                             size_t(records.GetPadded()[0]) * R,
+                             size_t(records.GetPadded()[0]) * size_t(records.GetPadded()[1]) * R };
+  const int a1 = sliceAxis == 0 ? 1 : 0, a2 = sliceAxis == 2 ? 1 : 2;
+  const double middle = 0.5 * (std::max(ray.r0, ray.t0) + std::min(ray.r1, ray.t1));
+  const double q1 = ray.o[a1] + middle * ray.d[a1] - mc.lo[a1], q2 = ray.o[a2] + middle * ray.d[a2] - mc.lo[a2];
+  if (!(q1 >= 0.0 && q1 < mc.cellLimit[a1] && q2 >= 0.0 && q2 < mc.cellLimit[a2]))
+  {
+    return face;
+  }
+  const long c1 = static_cast<long>(q1), c2 = static_cast<long>(q2);
+  const float f1 = static_cast<float>(q1 - double(c1)), f2 = static_cast<float>(q2 - double(c2));
+  const float g1 = 1.0f - f1, g2 = 1.0f - f2;
+  face.weights[0] = g1 * g2;
+  face.weights[1] = f1 * g2;
+  face.weights[2] = g1 * f2;
+  face.weights[3] = f1 * f2;
+  face.offsets[0] = 0;
+  face.offsets[1] = stride[a1];
+  face.offsets[2] = stride[a2];
+  face.offsets[3] = stride[a1] + stride[a2];
+  face.planeStride = stride[sliceAxis];
+  face.base = records.GetHalves() + size_t(c1) * stride[a1] + size_t(c2) * stride[a2];
+  face.minor[0] = a1;
+  face.minor[1] = a2;
+  face.cell[0] = c1;
+  face.cell[1] = c2;
+  const double n1 = q1 + scene.tileAcross[a1], n2 = q2 + scene.tileAcross[a2];
+  if (n1 >= 0.0 && n1 < mc.cellLimit[a1] && n2 >= 0.0 && n2 < mc.cellLimit[a2])
+  {
+    face.across = records.GetHalves() + size_t(n1) * stride[a1] + size_t(n2) * stride[a2];
+  }
+  return face;
+}
+
+/** The records of \a face's ray on voxel plane \a plane: the plane's four records weighted. */
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+FacePlane(const FaceRay & face, long plane, float out[8])
+{
+  const uint16_t * p = face.base + size_t(plane) * face.planeStride;
+  Float8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+  for (int c = 0; c < 4; ++c)
+  {
+    Float8 v;
+    HalvesToFloats<VF16C>(p + face.offsets[c], v);
+    acc += face.weights[c] * v;
+  }
+  acc[0] += acc[7];
+  std::memcpy(out, &acc, sizeof(acc));
+}
+
+/** The half-float records at ray parameter \a t of the ray o + t d (padded coordinates o - lo),
+ * or their bilinear interpolation in the voxel plane of \a axis where the point lies on one (to
+ * 1e-6 voxel); 0 beyond the padded records. */
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+SampleAt(const RayCastVoxelRecords & records,
+         const RayCastRay & ray,
+         const MarchConstants & mc,
+         int axis,
+         double t,
+         float out[8])
+{
+  long cell[3];
+  float f[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double q = ray.o[a] + t * ray.d[a] - mc.lo[a];
+    if (!(q >= 0.0 && q < mc.cellLimit[a]))
+    {
+      std::fill(out, out + 8, 0.0f);
+      return;
+    }
+    cell[a] = static_cast<long>(q);
+    f[a] = static_cast<float>(q - double(cell[a]));
+  }
+  // On a voxel plane of the axis (to rounding: the ends of whole segments are): four records.
+  const double q = ray.o[axis] + t * ray.d[axis] - mc.lo[axis];
+  const double plane = std::round(q);
+  if (std::abs(q - plane) <= 1e-6 && plane < mc.cellLimit[axis])
+  {
+    const size_t R = records.GetRecordSize();
+    const long * padded = records.GetPadded();
+    const size_t stride[3] = { R, size_t(padded[0]) * R, size_t(padded[0]) * size_t(padded[1]) * R };
+    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
+    cell[axis] = static_cast<long>(plane);
+    const size_t first = size_t(cell[0]) * stride[0] + size_t(cell[1]) * stride[1] + size_t(cell[2]) * stride[2];
+    const float g1 = 1.0f - f[a1], g2 = 1.0f - f[a2];
+    const float w[4] = { g1 * g2, f[a1] * g2, g1 * f[a2], f[a1] * f[a2] };
+    const size_t offsets[4] = { 0, stride[a1], stride[a2], stride[a1] + stride[a2] };
+    const uint16_t * base = records.GetHalves() + first;
+    Float8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+    for (int c = 0; c < 4; ++c)
+    {
+      Float8 v;
+      HalvesToFloats<VF16C>(base + offsets[c], v);
+      acc += w[c] * v;
+    }
+    acc[0] += acc[7];
+    std::memcpy(out, &acc, sizeof(acc));
+    return;
+  }
+  records.InterpolateCell<8, VF16C>(cell, f, out);
+}
+
+/** SampleAt for a face ray: on a voxel plane, the plane's four records of \a face (to 1e-6 voxel). */
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+FaceSample(const RayCastVoxelRecords & records,
+           const FaceRay & face,
+           const RayCastRay & ray,
+           const MarchConstants & mc,
+           double t,
+           float out[8])
+{
+  const double q = face.origin + t * face.slope;
+  const double plane = std::round(q);
+  if (face.base && std::abs(q - plane) <= 1e-6 && plane >= 0.0 && plane < face.planes)
+  {
+    FacePlane<VF16C>(face, static_cast<long>(plane), out);
+  }
+  else
+  {
+    SampleAt<VF16C>(records, ray, mc, face.axis, t, out);
+  }
+}
+
+/** The length of each of a segment's SubSamples parts, in opacity unit distances (2^power when
+ * powerOfTwo). */
+struct SubSampleParts
+{
+  bool powerOfTwo;
+  int power;
+  double overUnit;
+};
+
+/** Composites one segment of a sub-sampled ray: SubSamples samples at the middles of equal parts
+ * of the segment, their records interpolated linearly between the records at its ends \a s0 and
+ * \a s1, lit (RayCastLighting::Lit4) and composited. True when the ray reached the termination
+ * threshold (it is then completed with the color of its last part with material). */
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+CompositeSubSamples(const float s0[8],
+                    const float s1[8],
+                    const SubSampleParts & parts,
+                    const RayCastLighting & lighting,
+                    const MarchConstants & mc,
+                    RayAccumulation & ray)
+{
+  static_assert(SubSamples == 4, "four lanes");
+  const float threshold = mc.terminate ? mc.threshold : 2.0f;
+  const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
+  // The parts' middles; lane j is part j, front to back. Between the ends every record channel is
+  // s0 + (s1 - s0) u.
+  const Float4 u = { 0.125f, 0.375f, 0.625f, 0.875f };
+  const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
+  const Float4 alphaRecord = at(0);
+  const Float4 lit = lighting.Lit4(at(4), at(5), at(6));
+  Float4 alpha = alphaRecord * (1.0f / HalfScale);
+  const auto clamped = alpha >= 1.0f;
+  alpha = clamped ? ones : alpha;
+  // a: each part's opacity; ratio = a / alpha (record units), which takes the alpha-weighted color
+  // to the part's color times its opacity (0 where alpha is 0: such a part adds nothing).
+  Float4 a, ratio;
+  if (parts.powerOfTwo && parts.power < 0)
+  {
+    // 1 - (1 - b)^(2^-n) = b / ((1 + s_1) ... (1 + s_n)), s_1 = sqrt(1 - b), s_i+1 = sqrt(s_i):
+    // CorrectOpacityPowerOfTwo's n square-root steps, whose divisions telescope (1 - b / (1 + s)
+    // = s), without cancellation. So a / alpha is one division, and alpha's cancels.
+    Float4 root = Sqrt4(1.0f - alpha);
+    Float4 product = 1.0f + root;
+    if (parts.power == -2)
+    {
+      product *= 1.0f + Sqrt4(root); // one sample per voxel
+    }
+    else
+    {
+      for (int n = parts.power + 1; n < 0; ++n)
+      {
+        root = Sqrt4(root);
+        product *= 1.0f + root;
+      }
+    }
+    const Float4 divisor = clamped ? alphaRecord : HalfScale * product; // clamped: a = 1
+    ratio = alphaRecord > 0.0f ? ones / divisor : Float4{};
+    a = alphaRecord * ratio;
+  }
+  else
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      a[j] = parts.powerOfTwo ? CorrectOpacityPowerOfTwo(alpha[j], parts.power)
+                              : static_cast<float>(CorrectOpacity(double(alpha[j]), parts.overUnit));
+      ratio[j] = alphaRecord[j] > 0.0f ? a[j] / alphaRecord[j] : 0.0f;
+    }
+  }
+  // Transmittance through the parts in front of each part (exclusive products), and all four.
+  const Float4 keep = 1.0f - a;
+  const float t1 = keep[0], t2 = t1 * keep[1], t3 = t2 * keep[2], t4 = t3 * keep[3];
+  const float front = 1.0f - ray.A;
+  // Part j adds front T_j ratio_j lit_j colorScale (alpha-weighted color at u_j): with the color
+  // linear in u, the sum is the start's color times the weights' sum plus the color's change times
+  // their first moment (two sums instead of three channels of four parts).
+  const Float4 weight = (front * mc.colorScale) * (Float4{ 1.0f, t1, t2, t3 } * (ratio * lit));
+  const Float4 moment = weight * u;
+  const float sum0 = (weight[0] + weight[1]) + (weight[2] + weight[3]);
+  const float sum1 = (moment[0] + moment[1]) + (moment[2] + moment[3]);
+  for (int c = 0; c < 3; ++c)
+  {
+    ray.C[c] += s0[1 + c] * sum0 + (s1[1 + c] - s0[1 + c]) * sum1;
+  }
+  ray.A += front * (1.0f - t4);
+  if (ray.A >= threshold)
+  {
+    int last = 3;
+    while (last > 0 && !(alphaRecord[last] > 0.0f))
+    {
+      --last;
+    }
+    const float rest = (1.0f - ray.A) * mc.colorScale * ratio[last] * lit[last] / a[last];
+    for (int c = 0; c < 3; ++c)
+    {
+      ray.C[c] += rest * (s0[1 + c] + (s1[1 + c] - s0[1 + c]) * u[last]);
+    }
+    ray.A = 1.0f;
+    return true;
+  }
+  return false;
+}
+
+/** The empty-space blocks of a face ray's column (fixed along the other two axes). */
+struct FaceBlocks
+{
+  bool use;       // skipping applies: the column lies in the map
+  long minor[2];  // the column's block along the two other axes
+  long checkFrom; // segments before it lie in an occupied block already looked up
+
+  FaceBlocks(const RayCastScene & scene, const FaceRay & face, long first)
+  {
+    constexpr long PadLow = RayCastVoxelRecords::PadLow;
+    minor[0] = (face.cell[0] - PadLow) >> 3;
+    minor[1] = (face.cell[1] - PadLow) >> 3;
+    use = scene.emptySpaceSkipping && face.cell[0] >= PadLow && face.cell[1] >= PadLow &&
+          minor[0] < scene.emptySpace.GetCount(face.minor[0]) && minor[1] < scene.emptySpace.GetCount(face.minor[1]);
+    checkFrom = first;
+  }
+
+  /** For segment \a k between planes \a pA and \a pB (m segments per cell, the first plane
+   * \a plane0, direction \a sigma): true when its cell's block is empty, \a k then the last segment
+   * before the next block. */
+  ITK_COLORVOLUME_ALWAYS_INLINE bool
+  Skip(const RayCastScene & scene, const FaceRay & face, long m, long sigma, long plane0, long pA, long pB, long & k)
+  {
+    if (!use || k < checkFrom)
+    {
+      return false;
+    }
+    constexpr long PadLow = RayCastVoxelRecords::PadLow;
+    const long c = std::min(pA, pB) - PadLow; // the segment's cell
+    const int axis = face.axis;
+    if (!(c >= 0 && (c >> 3) < scene.emptySpace.GetCount(axis)))
+    {
+      return false;
+    }
+    long b[3];
+    b[axis] = c >> 3;
+    b[face.minor[0]] = minor[0];
+    b[face.minor[1]] = minor[1];
+    // The first segment whose cell lies in the next block.
+    const long next = m * (sigma > 0 ? 8 * (b[axis] + 1) + PadLow - plane0 : plane0 - PadLow - 8 * b[axis]);
+    if (!scene.emptySpace.IsOccupied(b))
+    {
+      k = std::max(k, next - 1); // the loop's ++k lands on next
+      return true;
+    }
+    checkFrom = next;
+    return false;
+  }
+};
+
+/** The sub-sampled march of an aligned ray with \a m segments per voxel and a face (see
+ * SubSamples above). Segment k of whole segments lies in the cell between planes
+ * plane0 + sigma (k / m) and the next, whose four records each are all it reads; its ends are at
+ * (k mod m) / m and (k mod m + 1) / m of the way (for m = 1 the planes). */
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+SubSampledMarch(const RayCastScene & scene,
+                const RayCastRay & ray,
+                const MarchConstants & mc,
+                const FaceRay & face,
+                long m,
+                bool fetchAcross,
+                float rgba[4])
+{
+  const RaySegments segments(ray, mc.step);
+  const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 2, mc.stepOverUnit / SubSamples };
+  const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
+  RayAccumulation acc;
+  // The records at the start of the next segment (the end of the last one), at ray parameter
+  // startAt (NaN: none yet).
+  alignas(32) float records[2][8];
+  float * start = records[0];
+  float * end = records[1];
+  double startAt = std::numeric_limits<double>::quiet_NaN();
+  const long sigma = face.slope > 0.0 ? 1 : -1;
+  const long plane0 = std::lround(face.origin);
+  const size_t planeBytes = face.planeStride * sizeof(uint16_t), rowBytes = face.offsets[2] * sizeof(uint16_t);
+  FaceBlocks blocks(scene, face, segments.first);
+  alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
+  float * nearPlane = planes[0];
+  float * farPlane = planes[1];
+  long planesOf = std::numeric_limits<long>::min();
+  for (long k = segments.first; k <= segments.last; ++k)
+  {
+    if (!segments.IsWhole(k))
+    {
+      // A segment clipped to D (or beyond it): its ends wherever they are.
+      const double sA = std::max(double(k) * mc.step, ray.t0);
+      const double sB = std::min(double(k + 1) * mc.step, ray.t1);
+      if (!(sB > sA))
+      {
+        continue;
+      }
+      if (!(startAt == sA))
+      {
+        FaceSample<VF16C>(scene.records, face, ray, mc, sA, start);
+      }
+      FaceSample<VF16C>(scene.records, face, ray, mc, sB, end);
+      startAt = sB;
+      const SubSampleParts clippedParts{ false, 0, (sB - sA) / (SubSamples * scene.sampling.unitDistance) };
+      const bool stopped =
+        (start[0] > 0.0f || end[0] > 0.0f) && CompositeSubSamples(start, end, clippedParts, lighting, mc, acc);
+      std::swap(start, end);
+      if (stopped)
+      {
+        break;
+      }
+      continue;
+    }
+    // (whole segments have k >= 0; no division for m = 1, the usual case)
+    const long cellK = m == 1 ? k : k / m, part = m == 1 ? 0 : k % m;
+    const long pA = plane0 + sigma * cellK, pB = pA + sigma;
+    if (blocks.Skip(scene, face, m, sigma, plane0, pA, pB, k))
+    {
+      continue;
+    }
+    if (mc.prefetch && fetchAcross && face.across)
+    {
+      const char * at = reinterpret_cast<const char *>(face.across) + size_t(pB) * planeBytes;
+      __builtin_prefetch(at);
+      __builtin_prefetch(at + rowBytes);
+    }
+    const double sA = double(k) * mc.step;
+    if (__builtin_expect(m == 1, 1))
+    {
+      // The segment's ends are its cell's planes (the start, usually, the last segment's end).
+      if (!(startAt == sA))
+      {
+        FacePlane<VF16C>(face, pA, start);
+      }
+      FacePlane<VF16C>(face, pB, end);
+    }
+    else
+    {
+      // m segments per cell: the cell's two planes once, the ends between them.
+      if (planesOf != cellK)
+      {
+        if (planesOf == cellK - 1)
+        {
+          std::swap(nearPlane, farPlane); // the last cell's far plane is this one's near plane
+        }
+        else
+        {
+          FacePlane<VF16C>(face, pA, nearPlane);
+        }
+        FacePlane<VF16C>(face, pB, farPlane);
+        planesOf = cellK;
+      }
+      const float u0 = float(part) / float(m), u1 = float(part + 1) / float(m);
+      for (int c = 0; c < 8; ++c)
+      {
+        if (!(startAt == sA))
+        {
+          start[c] = part == 0 ? nearPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u0;
+        }
+        end[c] = part + 1 == m ? farPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u1;
+      }
+    }
+    startAt = sA + mc.step;
+    if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
+    {
+      std::swap(start, end);
+      continue; // alpha >= 0 is linear between the ends: 0 all along
+    }
+    const bool stopped = CompositeSubSamples(start, end, wholeParts, lighting, mc, acc);
+    std::swap(start, end);
+    if (stopped)
+    {
+      break;
+    }
+  }
+  rgba[0] = acc.C[0];
+  rgba[1] = acc.C[1];
+  rgba[2] = acc.C[2];
+  rgba[3] = acc.A;
+}
+} // namespace RayCastDetail
+} // end namespace itk
+
+#endif
