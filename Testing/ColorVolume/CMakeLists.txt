@@ -6,6 +6,16 @@ colorvol_add_gtest(ColorVolumeRegressionGTest ColorVolumeRegressionGTest.cxx)
 target_include_directories(ColorVolumeRegressionGTest PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
 target_link_libraries(ColorVolumeRegressionGTest PRIVATE OpenImageIO::OpenImageIO)
 colorvol_add_gtest(itkPhotographicPhantomImageSourceGTest itkPhotographicPhantomImageSourceGTest.cxx)
+# The photographic opacity family: the composite feature and opacity filters, background
+# suppression and the calculators around it, label boundaries and their score.
+colorvol_add_gtest(ColorVolumePhotographicGTest
+  itkPhotographicFeatureImageFilterGTest.cxx
+  itkPhotographicOpacityImageFilterGTest.cxx
+  itkBackgroundSuppressionImageFilterGTest.cxx
+  itkBorderColorCalculatorGTest.cxx
+  itkForegroundRegionCalculatorGTest.cxx
+  itkLabelBoundaryImageFilterGTest.cxx
+  itkBoundaryScoreCalculatorGTest.cxx)
 
 # Wrong component counts are compile-time errors: compile each case and expect its message.
 get_target_property(colorvol_include_dirs ColorVolume INTERFACE_INCLUDE_DIRECTORIES)

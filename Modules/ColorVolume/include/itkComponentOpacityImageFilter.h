@@ -140,7 +140,10 @@ protected:
     m_Window->SetWindowMinimum(static_cast<float>(m_WindowMinimum));
     m_Window->SetWindowMaximum(static_cast<float>(m_WindowMaximum));
     m_Window->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    // The window filter writes into this filter's output: it must run even when its own inputs
+    // and parameters did not change (this filter may run for a reason it does not see).
     m_Window->GraftOutput(this->GetOutput());
+    m_Window->Modified();
     m_Window->Update();
     this->GraftOutput(m_Window->GetOutput());
     // The internal filters' last progress reports may come from worker threads that observers

@@ -91,6 +91,16 @@ public:
   itkSetMacro(FibrePeriod, double);
   itkGetConstMacro(FibrePeriod, double);
 
+  /** The untextured 8-bit color of a tissue label (Medium: the embedding medium, (40, 80, 185)). */
+  static RGBPixel<unsigned char>
+  LabelColor(Label label);
+  /** LabelColor(Medium): the background of a phantom volume. */
+  static RGBPixel<unsigned char>
+  MediumColor()
+  {
+    return LabelColor(Medium);
+  }
+
   LabelImageType *
   GetLabelOutput()
   {

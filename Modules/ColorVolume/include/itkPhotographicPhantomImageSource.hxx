@@ -61,6 +61,14 @@ constexpr unsigned char Colors[9][3] = {
 } // namespace PhantomDetail
 
 template <typename TOutputImage, typename TLabelImage>
+RGBPixel<unsigned char>
+PhotographicPhantomImageSource<TOutputImage, TLabelImage>::LabelColor(Label label)
+{
+  const auto i = static_cast<unsigned int>(label) < NumberOfLabels ? static_cast<unsigned int>(label) : 0u;
+  return RGBPixel<unsigned char>(PhantomDetail::Colors[i]);
+}
+
+template <typename TOutputImage, typename TLabelImage>
 void
 PhotographicPhantomImageSource<TOutputImage, TLabelImage>::VerifyPreconditions() ITKv5_CONST
 {

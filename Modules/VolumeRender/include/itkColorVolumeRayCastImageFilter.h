@@ -79,8 +79,8 @@ namespace itk
  * sub-sampled between their clipped ends.
  *
  * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
- * lies inside is rendered, as if the outside had opacity 0) and up to 6 clip planes (each keeps
- * the half-space its normal points into).
+ * lies inside is rendered, as if the outside had opacity 0), up to 6 clip planes (each keeps
+ * the half-space its normal points into) and CutAway (a plane through the centre facing the camera).
  *
  * Only what the scene needs is computed: the inputs' requested region is the crop region; blocks
  * of 8^3 voxels whose opacity is all 0 are skipped (EmptySpaceSkipping, default on) with output
@@ -142,7 +142,7 @@ public:
 
   static_assert(TColorImage::ImageDimension == 3 && TOpacityImage::ImageDimension == 3, "3-D inputs");
   static_assert(TOutputImage::ImageDimension == 2, "2-D output");
-  static constexpr unsigned int MaximumNumberOfClipPlanes = RayCastDetail::RayCastClipPlanes::Maximum;
+  static constexpr unsigned int MaximumNumberOfClipPlanes = RayCastDetail::RayCastClipPlanes::Maximum - 1;
   /** The finest SampleDistance allowed is the largest spacing divided by this (a finer one only
    * costs time; Update() throws). */
   static constexpr double MaximumSamplesPerVoxel = 1024.0;
@@ -307,6 +307,12 @@ public:
   {
     return static_cast<unsigned int>(m_ClipPlanes.size());
   }
+  /** The paper's cut-away (Fig. 10): one more clip plane, through the centre of the volume's voxel
+   * box and facing the camera, removes the half toward it (exposing a section across the view).
+   * It follows the view direction. Default off. */
+  itkSetMacro(CutAway, bool);
+  itkGetConstMacro(CutAway, bool);
+  itkBooleanMacro(CutAway);
 
   /** Where a physical point projects in the output image (continuous pixel index), with the
    * camera of the last UpdateOutputInformation(); false when it lies behind the eye. */
@@ -405,6 +411,7 @@ private:
   PointType m_CropBoxCorners[2]{};
   bool m_UseCropBox{ false };
   std::vector<ClipPlane> m_ClipPlanes;
+  bool m_CutAway{ false };
 
   // Derived at GenerateOutputInformation / BeforeThreadedGenerateData; the voxel records and the
   // empty-space map in the scene are kept across updates while the inputs do not change.

@@ -291,6 +291,19 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::UpdateS
     const double normal[3] = { plane.normal[0], plane.normal[1], plane.normal[2] };
     scene.clipPlanes.Add(point, normal, scene.camera);
   }
+  if (m_CutAway)
+  {
+    ContinuousIndex<double, 3> middle;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      middle[k] = largest.GetIndex(k) + 0.5 * (largest.GetSize(k) - 1.0);
+    }
+    PointType center;
+    color->TransformContinuousIndexToPhysicalPoint(middle, center);
+    const double point[3] = { center[0], center[1], center[2] };
+    const double normal[3] = { m_ViewDirection[0], m_ViewDirection[1], m_ViewDirection[2] };
+    scene.clipPlanes.Add(point, normal, scene.camera); // keeps the half away from the camera
+  }
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
@@ -502,6 +515,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PrintSe
   os << indent << "CropRegion: " << (m_UseCropRegion ? "" : "(unused) ") << m_CropRegion << std::endl;
   os << indent << "CropBox: " << (m_UseCropBox ? "" : "(unused) ") << m_CropBoxCorners[0] << " - "
      << m_CropBoxCorners[1] << std::endl;
+  os << indent << "CutAway: " << (m_CutAway ? "On" : "Off") << std::endl;
   os << indent << "ClipPlanes: " << m_ClipPlanes.size() << std::endl;
   for (const auto & plane : m_ClipPlanes)
   {

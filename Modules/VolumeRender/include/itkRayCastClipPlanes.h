@@ -15,10 +15,11 @@ namespace itk
 {
 namespace RayCastDetail
 {
-/** Up to six clip planes in continuous index space, each keeping the half-space n . p + c >= 0. */
+/** Up to seven clip planes in continuous index space (the filter's six and its cut-away), each
+ * keeping the half-space n . p + c >= 0. */
 struct RayCastClipPlanes
 {
-  static constexpr unsigned int Maximum = 6;
+  static constexpr unsigned int Maximum = 7;
   double planes[Maximum][4]{};
   unsigned int count{ 0 };
 

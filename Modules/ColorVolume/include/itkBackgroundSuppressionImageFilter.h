@@ -1,0 +1,206 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkBackgroundSuppressionImageFilter_h
+#define itkBackgroundSuppressionImageFilter_h
+
+#include "itkBinaryFunctorImageFilter.h"
+#include "itkColorVolumeImageFilter.h"
+#include "itkRGBPixel.h"
+#include "itkRGBToLuvFunctor.h"
+#include "itkVector.h"
+
+#include <cmath>
+
+namespace itk
+{
+namespace Functor
+{
+/** \class BackgroundSuppression
+ * \brief An opacity, or 0 where the voxel's color lies within Tolerance (dE*uv, the Euclidean
+ * L*u*v* distance) of the background color.
+ * \ingroup ColorVolume
+ */
+template <typename TLuvPixel, typename TOpacity>
+class BackgroundSuppression
+{
+public:
+  using LuvType = Vector<double, 3>;
+
+  bool
+  operator==(const BackgroundSuppression & other) const
+  {
+    return m_Background == other.m_Background && m_Tolerance == other.m_Tolerance;
+  }
+  bool
+  operator!=(const BackgroundSuppression & other) const
+  {
+    return !(*this == other);
+  }
+
+  void
+  SetBackground(const LuvType & background)
+  {
+    m_Background = background;
+  }
+  const LuvType &
+  GetBackground() const
+  {
+    return m_Background;
+  }
+  void
+  SetTolerance(double tolerance)
+  {
+    m_Tolerance = tolerance;
+    m_Tolerance2 = tolerance * tolerance;
+  }
+  double
+  GetTolerance() const
+  {
+    return m_Tolerance;
+  }
+
+  /** An 8-bit sRGB color in L*u*v* (Functor::RGBToLuv). */
+  static LuvType
+  LuvOf(const RGBPixel<unsigned char> & rgb)
+  {
+    const auto luv = RGBToLuv<RGBPixel<unsigned char>, Vector<float, 3>>()(rgb);
+    LuvType c;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      c[k] = luv[k];
+    }
+    return c;
+  }
+
+  inline TOpacity
+  operator()(const TLuvPixel & c, const TOpacity & alpha) const
+  {
+    const double dL = double(c[0]) - m_Background[0], du = double(c[1]) - m_Background[1],
+                 dv = double(c[2]) - m_Background[2];
+    return (dL * dL + du * du + dv * dv) < m_Tolerance2 ? TOpacity(0) : alpha;
+  }
+
+private:
+  LuvType m_Background{ LuvType(100.0) };
+  double m_Tolerance{ 12.0 };
+  double m_Tolerance2{ 144.0 };
+};
+} // end namespace Functor
+
+/** \class BackgroundSuppressionImageFilter
+ * \brief Makes the embedding medium transparent: the opacity (input 2) becomes 0 where the color
+ * (input 1, L*u*v*, RGBToLuvImageFilter's output) lies within Tolerance dE*uv of BackgroundColor.
+ *
+ * A photograph has no opacity of its own, and the medium around a cryosection (gel, or the white
+ * of a published stack) would otherwise render as a fog. BackgroundColor is given in L*u*v*
+ * (SetBackgroundColor) or as 8-bit sRGB (SetBackgroundRGB); Tolerance (default 12 dE*uv, finite,
+ * >= 0) is checked at Update(). The other voxels keep their opacity bit for bit.
+ *
+ * \ingroup ColorVolume
+ */
+template <typename TLuvImage, typename TOpacityImage>
+class ITK_TEMPLATE_EXPORT BackgroundSuppressionImageFilter
+  : public ColorVolumeImageFilter<BinaryFunctorImageFilter<
+      TLuvImage,
+      TOpacityImage,
+      TOpacityImage,
+      Functor::BackgroundSuppression<typename TLuvImage::PixelType, typename TOpacityImage::PixelType>>>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(BackgroundSuppressionImageFilter);
+
+  using Self = BackgroundSuppressionImageFilter;
+  using FunctorType = Functor::BackgroundSuppression<typename TLuvImage::PixelType, typename TOpacityImage::PixelType>;
+  using Superclass =
+    ColorVolumeImageFilter<BinaryFunctorImageFilter<TLuvImage, TOpacityImage, TOpacityImage, FunctorType>>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+  using LuvType = typename FunctorType::LuvType;
+
+  itkNewMacro(Self);
+  itkTypeMacro(BackgroundSuppressionImageFilter, BinaryFunctorImageFilter);
+
+  /** The color image (L*u*v*) and the opacity image. */
+  void
+  SetLuvImage(const TLuvImage * image)
+  {
+    this->SetInput1(image);
+  }
+  void
+  SetOpacityImage(const TOpacityImage * image)
+  {
+    this->SetInput2(image);
+  }
+
+  void
+  SetBackgroundColor(const LuvType & luv)
+  {
+    if (luv != this->GetFunctor().GetBackground())
+    {
+      this->GetFunctor().SetBackground(luv);
+      this->Modified();
+    }
+  }
+  const LuvType &
+  GetBackgroundColor() const
+  {
+    return this->GetFunctor().GetBackground();
+  }
+  /** The background as 8-bit sRGB, converted by Functor::RGBToLuv. */
+  void
+  SetBackgroundRGB(const RGBPixel<unsigned char> & rgb)
+  {
+    this->SetBackgroundColor(FunctorType::LuvOf(rgb));
+  }
+  void
+  SetTolerance(double tolerance)
+  {
+    if (tolerance != this->GetFunctor().GetTolerance())
+    {
+      this->GetFunctor().SetTolerance(tolerance);
+      this->Modified();
+    }
+  }
+  double
+  GetTolerance() const
+  {
+    return this->GetFunctor().GetTolerance();
+  }
+
+protected:
+  BackgroundSuppressionImageFilter() = default;
+  ~BackgroundSuppressionImageFilter() override = default;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override
+  {
+    Superclass::VerifyPreconditions();
+    const double tolerance = this->GetTolerance();
+    if (!(std::isfinite(tolerance) && tolerance >= 0.0))
+    {
+      itkExceptionMacro(<< "Tolerance (dE*uv) must be finite and >= 0, got " << tolerance);
+    }
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      if (!std::isfinite(this->GetBackgroundColor()[k]))
+      {
+        itkExceptionMacro(<< "BackgroundColor must be finite, got " << this->GetBackgroundColor());
+      }
+    }
+  }
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override
+  {
+    Superclass::PrintSelf(os, indent);
+    os << indent << "BackgroundColor (L*u*v*): " << this->GetBackgroundColor() << std::endl;
+    os << indent << "Tolerance: " << this->GetTolerance() << std::endl;
+  }
+};
+} // end namespace itk
+
+#endif

@@ -1,0 +1,138 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkPhotographicOpacityImageFilter_h
+#define itkPhotographicOpacityImageFilter_h
+
+#include "itkBackgroundSuppressionImageFilter.h"
+#include "itkOpacityTransferImageFilter.h"
+#include "itkPhotographicFeatureImageFilter.h"
+
+namespace itk
+{
+/** \class PhotographicOpacityImageFilter
+ * \brief Opacity for rendering a photographic volume, in one filter: the transfer function's
+ * feature (PhotographicFeatureImageFilter: an L*, u* or v* component, a color distance gradient
+ * magnitude, eq. 14/15, or a gradient dot product, eq. 16-18), eq. 13's
+ * clamp((feature * Scale)^Exponent, 0, 1) (OpacityTransferImageFilter), and optionally the
+ * embedding medium made transparent (BackgroundSuppressionImageFilter).
+ *
+ * What the command-line tool's --tf, --scale, --exponent and --background give, for a C++
+ * pipeline, with the same bits as the filters written out. Scale defaults to the transfer
+ * function's (PhotographicTransferFunction::DefaultScale) until SetScale is called;
+ * SetScaleToDefault returns to it. TransferFunction, Profile, ProduceGradient and the gradient
+ * output, streaming and threading are PhotographicFeatureImageFilter's.
+ *
+ * \ingroup ColorVolume
+ */
+template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
+class ITK_TEMPLATE_EXPORT PhotographicOpacityImageFilter
+  : public PhotographicFeatureImageFilter<TInputImage, TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(PhotographicOpacityImageFilter);
+
+  using Self = PhotographicOpacityImageFilter;
+  using Superclass = PhotographicFeatureImageFilter<TInputImage, TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(PhotographicOpacityImageFilter, PhotographicFeatureImageFilter);
+
+  static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
+  using PipelineType = typename Superclass::PipelineType;
+  using LuvImageType = typename PipelineType::LuvImageType;
+  using TransferFunctionEnum = typename Superclass::TransferFunctionEnum;
+  using TransferFilterType = OpacityTransferImageFilter<TOutputImage>;
+  using SuppressionFilterType = BackgroundSuppressionImageFilter<LuvImageType, TOutputImage>;
+  using LuvType = typename SuppressionFilterType::LuvType;
+
+  /** eq. 13's scale (finite, >= 0). */
+  void
+  SetScale(double scale)
+  {
+    if (m_UseDefaultScale || scale != m_Scale)
+    {
+      m_Scale = scale;
+      m_UseDefaultScale = false;
+      this->Modified();
+    }
+  }
+  /** Back to the transfer function's default scale. */
+  void
+  SetScaleToDefault()
+  {
+    if (!m_UseDefaultScale)
+    {
+      m_UseDefaultScale = true;
+      this->Modified();
+    }
+  }
+  /** The scale in use: the one set, or the transfer function's default. */
+  double
+  GetScale() const
+  {
+    return m_UseDefaultScale ? PhotographicTransferFunction::DefaultScale(this->GetTransferFunction()) : m_Scale;
+  }
+  /** eq. 13's exponent (finite, > 0; default 1). */
+  itkSetMacro(Exponent, double);
+  itkGetConstMacro(Exponent, double);
+
+  /** Whether voxels of the background color become transparent (default off). */
+  itkSetMacro(SuppressBackground, bool);
+  itkGetConstMacro(SuppressBackground, bool);
+  itkBooleanMacro(SuppressBackground);
+  /** The background color in L*u*v* (default white, (100, 0, 0)), or as 8-bit sRGB. */
+  itkSetMacro(BackgroundColor, LuvType);
+  itkGetConstReferenceMacro(BackgroundColor, LuvType);
+  void
+  SetBackgroundRGB(const RGBPixel<unsigned char> & rgb)
+  {
+    this->SetBackgroundColor(SuppressionFilterType::FunctorType::LuvOf(rgb));
+  }
+  /** dE*uv within which a color is background (default 12). */
+  itkSetMacro(BackgroundTolerance, double);
+  itkGetConstMacro(BackgroundTolerance, double);
+
+protected:
+  PhotographicOpacityImageFilter();
+  ~PhotographicOpacityImageFilter() override = default;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  double m_Scale{ 1.0 / 40.0 };
+  bool m_UseDefaultScale{ true };
+  double m_Exponent{ 1.0 };
+  bool m_SuppressBackground{ false };
+  LuvType m_BackgroundColor{ MakeWhite() };
+  double m_BackgroundTolerance{ 12.0 };
+  typename TransferFilterType::Pointer m_Transfer;
+  typename SuppressionFilterType::Pointer m_Suppression;
+
+  static LuvType
+  MakeWhite()
+  {
+    LuvType white;
+    white[0] = 100.0;
+    white[1] = 0.0;
+    white[2] = 0.0;
+    return white;
+  }
+};
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkPhotographicOpacityImageFilter.hxx"
+#endif
+
+#endif

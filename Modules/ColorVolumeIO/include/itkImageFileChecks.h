@@ -1,0 +1,309 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkImageFileChecks_h
+#define itkImageFileChecks_h
+
+#include "itkImageIOBase.h"
+#include "itkImageIOFactory.h"
+#include "itkObjectFactoryBase.h"
+#include "itkOpenImageIOImageIO.h"
+#include "itkQuietStandardError.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace itk
+{
+/** \class ImageFileChecks
+ * \brief The checks a file passes before it is read, so that a bad file is one clear error
+ * (an ExceptionObject whose description names the file and the cause) instead of a crash, a
+ * partly filled image or a runaway allocation.
+ *
+ * - ReadHeader: the file is not empty, readable, in a format ITK or OpenImageIO recognises (by
+ *   content), its header reads and claims a voxel count whose byte size neither overflows 64 bits
+ *   nor exceeds 1 PiB, nor the voxel budget, and a MetaImage's pixel data is complete.
+ * - CheckMetaImageComplete: ITK 5.2's MetaIO only prints a warning for a MetaImage (.mha/.mhd)
+ *   whose pixel data is shorter than its header says, and returns a partly filled image.
+ * - CheckVoxelBudget: with the environment variable COLORVOL_MAX_VOXELS=N set, a volume (read or
+ *   made) or rendering of more than N voxels is refused (shared machines, fuzzers).
+ * - CreateReadIO / PreferOpenImageIOForPNGAndJPEG: ITK 5.2's PNG reader aborts the process on a
+ *   corrupt file (libpng's error without a recovery point), its JPEG IO crashes in jpeg_destroy on
+ *   one (already while the factory probes the file) and its TIFF IO overflows a heap buffer
+ *   copying a corrupt file's tags; so PNG, JPEG and single-page TIFF are read through
+ *   OpenImageIO, which reports such files. Multi-page TIFF volumes, which OpenImageIO reads only
+ *   page by page, stay with ITK's TIFF IO.
+ *
+ * \ingroup ColorVolumeIO
+ */
+class ImageFileChecks
+{
+public:
+  /** Registers OpenImageIO's factory and unregisters ITK's PNG and JPEG factories (process-wide;
+   * ImageFileReader and ImageFileWriter then read and write those formats through OpenImageIO). */
+  static void
+  PreferOpenImageIOForPNGAndJPEG()
+  {
+    OpenImageIOImageIOFactory::RegisterOneFactory();
+    for (auto * f : ObjectFactoryBase::GetRegisteredFactories())
+    {
+      const std::string name = f->GetNameOfClass();
+      if (name == "PNGImageIOFactory" || name == "JPEGImageIOFactory")
+      {
+        ObjectFactoryBase::UnRegisterFactory(f);
+      }
+    }
+  }
+
+  /** The IO that reads \a path, chosen by content (ITK's factory; a single-page TIFF through
+   * OpenImageIO), or null when no IO recognises it. */
+  static ImageIOBase::Pointer
+  CreateReadIO(const std::string & path)
+  {
+    const QuietStandardError quiet; // libtiff and friends print while probing
+    ImageIOBase::Pointer io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
+    if (io && std::strcmp(io->GetNameOfClass(), "TIFFImageIO") == 0)
+    {
+      auto in = OIIO::ImageInput::open(path);
+      if (!in)
+      {
+        Fail("cannot read '" + path + "': " + OIIO::geterror());
+      }
+      const bool pages = in->seek_subimage(1, 0);
+      in->close();
+      if (!pages)
+      {
+        return OpenImageIOImageIO::New().GetPointer();
+      }
+    }
+    return io;
+  }
+
+  /** The header of one image file, every check above passed. */
+  static ImageIOBase::Pointer
+  ReadHeader(const std::string & path)
+  {
+    if (FileSize(path) == 0)
+    {
+      Fail("cannot read '" + path + "': the file is empty");
+    }
+    if (::access(path.c_str(), R_OK) != 0)
+    {
+      Fail("cannot read '" + path + "': permission denied");
+    }
+    auto io = CreateReadIO(path);
+    if (!io)
+    {
+      Fail("cannot read '" + path + "': not an image format ITK or OpenImageIO recognises");
+    }
+    io->SetFileName(path);
+    try
+    {
+      const QuietStandardError quiet; // libpng and libtiff print their own diagnostics
+      io->ReadImageInformation();
+    }
+    catch (const ExceptionObject & e)
+    {
+      Fail("cannot read '" + path + "': " + OneLine(e));
+    }
+    CheckHeaderSize(path, io);
+    CheckVoxelBudget(double(VoxelCount(io)), "'" + path + "'");
+    CheckMetaImageComplete(path, io);
+    return io;
+  }
+
+  /** Throws when \a count exceeds COLORVOL_MAX_VOXELS (when set), naming \a what. */
+  static void
+  CheckVoxelBudget(double count, const std::string & what)
+  {
+    const char * cap = std::getenv("COLORVOL_MAX_VOXELS");
+    if (cap && *cap && count > std::atof(cap))
+    {
+      Fail(what + " has " + std::to_string(static_cast<long long>(count)) +
+           " voxels, more than COLORVOL_MAX_VOXELS=" + cap);
+    }
+  }
+
+  /** Throws when the MetaImage \a path (.mha/.mhd; other files pass) has a DimSize that is not a
+   * list of sizes >= 1, a missing data file, or less pixel data than \a io's header says. */
+  static void
+  CheckMetaImageComplete(const std::string & path, const ImageIOBase * io);
+
+  /** An exception's description as one line: without ITK's "ITK ERROR: " prefix and the object's
+   * address, newlines folded. */
+  static std::string
+  OneLine(const ExceptionObject & e)
+  {
+    std::string d = e.GetDescription();
+    const std::string prefix = "ITK ERROR: ";
+    if (d.compare(0, prefix.size(), prefix) == 0)
+    {
+      d.erase(0, prefix.size());
+    }
+    const auto open = d.find("(0x");
+    const auto close = d.find("): ");
+    if (open != std::string::npos && close != std::string::npos && open < close && d.find_first_of(" :", 0) >= open)
+    {
+      d.erase(open, close + 1 - open);
+    }
+    std::replace(d.begin(), d.end(), '\n', ' ');
+    return d;
+  }
+
+  /** The size of a file in bytes, or -1. */
+  static long long
+  FileSize(const std::string & path)
+  {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 ? static_cast<long long>(st.st_size) : -1;
+  }
+
+  /** Throws an ExceptionObject whose description is \a message (which names the file). */
+  [[noreturn]] static void
+  Fail(const std::string & message)
+  {
+    throw ExceptionObject(__FILE__, __LINE__, message, CheckLocation());
+  }
+
+  /** Whether \a e was thrown by Fail (its description names the file and the cause). */
+  static bool
+  IsCheckFailure(const ExceptionObject & e)
+  {
+    return std::strcmp(e.GetLocation(), CheckLocation()) == 0;
+  }
+
+private:
+  static const char *
+  CheckLocation()
+  {
+    return "itk::ImageFileChecks";
+  }
+
+  static std::uint64_t
+  VoxelCount(const ImageIOBase * io)
+  {
+    std::uint64_t voxels = 1;
+    for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
+    {
+      voxels *= io->GetDimensions(d);
+    }
+    return voxels;
+  }
+
+  /** A header may claim more voxels than any byte count holds (a corrupt or hostile file). */
+  static void
+  CheckHeaderSize(const std::string & path, const ImageIOBase * io)
+  {
+    std::uint64_t bytes = io->GetComponentSize() * io->GetNumberOfComponents();
+    std::string size;
+    for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
+    {
+      size += (d ? "x" : "") + std::to_string(io->GetDimensions(d));
+      if (io->GetDimensions(d) == 0 || __builtin_mul_overflow(bytes, std::uint64_t{ io->GetDimensions(d) }, &bytes))
+      {
+        bytes = 0;
+        break;
+      }
+    }
+    if (bytes == 0 || bytes > (std::uint64_t{ 1 } << 50))
+    {
+      Fail("cannot read '" + path + "': its header claims " + size + " voxels of " +
+           std::to_string(io->GetNumberOfComponents()) + " components, " +
+           (bytes == 0 ? "an empty or overflowing (over 2^64) byte count" : "more than 1 PiB"));
+    }
+  }
+};
+
+inline void
+ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOBase * io)
+{
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  if (ext != ".mha" && ext != ".mhd")
+  {
+    return;
+  }
+  std::ifstream header(path, std::ios::binary);
+  std::string line, dataFile;
+  bool compressed = false;
+  long long compressedSize = -1, headerBytes = 0;
+  while (std::getline(header, line))
+  {
+    headerBytes += static_cast<long long>(line.size()) + 1;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
+    {
+      continue;
+    }
+    std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+    key.erase(key.find_last_not_of(" \t\r") + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (key == "DimSize")
+    {
+      std::istringstream tokens(value);
+      std::string t;
+      while (tokens >> t)
+      {
+        if (t.find_first_not_of("0123456789") != std::string::npos || std::atoll(t.c_str()) <= 0)
+        {
+          Fail("cannot read '" + path + "': DimSize '" + value + "' is not a list of sizes >= 1");
+        }
+      }
+    }
+    if (key == "CompressedDataSize")
+    {
+      compressedSize = std::atoll(value.c_str());
+    }
+    if (key == "CompressedData")
+    {
+      compressed = value == "True" || value == "true" || value == "1";
+    }
+    if (key == "ElementDataFile")
+    {
+      dataFile = value;
+      break; // the last header line
+    }
+  }
+  if (dataFile.empty() || (compressed && compressedSize < 0))
+  {
+    return; // nothing to check against
+  }
+  long long available = -1;
+  if (dataFile == "LOCAL")
+  {
+    available = FileSize(path) - headerBytes;
+  }
+  else if (dataFile.find_first_of("%") == std::string::npos && dataFile != "LIST")
+  {
+    const std::string folder = path.find('/') == std::string::npos ? "." : path.substr(0, path.find_last_of('/'));
+    available = FileSize(dataFile[0] == '/' ? dataFile : folder + "/" + dataFile);
+    if (available < 0)
+    {
+      Fail("cannot read '" + path + "': its data file '" + dataFile + "' does not exist");
+    }
+  }
+  else
+  {
+    return;
+  }
+  const long long expected = compressed ? compressedSize : static_cast<long long>(io->GetImageSizeInBytes());
+  if (available < expected)
+  {
+    Fail("cannot read '" + path + "': truncated, " + std::to_string(std::max(available, 0LL)) + " of " +
+         std::to_string(expected) + " bytes of " + (compressed ? "compressed " : "") + "pixel data");
+  }
+}
+} // end namespace itk
+
+#endif

@@ -1,0 +1,209 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkSliceStackImageReader_h
+#define itkSliceStackImageReader_h
+
+#include "itkImageFileChecks.h"
+#include "itkImageSeriesReader.h"
+#include "itkSliceStackFileNames.h"
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace itk
+{
+/** \class SliceStackImageReader
+ * \brief Reads a photographic slice stack, a folder, glob or printf pattern of numbered slices
+ * (SliceStackFileNames), into one volume, in numeric order, through ITK's ImageSeriesReader, after
+ * checking that the slices make one grid.
+ *
+ * Every slice passes ImageFileChecks::ReadHeader (not empty, readable, a known format, a sane
+ * header); then the stack must be one format, one size and one channel count, hold only 2-D
+ * images, and its slice numbers, when there are three or more, must be evenly spaced (a missing
+ * slice would silently shift everything after it); the whole stack must fit the voxel budget
+ * (ImageFileChecks::CheckVoxelBudget). Each failure throws at Update() an ExceptionObject whose
+ * description names the slice and what differs. The slices are read with the IO
+ * ImageFileChecks::CreateReadIO picks for the first.
+ *
+ * \ingroup ColorVolumeIO
+ */
+template <typename TOutputImage>
+class ITK_TEMPLATE_EXPORT SliceStackImageReader : public ImageSeriesReader<TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SliceStackImageReader);
+
+  using Self = SliceStackImageReader;
+  using Superclass = ImageSeriesReader<TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(SliceStackImageReader, ImageSeriesReader);
+
+  /** A folder, a glob or a printf pattern (SliceStackFileNames). */
+  void
+  SetPattern(const std::string & pattern)
+  {
+    if (pattern != m_Names->GetPattern())
+    {
+      m_Names->SetPattern(pattern);
+      this->Modified();
+    }
+  }
+  std::string
+  GetPattern() const
+  {
+    return m_Names->GetPattern();
+  }
+  /** Only the slices numbered \a first ... \a last. */
+  void
+  SetSliceRange(long first, long last)
+  {
+    m_Names->SetSliceRange(first, last);
+    this->Modified();
+  }
+
+  using SpacingType = typename TOutputImage::SpacingType;
+  using DirectionType = typename TOutputImage::DirectionType;
+  /** The volume's spacing and direction, instead of what the slices say (photographs carry no
+   * geometry of their own: a stack of JPEG slices reads as 1 mm voxels along the index axes). */
+  void
+  SetOutputSpacing(const SpacingType & spacing)
+  {
+    m_OutputSpacing = spacing;
+    m_UseOutputSpacing = true;
+    this->Modified();
+  }
+  void
+  SetOutputDirection(const DirectionType & direction)
+  {
+    m_OutputDirection = direction;
+    m_UseOutputDirection = true;
+    this->Modified();
+  }
+
+  /** The slice files of the pattern (after the last Update, or now). */
+  std::vector<std::string>
+  GetSliceFileNames() const
+  {
+    return m_Names->GetFileNames();
+  }
+
+  /** Throws when the slices \a files do not make one grid (see the class documentation). */
+  static void
+  CheckSliceStack(const std::vector<std::string> & files);
+
+protected:
+  SliceStackImageReader() = default;
+  ~SliceStackImageReader() override = default;
+
+  /** Finds and checks the slices, then reads the first one's information (ImageSeriesReader). */
+  void
+  GenerateOutputInformation() override;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override
+  {
+    Superclass::PrintSelf(os, indent);
+    m_Names->Print(os, indent);
+  }
+
+private:
+  SliceStackFileNames::Pointer m_Names{ SliceStackFileNames::New() };
+  SpacingType m_OutputSpacing{};
+  bool m_UseOutputSpacing{ false };
+  DirectionType m_OutputDirection{};
+  bool m_UseOutputDirection{ false };
+};
+
+template <typename TOutputImage>
+void
+SliceStackImageReader<TOutputImage>::CheckSliceStack(const std::vector<std::string> & files)
+{
+  std::vector<long> numbers;
+  for (const auto & f : files)
+  {
+    numbers.push_back(SliceStackFileNames::SliceNumber(f));
+  }
+  if (files.size() >= 3 && std::find(numbers.begin(), numbers.end(), -1L) == numbers.end())
+  {
+    const long step = numbers[1] - numbers[0];
+    for (size_t i = 2; i < numbers.size(); ++i)
+    {
+      if (numbers[i] - numbers[i - 1] != step)
+      {
+        ImageFileChecks::Fail("slice numbering has a gap: '" + files[i - 1] + "' is followed by '" + files[i] +
+                              "' (step " + std::to_string(numbers[i] - numbers[i - 1]) + ", before " +
+                              std::to_string(step) + ")");
+      }
+    }
+  }
+  ImageIOBase::Pointer first;
+  for (const auto & f : files)
+  {
+    auto io = ImageFileChecks::ReadHeader(f);
+    if (io->GetNumberOfDimensions() > 2 && io->GetDimensions(2) > 1)
+    {
+      ImageFileChecks::Fail("slice '" + f + "' is a volume (" + std::to_string(io->GetDimensions(2)) +
+                            " slices), not a 2-D image");
+    }
+    if (!first)
+    {
+      first = io;
+      continue;
+    }
+    if (std::strcmp(io->GetNameOfClass(), first->GetNameOfClass()) != 0)
+    {
+      ImageFileChecks::Fail("slice '" + f + "' is read by " + io->GetNameOfClass() + ", the first slice '" + files[0] +
+                            "' by " + first->GetNameOfClass() + ": a stack is one format");
+    }
+    if (io->GetDimensions(0) != first->GetDimensions(0) || io->GetDimensions(1) != first->GetDimensions(1))
+    {
+      ImageFileChecks::Fail("slice '" + f + "' is " + std::to_string(io->GetDimensions(0)) + "x" +
+                            std::to_string(io->GetDimensions(1)) + ", the first slice '" + files[0] + "' is " +
+                            std::to_string(first->GetDimensions(0)) + "x" + std::to_string(first->GetDimensions(1)));
+    }
+    if (io->GetNumberOfComponents() != first->GetNumberOfComponents())
+    {
+      ImageFileChecks::Fail("slice '" + f + "' has " + std::to_string(io->GetNumberOfComponents()) +
+                            " channels, the first slice '" + files[0] + "' has " +
+                            std::to_string(first->GetNumberOfComponents()));
+    }
+  }
+}
+
+template <typename TOutputImage>
+void
+SliceStackImageReader<TOutputImage>::GenerateOutputInformation()
+{
+  const std::vector<std::string> files = m_Names->GetFileNames();
+  if (files.empty())
+  {
+    ImageFileChecks::Fail("no slice files match '" + std::string(m_Names->GetPattern()) + "'" +
+                          (m_Names->GetUseSliceRange() ? " within the slice range" : ""));
+  }
+  CheckSliceStack(files);
+  const auto first = ImageFileChecks::ReadHeader(files[0]);
+  ImageFileChecks::CheckVoxelBudget(double(first->GetDimensions(0)) * first->GetDimensions(1) * double(files.size()),
+                                    "the slice stack '" + std::string(m_Names->GetPattern()) + "'");
+  this->SetFileNames(files);
+  this->SetImageIO(ImageFileChecks::CreateReadIO(files[0])); // CheckSliceStack: every slice has its format
+  Superclass::GenerateOutputInformation();
+  if (m_UseOutputSpacing)
+  {
+    this->GetOutput()->SetSpacing(m_OutputSpacing);
+  }
+  if (m_UseOutputDirection)
+  {
+    this->GetOutput()->SetDirection(m_OutputDirection);
+  }
+}
+} // end namespace itk
+
+#endif

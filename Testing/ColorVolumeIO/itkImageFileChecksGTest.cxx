@@ -1,0 +1,73 @@
+/*=========================================================================
+ *
+ *  Tests of ImageFileChecks: a bad file is one clear error naming it, before it is read.
+ *
+ *=========================================================================*/
+#include "itkImageFileChecks.h"
+#include "itkRGBPixel.h"
+
+#include "ColorVolumeTestHelpers.h"
+
+#include <fstream>
+
+namespace
+{
+std::string
+Path(const std::string & name)
+{
+  return ColorVolumeTest::OutputDir() + "/" + name;
+}
+
+void
+WriteText(const std::string & path, const std::string & text)
+{
+  std::ofstream(path, std::ios::binary) << text;
+}
+} // namespace
+
+TEST(ImageFileChecks, AGoodFileAndEmptyOrUnknownOnes)
+{
+  using Image = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+  const auto image = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
+    { { 5, 4, 3 } }, [](const itk::Index<3> &) { return itk::RGBPixel<unsigned char>(static_cast<unsigned char>(7)); });
+  ColorVolumeTest::WriteImage(image.GetPointer(), Path("checks_good.mha"));
+  const auto io = itk::ImageFileChecks::ReadHeader(Path("checks_good.mha"));
+  EXPECT_EQ(io->GetDimensions(2), 3u);
+  EXPECT_EQ(io->GetNumberOfComponents(), 3u);
+  WriteText(Path("checks_empty.png"), "");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_empty.png")),
+                                "checks_empty.png': the file is empty");
+  WriteText(Path("checks_text.png"), "not an image at all");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_text.png")),
+                                "checks_text.png': not an image format ITK or OpenImageIO recognises");
+  (void)Image::New();
+}
+
+TEST(ImageFileChecks, TruncatedMetaImagesAndOverflowingHeaders)
+{
+  // A raw MetaImage that promises 4 x 4 x 4 bytes and holds 10.
+  WriteText(Path("checks_short.raw"), std::string(10, 'x'));
+  WriteText(
+    Path("checks_short.mhd"),
+    "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = checks_short.raw\n");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_short.mhd")),
+                                "truncated, 10 of 64 bytes");
+  WriteText(Path("checks_missing.mhd"),
+            "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = nowhere.raw\n");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_missing.mhd")),
+                                "its data file 'nowhere.raw' does not exist");
+  WriteText(Path("checks_huge.mha"),
+            "ObjectType = Image\nNDims = 3\nDimSize = 4000000000 4000000000 4000000000\nElementType = "
+            "MET_UCHAR\nElementDataFile = LOCAL\nx");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_huge.mha")), "checks_huge.mha'");
+}
+
+TEST(ImageFileChecks, TheVoxelBudget)
+{
+  ::setenv("COLORVOL_MAX_VOXELS", "1000", 1);
+  EXPECT_NO_THROW(itk::ImageFileChecks::CheckVoxelBudget(1000, "a volume"));
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::CheckVoxelBudget(1001, "a volume"),
+                                "a volume has 1001 voxels, more than COLORVOL_MAX_VOXELS=1000");
+  ::unsetenv("COLORVOL_MAX_VOXELS");
+  EXPECT_NO_THROW(itk::ImageFileChecks::CheckVoxelBudget(1e12, "a volume"));
+}

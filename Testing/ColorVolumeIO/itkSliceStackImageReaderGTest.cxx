@@ -1,0 +1,85 @@
+/*=========================================================================
+ *
+ *  Tests of SliceStackImageReader: a stack of slices becomes one volume in numeric order, and a
+ *  stack that is not one grid is refused, naming the slice.
+ *
+ *=========================================================================*/
+#include "itkImageFileChecks.h"
+#include "itkRGBPixel.h"
+#include "itkSliceStackImageReader.h"
+
+#include "ColorVolumeTestHelpers.h"
+
+namespace
+{
+using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+using Slice = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+
+/** A fresh folder of PNG slices; slice n of width \a widths[i] has every pixel (n, 2 n, 3 n). */
+std::string
+SliceFolder(const std::string & name, const std::vector<std::pair<int, unsigned int>> & slices)
+{
+  const std::string dir = ColorVolumeTest::OutputDir() + "/" + name;
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  for (const auto & s : slices)
+  {
+    const unsigned char c[3] = { static_cast<unsigned char>(s.first),
+                                 static_cast<unsigned char>(2 * s.first),
+                                 static_cast<unsigned char>(3 * s.first) };
+    const auto image = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>(
+      { { s.second, 6 } }, [&](const itk::Index<2> &) { return itk::RGBPixel<unsigned char>(c); });
+    ColorVolumeTest::WriteImage(image.GetPointer(), dir + "/s" + std::to_string(s.first) + ".png");
+  }
+  return dir;
+}
+
+RGBImage::Pointer
+Read(const std::string & pattern)
+{
+  itk::ImageFileChecks::PreferOpenImageIOForPNGAndJPEG();
+  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  reader->SetPattern(pattern);
+  reader->Update();
+  return reader->GetOutput();
+}
+} // namespace
+
+TEST(SliceStackImageReader, SlicesInNumericOrder)
+{
+  const std::string dir = SliceFolder("stack_order", { { 10, 8 }, { 8, 8 }, { 9, 8 } });
+  const auto volume = Read(dir);
+  EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 8, 6, 3 } }));
+  for (int z = 0; z < 3; ++z)
+  {
+    EXPECT_EQ(int(volume->GetPixel({ { 3, 2, z } })[1]), 2 * (8 + z)) << z;
+  }
+  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  EXPECT_STREQ(reader->GetNameOfClass(), "SliceStackImageReader");
+  reader->SetPattern(dir + "/s%d.png");
+  reader->SetSliceRange(9, 10);
+  reader->Update();
+  EXPECT_EQ(reader->GetOutput()->GetLargestPossibleRegion().GetSize(2), 2u);
+  EXPECT_EQ(int(reader->GetOutput()->GetPixel({ { 0, 0, 0 } })[0]), 9);
+}
+
+TEST(SliceStackImageReader, AStackThatIsNotOneGridIsRefused)
+{
+  COLORVOL_EXPECT_ITK_EXCEPTION(Read(SliceFolder("stack_sizes", { { 1, 8 }, { 2, 8 }, { 3, 7 } })),
+                                "s3.png' is 7x6, the first slice");
+  COLORVOL_EXPECT_ITK_EXCEPTION(Read(SliceFolder("stack_gap", { { 1, 8 }, { 2, 8 }, { 4, 8 } })),
+                                "slice numbering has a gap",
+                                "s2.png' is followed by");
+  COLORVOL_EXPECT_ITK_EXCEPTION(Read(ColorVolumeTest::OutputDir() + "/stack_none_*.png"), "no slice files match");
+}
+
+TEST(SliceStackImageReader, TheVisibleHumanHeadStack)
+{
+  COLORVOL_REQUIRE_DATA(folder, "vhp-head/1020.jpg");
+  const auto volume = Read(folder.substr(0, folder.size() - 9));
+  EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 512, 304, 29 } }));
+  // The published background is white; the middle of the middle slice is brain, not white.
+  const auto corner = volume->GetPixel({ { 2, 2, 14 } });
+  const auto middle = volume->GetPixel({ { 256, 152, 14 } });
+  EXPECT_GT(int(corner[0]) + corner[1] + corner[2], 3 * 240);
+  EXPECT_LT(int(middle[0]) + middle[1] + middle[2], 3 * 220);
+}
