@@ -95,6 +95,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfigVersi
   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES
   cmake/ColorVolOpenImageIO.cmake
+  cmake/ColorVolTesting.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ColorVolConfigVersion.cmake
   DESTINATION ${COLORVOL_INSTALL_CMAKEDIR})

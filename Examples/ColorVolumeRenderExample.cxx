@@ -2,22 +2,68 @@
  *
  *  ColorVolumeRenderExample: volume renderings of the Visible Human head stack (paper Fig. 10/11
  *  style): L*u*v* gradient magnitude (eq. 15) and eq. 18 opacity, side and top views, with and
- *  without a cut-away, ray-cast with the photograph's own colors.
+ *  without a cut-away, ray-cast with the photograph's own colors. An ITK pipeline of the
+ *  toolkit's classes, from the slices to the PNGs.
  *
  *  Usage: ColorVolumeRenderExample VHP_HEAD_FOLDER|--phantom OUTDIR [SIZE]
  *  (--phantom renders a small built-in stand-in volume, for machines without the shared data.)
  *  Exit codes: 0 ok, 1 failure, 2 usage.
  *
  *=========================================================================*/
-#include "ColorVolumeIO.h"
-#include "ColorVolumeRendering.h"
+#include "itkAtomicImageFileWriter.h"
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkForegroundRegionCalculator.h"
+#include "itkPhotographicOpacityImageFilter.h"
+#include "itkPhotographicPhantomImageSource.h"
+#include "itkRegionOfInterestImageFilter.h"
+#include "itkSliceStackImageReader.h"
 
-#include "itkImageFileWriter.h"
-
-#include <cstdio>
 #include <iostream>
 #include <string>
 #include <sys/stat.h>
+
+namespace
+{
+using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+using FloatImage = itk::Image<float, 3>;
+using RenderImage = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
+using TF = itk::PhotographicTransferFunctionEnums::TransferFunction;
+
+/** The vhp-head stack (1020.jpg ... 1160.jpg) in LPS: 1.32 x 1.32 x 5 mm; the photographs look
+ * down on the cut surface, columns toward the patient's left, rows toward anterior, slice numbers
+ * toward the feet, hence the direction diag(1, -1, -1). */
+RGBImage::Pointer
+ReadHeadStack(const std::string & folder)
+{
+  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  reader->SetPattern(folder);
+  RGBImage::SpacingType spacing;
+  spacing[0] = spacing[1] = 1.32;
+  spacing[2] = 5.0;
+  reader->SetOutputSpacing(spacing);
+  RGBImage::DirectionType lps;
+  lps.SetIdentity();
+  lps(1, 1) = lps(2, 2) = -1.0;
+  reader->SetOutputDirection(lps);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+/** The built-in stand-in: the photographic phantom, head-sized, 1.32 x 1.32 x 5 mm. */
+RGBImage::Pointer
+MakePhantom()
+{
+  auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  source->SetSize({ { 160, 128, 30 } });
+  itk::PhotographicPhantomImageSource<RGBImage>::SpacingType spacing;
+  spacing[0] = 1.32;
+  spacing[1] = 1.32;
+  spacing[2] = 5.0;
+  source->SetSpacing(spacing);
+  source->Update();
+  return source->GetOutput();
+}
+} // namespace
 
 int
 main(int argc, char * argv[])
@@ -39,22 +85,43 @@ main(int argc, char * argv[])
   }
   try
   {
-    namespace R = ColorVolumeRendering;
     const bool phantom = folder == "--phantom";
-    auto stack = phantom ? R::MakeBuiltInPhantom() : R::ReadHeadStack(folder);
-    const auto background = phantom ? R::PhantomBackground() : R::White();
-    auto head = R::Extract(stack, R::ForegroundRegion(stack, background));
-    for (const auto kind : { R::OpacityKind::LuvGradientMagnitude, R::OpacityKind::LuvDotEq18 })
+    const RGBImage::Pointer stack = phantom ? MakePhantom() : ReadHeadStack(folder);
+    // The published stack's background is white, the phantom's the blue medium.
+    const auto background = phantom ? itk::PhotographicPhantomImageSource<RGBImage>::MediumColor()
+                                    : itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255));
+    auto foreground = itk::ForegroundRegionCalculator<RGBImage>::New(); // the head without the frame
+    foreground->SetImage(stack);
+    foreground->SetBackgroundColor(background);
+    foreground->Compute();
+    auto head = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New();
+    head->SetInput(stack);
+    head->SetRegionOfInterest(foreground->GetRegion());
+    auto opacity = itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::New();
+    opacity->SetInput(head->GetOutput());
+    opacity->SetScale(1.0 / 40.0);
+    opacity->SuppressBackgroundOn(); // the background becomes transparent
+    opacity->SetBackgroundRGB(background);
+    auto caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, RenderImage>::New();
+    caster->SetColorImage(head->GetOutput());
+    caster->SetOpacityImage(opacity->GetOutput());
+    caster->SetOutputSize({ { size, size } });
+    auto writer = itk::AtomicImageFileWriter<RenderImage>::New();
+    writer->SetInput(caster->GetOutput());
+    for (const TF tf : { TF::LuvGradient, TF::LuvDot18 })
     {
-      const auto opacity = R::Opacity(head, kind, 1.0 / 40.0, 1.0, background);
+      opacity->SetTransferFunction(tf);
       for (const bool top : { false, true })
       {
+        caster->SetView(top ? itk::ColorVolumeRayCastImageFilterEnums::View::Superior
+                            : itk::ColorVolumeRayCastImageFilterEnums::View::Left);
         for (const bool cut : { false, true })
         {
-          const std::string name =
-            std::string("head_") + R::Name(kind) + (top ? "_top" : "_side") + (cut ? "_cut" : "");
-          const std::string path = outdir + "/" + name + ".png";
-          ColorVolumeIO::WriteAtomically(R::Render(head, opacity, top, cut, size).GetPointer(), path);
+          caster->SetCutAway(cut);
+          const std::string path = outdir + "/head_" + (tf == TF::LuvGradient ? "luv_gradient" : "luv_dot_eq18") +
+                                   (top ? "_top" : "_side") + (cut ? "_cut" : "") + ".png";
+          writer->SetFileName(path);
+          writer->Update();
           std::cout << path << "\n";
         }
       }
@@ -63,11 +130,6 @@ main(int argc, char * argv[])
   catch (const itk::ExceptionObject & e)
   {
     std::cerr << "ColorVolumeRenderExample: " << e.GetDescription() << "\n";
-    return 1;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << "ColorVolumeRenderExample: " << e.what() << "\n";
     return 1;
   }
   return 0;

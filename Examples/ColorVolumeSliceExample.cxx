@@ -4,20 +4,18 @@
  *
  *  Reads an RGB slice (any format ITK reads) and writes into OUTDIR the L*, u*, v* component
  *  opacities, the RGB and L*u*v* color distance gradient magnitudes (eq. 14, 15) and the L*u*v*
- *  gradient dot product opacity (eq. 18), each as an 8-bit PNG through its fixed window, plus the
- *  float L*u*v* gradient magnitude as MetaImage.
+ *  gradient dot product opacity (eq. 18), each as an 8-bit PNG through its fixed display window,
+ *  plus the float L*u*v* gradient magnitude as MetaImage.
  *
  *  Usage: ColorVolumeSliceExample INPUT OUTDIR
  *  Exit codes: 0 ok, 1 failure (unreadable input, unwritable output), 2 usage.
  *
  *=========================================================================*/
-#include "ColorVolumeFeatures.h"
-#include "ColorVolumeIO.h"
-
+#include "itkAtomicImageFileWriter.h"
 #include "itkImageFileReader.h"
-#include "itkImageFileWriter.h"
+#include "itkIntensityWindowingImageFilter.h"
+#include "itkPhotographicFeatureImageFilter.h"
 
-#include <cstdio>
 #include <iostream>
 #include <string>
 #include <sys/stat.h>
@@ -25,7 +23,9 @@
 namespace
 {
 using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
-using ColorVolumeIO::WriteAtomically;
+using FloatImage = itk::Image<float, 2>;
+using ByteImage = itk::Image<unsigned char, 2>;
+using TF = itk::PhotographicTransferFunctionEnums::TransferFunction;
 } // namespace
 
 int
@@ -40,14 +40,11 @@ main(int argc, char * argv[])
   }
   const std::string input = argv[1];
   const std::string outdir = argv[2];
-
-  RGBImage::Pointer rgb;
+  auto reader = itk::ImageFileReader<RGBImage>::New();
+  reader->SetFileName(input);
   try
   {
-    auto reader = itk::ImageFileReader<RGBImage>::New();
-    reader->SetFileName(input);
     reader->Update();
-    rgb = reader->GetOutput();
   }
   catch (const itk::ExceptionObject & e)
   {
@@ -60,30 +57,34 @@ main(int argc, char * argv[])
     std::cerr << "ColorVolumeSliceExample: output folder '" << outdir << "' does not exist\n";
     return 1;
   }
-
+  namespace P = itk::PhotographicTransferFunction;
   try
   {
-    const auto features = ColorVolumeFeatures::Compute<2>(rgb);
-    for (const auto & f : features)
+    auto feature = itk::PhotographicFeatureImageFilter<RGBImage, FloatImage>::New();
+    feature->SetInput(reader->GetOutput());
+    auto window = itk::IntensityWindowingImageFilter<FloatImage, ByteImage>::New();
+    window->SetInput(feature->GetOutput());
+    window->SetWindowMinimum(0.0f);
+    window->SetOutputMinimum(0);
+    window->SetOutputMaximum(255);
+    for (const TF tf : { TF::L, TF::U, TF::V, TF::RGBGradient, TF::LuvGradient, TF::LuvDot18 })
     {
-      const std::string path = outdir + "/" + f.name + ".png";
-      WriteAtomically(ColorVolumeFeatures::Quantize<unsigned char, 2>(f).GetPointer(), path);
-      std::cout << path << "  " << f.description << ", display window [0, " << f.windowMaximum << "]\n";
-      if (f.name == "luv_gradient_magnitude")
+      feature->SetTransferFunction(tf);
+      window->SetWindowMaximum(static_cast<float>(P::DisplayWindow(tf)));
+      const std::string path = outdir + "/" + P::FeatureName(tf) + ".png";
+      itk::WriteImageFileAtomically(window->GetOutput(), path);
+      std::cout << path << "  " << P::Name(tf) << " (" << P::Figure(tf) << "), display window [0, "
+                << P::DisplayWindow(tf) << "]\n";
+      if (tf == TF::LuvGradient)
       {
-        WriteAtomically(f.image.GetPointer(), outdir + "/" + f.name + ".mha");
-        std::cout << outdir << "/" << f.name << ".mha  the same, float dE*uv\n";
+        itk::WriteImageFileAtomically(feature->GetOutput(), outdir + "/" + P::FeatureName(tf) + ".mha");
+        std::cout << outdir << "/" << P::FeatureName(tf) << ".mha  the same, float dE*uv\n";
       }
     }
   }
   catch (const itk::ExceptionObject & e)
   {
     std::cerr << "ColorVolumeSliceExample: " << e.GetDescription() << "\n";
-    return 1;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << "ColorVolumeSliceExample: " << e.what() << "\n";
     return 1;
   }
   return 0;

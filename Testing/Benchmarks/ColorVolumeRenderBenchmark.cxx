@@ -11,7 +11,11 @@
  *
  *=========================================================================*/
 #include "ColorVolumeBenchmarkCommon.h"
-#include "ColorVolumeRendering.h"
+#include "ColorVolumeHeadStack.h"
+
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkPhotographicOpacityImageFilter.h"
+#include "itkPhotographicPhantomImageSource.h"
 
 #include "itkImageFileWriter.h"
 #include "itkRGBAPixel.h"
@@ -40,14 +44,29 @@
 namespace
 {
 using namespace ColorVolumeBenchmark;
-namespace R = ColorVolumeRendering;
+using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+using FloatImage = itk::Image<float, 3>;
+using RenderImage = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
 using FloatRender = itk::Image<itk::RGBAPixel<float>, 2>;
-using FloatCaster = itk::ColorVolumeRayCastImageFilter<R::RGBImage, R::FloatImage, FloatRender>;
+using FloatCaster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, FloatRender>;
+
+/** eq. 15 opacity at scale 1/40, the \a background color transparent. */
+FloatImage::Pointer
+LuvGradientOpacity(const RGBImage * rgb, const itk::RGBPixel<unsigned char> & background)
+{
+  auto opacity = itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::New();
+  opacity->SetInput(rgb);
+  opacity->SetScale(1.0 / 40.0);
+  opacity->SuppressBackgroundOn();
+  opacity->SetBackgroundRGB(background);
+  opacity->Update();
+  return opacity->GetOutput();
+}
 
 struct Scene
 {
-  R::RGBImage::Pointer rgb;
-  R::FloatImage::Pointer opacity;
+  RGBImage::Pointer rgb;
+  FloatImage::Pointer opacity;
   bool top{ true };
   unsigned int size{ 512 };
 };
@@ -58,14 +77,12 @@ PhantomScene()
 {
   static const Scene scene = [] {
     Scene s;
-    auto phantom = itk::PhotographicPhantomImageSource<R::RGBImage>::New();
-    phantom->SetSize(R::RGBImage::SizeType{ { 512, 512, 64 } });
+    auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
+    phantom->SetSize(RGBImage::SizeType{ { 512, 512, 64 } });
     phantom->Update();
     s.rgb = phantom->GetOutput();
     s.rgb->DisconnectPipeline();
-    R::OpacityOptions options;
-    options.background = R::PhantomBackground();
-    s.opacity = R::TransferFunctionOpacity(s.rgb, "luv-grad", options);
+    s.opacity = LuvGradientOpacity(s.rgb, itk::PhotographicPhantomImageSource<RGBImage>::MediumColor());
     s.top = true;
     return s;
   }();
@@ -87,9 +104,8 @@ HeadScene()
 {
   static const Scene scene = [] {
     Scene s;
-    auto stack = R::ReadHeadStack(HeadFolder());
-    s.rgb = R::Extract(stack, R::ForegroundRegion(stack, R::White()));
-    s.opacity = R::Opacity(s.rgb, R::OpacityKind::LuvGradientMagnitude, 1.0 / 40.0, 1.0, R::White());
+    s.rgb = ColorVolumeTest::ReadHead(HeadFolder());
+    s.opacity = LuvGradientOpacity(s.rgb, itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255)));
     s.top = false;
     return s;
   }();
@@ -150,7 +166,7 @@ MaybeWrite(const FloatRender * image, const std::string & name)
   {
     return;
   }
-  auto out = R::RenderImage::New();
+  auto out = RenderImage::New();
   out->SetRegions(image->GetLargestPossibleRegion());
   out->Allocate();
   const size_t n = image->GetBufferedRegion().GetNumberOfPixels();
@@ -167,7 +183,7 @@ MaybeWrite(const FloatRender * image, const std::string & name)
   {
     ch = (ch == '/' || ch == ':') ? '_' : ch;
   }
-  auto writer = itk::ImageFileWriter<R::RenderImage>::New();
+  auto writer = itk::ImageFileWriter<RenderImage>::New();
   writer->SetInput(out);
   writer->SetFileName(std::string(folder) + "/" + file + ".png");
   writer->Update();

@@ -106,7 +106,7 @@ TEST(colorvol, HelpAndUsage)
 {
   EXPECT_EQ(RunColorvol("--help").code, 0);
   EXPECT_NE(RunColorvol("--help").out.find("render IN -o OUT.png"), std::string::npos);
-  for (const char * cmd : { "render", "opacity", "phantom", "figures", "rank-tf" })
+  for (const char * cmd : { "render", "opacity", "phantom", "figures", "rank-tf", "compare" })
   {
     const Result r = RunColorvol(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
@@ -115,6 +115,63 @@ TEST(colorvol, HelpAndUsage)
   EXPECT_NE(RunColorvol("render --help").out.find("--tf NAME"), std::string::npos);
   ExpectFailure("", 2, "no command");
   ExpectFailure("frobnicate", 2, "unknown command 'frobnicate'");
+}
+
+TEST(colorvol, CompareChannelByChannel)
+{
+  // Pure blue and a red of the same luminance (0.0722 x 255 = 0.2126 x 87), an 8 x 6 image each,
+  // and the blue with one pixel 3 codes off in green.
+  using RGB = itk::RGBPixel<unsigned char>;
+  const auto write = [](const std::string & name, unsigned char r, unsigned char b, bool onePixelOff) {
+    auto image = itk::Image<RGB, 2>::New();
+    image->SetRegions(itk::Size<2>{ { 8, 6 } });
+    image->Allocate();
+    RGB c;
+    c[0] = r;
+    c[1] = 0;
+    c[2] = b;
+    image->FillBuffer(c);
+    if (onePixelOff)
+    {
+      c[1] = 3;
+      image->SetPixel({ { 5, 2 } }, c);
+    }
+    ColorVolumeTest::WriteImage(image.GetPointer(), Out(name));
+  };
+  write("cmp_blue.png", 0, 255, false);
+  write("cmp_red.png", 87, 0, false);
+  write("cmp_blue_off.png", 0, 255, true);
+
+  Result r = RunColorvol("compare cmp_blue.png cmp_blue.png");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("equal within 0 ", 0), 0u) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find("0 of 48 pixels beyond the tolerance"), std::string::npos) << r.out;
+
+  r = RunColorvol("compare cmp_blue.png cmp_red.png --tolerance 0.0079");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.out.rfind("differ within 0.0079 ", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("R 0.341176 (87 codes), G 0 (0 codes), B 1 (255 codes); 48 of 48 pixels"), std::string::npos)
+    << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+
+  // One pixel 3 codes off: beyond 2 codes, within 3; the difference image shows where (x 8).
+  std::remove(Out("cmp_diff.png").c_str());
+  r = RunColorvol("compare cmp_blue.png cmp_blue_off.png --tolerance 0.0079 --diff cmp_diff.png");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.out.find("1 of 48 pixels beyond the tolerance"), std::string::npos) << r.out;
+  const auto diff = ColorVolumeTest::ReadImage<itk::Image<RGB, 2>>(Out("cmp_diff.png"));
+  EXPECT_EQ(int(diff->GetPixel({ { 5, 2 } })[1]), 24);
+  EXPECT_EQ(int(diff->GetPixel({ { 4, 2 } })[1]), 0);
+  EXPECT_EQ(RunColorvol("compare cmp_blue.png cmp_blue_off.png --tolerance 0.0118").code, 0);
+
+  // Files that cannot be compared and bad usage: exit 2 (as cmp and diff), one line.
+  ExpectFailure("compare cmp_blue.png cmp_none.png", 2, "cannot read '");
+  ExpectFailure("compare cmp_blue.png", 2, "expects two images A B, got 1");
+  ExpectFailure("compare cmp_blue.png cmp_red.png --tolerance -1", 2, "--tolerance expects a number >= 0, got '-1'");
+  ExpectFailure("compare cmp_blue.png cmp_red.png --tolerance nan", 2, "--tolerance");
+  ExpectFailure("compare cmp_blue.png cmp_red.png --diff /nonexistent/d.png", 2, "output folder '/nonexistent'");
+  ExpectFailure("compare cmp_blue.png cmp_red.png --diff cmp_red.png", 2, "is the input; refusing to overwrite it");
 }
 
 TEST(colorvol, PhantomWritesVolumeAndLabels)

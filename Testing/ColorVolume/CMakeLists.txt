@@ -1,14 +1,29 @@
-colorvol_add_gtest(itkRGBToLuvImageFilterGTest itkRGBToLuvImageFilterGTest.cxx)
+# The color conversion family: RGB to L*u*v* and back, and the color profiles.
+colorvol_add_gtest(itkRGBToLuvImageFilterGTest
+  itkRGBToLuvImageFilterGTest.cxx
+  itkLuvToRGBImageFilterGTest.cxx
+  itkColorProfileGTest.cxx)
+# The kernels and what they stand on: every (kernel, instruction level) pair, fast math,
+# allocators and the output buffer recycler.
+colorvol_add_gtest(ColorVolumeKernelsGTest
+  ColorVolumeKernelLevelsGTest.cxx
+  itkColorVolumeFastMathGTest.cxx
+  itkColorVolumeAllocatorsGTest.cxx
+  itkColorVolumeOutputBufferRecyclerGTest.cxx)
+target_link_libraries(ColorVolumeKernelsGTest PRIVATE ColorVol::VolumeRender)
+target_include_directories(ColorVolumeKernelsGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing/VolumeRender)
 colorvol_add_gtest(itkColorDistanceGradientFilterGTest itkColorDistanceGradientFilterGTest.cxx)
 colorvol_add_gtest(itkGradientDotOpacityFilterGTest itkGradientDotOpacityFilterGTest.cxx)
-colorvol_add_gtest(itkOpacityTransferImageFilterGTest itkOpacityTransferImageFilterGTest.cxx)
+# The component and eq. 13 opacity filters.
+colorvol_add_gtest(itkOpacityTransferImageFilterGTest
+  itkOpacityTransferImageFilterGTest.cxx
+  itkComponentOpacityImageFilterGTest.cxx)
 colorvol_add_gtest(ColorVolumeRegressionGTest ColorVolumeRegressionGTest.cxx)
-target_include_directories(ColorVolumeRegressionGTest PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
-target_link_libraries(ColorVolumeRegressionGTest PRIVATE OpenImageIO::OpenImageIO)
 colorvol_add_gtest(itkPhotographicPhantomImageSourceGTest itkPhotographicPhantomImageSourceGTest.cxx)
 # The photographic opacity family: the composite feature and opacity filters, background
 # suppression and the calculators around it, label boundaries and their score.
 colorvol_add_gtest(ColorVolumePhotographicGTest
+  itkPhotographicTransferFunctionGTest.cxx
   itkPhotographicFeatureImageFilterGTest.cxx
   itkPhotographicOpacityImageFilterGTest.cxx
   itkBackgroundSuppressionImageFilterGTest.cxx

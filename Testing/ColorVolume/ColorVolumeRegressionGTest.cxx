@@ -12,12 +12,14 @@
  *  (look at them before committing). The outputs of every run are written under the build folder.
  *
  *=========================================================================*/
-#include "ColorVolumeFeatures.h"
-#include "itkTestingComparisonImageFilter.h"
+#include "itkColorDistanceGradientFilter.h"
 #include "itkExtractImageFilter.h"
+#include "itkIntensityWindowingImageFilter.h"
+#include "itkPhotographicFeatureImageFilter.h"
+#include "itkTestingComparisonImageFilter.h"
+#include "itkVectorMagnitudeImageFilter.h"
 
 #include "ColorVolumeTestHelpers.h"
-#include "ColorVolumeImageCompare.h"
 
 #include <cstdlib>
 #include <map>
@@ -71,23 +73,63 @@ PerturbOnePixel(const TImage * image, double delta)
   return copy;
 }
 
-using Features2 = std::vector<ColorVolumeFeatures::Feature<2>>;
-using Features3 = std::vector<ColorVolumeFeatures::Feature<3>>;
+using TF = itk::PhotographicTransferFunctionEnums::TransferFunction;
+namespace P = itk::PhotographicTransferFunction;
 
-/** The neighbouring variant of each feature, for the negative controls: same feature computed with
- * the paper's NTSC profile instead of sRGB (components, L*u*v* gradient), eq. 17 instead of 18,
- * or RGB with its blue channel weighted 0.9. */
+/** The paper's Fig. 2, 6 and 8 features: L*, u*, v*, the RGB and L*u*v* gradient magnitudes and
+ * the L*u*v* eq. 18 opacity. */
+const std::vector<TF> Features = { TF::L, TF::U, TF::V, TF::RGBGradient, TF::LuvGradient, TF::LuvDot18 };
+
 template <unsigned int D>
-std::map<std::string, typename itk::Image<float, D>::Pointer>
-Variants(const itk::Image<itk::RGBPixel<unsigned char>, D> * rgb)
+typename itk::Image<float, D>::Pointer
+Feature(const itk::Image<itk::RGBPixel<unsigned char>, D> * rgb,
+        TF tf,
+        const itk::ColorProfile & profile = itk::ColorProfile::SRGB())
+{
+  auto filter = itk::PhotographicFeatureImageFilter<itk::Image<itk::RGBPixel<unsigned char>, D>>::New();
+  filter->SetInput(rgb);
+  filter->SetTransferFunction(tf);
+  filter->SetProfile(profile);
+  filter->Update();
+  typename itk::Image<float, D>::Pointer out = filter->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+/** \a feature of \a tf through its fixed display window to TPixel's full range. */
+template <typename TPixel, unsigned int D>
+typename itk::Image<TPixel, D>::Pointer
+Quantize(const itk::Image<float, D> * feature, TF tf)
+{
+  auto window = itk::IntensityWindowingImageFilter<itk::Image<float, D>, itk::Image<TPixel, D>>::New();
+  window->SetInput(feature);
+  window->SetWindowMinimum(0.0f);
+  window->SetWindowMaximum(static_cast<float>(P::DisplayWindow(tf)));
+  window->SetOutputMinimum(0);
+  window->SetOutputMaximum(std::numeric_limits<TPixel>::max());
+  window->Update();
+  typename itk::Image<TPixel, D>::Pointer out = window->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+/** The neighbouring variant of each feature, for the negative controls: the paper's NTSC profile
+ * instead of sRGB (components, L*u*v* gradient), eq. 17 instead of 18, or RGB with its blue
+ * channel weighted 0.9. */
+template <unsigned int D>
+typename itk::Image<float, D>::Pointer
+Variant(const itk::Image<itk::RGBPixel<unsigned char>, D> * rgb, TF tf)
 {
   using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, D>;
   using GradientImage = itk::Image<itk::Vector<float, D>, D>;
   using FloatImage = itk::Image<float, D>;
-  std::map<std::string, typename FloatImage::Pointer> variants;
-  for (auto & f : ColorVolumeFeatures::Compute<D>(rgb, itk::ColorProfile::NTSC1953()))
+  if (tf == TF::LuvDot18)
   {
-    variants[f.name] = f.image;
+    return Feature<D>(rgb, TF::LuvDot17);
+  }
+  if (tf != TF::RGBGradient)
+  {
+    return Feature<D>(rgb, tf, itk::ColorProfile::NTSC1953());
   }
   auto rgbGradient = itk::ColorDistanceGradientFilter<RGBImage, GradientImage>::New();
   rgbGradient->SetInput(rgb);
@@ -96,19 +138,7 @@ Variants(const itk::Image<itk::RGBPixel<unsigned char>, D> * rgb)
   auto magnitude = itk::VectorMagnitudeImageFilter<GradientImage, FloatImage>::New();
   magnitude->SetInput(rgbGradient->GetOutput());
   magnitude->Update();
-  variants["rgb_gradient_magnitude"] = magnitude->GetOutput();
-
-  using LuvImage = itk::Image<itk::Vector<float, 3>, D>;
-  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
-  luv->SetInput(rgb);
-  auto luvGradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
-  luvGradient->SetInput(luv->GetOutput());
-  auto dot = itk::GradientDotOpacityFilter<GradientImage, FloatImage>::New();
-  dot->SetInput(luvGradient->GetOutput());
-  dot->SetMode(itk::GradientDotOpacityFilterEnums::Mode::WeightedAngularDifference);
-  dot->Update();
-  variants["luv_dot_eq18"] = dot->GetOutput();
-  return variants;
+  return magnitude->GetOutput();
 }
 } // namespace
 
@@ -118,14 +148,11 @@ TEST(ColorVolumeRegression, VisibleWomanHeadSlice2D)
   using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
   using Image16 = itk::Image<unsigned short, 2>;
   auto rgb = ColorVolumeTest::ReadImage<RGBImage>(path);
-  const Features2 features = ColorVolumeFeatures::Compute<2>(rgb);
-  auto variants = Variants<2>(rgb);
   constexpr double tolerance = 2.0; // 16-bit codes: 3e-5 of each window
-  ASSERT_EQ(features.size(), 6u);
-  for (const auto & f : features)
+  for (const TF tf : Features)
   {
-    const std::string name = "VisibleWomanHeadSlice_" + f.name + ".png";
-    auto actual = ColorVolumeFeatures::Quantize<unsigned short, 2>(f);
+    const std::string name = "VisibleWomanHeadSlice_" + P::FeatureName(tf) + ".png";
+    auto actual = Quantize<unsigned short, 2>(Feature<2>(rgb, tf).GetPointer(), tf);
     ColorVolumeTest::WriteImage(actual.GetPointer(), ColorVolumeTest::OutputDir() + "/" + name);
     const std::string baselinePath = ColorVolumeTest::BaselineDir() + "/" + name;
     if (Regenerating())
@@ -140,8 +167,7 @@ TEST(ColorVolumeRegression, VisibleWomanHeadSlice2D)
     // Negative controls: one pixel off by 3x the tolerance, and the neighbouring variant.
     auto perturbed = PerturbOnePixel(actual.GetPointer(), 3 * tolerance);
     EXPECT_EQ(CountDifferences(baseline.GetPointer(), perturbed.GetPointer(), tolerance), 1u) << name;
-    ColorVolumeFeatures::Feature<2> variant{ f.name, "", f.windowMaximum, variants.at(f.name) };
-    auto other = ColorVolumeFeatures::Quantize<unsigned short, 2>(variant);
+    auto other = Quantize<unsigned short, 2>(Variant<2>(rgb, tf).GetPointer(), tf);
     EXPECT_GT(CountDifferences(baseline.GetPointer(), other.GetPointer(), tolerance), 100u)
       << name << ": the variant passed the comparison";
   }
@@ -153,72 +179,38 @@ TEST(ColorVolumeRegression, VHFColorVolume3D)
   using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
   using FloatImage = itk::Image<float, 3>;
   auto rgb = ColorVolumeTest::ReadImage<RGBImage>(path);
-  const Features3 features = ColorVolumeFeatures::Compute<3>(rgb);
-  auto variants = Variants<3>(rgb);
-  ASSERT_EQ(features.size(), 6u);
-  for (const auto & f : features)
+  for (const TF tf : Features)
   {
-    const std::string name = "VHFColor_" + f.name + ".mha";
-    const double tolerance = 1e-4 * f.windowMaximum;
-    ColorVolumeTest::WriteImage(f.image.GetPointer(), ColorVolumeTest::OutputDir() + "/" + name);
+    const auto feature = Feature<3>(rgb, tf);
+    const std::string name = "VHFColor_" + P::FeatureName(tf) + ".mha";
+    const double tolerance = 1e-4 * P::DisplayWindow(tf);
+    ColorVolumeTest::WriteImage(feature.GetPointer(), ColorVolumeTest::OutputDir() + "/" + name);
     // A preview of the middle slice, for looking at.
     {
       auto extract = itk::ExtractImageFilter<FloatImage, itk::Image<float, 2>>::New();
-      auto region = f.image->GetLargestPossibleRegion();
+      auto region = feature->GetLargestPossibleRegion();
       region.SetIndex(2, region.GetSize(2) / 2);
       region.SetSize(2, 0);
-      extract->SetInput(f.image);
+      extract->SetInput(feature);
       extract->SetExtractionRegion(region);
       extract->SetDirectionCollapseToIdentity();
       extract->Update();
-      ColorVolumeFeatures::Feature<2> slice{ f.name, "", f.windowMaximum, extract->GetOutput() };
-      ColorVolumeTest::WriteImage(ColorVolumeFeatures::Quantize<unsigned char, 2>(slice).GetPointer(),
-                                  ColorVolumeTest::OutputDir() + "/VHFColor_" + f.name + "_slice5.png");
+      ColorVolumeTest::WriteImage(Quantize<unsigned char, 2>(extract->GetOutput(), tf).GetPointer(),
+                                  ColorVolumeTest::OutputDir() + "/VHFColor_" + P::FeatureName(tf) + "_slice5.png");
     }
     const std::string baselinePath = ColorVolumeTest::BaselineDir() + "/" + name;
     if (Regenerating())
     {
-      ColorVolumeTest::WriteImage(f.image.GetPointer(), baselinePath);
+      ColorVolumeTest::WriteImage(feature.GetPointer(), baselinePath);
       continue;
     }
     ASSERT_TRUE(ColorVolumeTest::FileExists(baselinePath)) << baselinePath;
     auto baseline = ColorVolumeTest::ReadImage<FloatImage>(baselinePath);
-    EXPECT_EQ(CountDifferences(baseline.GetPointer(), f.image.GetPointer(), tolerance), 0u) << name;
+    EXPECT_EQ(CountDifferences(baseline.GetPointer(), feature.GetPointer(), tolerance), 0u) << name;
 
-    auto perturbed = PerturbOnePixel(f.image.GetPointer(), 3 * tolerance);
+    auto perturbed = PerturbOnePixel(feature.GetPointer(), 3 * tolerance);
     EXPECT_EQ(CountDifferences(baseline.GetPointer(), perturbed.GetPointer(), tolerance), 1u) << name;
-    EXPECT_GT(CountDifferences(baseline.GetPointer(), variants.at(f.name).GetPointer(), tolerance), 100u)
+    EXPECT_GT(CountDifferences(baseline.GetPointer(), Variant<3>(rgb, tf).GetPointer(), tolerance), 100u)
       << name << ": the variant passed the comparison";
   }
-}
-
-TEST(ColorVolumeRegression, PerChannelComparisonSeesWhatLuminanceMisses)
-{
-  // Pure blue and a dark red of the same luminance: ITK's luminance reading cannot tell them
-  // apart, the per-channel comparison used for color baselines must.
-  using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
-  const unsigned char blue[3] = { 0, 0, 255 }, darkRed[3] = { 87, 0, 0 };
-  auto make = [](const unsigned char c[3]) {
-    auto image = RGBImage::New();
-    image->SetRegions(RGBImage::SizeType{ { 8, 8 } });
-    image->Allocate();
-    image->FillBuffer(itk::RGBPixel<unsigned char>(c));
-    return image;
-  };
-  const std::string a = ColorVolumeTest::OutputDir() + "/compare_blue.png";
-  const std::string b = ColorVolumeTest::OutputDir() + "/compare_darkred.png";
-  ColorVolumeTest::WriteImage(make(blue).GetPointer(), a);
-  ColorVolumeTest::WriteImage(make(darkRed).GetPointer(), b);
-  // The trap: read as luminance, both are the same gray (within one code).
-  auto la = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 2>>(a);
-  auto lb = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 2>>(b);
-  EXPECT_LE(std::abs(int(la->GetPixel({ { 3, 3 } })) - int(lb->GetPixel({ { 3, 3 } }))), 1);
-  // Per channel: the same file passes, the other color fails on every pixel.
-  const auto same = ColorVolumeTest::CompareChannels(a, a, 1.0 / 255);
-  EXPECT_TRUE(same.ok) << same.error;
-  const auto different = ColorVolumeTest::CompareChannels(a, b, 1.0 / 255);
-  EXPECT_FALSE(different.ok);
-  EXPECT_TRUE(different.error.empty()) << different.error;
-  EXPECT_EQ(different.failures, 64u);
-  EXPECT_NEAR(different.maxError, 1.0, 1e-6);
 }

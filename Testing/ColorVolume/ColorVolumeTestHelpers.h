@@ -122,6 +122,18 @@ MakeImage(const itk::Size<D> & size, const std::function<TPixel(const itk::Index
   return image;
 }
 
+/** A 1 x 1 image of \a p. */
+template <typename TPixel>
+typename itk::Image<TPixel, 2>::Pointer
+OnePixel(const TPixel & p)
+{
+  auto image = itk::Image<TPixel, 2>::New();
+  image->SetRegions(typename itk::Image<TPixel, 2>::SizeType{ { 1, 1 } });
+  image->Allocate();
+  image->FillBuffer(p);
+  return image;
+}
+
 /** True when both images have the same buffered region and identical bytes. */
 template <typename TImage>
 bool

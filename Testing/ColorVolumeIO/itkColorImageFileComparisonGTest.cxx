@@ -15,11 +15,11 @@ namespace
 using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
 
 std::string
-Uniform(const std::string & name, unsigned char r, unsigned char g, unsigned char b)
+Uniform(const std::string & name, unsigned char r, unsigned char g, unsigned char b, unsigned int width = 8)
 {
   const unsigned char c[3] = { r, g, b };
   auto image = RGBImage::New();
-  image->SetRegions(RGBImage::SizeType{ { 8, 8 } });
+  image->SetRegions(RGBImage::SizeType{ { width, 8 } });
   image->Allocate();
   image->FillBuffer(itk::RGBPixel<unsigned char>(c));
   const std::string path = ColorVolumeTest::OutputDir() + "/" + name;
@@ -96,8 +96,10 @@ TEST(ColorImageFileComparison, FilesThatCannotBeCompared)
   ColorVolumeTest::WriteImage(rgba.GetPointer(), b);
   const auto channels = Compare(a, b, 1.0);
   EXPECT_FALSE(channels->IsEqual());
-  EXPECT_NE(channels->GetError().find("size or channel count differ: 8x8x3 against 8x8x4"), std::string::npos)
-    << channels->GetError();
+  EXPECT_TRUE(channels->GetError().empty()) << channels->GetError(); // they differ, as files
+  EXPECT_EQ(channels->GetSummary(), "differ: 8x8 pixels of 3 channels against 8x8 pixels of 4 channels");
+  const std::string c = Uniform("compare_wide.png", 1, 2, 3, 9);
+  EXPECT_EQ(Compare(a, c, 1.0)->GetSummary(), "differ: 8x8 pixels of 3 channels against 9x8 pixels of 3 channels");
   const auto missing = Compare(a, ColorVolumeTest::OutputDir() + "/compare_none.png", 1.0);
   EXPECT_FALSE(missing->IsEqual());
   EXPECT_NE(missing->GetError().find("cannot read"), std::string::npos) << missing->GetError();

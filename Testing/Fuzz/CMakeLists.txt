@@ -4,13 +4,11 @@
 #  - otherwise (the test suite): ColorVolumeFuzzReplay runs each target once on its seeds and on
 #    every input that once crashed, Testing/Data/Fuzz/<target>/.
 
-# The command-line tool as a function (ColorvolMain) and the fuzzers' shared set-up.
-add_library(ColorVolumeFuzzSupport STATIC ${PROJECT_SOURCE_DIR}/Examples/colorvol.cxx ColorVolumeFuzzInitialize.cxx)
-target_compile_definitions(ColorVolumeFuzzSupport PRIVATE COLORVOL_MAIN=ColorvolMain COLORVOL_NO_SIGNAL_HANDLERS)
-target_include_directories(ColorVolumeFuzzSupport
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-  PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
-target_link_libraries(ColorVolumeFuzzSupport PUBLIC ColorVol::VolumeRender ColorVol::ColorVolumeIO)
+# The command-line tool as a function (ColorvolMain, from the tool's command library) and the
+# fuzzers' shared set-up.
+add_library(ColorVolumeFuzzSupport STATIC ColorVolumeFuzzInitialize.cxx)
+target_include_directories(ColorVolumeFuzzSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ColorVolumeFuzzSupport PUBLIC colorvol_commands)
 
 set(COLORVOL_FUZZ_TARGETS colorvolArgumentsFuzzer colorvolSliceStackFuzzer itkOpenImageIOImageIOFuzzer)
 if(COLORVOL_BUILD_FUZZERS)

@@ -21,8 +21,7 @@
 #include <unistd.h>
 #include <vector>
 
-/** The command-line tool's main, compiled as a function (Examples/colorvol.cxx with
- * COLORVOL_MAIN=ColorvolMain). */
+/** The command-line tool as a function (Examples/colorvol/colorvolMain.cxx). */
 int
 ColorvolMain(int argc, char * argv[]);
 

@@ -10,8 +10,8 @@ endif()
 if(NOT EXISTS ${prefix}/include/ColorVol/itkRGBToLuvImageFilter.h)
   message(FATAL_ERROR "headers were not installed under ${prefix}/include/ColorVol")
 endif()
-# The consumer's sources, plus the README's "pipeline in ten lines" wrapped in main(): the README's
-# code must compile against the installed package.
+# The consumer's sources, plus every C++ block of the README's "pipeline in ten lines" section
+# wrapped in main(): the README's code must compile against the installed package.
 file(COPY ${CONSUMER_SOURCE_DIR}/ DESTINATION ${WORK_DIR}/src)
 file(READ ${README} readme)
 string(FIND "${readme}" "## The pipeline in ten lines" start)
@@ -19,25 +19,42 @@ if(start EQUAL -1)
   message(FATAL_ERROR "README.md has no 'The pipeline in ten lines' section")
 endif()
 string(SUBSTRING "${readme}" ${start} -1 section)
+string(SUBSTRING "${section}" 3 -1 rest)
+string(FIND "${rest}" "\n## " end)
+if(NOT end EQUAL -1)
+  math(EXPR end "${end} + 3")
+  string(SUBSTRING "${section}" 0 ${end} section)
+endif()
+set(snippets 0)
 string(FIND "${section}" "```cpp\n" open)
-math(EXPR open "${open} + 7")
-string(SUBSTRING "${section}" ${open} -1 section)
-string(FIND "${section}" "```" close)
-string(SUBSTRING "${section}" 0 ${close} snippet)
-file(WRITE ${WORK_DIR}/src/readme_snippet.cxx
+while(NOT open EQUAL -1)
+  math(EXPR open "${open} + 7")
+  string(SUBSTRING "${section}" ${open} -1 section)
+  string(FIND "${section}" "```" close)
+  string(SUBSTRING "${section}" 0 ${close} snippet)
+  string(SUBSTRING "${section}" ${close} -1 section)
+  file(WRITE ${WORK_DIR}/src/readme_snippet_${snippets}.cxx
 "#include \"itkColorDistanceGradientFilter.h\"
 #include \"itkColorVolumeRayCastImageFilter.h\"
 #include \"itkGradientDotOpacityFilter.h\"
 #include \"itkImageFileReader.h\"
 #include \"itkImageFileWriter.h\"
 #include \"itkOpacityTransferImageFilter.h\"
+#include \"itkPhotographicOpacityImageFilter.h\"
 #include \"itkRGBToLuvImageFilter.h\"
+#include \"itkSliceStackImageReader.h\"
 int main()
 {
 ${snippet}
   return 0;
 }
 ")
+  math(EXPR snippets "${snippets} + 1")
+  string(FIND "${section}" "```cpp\n" open)
+endwhile()
+if(snippets LESS 2)
+  message(FATAL_ERROR "README.md's pipeline section has ${snippets} C++ blocks, expected 2")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
   RESULT_VARIABLE rc)
@@ -55,4 +72,21 @@ if(rc)
 endif()
 if(NOT out MATCHES "L\\*=100")
   message(FATAL_ERROR "the consumer printed an unexpected result: ${out}")
+endif()
+
+# The consumer's color baseline tests: the three pass, the two controls of the helper fail.
+execute_process(COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${WORK_DIR}/build -LE control --output-on-failure
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+message(STATUS "${out}")
+if(rc OR NOT out MATCHES "100% tests passed, 0 tests failed out of 3")
+  message(FATAL_ERROR "the consumer's color baseline tests failed: ${rc}")
+endif()
+if(NOT EXISTS ${WORK_DIR}/build/blue_near_diff.png)
+  message(FATAL_ERROR "colorvol_add_color_baseline_test(DIFF) wrote no difference image")
+endif()
+execute_process(COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${WORK_DIR}/build -L control
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+message(STATUS "${out}")
+if(NOT rc OR NOT out MATCHES "0% tests passed, 2 tests failed out of 2")
+  message(FATAL_ERROR "a negative control of colorvol_add_color_baseline_test passed")
 endif()

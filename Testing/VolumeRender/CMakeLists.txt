@@ -1,5 +1,5 @@
 colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest
   itkColorVolumeRayCastImageFilterGTest.cxx
+  ColorVolumePipelineGTest.cxx
   ColorVolumeRenderRegressionGTest.cxx)
-target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender OpenImageIO::OpenImageIO)
-target_include_directories(itkColorVolumeRayCastImageFilterGTest PRIVATE ${PROJECT_SOURCE_DIR}/Examples)
+target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender ColorVol::ColorVolumeIO)

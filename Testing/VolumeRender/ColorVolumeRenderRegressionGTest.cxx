@@ -3,20 +3,25 @@
  *  Regression renderings of the Visible Human head stack (../shared/data/vhp-head, 29 JPEG slices,
  *  1.32 x 1.32 x 5 mm, white background made transparent): L*u*v* gradient magnitude (eq. 15) and
  *  eq. 18 opacity, side and top views, with and without a cut-away (paper Fig. 10/11 style).
- *  Compared channel by channel with OpenImageIO (ITK's comparison reads RGB as luminance), each
- *  with negative controls that must fail.
+ *  Compared channel by channel (ColorImageFileComparison; ITK's comparison reads RGB as
+ *  luminance), each with negative controls that must fail.
  *
  *  COLORVOL_REGENERATE_BASELINES=1 writes new baselines into Testing/Data/Baseline (look at them).
  *
  *=========================================================================*/
-#include "ColorVolumeRendering.h"
+#include "itkColorImageFileComparison.h"
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkPhotographicOpacityImageFilter.h"
 
-#include "ColorVolumeImageCompare.h"
+#include "ColorVolumeHeadStack.h"
 #include "ColorVolumeTestHelpers.h"
 
 namespace
 {
-namespace R = ColorVolumeRendering;
+using RGBImage = ColorVolumeTest::HeadImage;
+using FloatImage = itk::Image<float, 3>;
+using RenderImage = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
+using TF = itk::PhotographicTransferFunctionEnums::TransferFunction;
 constexpr unsigned int RenderSize = 256;
 constexpr double Tolerance = 2.0 / 255.0; // per channel
 
@@ -26,28 +31,68 @@ Regenerating()
   const char * env = std::getenv("COLORVOL_REGENERATE_BASELINES");
   return env != nullptr && std::string(env) == "1";
 }
+
+/** The head's opacity: \a tf at scale 1/40 and \a exponent, the white background transparent. */
+FloatImage::Pointer
+Opacity(const RGBImage * head, TF tf, double exponent)
+{
+  auto opacity = itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::New();
+  opacity->SetInput(head);
+  opacity->SetTransferFunction(tf);
+  opacity->SetScale(1.0 / 40.0);
+  opacity->SetExponent(exponent);
+  opacity->SuppressBackgroundOn();
+  opacity->Update();
+  return opacity->GetOutput();
+}
+
+/** From the patient's left or the top, optionally cut away through the middle. */
+RenderImage::Pointer
+Render(const RGBImage * head, const FloatImage * opacity, bool top, bool cut)
+{
+  using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, RenderImage>;
+  auto caster = Caster::New();
+  caster->SetColorImage(head);
+  caster->SetOpacityImage(opacity);
+  caster->SetView(top ? Caster::ViewEnum::Superior : Caster::ViewEnum::Left);
+  caster->SetOutputSize({ { RenderSize, RenderSize } });
+  caster->SetCutAway(cut);
+  caster->Update();
+  return caster->GetOutput();
+}
+
+/** \a test against \a baseline within the tolerance. */
+itk::ColorImageFileComparison::Pointer
+Compare(const std::string & baseline, const std::string & test)
+{
+  auto comparison = itk::ColorImageFileComparison::New();
+  comparison->SetBaselineFileName(baseline);
+  comparison->SetTestFileName(test);
+  comparison->SetTolerance(Tolerance);
+  comparison->Compare();
+  return comparison;
+}
 } // namespace
 
 TEST(ColorVolumeRenderRegression, VisibleHumanHead)
 {
   COLORVOL_REQUIRE_DATA(folder, "vhp-head");
-  auto stack = R::ReadHeadStack(folder);
-  auto head = R::Extract(stack, R::ForegroundRegion(stack));
+  const auto head = ColorVolumeTest::ReadHead(folder);
   // The head, not the frame: about 130 x 170 of the 512 x 304 pixels of a slice.
   EXPECT_LT(head->GetLargestPossibleRegion().GetSize(0), 250u);
   EXPECT_EQ(head->GetLargestPossibleRegion().GetSize(2), 29u);
 
   std::string firstBaseline, firstActual;
-  for (const auto kind : { R::OpacityKind::LuvGradientMagnitude, R::OpacityKind::LuvDotEq18 })
+  for (const TF tf : { TF::LuvGradient, TF::LuvDot18 })
   {
-    const auto opacity = R::Opacity(head, kind, 1.0 / 40.0, 1.0);
+    const auto opacity = Opacity(head, tf, 1.0);
     for (const bool top : { false, true })
     {
       for (const bool cut : { false, true })
       {
-        const std::string name =
-          std::string("head_") + R::Name(kind) + (top ? "_top" : "_side") + (cut ? "_cut" : "") + ".png";
-        const auto image = R::Render(head, opacity, top, cut, RenderSize);
+        const std::string name = std::string("head_") + (tf == TF::LuvGradient ? "luv_gradient" : "luv_dot_eq18") +
+                                 (top ? "_top" : "_side") + (cut ? "_cut" : "") + ".png";
+        const auto image = Render(head, opacity, top, cut);
         const std::string actual = ColorVolumeTest::OutputDir() + "/" + name;
         const std::string baseline = ColorVolumeTest::BaselineDir() + "/" + name;
         ColorVolumeTest::WriteImage(image.GetPointer(), actual);
@@ -61,9 +106,8 @@ TEST(ColorVolumeRenderRegression, VisibleHumanHead)
           ColorVolumeTest::WriteImage(image.GetPointer(), baseline);
           continue;
         }
-        const auto result = ColorVolumeTest::CompareChannels(baseline, actual, Tolerance);
-        EXPECT_TRUE(result.ok) << name << ": " << result.error << " " << result.failures
-                               << " channel values beyond tolerance, max " << result.maxError;
+        const auto result = Compare(baseline, actual);
+        EXPECT_TRUE(result->IsEqual()) << name << ": " << result->GetSummary();
         if (firstBaseline.empty())
         {
           firstBaseline = baseline;
@@ -78,21 +122,20 @@ TEST(ColorVolumeRenderRegression, VisibleHumanHead)
   }
 
   // Negative controls: a sharper transfer function (exponent 1.2, Fig. 11a) and a one-pixel change.
-  const auto sharper =
-    R::Render(head, R::Opacity(head, R::OpacityKind::LuvGradientMagnitude, 1.0 / 40.0, 1.2), false, false, RenderSize);
+  const auto sharper = Render(head, Opacity(head, TF::LuvGradient, 1.2), false, false);
   const std::string sharperPath = ColorVolumeTest::OutputDir() + "/head_control_exponent12.png";
   ColorVolumeTest::WriteImage(sharper.GetPointer(), sharperPath);
-  const auto control = ColorVolumeTest::CompareChannels(firstBaseline, sharperPath, Tolerance);
-  EXPECT_FALSE(control.ok) << "exponent 1.2 passed as exponent 1.0";
-  EXPECT_GT(control.failures, 100u);
+  const auto control = Compare(firstBaseline, sharperPath);
+  EXPECT_FALSE(control->IsEqual()) << "exponent 1.2 passed as exponent 1.0";
+  EXPECT_GT(control->GetNumberOfFailingPixels(), 100u);
 
-  auto perturbed = ColorVolumeTest::ReadImage<R::RenderImage>(firstActual);
+  auto perturbed = ColorVolumeTest::ReadImage<RenderImage>(firstActual);
   auto pixel = perturbed->GetPixel({ { 128, 128 } });
   pixel[2] = static_cast<unsigned char>(pixel[2] > 127 ? pixel[2] - 3 : pixel[2] + 3);
   perturbed->SetPixel({ { 128, 128 } }, pixel);
   const std::string perturbedPath = ColorVolumeTest::OutputDir() + "/head_control_onepixel.png";
   ColorVolumeTest::WriteImage(perturbed.GetPointer(), perturbedPath);
-  const auto one = ColorVolumeTest::CompareChannels(firstBaseline, perturbedPath, Tolerance);
-  EXPECT_FALSE(one.ok);
-  EXPECT_EQ(one.failures, 1u);
+  const auto one = Compare(firstBaseline, perturbedPath);
+  EXPECT_FALSE(one->IsEqual());
+  EXPECT_EQ(one->GetNumberOfFailingPixels(), 1u);
 }

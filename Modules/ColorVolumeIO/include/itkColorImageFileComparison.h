@@ -7,9 +7,12 @@
 #ifndef itkColorImageFileComparison_h
 #define itkColorImageFileComparison_h
 
+#include "itkAtomicImageFileWriter.h"
+#include "itkImage.h"
 #include "itkMacro.h"
 #include "itkObject.h"
 #include "itkObjectFactory.h"
+#include "itkRGBPixel.h"
 
 #include <OpenImageIO/imagebuf.h>
 
@@ -31,9 +34,11 @@ namespace itk
  * format's range: an 8-bit code is 1/255). They are equal within Tolerance when they have the same
  * size and channel count and no channel of any pixel differs by more than Tolerance (to float
  * rounding). Compare() fills, per channel, the largest and the RMS difference, and the number of
- * pixels with a channel beyond the tolerance; GetSummary() says it in one line. With a
- * DiffFileName, Compare() also writes an 8-bit image of the differences (|A - B| per color channel,
- * at least the alpha difference, times DiffGain) for looking at where they are.
+ * pixels with a channel beyond the tolerance; GetSummary() says it in one line. Files of different
+ * sizes or channel counts differ (GetSummary() gives both). With a DiffFileName, Compare() also
+ * writes an 8-bit RGB image of the differences (|A - B| per color channel, at least the alpha
+ * difference, times DiffGain; the slices of a volume one under the other) for looking at where
+ * they are; it is written atomically, as AtomicImageFileWriter writes.
  *
  * SetBaselineFileName, SetTestFileName, SetTolerance (default 0: bit-exact values), Compare().
  * A file that cannot be read is not an exception: IsEqual() is false and GetError() says why.
@@ -136,6 +141,7 @@ private:
   double m_DiffGain{ 8.0 };
   bool m_Equal{ false };
   std::string m_Error{ "not compared yet" };
+  std::string m_Mismatch;
   std::vector<double> m_MaximumDifferences;
   std::vector<double> m_RMSDifferences;
   uint64_t m_FailingPixels{ 0 };
@@ -171,6 +177,7 @@ ColorImageFileComparison::Compare()
   m_MaximumDifferences.clear();
   m_RMSDifferences.clear();
   m_FailingPixels = m_Pixels = 0;
+  m_Mismatch.clear();
   if (!(std::isfinite(m_Tolerance) && m_Tolerance >= 0.0))
   {
     itkExceptionMacro(<< "Tolerance must be finite and >= 0, got " << m_Tolerance);
@@ -181,15 +188,17 @@ ColorImageFileComparison::Compare()
   {
     return false;
   }
+  m_Error.clear();
   if (sa.width != sb.width || sa.height != sb.height || sa.depth != sb.depth || sa.nchannels != sb.nchannels)
   {
-    std::ostringstream os;
-    os << "size or channel count differ: " << sa.width << "x" << sa.height << "x" << sa.nchannels << " against "
-       << sb.width << "x" << sb.height << "x" << sb.nchannels;
-    m_Error = os.str();
+    const auto shape = [](const OIIO::ImageSpec & s) {
+      return std::to_string(s.width) + "x" + std::to_string(s.height) +
+             (s.depth > 1 ? "x" + std::to_string(s.depth) : std::string()) + " pixels of " +
+             std::to_string(s.nchannels) + " channels";
+    };
+    m_Mismatch = shape(sa) + " against " + shape(sb);
     return false;
   }
-  m_Error.clear();
   m_ChannelNames = sa.channelnames;
   const size_t channels = size_t(sa.nchannels);
   m_Pixels = channels ? a.size() / channels : 0;
@@ -226,25 +235,24 @@ ColorImageFileComparison::WriteDiff(const std::vector<float> & a,
                                     const std::vector<float> & b,
                                     const OIIO::ImageSpec & spec)
 {
+  using DiffImage = Image<RGBPixel<uint8_t>, 2>;
   const size_t channels = size_t(spec.nchannels);
   const size_t colors = std::min<size_t>(channels, 3);
-  OIIO::ImageSpec out(spec.width, spec.height, 3, OIIO::TypeDesc::UINT8);
-  std::vector<uint8_t> pixels(size_t(spec.width) * size_t(spec.height) * 3, 0);
-  for (size_t p = 0; p < pixels.size() / 3 && p < m_Pixels; ++p)
+  auto diff = DiffImage::New();
+  diff->SetRegions(DiffImage::SizeType{ { SizeValueType(spec.width), SizeValueType(m_Pixels / size_t(spec.width)) } });
+  diff->Allocate();
+  RGBPixel<uint8_t> * out = diff->GetBufferPointer();
+  for (size_t p = 0; p < m_Pixels; ++p)
   {
     const double alpha = channels == 4 ? std::abs(double(a[p * 4 + 3]) - double(b[p * 4 + 3])) : 0.0;
     for (size_t c = 0; c < 3; ++c)
     {
       const size_t k = p * channels + std::min(c, colors - 1);
       const double d = std::max(std::abs(double(a[k]) - double(b[k])), alpha) * m_DiffGain;
-      pixels[p * 3 + c] = static_cast<uint8_t>(std::lround(255.0 * std::min(1.0, std::isfinite(d) ? d : 1.0)));
+      out[p][c] = static_cast<uint8_t>(std::lround(255.0 * std::min(1.0, std::isfinite(d) ? d : 1.0)));
     }
   }
-  OIIO::ImageBuf diff(out, pixels.data());
-  if (!diff.write(m_DiffFileName))
-  {
-    itkExceptionMacro(<< "cannot write the difference image '" << m_DiffFileName << "': " << diff.geterror());
-  }
+  WriteImageFileAtomically(diff.GetPointer(), m_DiffFileName);
 }
 
 inline std::string
@@ -253,6 +261,10 @@ ColorImageFileComparison::GetSummary() const
   if (!m_Error.empty())
   {
     return "not compared: " + m_Error;
+  }
+  if (!m_Mismatch.empty())
+  {
+    return "differ: " + m_Mismatch;
   }
   std::ostringstream os;
   os << (m_Equal ? "equal" : "differ") << " within " << m_Tolerance << " (" << m_Tolerance * 255.0

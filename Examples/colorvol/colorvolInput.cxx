@@ -1,0 +1,353 @@
+/*=========================================================================
+ *
+ *  colorvol: reading the input volume (a file or a slice stack) with the input options, and the
+ *  opacity options every command shares.
+ *
+ *=========================================================================*/
+#include "colorvolInput.h"
+
+#include "itkBorderColorCalculator.h"
+#include "itkForegroundRegionCalculator.h"
+#include "itkImageFileChecks.h"
+#include "itkImageFileReader.h"
+#include "itkPhotographicOpacityImageFilter.h"
+#include "itkPhotographicPhantomImageSource.h"
+#include "itkQuietStandardError.h"
+#include "itkRegionOfInterestImageFilter.h"
+#include "itkSliceStackImageReader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <sys/stat.h>
+
+namespace colorvol
+{
+const char * const InputHelp = R"(input options:
+  --spacing SX,SY,SZ       voxel spacing in mm (overrides the file's)
+  --direction DX,DY,DZ     axis signs: +1 or -1 per axis, so that physical space is LPS (the
+                           Visible Human stacks: columns to the left, rows to anterior, slice
+                           numbers to inferior: --direction 1,-1,-1). Default 1,1,1
+  --region X,Y,W,H         in-plane sub-volume; --region center:WxH for a centred one; --region
+                           auto for the box around everything that is not --background
+  --slices A-B             slice numbers A to B (stacks: the numbers in the file names; volumes: z)
+  --background COLOR       white, blue, none, auto (mean of the slices' borders) or R,G,B: voxels
+                           within --background-tolerance dE*uv (default 12) become transparent
+)";
+
+namespace
+{
+bool
+IsFile(const std::string & path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+RGBImage::Pointer
+ReadStack(const std::string & in, const InputOptions & o)
+{
+  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  reader->SetPattern(in);
+  if (o.useSlices)
+  {
+    reader->SetSliceRange(o.sliceFirst, o.sliceLast);
+  }
+  const itk::QuietStandardError quiet;
+  reader->Update();
+  return reader->GetOutput();
+}
+
+RGBImage::Pointer
+ReadVolume(const std::string & in, const InputOptions & o)
+{
+  if (!IsFile(in))
+  {
+    struct stat st;
+    throw Failure(
+      "input '" + in + "' " +
+      (::stat(in.c_str(), &st) == 0 ? "is not a regular file (a device, pipe or socket)" : "does not exist"));
+  }
+  itk::ImageFileChecks::ReadHeader(in);
+  auto reader = itk::ImageFileReader<RGBImage>::New();
+  reader->SetFileName(in);
+  reader->SetImageIO(itk::ImageFileChecks::CreateReadIO(in));
+  {
+    const itk::QuietStandardError quiet;
+    reader->Update();
+  }
+  RGBImage::Pointer image = reader->GetOutput();
+  if (o.useSlices)
+  {
+    auto region = image->GetLargestPossibleRegion();
+    if (o.sliceFirst < region.GetIndex(2) || o.sliceLast >= region.GetIndex(2) + static_cast<long>(region.GetSize(2)))
+    {
+      throw Failure("--slices " + std::to_string(o.sliceFirst) + "-" + std::to_string(o.sliceLast) +
+                    " is outside the volume's " + std::to_string(region.GetSize(2)) + " slices");
+    }
+    region.SetIndex(2, o.sliceFirst);
+    region.SetSize(2, static_cast<itk::SizeValueType>(o.sliceLast - o.sliceFirst + 1));
+    image = Extract(image, region);
+  }
+  return image;
+}
+
+/** --region X,Y,W,H or center:WxH. */
+RGBImage::RegionType
+InPlaneRegion(const std::string & r, const RGBImage::RegionType & region)
+{
+  long x = 0, y = 0, w = 0, h = 0;
+  if (r.rfind("center:", 0) == 0)
+  {
+    const auto xpos = r.find('x', 7);
+    if (xpos == std::string::npos)
+    {
+      throw UsageError("--region center: expects center:WxH, got '" + r + "'");
+    }
+    w = Indices("--region", r.substr(7, xpos - 7), 1)[0];
+    h = Indices("--region", r.substr(xpos + 1), 1)[0];
+    x = region.GetIndex(0) + (static_cast<long>(region.GetSize(0)) - w) / 2;
+    y = region.GetIndex(1) + (static_cast<long>(region.GetSize(1)) - h) / 2;
+  }
+  else
+  {
+    const auto v = Indices("--region", r, 4);
+    x = v[0], y = v[1], w = v[2], h = v[3];
+  }
+  RGBImage::RegionType wanted = region;
+  wanted.SetIndex(0, x);
+  wanted.SetIndex(1, y);
+  wanted.SetSize(0, static_cast<itk::SizeValueType>(std::max(w, 0L)));
+  wanted.SetSize(1, static_cast<itk::SizeValueType>(std::max(h, 0L)));
+  if (w <= 0 || h <= 0 || !region.IsInside(wanted))
+  {
+    std::ostringstream os;
+    os << "--region " << r << " is not inside the " << region.GetSize(0) << "x" << region.GetSize(1) << " slices";
+    throw Failure(os.str());
+  }
+  return wanted;
+}
+
+/** --background: the color and whether to suppress it. */
+itk::RGBPixel<unsigned char>
+BackgroundColor(const std::string & text, const RGBImage * image, bool & suppress)
+{
+  suppress = true;
+  if (text == "none")
+  {
+    suppress = false;
+    return itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255));
+  }
+  if (text.empty() || text == "auto")
+  {
+    auto border = itk::BorderColorCalculator<RGBImage>::New();
+    border->SetImage(image);
+    border->Compute();
+    return border->GetBorderColor();
+  }
+  if (text == "white")
+  {
+    return itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255));
+  }
+  if (text == "blue")
+  {
+    return itk::PhotographicPhantomImageSource<RGBImage>::MediumColor();
+  }
+  const auto v = Numbers("--background", text, 3);
+  unsigned char c[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    if (v[k] < 0 || v[k] > 255)
+    {
+      throw UsageError("--background R,G,B expects values in 0..255, got '" + text + "'");
+    }
+    c[k] = static_cast<unsigned char>(std::lround(v[k]));
+  }
+  return itk::RGBPixel<unsigned char>(c);
+}
+} // namespace
+
+InputOptions
+ReadInputOptions(const Arguments & a)
+{
+  InputOptions o;
+  if (a.Has("--slices"))
+  {
+    const std::string s = a.Get("--slices");
+    const auto dash = s.find('-', 1);
+    char * e1 = nullptr;
+    char * e2 = nullptr;
+    if (dash == std::string::npos)
+    {
+      throw UsageError("--slices expects a range A-B, got '" + s + "'");
+    }
+    const std::string first = s.substr(0, dash), last = s.substr(dash + 1);
+    o.sliceFirst = std::strtol(first.c_str(), &e1, 10);
+    o.sliceLast = std::strtol(last.c_str(), &e2, 10);
+    if (first.empty() || last.empty() || *e1 || *e2 || o.sliceLast < o.sliceFirst)
+    {
+      throw UsageError("--slices expects a range A-B with A <= B, got '" + s + "'");
+    }
+    o.useSlices = true;
+  }
+  if (a.Has("--spacing"))
+  {
+    o.spacing = Numbers("--spacing", a.Get("--spacing"), 3);
+    if (std::any_of(o.spacing.begin(), o.spacing.end(), [](double s) { return !(s > 0.0); }))
+    {
+      throw UsageError("--spacing expects positive numbers, got '" + a.Get("--spacing") + "'");
+    }
+  }
+  if (a.Has("--direction"))
+  {
+    o.direction = Numbers("--direction", a.Get("--direction"), 3);
+    if (std::any_of(o.direction.begin(), o.direction.end(), [](double d) { return d != 1.0 && d != -1.0; }))
+    {
+      throw UsageError("--direction expects three signs (1 or -1), got '" + a.Get("--direction") + "'");
+    }
+  }
+  o.region = a.Get("--region");
+  return o;
+}
+
+RGBImage::Pointer
+Extract(const RGBImage * image, const RGBImage::RegionType & region)
+{
+  auto roi = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New();
+  roi->SetInput(image);
+  roi->SetRegionOfInterest(region);
+  roi->Update();
+  RGBImage::Pointer out = roi->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+RGBImage::Pointer
+ReadInput(const std::string & in, const InputOptions & o)
+{
+  RGBImage::Pointer image;
+  try
+  {
+    image = itk::SliceStackFileNames::IsStack(in) ? ReadStack(in, o) : ReadVolume(in, o);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    // The file checks name the file themselves; other errors (the readers') get it here.
+    const std::string d = itk::ImageFileChecks::OneLine(e);
+    throw Failure(itk::ImageFileChecks::IsCheckFailure(e) ? d : "cannot read '" + in + "': " + d);
+  }
+  image->DisconnectPipeline();
+  if (!o.spacing.empty())
+  {
+    const double s[3] = { o.spacing[0], o.spacing[1], o.spacing[2] };
+    image->SetSpacing(s);
+  }
+  if (!o.direction.empty())
+  {
+    RGBImage::DirectionType d;
+    d.SetIdentity();
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      d(k, k) = o.direction[k];
+    }
+    image->SetDirection(d);
+  }
+  if (!o.region.empty() && o.region != "auto")
+  {
+    image = Extract(image, InPlaneRegion(o.region, image->GetLargestPossibleRegion()));
+  }
+  return image;
+}
+
+RGBImage::Pointer
+ReadInputWithRegion(const Arguments & a)
+{
+  auto image = ReadInput(a.positional[0], ReadInputOptions(a));
+  if (a.Get("--region") != "auto")
+  {
+    return image;
+  }
+  bool suppress = true;
+  auto foreground = itk::ForegroundRegionCalculator<RGBImage>::New();
+  foreground->SetImage(image);
+  foreground->SetBackgroundColor(BackgroundColor(a.Get("--background", "auto"), image, suppress));
+  foreground->Compute();
+  return Extract(image, foreground->GetRegion());
+}
+
+void
+CheckVoxelBudget(double count, const std::string & what)
+{
+  try
+  {
+    itk::ImageFileChecks::CheckVoxelBudget(count, what);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(itk::ImageFileChecks::OneLine(e));
+  }
+}
+
+std::string
+Name(TransferFunctionEnum tf)
+{
+  return itk::PhotographicTransferFunction::Name(tf);
+}
+
+OpacitySettings
+ReadOpacitySettings(const Arguments & a, const RGBImage * image)
+{
+  OpacitySettings o;
+  const std::string tf = a.Get("--tf", "luv-grad");
+  if (!itk::PhotographicTransferFunction::FromName(tf, o.tf))
+  {
+    std::string list;
+    for (const auto & n : itk::PhotographicTransferFunction::Names())
+    {
+      list += (list.empty() ? "" : ", ") + n;
+    }
+    throw UsageError("--tf expects one of " + list + ", got '" + tf + "'");
+  }
+  o.scale =
+    a.Has("--scale") ? Number("--scale", a.Get("--scale")) : itk::PhotographicTransferFunction::DefaultScale(o.tf);
+  o.exponent = a.Has("--exponent") ? Number("--exponent", a.Get("--exponent")) : 1.0;
+  if (!(o.scale >= 0.0))
+  {
+    throw UsageError("--scale expects a number >= 0, got '" + a.Get("--scale") + "'");
+  }
+  if (!(o.exponent > 0.0))
+  {
+    throw UsageError("--exponent expects a number > 0, got '" + a.Get("--exponent") + "'");
+  }
+  if (a.Has("--background-tolerance"))
+  {
+    o.backgroundTolerance = Number("--background-tolerance", a.Get("--background-tolerance"));
+  }
+  o.background = BackgroundColor(a.Get("--background", "auto"), image, o.suppressBackground);
+  return o;
+}
+
+FloatImage::Pointer
+ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, GradientImage::Pointer * gradient)
+{
+  auto filter = itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::New();
+  filter->SetInput(image);
+  filter->SetTransferFunction(settings.tf);
+  filter->SetScale(settings.scale);
+  filter->SetExponent(settings.exponent);
+  filter->SetSuppressBackground(settings.suppressBackground);
+  filter->SetBackgroundRGB(settings.background);
+  filter->SetBackgroundTolerance(settings.backgroundTolerance);
+  filter->SetProduceGradient(gradient != nullptr && itk::PhotographicTransferFunction::UsesGradient(settings.tf));
+  filter->Update();
+  FloatImage::Pointer out = filter->GetOutput();
+  out->DisconnectPipeline();
+  if (gradient && filter->GetProduceGradient())
+  {
+    *gradient = filter->GetGradientOutput();
+    (*gradient)->DisconnectPipeline();
+  }
+  return out;
+}
+} // namespace colorvol

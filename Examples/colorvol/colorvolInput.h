@@ -1,0 +1,86 @@
+/*=========================================================================
+ *
+ *  colorvol: reading the input volume (a file or a slice stack) with the input options, and the
+ *  opacity options every command shares.
+ *
+ *=========================================================================*/
+#ifndef colorvolInput_h
+#define colorvolInput_h
+
+#include "colorvolArguments.h"
+
+#include "itkImage.h"
+#include "itkPhotographicTransferFunction.h"
+#include "itkRGBPixel.h"
+#include "itkVector.h"
+
+#include <string>
+#include <vector>
+
+namespace colorvol
+{
+using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+using FloatImage = itk::Image<float, 3>;
+using GradientImage = itk::Image<itk::Vector<float, 3>, 3>;
+using TransferFunctionEnum = itk::PhotographicTransferFunctionEnums::TransferFunction;
+
+/** The help of the options every command that reads a volume takes. */
+extern const char * const InputHelp;
+
+/** --spacing, --direction, --region and --slices. */
+struct InputOptions
+{
+  bool useSlices{ false };
+  long sliceFirst{ 0 }, sliceLast{ 0 };
+  std::vector<double> spacing;
+  std::vector<double> direction;
+  std::string region;
+};
+
+InputOptions
+ReadInputOptions(const Arguments & a);
+
+/** The volume \a in (a file ITK or OpenImageIO reads, or a folder, glob or printf pattern of
+ * slices) with the input options applied; a file or data problem is a Failure naming it. */
+RGBImage::Pointer
+ReadInput(const std::string & in, const InputOptions & o);
+
+/** ReadInput, then the box around everything that is not --background when --region auto. */
+RGBImage::Pointer
+ReadInputWithRegion(const Arguments & a);
+
+/** The sub-volume \a region of \a image (ITK's RegionOfInterestImageFilter). */
+RGBImage::Pointer
+Extract(const RGBImage * image, const RGBImage::RegionType & region);
+
+/** --tf, --scale, --exponent, --background and --background-tolerance, resolved. */
+struct OpacitySettings
+{
+  TransferFunctionEnum tf{ TransferFunctionEnum::LuvGradient };
+  double scale{ 1.0 / 40.0 };
+  double exponent{ 1.0 };
+  bool suppressBackground{ true };
+  itk::RGBPixel<unsigned char> background{ static_cast<unsigned char>(255) };
+  double backgroundTolerance{ 12.0 }; // dE*uv
+};
+
+/** The opacity options of \a a (--background auto estimates the background from \a image). */
+OpacitySettings
+ReadOpacitySettings(const Arguments & a, const RGBImage * image);
+
+/** The opacity of \a image for \a settings (PhotographicOpacityImageFilter); \a gradient, when
+ * given, receives the color distance gradient it was computed from. */
+FloatImage::Pointer
+ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, GradientImage::Pointer * gradient = nullptr);
+
+/** Refuses (Failure) a volume or rendering of more than COLORVOL_MAX_VOXELS voxels, naming
+ * \a what (itk::ImageFileChecks::CheckVoxelBudget). */
+void
+CheckVoxelBudget(double count, const std::string & what);
+
+/** The transfer function's name, as --tf spells it. */
+std::string
+Name(TransferFunctionEnum tf);
+} // namespace colorvol
+
+#endif

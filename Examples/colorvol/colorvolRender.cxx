@@ -1,0 +1,179 @@
+/*=========================================================================
+ *
+ *  colorvol render: ray-cast a volume with an opacity transfer function.
+ *
+ *=========================================================================*/
+#include "colorvolCommands.h"
+#include "colorvolInput.h"
+#include "colorvolOutput.h"
+
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkRGBAPixel.h"
+
+#include <cmath>
+#include <iostream>
+#include <map>
+
+namespace colorvol
+{
+namespace
+{
+using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, itk::Image<itk::RGBAPixel<unsigned char>, 2>>;
+
+/** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows. */
+void
+SetCamera(const Arguments & a, Caster * caster)
+{
+  const std::string view = a.Get("--view", "left");
+  const std::map<std::string, Caster::ViewEnum> presets = {
+    { "left", Caster::ViewEnum::Left },         { "right", Caster::ViewEnum::Right },
+    { "anterior", Caster::ViewEnum::Anterior }, { "posterior", Caster::ViewEnum::Posterior },
+    { "superior", Caster::ViewEnum::Superior }, { "inferior", Caster::ViewEnum::Inferior },
+    { "top", Caster::ViewEnum::Superior },      { "side", Caster::ViewEnum::Left }
+  };
+  if (presets.count(view))
+  {
+    caster->SetView(presets.at(view));
+  }
+  else
+  {
+    const auto v = Numbers("--view", view, 3);
+    caster->SetViewDirection(itk::Vector<double, 3>(v.data()));
+    caster->SetViewUp(std::abs(v[2]) > 0.9 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                        ? Caster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()))
+                        : Caster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, 0, 1 }.data())));
+  }
+  if (a.Has("--up"))
+  {
+    caster->SetViewUp(itk::Vector<double, 3>(Numbers("--up", a.Get("--up"), 3).data()));
+  }
+  const std::string size = a.Get("--size", "512");
+  const auto xpos = size.find('x');
+  const double w = Number("--size", xpos == std::string::npos ? size : size.substr(0, xpos));
+  const double h = xpos == std::string::npos ? w : Number("--size", size.substr(xpos + 1));
+  if (!(w >= 1 && h >= 1 && w <= 16384 && h <= 16384))
+  {
+    throw UsageError("--size expects N or WxH between 1 and 16384, got '" + size + "'");
+  }
+  CheckVoxelBudget(w * h, "the rendering (--size " + size + ")");
+  caster->SetOutputSize({ { itk::SizeValueType(w), itk::SizeValueType(h) } });
+  if (a.Has("--zoom"))
+  {
+    caster->SetZoom(Number("--zoom", a.Get("--zoom")));
+  }
+  if (a.Has("--perspective"))
+  {
+    caster->SetProjection(Caster::ProjectionEnum::Perspective);
+  }
+  if (a.Has("--sample-distance"))
+  {
+    caster->SetSampleDistance(Number("--sample-distance", a.Get("--sample-distance")));
+  }
+  caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
+  caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
+}
+
+/** --crop and --clip. */
+void
+SetCutAways(const Arguments & a, Caster * caster)
+{
+  if (a.Has("--crop"))
+  {
+    const auto c = Indices("--crop", a.Get("--crop"), 6);
+    itk::ImageRegion<3> crop;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const long lo = std::min(c[k], c[k + 3]), hi = std::max(c[k], c[k + 3]);
+      crop.SetIndex(k, lo);
+      crop.SetSize(k, static_cast<itk::SizeValueType>(hi - lo + 1));
+    }
+    caster->SetCropRegion(crop);
+  }
+  if (a.values.count("--clip"))
+  {
+    for (const auto & text : a.values.at("--clip"))
+    {
+      const auto c = Numbers("--clip", text, 6);
+      itk::Point<double, 3> p;
+      p[0] = c[0], p[1] = c[1], p[2] = c[2];
+      caster->AddClipPlane(p, itk::Vector<double, 3>(std::vector<double>{ c[3], c[4], c[5] }.data()));
+    }
+  }
+}
+} // namespace
+
+const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options]
+
+  --tf NAME                L, u, v, rgb-grad, luv-grad, rgb-dot16|17|18, luv-dot16|17|18
+                           (default luv-grad)
+  --scale S --exponent E   eq. 13: opacity = clamp((alpha * S)^E); default scale per --tf, E = 1
+  --view V                 left, right, anterior, posterior, superior, inferior or X,Y,Z
+  --up X,Y,Z               view-up (default: superior, or anterior for superior/inferior views)
+  --size N | WxH           output size (default 512)
+  --zoom Z                 default 1 (the whole volume fits)
+  --perspective            perspective projection (default orthographic)
+  --sample-distance MM     default: the smallest spacing
+  --shading on|off         ambient + diffuse shading (default on)
+  --shadows on|off         shadows (default off)
+  --crop X0,Y0,Z0,X1,Y1,Z1 render only this index box
+  --clip PX,PY,PZ,NX,NY,NZ keep the half-space the normal points into (up to 6)
+  --quiet                  no progress bar
+)";
+
+int
+Render(int argc, char * argv[])
+{
+  Arguments a;
+  if (!ParseInputCommand(argc,
+                         argv,
+                         { "--tf",
+                           "--scale",
+                           "--exponent",
+                           "--view",
+                           "--up",
+                           "--size",
+                           "--zoom",
+                           "--sample-distance",
+                           "--shading",
+                           "--shadows",
+                           "--crop",
+                           "--clip" },
+                         { "--perspective", "--quiet" },
+                         std::string(RenderHelp) + InputHelp,
+                         a))
+  {
+    return 0;
+  }
+  const std::string out = OutputPath(a, a.positional[0]);
+  const auto image = ReadInputWithRegion(a);
+  const auto settings = ReadOpacitySettings(a, image);
+
+  auto caster = Caster::New();
+  caster->SetColorImage(image);
+  SetCamera(a, caster);
+  SetCutAways(a, caster);
+  itk::FixedArray<double, 4> background;
+  background.Fill(0.0);
+  caster->SetBackground(background);
+
+  caster->SetOpacityImage(ComputeOpacity(image, settings));
+  if (!a.Has("--quiet"))
+  {
+    auto bar = ProgressBar::New();
+    bar->label = "colorvol render";
+    caster->AddObserver(itk::ProgressEvent(), bar);
+  }
+  try
+  {
+    caster->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(itk::ImageFileChecks::OneLine(e));
+  }
+  Write(caster->GetOutput(), out);
+  std::cout << out << "\n";
+  return 0;
+}
+
+} // namespace colorvol
