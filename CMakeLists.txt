@@ -13,6 +13,10 @@ option(COLORVOL_BUILD_TESTING "Build the GoogleTest suites" ON)
 option(COLORVOL_BUILD_EXAMPLES "Build the example programs" ON)
 option(COLORVOL_BUILD_BENCHMARKS "Build the Google Benchmark programs (Testing/Benchmarks)" OFF)
 option(COLORVOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The test families and the tool's commands are one file per class or command; built as one
+# translation unit per executable they compile in a fraction of the time (each file still
+# compiles on its own: -DCOLORVOL_UNITY_BUILD=OFF).
+option(COLORVOL_UNITY_BUILD "Compile each test executable and the tool's command library as one translation unit" ON)
 option(COLORVOL_BUILD_FUZZERS "Build the libFuzzer targets (Testing/Fuzz; clang only, with ASan + UBSan)" OFF)
 if(COLORVOL_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

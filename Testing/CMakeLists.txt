@@ -12,6 +12,9 @@ function(colorvol_add_gtest name)
     COLORVOL_SHARED_DATA_DIR="${COLORVOL_SHARED_DATA_DIR}"
     COLORVOL_BASELINE_DIR="${PROJECT_SOURCE_DIR}/Testing/Data/Baseline"
     COLORVOL_TEST_OUTPUT_DIR="${COLORVOL_TEST_OUTPUT_DIR}")
+  # A family's files compile as one translation unit: ITK's headers and the filters' templates
+  # are then parsed and instantiated once per executable, not once per file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${COLORVOL_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 endfunction()
 

@@ -23,7 +23,10 @@ def load(folder, name):
     rows = []
     for b in data.get("benchmarks", []):
         if b.get("error_occurred"):
-            rows.append({"program": name, "name": b["name"], "error": b.get("error_message", "")})
+            # Once per benchmark (each repetition reports it); the tables show it as skipped.
+            if not any(r["name"] == b["name"] for r in rows):
+                rows.append({"program": name, "name": b["name"], "error": b.get("error_message", ""),
+                             "order": (b.get("family_index", 0), b.get("per_family_instance_index", 0))})
             continue
         # Medians of the repetitions where there are aggregates, else the single run.
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
@@ -42,8 +45,15 @@ def load(folder, name):
 
 
 def ms(row):
+    if "real_time" not in row:  # a skipped benchmark
+        return None
     scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[row.get("time_unit", "ms")]
     return row["real_time"] * scale
+
+
+def label(row):
+    name = row["name"].replace("/real_time", "")
+    return name + (" (skipped: %s)" % row["error"] if "error" in row else "")
 
 
 def find(rows, pattern):
@@ -127,7 +137,7 @@ def main():
         body = []
         for r in luv:
             if r["name"].startswith(("BM_RGBToLuv", "BM_OpenCV")):
-                body.append([r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_GBps"),
+                body.append([label(r), ms(r), r.get("Mvoxps"), r.get("bound_GBps"),
                              r.get("bound_fraction"), r.get("maxDeltaE"), r.get("meanDeltaE")])
         md.append(table(["benchmark", "ms", "Mvoxel/s", "bound GB/s", "fraction of bound", "max dE*uv", "mean dE*uv"],
                         body))
@@ -151,7 +161,7 @@ def main():
     op = loaded["opacity"]
     if op:
         md.append("## Opacity stages (256 x 256 x 128 phantom, float L\\*u\\*v\\*)\n")
-        body = [[r["name"].replace("/real_time", ""), ms(r), r.get("Mvoxps"), r.get("bound_GBps"), r.get("bound_fraction"),
+        body = [[label(r), ms(r), r.get("Mvoxps"), r.get("bound_GBps"), r.get("bound_fraction"),
                  r.get("peak_MB")] for r in op if not r["name"].startswith(("BM_Bandwidth", "SpeedUp/"))]
         md.append(table(["benchmark", "ms", "Mvoxel/s", "bound GB/s", "fraction of bound", "peak MB"], body))
         for t in (1, 2):
@@ -171,6 +181,10 @@ def main():
             if d:
                 floors.append(("gradient dot (%s), 1 thread" % mode, ">= 200 Mvoxel/s", d.get("Mvoxps"),
                                d.get("Mvoxps", 0) >= 200))
+        d = one(op, r"^PhotographicPhantom/threads:2/")
+        if d:
+            floors.append(("phantom source, 2 threads (issue 20)", ">= 200 Mvoxel/s", d.get("Mvoxps"),
+                           d.get("Mvoxps", 0) >= 200))
         for name in ("ColorDistanceGradient", "GradientDot_WeightedAlignment"):
             a, b = one(op, r"^%s/threads:1/" % name), one(op, r"^%s/threads:2/" % name)
             paired = one(op, r"^SpeedUp/%s/" % name)
@@ -191,7 +205,7 @@ def main():
             if "error" in r:
                 body.append([r["name"], "skipped: " + r["error"], None, None, None, None])
                 continue
-            body.append([r["name"].replace("/real_time", ""), ms(r), r.get("rmse_x255"), r.get("max_error"),
+            body.append([label(r), ms(r), r.get("rmse_x255"), r.get("max_error"),
                          r.get("first_update_ms"), r.get("samples_per_voxel")])
         md.append(table(["benchmark", "ms/frame", "RMSE x 255 (worst channel)", "max error", "first update ms",
                          "samples/voxel"], body))

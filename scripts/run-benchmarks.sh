@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs the Google Benchmark programs (not tests) and writes into OUTDIR (default
 # <repo>/out/benchmarks): one JSON per program, benchmarks.csv (every figure), report.md (the
-# tables, the floors of issue 5 with PASS/FAIL) and gnuplot plots (SVG). Every figure is the
+# tables, the floors with PASS/FAIL) and gnuplot plots (SVG). Every figure is the
 # median of repeated runs; ratios are taken between figures of the same run.
 #
 #   bash scripts/run-benchmarks.sh [OUTDIR]
@@ -21,7 +21,7 @@ grep "Benchmarks:" "$build/configure-benchmarks.log" || true
 programs=(ColorVolumeLuvBenchmark ColorVolumeOpacityBenchmark ColorVolumeRenderBenchmark ColorVolumePipelineBenchmark)
 cmake --build "$build" -j "${COLORVOL_JOBS:-2}" --target "${programs[@]}"
 # Transparent huge pages for large buffers: on this kind of VM a first touch of fresh memory costs
-# about 3.5 s/GB with 4 KB pages and 0.08 s/GB with 2 MB pages (README, performance).
+# about 3.5 s/GB with 4 KB pages and 0.08 s/GB with 2 MB pages (docs/performance.md).
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}"
 bin="$build/Testing/Benchmarks"
 run() { # name program [args...]

@@ -10,8 +10,8 @@
 #   bash scripts/run-main.sh [OUTDIR]
 set -euo pipefail
 # Transparent huge pages for large buffers (glibc 2.36 tunable): on VMs where a first touch of
-# fresh memory is slow (3.5 s/GB measured on this kind of machine) it is 40x faster; elsewhere
-# harmless. See the README's performance section.
+# fresh memory is slow (about 3.5 s/GB with 4 KB pages on this kind of machine) it is 40x faster;
+# elsewhere harmless. See docs/performance.md.
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out}"

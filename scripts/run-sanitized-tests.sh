@@ -9,7 +9,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${COLORVOL_ASAN_BUILD_DIR:-$root/build-asan}"
 bash "$root/scripts/install-deps.sh"
 mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCOLORVOL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log" 2>&1 \
+# -O1 -g1 (line tables, enough for the sanitizers' stack traces) compiles in half the time of
+# -O2 -g under both sanitizers; it is the optimisation level AddressSanitizer recommends.
+cmake -S "$root" -B "$build" -DCOLORVOL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" > "$build/configure.log" 2>&1 \
   || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "${COLORVOL_JOBS:-2}"
 # The style and install tests do not exercise the code: they run in the normal build. Both passes

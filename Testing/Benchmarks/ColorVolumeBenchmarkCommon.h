@@ -271,6 +271,20 @@ UseThreads(itk::ProcessObject * filter, unsigned int threads)
   filter->SetNumberOfWorkUnits(threads);
 }
 
+/** Google Benchmark's main: runs the registered benchmarks (1 for an unknown argument). */
+inline int
+RunBenchmarks(int argc, char ** argv)
+{
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+  {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
 } // namespace ColorVolumeBenchmark
 
 #endif

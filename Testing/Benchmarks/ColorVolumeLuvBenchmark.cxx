@@ -379,12 +379,5 @@ main(int argc, char ** argv)
                "the OpenCV peers are skipped.\n";
 #endif
   RegisterBandwidthBenchmarks();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-  {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return ColorVolumeBenchmark::RunBenchmarks(argc, argv);
 }

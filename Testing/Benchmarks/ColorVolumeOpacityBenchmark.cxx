@@ -3,9 +3,10 @@
  *  The opacity stages on the same 256 x 256 x 128 L*u*v* volume (the phantom, converted once):
  *  itk::ColorDistanceGradientFilter against ITK's VectorGradientMagnitudeImageFilter (default
  *  principal-components mode and non-PC mode), itk::GradientDotOpacityFilter in its three modes
- *  and itk::OpacityTransferImageFilter, on 1 and 2 threads, each as a fraction of the bandwidth
- *  bound measured in the same run, with the memory each filter adds at its peak (the kernel's
- *  high-water RSS mark, reset before the filter's first update).
+ *  and itk::OpacityTransferImageFilter, and the phantom source that feeds them, on 1 and 2
+ *  threads, each as a fraction of the bandwidth bound measured in the same run, with the memory
+ *  each filter adds at its peak (the kernel's high-water RSS mark, reset before the filter's first
+ *  update).
  *
  *=========================================================================*/
 #include "ColorVolumeBenchmarkCommon.h"
@@ -110,6 +111,12 @@ MakeFilter(const std::string & name)
                                                      : Mode::WeightedAlignment);
     return f.GetPointer();
   }
+  if (name == "PhotographicPhantom")
+  {
+    auto f = itk::PhotographicPhantomImageSource<RGBImage>::New();
+    f->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
+    return f.GetPointer();
+  }
   if (name == "OpacityTransfer")
   {
     static const auto opacity = MakeOpacity();
@@ -137,6 +144,10 @@ BytesPerVoxel(const std::string & name)
   if (name.rfind("GradientDot_", 0) == 0)
   {
     return 12 + 4;
+  }
+  if (name == "PhotographicPhantom")
+  {
+    return 3 + 1; // writes RGB and the label
   }
   return 4 + 4;
 }
@@ -196,7 +207,8 @@ main(int argc, char ** argv)
                              "GradientDot_AngularDifference",
                              "GradientDot_WeightedAngularDifference",
                              "GradientDot_WeightedAlignment",
-                             "OpacityTransfer" })
+                             "OpacityTransfer",
+                             "PhotographicPhantom" })
   {
     benchmark::RegisterBenchmark(name, BM_Filter, std::string(name))
       ->ArgName("threads")
@@ -212,12 +224,5 @@ main(int argc, char ** argv)
       ->Unit(benchmark::kMillisecond);
   }
   RegisterBandwidthBenchmarks();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-  {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return ColorVolumeBenchmark::RunBenchmarks(argc, argv);
 }

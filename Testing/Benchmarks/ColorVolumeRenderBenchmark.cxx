@@ -537,12 +537,5 @@ main(int argc, char ** argv)
   std::cerr << "ColorVolumeRenderBenchmark: VTK (libvtk9-dev) was not found at configure time; the "
                "vtkFixedPointVolumeRayCastMapper peer is skipped.\n";
 #endif
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-  {
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return ColorVolumeBenchmark::RunBenchmarks(argc, argv);
 }

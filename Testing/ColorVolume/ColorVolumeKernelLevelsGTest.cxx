@@ -1,8 +1,8 @@
 /*=========================================================================
  *
  *  Every hand-vectorised or dispatched kernel on every instruction-set level this CPU has: the
- *  L*u*v* conversion, the color distance gradient, the gradient dot products and the ray caster
- *  give the same bits on the baseline, AVX2 and AVX-512 (with and without VBMI).
+ *  L*u*v* conversion, the color distance gradient, the gradient dot products, the ray caster and
+ *  the phantom source give the same bits on the baseline, AVX2 and AVX-512 (with and without VBMI).
  *
  *=========================================================================*/
 #include "itkColorDistanceGradientFilter.h"
@@ -439,4 +439,31 @@ TEST(ColorVolumeKernelLevels, RayCaster)
       << k.name;
     block(-0.2f);
   }
+}
+
+// The phantom's color kernel on every level, against the voxel-by-voxel definition (VoxelAt, which
+// does not go through the dispatched kernel), 8-bit and float.
+TEST(ColorVolumeKernelLevels, PhotographicPhantom)
+{
+  auto phantom = itk::PhotographicPhantomImageSource<>::New();
+  phantom->SetSize({ { 203, 150, 2 } });
+  using FloatPhantom = itk::PhotographicPhantomImageSource<itk::Image<itk::RGBPixel<float>, 3>>;
+  auto floatPhantom = FloatPhantom::New();
+  floatPhantom->SetSize({ { 203, 150, 2 } });
+  const int levels = ForEachSupportedLevel([&](M::InstructionSet level) {
+    const auto rgb = RunAndDisconnect<itk::Image<itk::RGBPixel<unsigned char>, 3>>(phantom.GetPointer());
+    const auto rgbFloat = RunAndDisconnect<itk::Image<itk::RGBPixel<float>, 3>>(floatPhantom.GetPointer());
+    size_t differ = 0;
+    for (itk::IndexValueType y = 0; y < 150; ++y)
+    {
+      for (itk::IndexValueType x = 0; x < 203; ++x)
+      {
+        const itk::Index<3> index{ { x, y, 1 } };
+        differ += !(rgb->GetPixel(index) == phantom->VoxelAt(index));
+        differ += !(rgbFloat->GetPixel(index) == floatPhantom->VoxelAt(index));
+      }
+    }
+    EXPECT_EQ(differ, 0u) << M::InstructionSetName(level);
+  });
+  EXPECT_GE(levels, 1);
 }

@@ -59,6 +59,13 @@ OutputDir()
   return COLORVOL_TEST_OUTPUT_DIR;
 }
 
+/** \a name in the test output folder. */
+inline std::string
+OutputFile(const std::string & name)
+{
+  return OutputDir() + "/" + name;
+}
+
 inline std::string
 BaselineDir()
 {

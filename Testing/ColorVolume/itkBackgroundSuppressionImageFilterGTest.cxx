@@ -12,7 +12,7 @@ namespace
 {
 using LuvImage = itk::Image<itk::Vector<float, 3>, 2>;
 using FloatImage = itk::Image<float, 2>;
-using Filter = itk::BackgroundSuppressionImageFilter<LuvImage, FloatImage>;
+using SuppressionFilter = itk::BackgroundSuppressionImageFilter<LuvImage, FloatImage>;
 } // namespace
 
 TEST(BackgroundSuppressionImageFilter, ZeroWithinTheToleranceOnly)
@@ -28,11 +28,11 @@ TEST(BackgroundSuppressionImageFilter, ZeroWithinTheToleranceOnly)
   });
   auto alpha =
     ColorVolumeTest::MakeImage<float, 2>(size, [](const itk::Index<2> & i) { return 0.5f + 0.01f * float(i[0]); });
-  auto filter = Filter::New();
+  auto filter = SuppressionFilter::New();
   EXPECT_STREQ(filter->GetNameOfClass(), "BackgroundSuppressionImageFilter");
   filter->SetLuvImage(luv);
   filter->SetOpacityImage(alpha);
-  Filter::LuvType background;
+  SuppressionFilter::LuvType background;
   background[0] = 50.0;
   background[1] = 10.0;
   background[2] = -20.0;
@@ -49,7 +49,7 @@ TEST(BackgroundSuppressionImageFilter, ZeroWithinTheToleranceOnly)
 
 TEST(BackgroundSuppressionImageFilter, WhiteFromRGBAndBadParameters)
 {
-  auto filter = Filter::New();
+  auto filter = SuppressionFilter::New();
   filter->SetBackgroundRGB(itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255)));
   EXPECT_NEAR(filter->GetBackgroundColor()[0], 100.0, 1e-4);
   EXPECT_NEAR(filter->GetBackgroundColor()[1], 0.0, 1e-3);

@@ -12,7 +12,7 @@ namespace
 {
 using LabelImage = itk::Image<unsigned char, 3>;
 using BoundaryImage = itk::Image<unsigned char, 3>;
-using Filter = itk::LabelBoundaryImageFilter<LabelImage, BoundaryImage>;
+using BoundaryFilter = itk::LabelBoundaryImageFilter<LabelImage, BoundaryImage>;
 } // namespace
 
 TEST(LabelBoundaryImageFilter, BothSidesOfAPlaneAndNoDiagonals)
@@ -22,7 +22,7 @@ TEST(LabelBoundaryImageFilter, BothSidesOfAPlaneAndNoDiagonals)
   const auto labels = ColorVolumeTest::MakeImage<unsigned char, 3>({ { 10, 10, 5 } }, [](const itk::Index<3> & i) {
     return static_cast<unsigned char>(i[0] == 6 && i[1] == 6 && i[2] == 2 ? 3 : (i[0] < 4 ? 1 : 2));
   });
-  auto filter = Filter::New();
+  auto filter = BoundaryFilter::New();
   EXPECT_STREQ(filter->GetNameOfClass(), "LabelBoundaryImageFilter");
   filter->SetInput(labels);
   const auto out = ColorVolumeTest::ExpectThreadAndStreamInvariance(filter.GetPointer(), 4);
@@ -49,7 +49,7 @@ TEST(LabelBoundaryImageFilter, ThePhantomsLabelsAgainstTheDefinition)
   source->SetSize({ { 48, 40, 10 } });
   source->Update();
   const LabelImage * labels = source->GetLabelOutput();
-  auto filter = Filter::New();
+  auto filter = BoundaryFilter::New();
   filter->SetInput(labels);
   filter->Update();
   const auto size = labels->GetLargestPossibleRegion().GetSize();

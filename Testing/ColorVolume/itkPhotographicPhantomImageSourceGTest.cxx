@@ -7,6 +7,7 @@
 #include "itkPhotographicPhantomImageSource.h"
 
 #include "ColorVolumeTestHelpers.h"
+#include "gtest/gtest-spi.h"
 
 #include <array>
 #include <cmath>
@@ -181,4 +182,121 @@ TEST(PhotographicPhantomImageSource, AnySizeAndBadParameters)
   bad[2] = -1.0;
   source->SetSpacing(bad);
   COLORVOL_EXPECT_ITK_EXCEPTION(source->Update(), "Spacing", "-1");
+}
+
+namespace
+{
+/** The voxels of \a source's buffered region that differ from VoxelAt, the voxel-by-voxel
+ * definition. */
+template <typename TSource>
+size_t
+CountVoxelsNotAsDefined(const TSource * source)
+{
+  size_t mismatches = 0;
+  const auto * labels = source->GetLabelOutput();
+  itk::ImageRegionConstIteratorWithIndex<typename TSource::OutputImageType> it(
+    source->GetOutput(), source->GetOutput()->GetBufferedRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    uint8_t label = 255;
+    const auto expected = source->VoxelAt(it.GetIndex(), &label);
+    if (!(it.Get() == expected) || labels->GetPixel(it.GetIndex()) != label)
+    {
+      if (++mismatches < 5)
+      {
+        ADD_FAILURE() << "voxel " << it.GetIndex() << ": " << it.Get() << " label "
+                      << int(labels->GetPixel(it.GetIndex())) << ", defined " << expected << " label " << int(label);
+      }
+    }
+  }
+  return mismatches;
+}
+
+template <typename TSource>
+void
+ExpectEveryVoxelAsDefined(TSource * source, const itk::ImageRegion<3> & region)
+{
+  source->UpdateOutputInformation();
+  source->GetOutput()->SetRequestedRegion(region);
+  source->Update();
+  ASSERT_EQ(source->GetOutput()->GetBufferedRegion(), region);
+  EXPECT_EQ(CountVoxelsNotAsDefined(source), 0u);
+}
+} // namespace
+
+// The source labels whole runs of a line at once, from where the line crosses the phantom's
+// conics: every voxel must still be what the voxel-by-voxel definition gives, for any size,
+// spacing, origin and region, 8-bit and float.
+TEST(PhotographicPhantomImageSource, LineByLineEqualsTheVoxelDefinition)
+{
+  struct Case
+  {
+    std::array<unsigned int, 3> size;
+    std::array<double, 3> spacing, origin;
+    itk::ImageRegion<3> region;
+  };
+  const Case cases[] = {
+    { { 256, 208, 6 }, { 0.5, 0.5, 2.0 }, { 0, 0, 0 }, itk::ImageRegion<3>({ { 0, 0, 0 } }, { { 256, 208, 6 } }) },
+    { { 301, 187, 5 },
+      { 0.33, 0.41, 1.0 },
+      { -120.5, 37.25, 1e4 },
+      itk::ImageRegion<3>({ { 0, 0, 0 } }, { { 301, 187, 5 } }) },
+    { { 997, 613, 3 }, { 1.0, 1.0, 1.0 }, { 0, 0, 0 }, itk::ImageRegion<3>({ { 7, 0, 0 } }, { { 983, 613, 3 } }) },
+    { { 512, 400, 4 },
+      { 0.2, 0.2, 1.0 },
+      { 1e6, -1e6, 0 },
+      itk::ImageRegion<3>({ { 200, 100, 1 } }, { { 111, 250, 2 } }) },
+  };
+  for (const Case & c : cases)
+  {
+    auto source = MakeSource(c.size[0], c.size[1], c.size[2], c.spacing[0], c.spacing[1], c.spacing[2]);
+    Source::PointType origin;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      origin[k] = c.origin[k];
+    }
+    source->SetOrigin(origin);
+    ExpectEveryVoxelAsDefined(source.GetPointer(), c.region);
+  }
+  using FloatSource = itk::PhotographicPhantomImageSource<itk::Image<itk::RGBPixel<float>, 3>>;
+  auto floatSource = FloatSource::New();
+  floatSource->SetSize({ { 240, 200, 3 } });
+  floatSource->SetFibrePeriod(3.5);
+  floatSource->SetNoiseAmplitude(9.0);
+  ExpectEveryVoxelAsDefined(floatSource.GetPointer(), itk::ImageRegion<3>({ { 0, 0, 0 } }, { { 240, 200, 3 } }));
+
+  // Negative control: one changed voxel is found.
+  auto control = MakeSource(64, 48, 2);
+  control->Update();
+  control->GetLabelOutput()->GetBufferPointer()[1000] ^= 1;
+  EXPECT_NONFATAL_FAILURE(EXPECT_EQ(CountVoxelsNotAsDefined(control.GetPointer()), 1u), "voxel [40, 15, 0]");
+}
+
+// The noise divides a 32-bit hash by 2^32 - 1 with a product and an FMA correction: it must be the
+// correctly rounded quotient (checked here on every 4099th value and the ends of the range).
+TEST(PhotographicPhantomImageSource, NoiseQuotientIsTheDivision)
+{
+  size_t differ = 0, checked = 0;
+  auto check = [&](uint64_t v) {
+    const double x = double(v);
+    differ += itk::PhantomDetail::UnitQuotient(x) != x / 4294967295.0;
+    ++checked;
+  };
+  for (uint64_t v = 0; v <= 0xffffffffull; v += 4099)
+  {
+    check(v);
+  }
+  for (uint64_t v = 0; v < 100000; ++v)
+  {
+    check(v);
+    check(0xffffffffull - v);
+  }
+  EXPECT_EQ(differ, 0u) << "of " << checked;
+  // Negative control: the plain product with the reciprocal is not always the quotient.
+  size_t productDiffers = 0;
+  for (uint64_t v = 2097153; v < 2097153 + 100000; ++v)
+  {
+    productDiffers += double(v) * (1.0 / 4294967295.0) != double(v) / 4294967295.0;
+  }
+  EXPECT_GT(productDiffers, 0u);
 }

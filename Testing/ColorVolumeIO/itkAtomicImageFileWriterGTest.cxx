@@ -18,12 +18,6 @@ using RGBA = itk::RGBAPixel<unsigned char>;
 using Image2 = itk::Image<RGBA, 2>;
 
 std::string
-Path(const std::string & name)
-{
-  return ColorVolumeTest::OutputDir() + "/" + name;
-}
-
-std::string
 Bytes(const std::string & path)
 {
   std::ifstream f(path, std::ios::binary);
@@ -50,7 +44,7 @@ TEST(AtomicImageFileWriter, WritesAndReadsBackEveryLosslessFormat)
 {
   for (const char * ext : { ".png", ".mha", ".tif", ".nrrd" })
   {
-    const std::string path = Path(std::string("atomic_picture") + ext);
+    const std::string path = ColorVolumeTest::OutputFile(std::string("atomic_picture") + ext);
     itk::WriteImageFileAtomically(Picture(40).GetPointer(), path);
     EXPECT_TRUE(
       ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<Image2>(path).GetPointer(), Picture(40).GetPointer()))
@@ -63,7 +57,7 @@ TEST(AtomicImageFileWriter, WritesAndReadsBackEveryLosslessFormat)
 
 TEST(AtomicImageFileWriter, AFailedWriteLeavesThePreviousFile)
 {
-  const std::string path = Path("atomic_keep.png");
+  const std::string path = ColorVolumeTest::OutputFile("atomic_keep.png");
   itk::WriteImageFileAtomically(Picture(10).GetPointer(), path);
   const std::string before = Bytes(path);
   // A 3-D image under a PNG name is refused before anything is written.
@@ -73,8 +67,9 @@ TEST(AtomicImageFileWriter, AFailedWriteLeavesThePreviousFile)
   COLORVOL_EXPECT_ITK_EXCEPTION(itk::WriteImageFileAtomically(volume.GetPointer(), path),
                                 "atomic_keep.png': PNG holds 2-D images and this is a 3-D volume");
   // A folder that does not exist: the write fails, nothing appears.
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::WriteImageFileAtomically(Picture(20).GetPointer(), Path("no_such_folder/x.png")),
-                                "x.png");
+  COLORVOL_EXPECT_ITK_EXCEPTION(
+    itk::WriteImageFileAtomically(Picture(20).GetPointer(), ColorVolumeTest::OutputFile("no_such_folder/x.png")),
+    "x.png");
   EXPECT_EQ(Bytes(path), before);
   EXPECT_FALSE(ColorVolumeTest::FileExists(itk::AtomicWriteDetail::TemporaryName(path)));
   (void)Volume::New();
@@ -82,7 +77,8 @@ TEST(AtomicImageFileWriter, AFailedWriteLeavesThePreviousFile)
 
 TEST(AtomicImageFileWriter, TextFiles)
 {
-  itk::WriteTextFileAtomically("one\ntwo\n", Path("atomic_text.csv"));
-  EXPECT_EQ(Bytes(Path("atomic_text.csv")), "one\ntwo\n");
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::WriteTextFileAtomically("x", Path("no_such_folder/t.csv")), "cannot write");
+  itk::WriteTextFileAtomically("one\ntwo\n", ColorVolumeTest::OutputFile("atomic_text.csv"));
+  EXPECT_EQ(Bytes(ColorVolumeTest::OutputFile("atomic_text.csv")), "one\ntwo\n");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::WriteTextFileAtomically("x", ColorVolumeTest::OutputFile("no_such_folder/t.csv")),
+                                "cannot write");
 }

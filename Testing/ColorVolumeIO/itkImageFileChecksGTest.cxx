@@ -12,12 +12,6 @@
 
 namespace
 {
-std::string
-Path(const std::string & name)
-{
-  return ColorVolumeTest::OutputDir() + "/" + name;
-}
-
 void
 WriteText(const std::string & path, const std::string & text)
 {
@@ -30,15 +24,15 @@ TEST(ImageFileChecks, AGoodFileAndEmptyOrUnknownOnes)
   using Image = itk::Image<itk::RGBPixel<unsigned char>, 3>;
   const auto image = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
     { { 5, 4, 3 } }, [](const itk::Index<3> &) { return itk::RGBPixel<unsigned char>(static_cast<unsigned char>(7)); });
-  ColorVolumeTest::WriteImage(image.GetPointer(), Path("checks_good.mha"));
-  const auto io = itk::ImageFileChecks::ReadHeader(Path("checks_good.mha"));
+  ColorVolumeTest::WriteImage(image.GetPointer(), ColorVolumeTest::OutputFile("checks_good.mha"));
+  const auto io = itk::ImageFileChecks::ReadHeader(ColorVolumeTest::OutputFile("checks_good.mha"));
   EXPECT_EQ(io->GetDimensions(2), 3u);
   EXPECT_EQ(io->GetNumberOfComponents(), 3u);
-  WriteText(Path("checks_empty.png"), "");
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_empty.png")),
+  WriteText(ColorVolumeTest::OutputFile("checks_empty.png"), "");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(ColorVolumeTest::OutputFile("checks_empty.png")),
                                 "checks_empty.png': the file is empty");
-  WriteText(Path("checks_text.png"), "not an image at all");
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_text.png")),
+  WriteText(ColorVolumeTest::OutputFile("checks_text.png"), "not an image at all");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(ColorVolumeTest::OutputFile("checks_text.png")),
                                 "checks_text.png': not an image format ITK or OpenImageIO recognises");
   (void)Image::New();
 }
@@ -46,20 +40,21 @@ TEST(ImageFileChecks, AGoodFileAndEmptyOrUnknownOnes)
 TEST(ImageFileChecks, TruncatedMetaImagesAndOverflowingHeaders)
 {
   // A raw MetaImage that promises 4 x 4 x 4 bytes and holds 10.
-  WriteText(Path("checks_short.raw"), std::string(10, 'x'));
+  WriteText(ColorVolumeTest::OutputFile("checks_short.raw"), std::string(10, 'x'));
   WriteText(
-    Path("checks_short.mhd"),
+    ColorVolumeTest::OutputFile("checks_short.mhd"),
     "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = checks_short.raw\n");
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_short.mhd")),
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(ColorVolumeTest::OutputFile("checks_short.mhd")),
                                 "truncated, 10 of 64 bytes");
-  WriteText(Path("checks_missing.mhd"),
+  WriteText(ColorVolumeTest::OutputFile("checks_missing.mhd"),
             "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = nowhere.raw\n");
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_missing.mhd")),
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(ColorVolumeTest::OutputFile("checks_missing.mhd")),
                                 "its data file 'nowhere.raw' does not exist");
-  WriteText(Path("checks_huge.mha"),
+  WriteText(ColorVolumeTest::OutputFile("checks_huge.mha"),
             "ObjectType = Image\nNDims = 3\nDimSize = 4000000000 4000000000 4000000000\nElementType = "
             "MET_UCHAR\nElementDataFile = LOCAL\nx");
-  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(Path("checks_huge.mha")), "checks_huge.mha'");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(ColorVolumeTest::OutputFile("checks_huge.mha")),
+                                "checks_huge.mha'");
 }
 
 TEST(ImageFileChecks, TheVoxelBudget)

@@ -12,7 +12,7 @@
 
 namespace
 {
-using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+using RGBImage3 = itk::Image<itk::RGBPixel<unsigned char>, 3>;
 using Slice = itk::Image<itk::RGBPixel<unsigned char>, 2>;
 
 /** A fresh folder of PNG slices; slice n of width \a widths[i] has every pixel (n, 2 n, 3 n). */
@@ -33,11 +33,11 @@ SliceFolder(const std::string & name, const std::vector<std::pair<int, unsigned 
   return dir;
 }
 
-RGBImage::Pointer
+RGBImage3::Pointer
 Read(const std::string & pattern)
 {
   itk::ImageFileChecks::PreferOpenImageIOForPNGAndJPEG();
-  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  auto reader = itk::SliceStackImageReader<RGBImage3>::New();
   reader->SetPattern(pattern);
   reader->Update();
   return reader->GetOutput();
@@ -53,7 +53,7 @@ TEST(SliceStackImageReader, SlicesInNumericOrder)
   {
     EXPECT_EQ(int(volume->GetPixel({ { 3, 2, z } })[1]), 2 * (8 + z)) << z;
   }
-  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  auto reader = itk::SliceStackImageReader<RGBImage3>::New();
   EXPECT_STREQ(reader->GetNameOfClass(), "SliceStackImageReader");
   reader->SetPattern(dir + "/s%d.png");
   reader->SetSliceRange(9, 10);

@@ -7,7 +7,8 @@
 #ifndef itkColorVolumeMath_h
 #define itkColorVolumeMath_h
 
-/** Forwarding header: what it used to hold lives in one header per concern.
+/** Forwarding header for code that includes it: every helper of the ColorVolume filters, one
+ * header per concern.
  * - itkColorVolumeDispatch.h: instruction-set levels and the runtime dispatch of kernels;
  * - itkColorVolumeFastMath.h: the CIE constants and the fast cube roots;
  * - itkColorVolumeAllocators.h: line- and huge-page-aligned blocks, containers and allocators;

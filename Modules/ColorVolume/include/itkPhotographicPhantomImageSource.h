@@ -61,6 +61,8 @@ public:
   using SizeType = typename OutputImageType::SizeType;
   using SpacingType = typename OutputImageType::SpacingType;
   using PointType = typename OutputImageType::PointType;
+  using IndexType = typename OutputImageType::IndexType;
+  using PixelType = typename OutputImageType::PixelType;
   static constexpr unsigned int ImageDimension = TOutputImage::ImageDimension;
   static_assert(ImageDimension == 3, "the phantom is a volume");
 
@@ -106,6 +108,11 @@ public:
   {
     return static_cast<LabelImageType *>(this->ProcessObject::GetOutput(1));
   }
+  const LabelImageType *
+  GetLabelOutput() const
+  {
+    return static_cast<const LabelImageType *>(this->ProcessObject::GetOutput(1));
+  }
 
   /** The label and the untextured color of a physical point (the phantom's definition). */
   uint8_t
@@ -113,6 +120,10 @@ public:
   /** LabelAt with the slow change along z (the body's swell at p[2]) already computed. */
   uint8_t
   LabelAt(const PointType & p, double swell) const;
+  /** The color (and, if \a label is given, the label) of one voxel, computed on its own: the
+   * definition that DynamicThreadedGenerateData reproduces line by line, bit for bit. */
+  PixelType
+  VoxelAt(const IndexType & index, uint8_t * label = nullptr) const;
 
 protected:
   PhotographicPhantomImageSource()
@@ -153,6 +164,23 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** What a line of voxels along x shares. */
+  struct LineFrame
+  {
+    double p[3]{}; ///< the physical point of the line's voxels; p[0] unused
+    double swell{ 1.0 };
+    double period{ 1.0 };
+    double normals[3][2]{};
+    uint32_t hashYZ{ 0 };
+  };
+  LineFrame
+  MakeLineFrame(const IndexType & start) const;
+  PixelType
+  ColorAt(const LineFrame & frame, IndexValueType x, uint8_t label) const;
+  /** The labels of \a length voxels from x0 on the line of \a frame. */
+  void
+  LineLabels(const LineFrame & frame, IndexValueType x0, SizeValueType length, uint8_t * labels) const;
+
   SizeType m_Size;
   SpacingType m_Spacing;
   PointType m_Origin;

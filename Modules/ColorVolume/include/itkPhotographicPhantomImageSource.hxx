@@ -8,9 +8,12 @@
 #define itkPhotographicPhantomImageSource_hxx
 
 #include "itkPhotographicPhantomImageSource.h"
+#include "itkPhotographicPhantomKernels.h"
 #include "itkImageScanlineIterator.h"
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 #include <limits>
 #include <type_traits>
 
@@ -18,18 +21,6 @@ namespace itk
 {
 namespace PhantomDetail
 {
-/** A stateless 32-bit hash (the finaliser of MurmurHash3) for per-voxel noise. */
-inline uint32_t
-Hash(uint32_t h)
-{
-  h ^= h >> 16;
-  h *= 0x85ebca6bu;
-  h ^= h >> 13;
-  h *= 0xc2b2ae35u;
-  h ^= h >> 16;
-  return h;
-}
-
 struct Ellipse
 {
   double cx, cy, ax, ay;
@@ -172,71 +163,238 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::LabelAt(const PointTy
 }
 
 template <typename TOutputImage, typename TLabelImage>
+auto
+PhotographicPhantomImageSource<TOutputImage, TLabelImage>::MakeLineFrame(const IndexType & start) const -> LineFrame
+{
+  using namespace PhantomDetail;
+  LineFrame f;
+  const double bodyWidth = 2.0 * BodyA * double(m_Size[0]) * m_Spacing[0];
+  f.period = m_FibrePeriod > 0.0 ? m_FibrePeriod : bodyWidth / 40.0;
+  for (unsigned int m = 0; m < 3; ++m)
+  {
+    const double t = MuscleAngleDegrees[m] * itk::Math::pi / 180.0;
+    f.normals[m][0] = -std::sin(t); // across the fibres, in the axial plane
+    f.normals[m][1] = std::cos(t);
+  }
+  for (unsigned int k = 1; k < 3; ++k)
+  {
+    f.p[k] = m_Origin[k] + double(start[k]) * m_Spacing[k];
+  }
+  const double extentZ = double(m_Size[2]) * m_Spacing[2];
+  f.swell = 1.0 + 0.06 * std::cos(itk::Math::pi * ((f.p[2] - m_Origin[2] + 0.5 * m_Spacing[2]) / extentZ - 0.5));
+  f.hashYZ = uint32_t(start[1]) * 19349663u ^ uint32_t(start[2]) * 83492791u ^ Hash(m_Seed);
+  return f;
+}
+
+template <typename TOutputImage, typename TLabelImage>
+auto
+PhotographicPhantomImageSource<TOutputImage, TLabelImage>::ColorAt(const LineFrame & f,
+                                                                   IndexValueType x,
+                                                                   uint8_t label) const -> PixelType
+{
+  using namespace PhantomDetail;
+  using ComponentType = typename PixelType::ValueType;
+  double factor = 1.0;
+  if (label >= MuscleA && label <= MuscleC)
+  {
+    const double p0 = m_Origin[0] + double(x) * m_Spacing[0];
+    const double * nrm = f.normals[label - MuscleA];
+    factor = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * nrm[0] + f.p[1] * nrm[1]) / f.period);
+  }
+  PixelType value;
+  for (unsigned int c = 0; c < 3; ++c)
+  {
+    value[c] = Quantize<ComponentType>(double(Colors[label][c]) * factor + Noise(x, f.hashYZ, c, m_NoiseAmplitude));
+  }
+  return value;
+}
+
+template <typename TOutputImage, typename TLabelImage>
+auto
+PhotographicPhantomImageSource<TOutputImage, TLabelImage>::VoxelAt(const IndexType & index, uint8_t * label) const
+  -> PixelType
+{
+  const LineFrame f = this->MakeLineFrame(index);
+  PointType p;
+  p[0] = m_Origin[0] + double(index[0]) * m_Spacing[0];
+  p[1] = f.p[1];
+  p[2] = f.p[2];
+  const uint8_t l = this->LabelAt(p, f.swell);
+  if (label)
+  {
+    *label = l;
+  }
+  return this->ColorAt(f, index[0], l);
+}
+
+template <typename TOutputImage, typename TLabelImage>
+void
+PhotographicPhantomImageSource<TOutputImage, TLabelImage>::LineLabels(const LineFrame & f,
+                                                                      IndexValueType x0,
+                                                                      SizeValueType length,
+                                                                      uint8_t * labels) const
+{
+  using namespace PhantomDetail;
+  PointType p;
+  p[1] = f.p[1];
+  p[2] = f.p[2];
+  auto exact = [&](IndexValueType x) {
+    p[0] = m_Origin[0] + double(x) * m_Spacing[0];
+    return this->LabelAt(p, f.swell);
+  };
+  // Along a line the label is a step function of x: it changes only where the line crosses one
+  // of the phantom's conics (body, skin and fat shells, bone, organ, muscles), at most 16 points
+  // found in closed form below. Voxels within Margin of a crossing are labelled by LabelAt
+  // itself; every run between them has one label, taken from LabelAt at one of its voxels. The
+  // closed form is only a guide, so this is exact whenever positions along x are resolved to far
+  // better than a voxel, which the precondition checks; otherwise every voxel is evaluated.
+  const double extent0 = double(m_Size[0]) * m_Spacing[0];
+  const double span = std::abs(m_Origin[0]) + (std::abs(double(x0)) + double(length)) * m_Spacing[0];
+  if (!(span * 1e-9 < m_Spacing[0]) || length < 64)
+  {
+    for (SizeValueType i = 0; i < length; ++i)
+    {
+      labels[i] = exact(x0 + IndexValueType(i));
+    }
+    return;
+  }
+  double crossings[16];
+  unsigned int count = 0;
+  auto cross = [&](double center, double halfWidthSquared) { // |u - center| = sqrt(halfWidthSquared)
+    if (halfWidthSquared > 0.0)
+    {
+      const double w = std::sqrt(halfWidthSquared);
+      crossings[count++] = center - w;
+      crossings[count++] = center + w;
+    }
+  };
+  const double extent1 = double(m_Size[1]) * m_Spacing[1];
+  const double extent2 = double(m_Size[2]) * m_Spacing[2];
+  const double v = (f.p[1] - m_Origin[1] + 0.5 * m_Spacing[1]) / extent1 - 0.5;
+  const double n2 = (f.p[2] - m_Origin[2] + 0.5 * m_Spacing[2]) / extent2 - 0.5;
+  const double b = v / (BodyB * f.swell), A = BodyA * f.swell;
+  for (const double t : { 1.0, 1.0 - SkinShell, 1.0 - FatShell })
+  {
+    cross(0.0, A * A * (t * t - b * b));
+  }
+  const double dv = v - BoneY - 0.02 * n2;
+  for (const double radius : { BoneMarrowRadius, BoneRadius })
+  {
+    cross(BoneX, radius * radius - dv * dv);
+  }
+  for (const Ellipse & e : { OrganShape, Muscles[0], Muscles[1], Muscles[2] })
+  {
+    const double bb = (v - e.cy) / e.ay;
+    cross(e.cx, e.ax * e.ax * (1.0 - bb * bb));
+  }
+  // u = (x + 1/2) spacing / extent - 1/2, so x = (u + 1/2) extent / spacing - 1/2.
+  constexpr IndexValueType Margin = 1;
+  const IndexValueType last = x0 + IndexValueType(length) - 1;
+  std::pair<IndexValueType, IndexValueType> windows[16]; // [first, second], empty if second < first
+  for (unsigned int k = 0; k < count; ++k)
+  {
+    const double x = (crossings[k] + 0.5) * extent0 / m_Spacing[0] - 0.5;
+    const double lo = std::max(double(x0), std::min(double(last) + 1.0, std::floor(x) - double(Margin)));
+    const double hi = std::max(double(x0) - 1.0, std::min(double(last), std::ceil(x) + double(Margin)));
+    windows[k] = { IndexValueType(lo), IndexValueType(hi) };
+  }
+  std::sort(windows, windows + count);
+  IndexValueType x = x0;                // every voxel before x is labelled
+  auto fill = [&](IndexValueType end) { // the run [x, end) has one label
+    if (end > x)
+    {
+      const uint8_t l = exact(x + (end - x) / 2);
+      std::fill(labels + (x - x0), labels + (end - x0), l);
+      x = end;
+    }
+  };
+  for (unsigned int k = 0; k < count; ++k)
+  {
+    if (windows[k].second < windows[k].first)
+    {
+      continue; // outside the line
+    }
+    fill(windows[k].first);
+    for (; x <= windows[k].second; ++x)
+    {
+      labels[x - x0] = exact(x);
+    }
+  }
+  fill(last + 1);
+}
+
+template <typename TOutputImage, typename TLabelImage>
 void
 PhotographicPhantomImageSource<TOutputImage, TLabelImage>::DynamicThreadedGenerateData(
   const OutputImageRegionType & region)
 {
   using namespace PhantomDetail;
-  using ComponentType = typename OutputImageType::PixelType::ValueType;
-  constexpr bool integer = std::is_integral<ComponentType>::value;
-  const double scale = integer ? 1.0 : 1.0 / 255.0;
+  using ComponentType = typename PixelType::ValueType;
   OutputImageType * output = this->GetOutput();
   LabelImageType * labels = this->GetLabelOutput();
-  TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
-  const double bodyWidth = 2.0 * BodyA * double(m_Size[0]) * m_Spacing[0];
-  const double period = m_FibrePeriod > 0.0 ? m_FibrePeriod : bodyWidth / 40.0;
-  double normals[3][2];
-  for (unsigned int m = 0; m < 3; ++m)
-  {
-    const double t = MuscleAngleDegrees[m] * itk::Math::pi / 180.0;
-    normals[m][0] = -std::sin(t); // across the fibres, in the axial plane
-    normals[m][1] = std::cos(t);
-  }
-
-  // Scanline by scanline with raw pointers; what depends on z only (the swell) once per line.
-  const double extentZ = double(m_Size[2]) * m_Spacing[2];
-  const uint32_t seedHash = Hash(m_Seed);
-  ImageScanlineIterator<OutputImageType> it(output, region);
   const SizeValueType lineLength = region.GetSize(0);
+  std::vector<uint8_t> lineLabels(lineLength);
+  std::vector<double> texture(lineLength);
+  std::vector<double> color[3];
+  std::vector<ComponentType> channels[3];
+  for (unsigned int c = 0; c < 3; ++c)
+  {
+    color[c].resize(lineLength);
+    channels[c].resize(lineLength);
+  }
+  ImageScanlineIterator<OutputImageType> it(output, region);
   while (!it.IsAtEnd())
   {
-    const typename OutputImageType::IndexType start = it.GetIndex();
-    typename OutputImageType::PixelType * out = output->GetBufferPointer() + output->ComputeOffset(start);
+    const IndexType start = it.GetIndex();
+    PixelType * out = output->GetBufferPointer() + output->ComputeOffset(start);
     typename LabelImageType::PixelType * lab = labels->GetBufferPointer() + labels->ComputeOffset(start);
-    PointType p;
-    for (unsigned int k = 1; k < 3; ++k)
+    const LineFrame frame = this->MakeLineFrame(start);
+    this->LineLabels(frame, start[0], lineLength, lineLabels.data());
+    // Run by run of one tissue: its color, and the fibre texture (a sine across each muscle's
+    // fibres) where there is muscle; then the noise in a vector kernel. The same operations as
+    // ColorAt, voxel for voxel.
+    for (SizeValueType i = 0; i < lineLength;)
     {
-      p[k] = m_Origin[k] + double(start[k]) * m_Spacing[k];
-    }
-    const double swell =
-      1.0 + 0.06 * std::cos(itk::Math::pi * ((p[2] - m_Origin[2] + 0.5 * m_Spacing[2]) / extentZ - 0.5));
-    const uint32_t hashYZ = uint32_t(start[1]) * 19349663u ^ uint32_t(start[2]) * 83492791u ^ seedHash;
-    for (SizeValueType i = 0; i < lineLength; ++i)
-    {
-      const IndexValueType x = start[0] + IndexValueType(i);
-      p[0] = m_Origin[0] + double(x) * m_Spacing[0];
-      const uint8_t label = this->LabelAt(p, swell);
-      double factor = 1.0;
-      if (label >= MuscleA && label <= MuscleC)
+      const uint8_t label = lineLabels[i];
+      SizeValueType end = i + 1;
+      while (end < lineLength && lineLabels[end] == label)
       {
-        const double * nrm = normals[label - MuscleA];
-        factor = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p[0] * nrm[0] + p[1] * nrm[1]) / period);
+        ++end;
       }
-      const uint32_t h = Hash(uint32_t(x) * 73856093u ^ hashYZ);
-      typename OutputImageType::PixelType value;
       for (unsigned int c = 0; c < 3; ++c)
       {
-        const uint32_t hc = Hash(h + c * 0x9e3779b9u);
-        const double noise = m_NoiseAmplitude * (double(hc) / double(std::numeric_limits<uint32_t>::max()) * 2.0 - 1.0);
-        double v = double(Colors[label][c]) * factor + noise;
-        v = std::min(255.0, std::max(0.0, v));
-        value[c] = static_cast<ComponentType>(integer ? std::floor(v + 0.5) : v * scale); // v >= 0: lround
+        std::fill(color[c].begin() + i, color[c].begin() + end, double(Colors[label][c]));
       }
-      out[i] = value;
-      lab[i] = static_cast<typename LabelImageType::PixelType>(label);
+      if (label >= MuscleA && label <= MuscleC)
+      {
+        const double * nrm = frame.normals[label - MuscleA];
+        for (SizeValueType j = i; j < end; ++j)
+        {
+          const double p0 = m_Origin[0] + double(start[0] + IndexValueType(j)) * m_Spacing[0];
+          texture[j] = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * nrm[0] + frame.p[1] * nrm[1]) / frame.period);
+        }
+      }
+      else
+      {
+        std::fill(texture.begin() + i, texture.begin() + end, 1.0);
+      }
+      std::fill(lab + i, lab + end, static_cast<typename LabelImageType::PixelType>(label));
+      i = end;
+    }
+    const double * colorRows[3] = { color[0].data(), color[1].data(), color[2].data() };
+    ComponentType * channelRows[3] = { channels[0].data(), channels[1].data(), channels[2].data() };
+    ColorVolumeMath::Dispatch<PhantomColorLine>(
+      colorRows, texture.data(), lineLength, start[0], frame.hashYZ, m_NoiseAmplitude, channelRows);
+    for (SizeValueType i = 0; i < lineLength; ++i)
+    {
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        out[i][c] = channels[c][i];
+      }
     }
     it.NextLine();
   }
+  TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
   progress.Completed(region.GetNumberOfPixels());
 }
 
