@@ -47,5 +47,7 @@ if [ "${COLORVOL_BENCHMARK_SCALE:-1}" != 0 ]; then
 else
   rm -f "$out/scale.json"
 fi
+# The JSONs name the programs by their path in the build folder, not on this machine.
+sed -i -E 's|"executable": "[^"]*/(Testing/Benchmarks/[^"/]*)"|"executable": "\1"|' "$out"/*.json
 python3 "$root/scripts/benchmark-report.py" "$out"
 echo "benchmarks: wrote $out/report.md, $out/benchmarks.csv and $out/*.svg" >&2
