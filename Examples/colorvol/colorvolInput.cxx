@@ -24,7 +24,11 @@
 
 namespace colorvol
 {
-const char * const InputHelp = R"(input options:
+const char * const InputHelp =
+  R"(IN is a volume file, a slice stack (folder, glob or printf pattern) or phantom:WxHxD, the
+procedural phantom of colorvol phantom (seed 1), generated in memory (only --slices' slices).
+
+input options:
   --spacing SX,SY,SZ       voxel spacing in mm (overrides the file's)
   --direction DX,DY,DZ     axis signs: +1 or -1 per axis, so that physical space is LPS (the
                            Visible Human stacks: columns to the left, rows to anterior, slice
@@ -57,6 +61,57 @@ ReadStack(const std::string & in, const InputOptions & o)
   const itk::QuietStandardError quiet;
   reader->Update();
   return reader->GetOutput();
+}
+
+/** phantom:WxHxD: the photographic phantom, generated in memory; with --slices, only those. */
+RGBImage::Pointer
+ReadPhantom(const std::string & in, const InputOptions & o)
+{
+  const std::string spec = in.substr(std::string("phantom:").size());
+  unsigned long size[3] = { 0, 0, 0 };
+  char x1 = 0, x2 = 0, extra = 0;
+  std::istringstream parse(spec);
+  parse >> size[0] >> x1 >> size[1] >> x2 >> size[2];
+  const bool read =
+    !parse.fail() && x1 == 'x' && x2 == 'x' && !(parse >> extra) && spec.find_first_of("+-") == std::string::npos;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    if (!read || size[k] < 1 || size[k] > 100000)
+    {
+      throw UsageError("phantom:WxHxD expects three whole numbers in 1..100000, got '" + in + "'");
+    }
+  }
+  using Source = itk::PhotographicPhantomImageSource<RGBImage>;
+  auto source = Source::New();
+  source->SetSize({ { size[0], size[1], size[2] } });
+  if (!o.spacing.empty())
+  {
+    Source::SpacingType spacing;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      spacing[k] = o.spacing[k];
+    }
+    source->SetSpacing(spacing);
+  }
+  RGBImage::RegionType region({ { 0, 0, 0 } }, { { size[0], size[1], size[2] } });
+  if (o.useSlices)
+  {
+    if (o.sliceFirst < 0 || o.sliceLast >= static_cast<long>(size[2]))
+    {
+      throw Failure("--slices " + std::to_string(o.sliceFirst) + "-" + std::to_string(o.sliceLast) +
+                    " is outside the phantom's " + std::to_string(size[2]) + " slices");
+    }
+    region.SetIndex(2, o.sliceFirst);
+    region.SetSize(2, static_cast<itk::SizeValueType>(o.sliceLast - o.sliceFirst + 1));
+  }
+  CheckVoxelBudget(double(region.GetNumberOfPixels()), in);
+  auto roi = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New(); // generates only the region
+  roi->SetInput(source->GetOutput());
+  roi->SetRegionOfInterest(region);
+  roi->Update();
+  RGBImage::Pointer out = roi->GetOutput();
+  out->DisconnectPipeline();
+  return out;
 }
 
 RGBImage::Pointer
@@ -229,7 +284,9 @@ ReadInput(const std::string & in, const InputOptions & o)
   RGBImage::Pointer image;
   try
   {
-    image = itk::SliceStackFileNames::IsStack(in) ? ReadStack(in, o) : ReadVolume(in, o);
+    image = in.rfind("phantom:", 0) == 0            ? ReadPhantom(in, o)
+            : itk::SliceStackFileNames::IsStack(in) ? ReadStack(in, o)
+                                                    : ReadVolume(in, o);
   }
   catch (const itk::ExceptionObject & e)
   {

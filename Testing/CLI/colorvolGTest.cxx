@@ -238,6 +238,27 @@ TEST(colorvol, OpacityWritesFeatureVolumes)
   ExpectFailure("opacity '" + in + "' -o cli_op2.mha --tf u --gradient cli_g2.mha", 2, "--gradient needs a gradient");
 }
 
+// phantom:WxHxD generates in memory what colorvol phantom writes: the same opacity, voxel for
+// voxel, with or without --slices (which generates only those slices).
+TEST(colorvol, PhantomAsInput)
+{
+  const std::string in = PhantomFile(); // 48 x 40 x 12, spacing 1,1,2
+  ASSERT_EQ(RunColorvol("opacity '" + in + "' -o cli_ph_file.mha --tf luv-dot18 --slices 3-9").code, 0);
+  const Result r =
+    RunColorvol("opacity phantom:48x40x12 --spacing 1,1,2 -o cli_ph_mem.mha --tf luv-dot18 --slices 3-9");
+  ASSERT_EQ(r.code, 0) << r.err;
+  using Opacity = itk::Image<float, 3>;
+  const auto fromFile = ColorVolumeTest::ReadImage<Opacity>(Out("cli_ph_file.mha"));
+  const auto inMemory = ColorVolumeTest::ReadImage<Opacity>(Out("cli_ph_mem.mha"));
+  EXPECT_EQ(inMemory->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 48, 40, 7 } }));
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(fromFile.GetPointer(), inMemory.GetPointer()));
+  // Negative control: a deeper phantom bends its bone and swells its body along another extent.
+  ASSERT_EQ(
+    RunColorvol("opacity phantom:48x40x13 --spacing 1,1,2 -o cli_ph_other.mha --tf luv-dot18 --slices 3-9").code, 0);
+  EXPECT_FALSE(ColorVolumeTest::BitIdentical(
+    fromFile.GetPointer(), ColorVolumeTest::ReadImage<Opacity>(Out("cli_ph_other.mha")).GetPointer()));
+}
+
 TEST(colorvol, SliceStacksFromFolderGlobAndPattern)
 {
   // Three numbered slices of the phantom as PNGs, in a folder of their own (numbers 8, 9, 10 so
@@ -518,6 +539,16 @@ BadInputs()
     { "UnknownOption", nullptr, "render IN -o cli_bad.png --frob", 2, "unknown option --frob" },
     { "UnknownCommand", nullptr, "frobnicate IN", 2, "unknown command 'frobnicate'", "" },
     { "UnknownTransferFunction", nullptr, "render IN -o cli_bad.png --tf bogus", 2, "--tf expects one of" },
+    { "BadPhantomSize",
+      nullptr,
+      "render phantom:40x0x12 -o cli_bad.png",
+      2,
+      "phantom:WxHxD expects three whole numbers in 1..100000, got 'phantom:40x0x12'" },
+    { "PhantomSlicesOutside",
+      nullptr,
+      "opacity phantom:40x32x12 -o cli_bad.mha --slices 5-12",
+      1,
+      "outside the phantom's 12 slices" },
     { "NegativeExponent", nullptr, "render IN -o cli_bad.png --exponent -1", 2, "--exponent expects a number > 0" },
     { "NaNZoom",
       nullptr,

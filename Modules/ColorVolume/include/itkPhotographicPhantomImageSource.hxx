@@ -330,6 +330,7 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::DynamicThreadedGenera
 {
   using namespace PhantomDetail;
   using ComponentType = typename PixelType::ValueType;
+  static_assert(sizeof(PixelType) == 3 * sizeof(ComponentType), "an RGB pixel is three packed components");
   OutputImageType * output = this->GetOutput();
   LabelImageType * labels = this->GetLabelOutput();
   const SizeValueType lineLength = region.GetSize(0);
@@ -350,48 +351,30 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::DynamicThreadedGenera
     typename LabelImageType::PixelType * lab = labels->GetBufferPointer() + labels->ComputeOffset(start);
     const LineFrame frame = this->MakeLineFrame(start);
     this->LineLabels(frame, start[0], lineLength, lineLabels.data());
-    // Run by run of one tissue: its color, and the fibre texture (a sine across each muscle's
-    // fibres) where there is muscle; then the noise in a vector kernel. The same operations as
-    // ColorAt, voxel for voxel.
-    for (SizeValueType i = 0; i < lineLength;)
+    PhantomLineArgs<ComponentType, typename LabelImageType::PixelType> args{};
+    args.labels = lineLabels.data();
+    args.n = lineLength;
+    args.x0 = start[0];
+    args.origin0 = m_Origin[0];
+    args.spacing0 = m_Spacing[0];
+    args.p1 = frame.p[1];
+    args.period = frame.period;
+    args.normals = frame.normals;
+    args.firstMuscle = MuscleA;
+    args.lastMuscle = MuscleC;
+    args.colors = Colors;
+    args.hashYZ = frame.hashYZ;
+    args.amplitude = m_NoiseAmplitude;
+    args.texture = texture.data();
+    for (unsigned int c = 0; c < 3; ++c)
     {
-      const uint8_t label = lineLabels[i];
-      SizeValueType end = i + 1;
-      while (end < lineLength && lineLabels[end] == label)
-      {
-        ++end;
-      }
-      for (unsigned int c = 0; c < 3; ++c)
-      {
-        std::fill(color[c].begin() + i, color[c].begin() + end, double(Colors[label][c]));
-      }
-      if (label >= MuscleA && label <= MuscleC)
-      {
-        const double * nrm = frame.normals[label - MuscleA];
-        for (SizeValueType j = i; j < end; ++j)
-        {
-          const double p0 = m_Origin[0] + double(start[0] + IndexValueType(j)) * m_Spacing[0];
-          texture[j] = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * nrm[0] + frame.p[1] * nrm[1]) / frame.period);
-        }
-      }
-      else
-      {
-        std::fill(texture.begin() + i, texture.begin() + end, 1.0);
-      }
-      std::fill(lab + i, lab + end, static_cast<typename LabelImageType::PixelType>(label));
-      i = end;
+      args.color[c] = color[c].data();
+      args.channel[c] = channels[c].data();
     }
-    const double * colorRows[3] = { color[0].data(), color[1].data(), color[2].data() };
-    ComponentType * channelRows[3] = { channels[0].data(), channels[1].data(), channels[2].data() };
-    ColorVolumeMath::Dispatch<PhantomColorLine>(
-      colorRows, texture.data(), lineLength, start[0], frame.hashYZ, m_NoiseAmplitude, channelRows);
-    for (SizeValueType i = 0; i < lineLength; ++i)
-    {
-      for (unsigned int c = 0; c < 3; ++c)
-      {
-        out[i][c] = channels[c][i];
-      }
-    }
+    args.rgb = reinterpret_cast<ComponentType *>(out); // RGBPixel: three packed components
+    args.labelOut = lab;
+    // The same operations as ColorAt, voxel for voxel.
+    ColorVolumeMath::Dispatch<PhantomLine>(&args);
     it.NextLine();
   }
   TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());

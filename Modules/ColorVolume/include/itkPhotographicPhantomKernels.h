@@ -9,9 +9,11 @@
 
 #include "itkColorVolumeDispatch.h"
 #include "itkIntTypes.h"
+#include "itkMath.h"
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace itk
@@ -74,7 +76,7 @@ struct PhantomColorLine
 {
   template <typename TComponent>
   static ITK_COLORVOLUME_ALWAYS_INLINE void
-  Run(const double * const * color,
+  Run(const double * const * color, // 3 rows
       const double * texture,
       SizeValueType n,
       IndexValueType x0,
@@ -99,6 +101,99 @@ struct PhantomColorLine
         Quantize<TComponent>(color1[i] * t + amplitude * (UnitQuotient(double(Hash(h + 0x9e3779b9u))) * 2.0 - 1.0));
       out2[i] = Quantize<TComponent>(color2[i] * t +
                                      amplitude * (UnitQuotient(double(Hash(h + 2u * 0x9e3779b9u))) * 2.0 - 1.0));
+    }
+  }
+};
+/** What PhantomLine needs of a line: its labels, geometry and noise, work rows of n values, and
+ * where its colors and labels go. */
+template <typename TComponent, typename TLabel>
+struct PhantomLineArgs
+{
+  const uint8_t * labels;
+  SizeValueType n;
+  IndexValueType x0;
+  double origin0, spacing0, p1, period;
+  const double (*normals)[2]; ///< across the fibres of each muscle label
+  uint8_t firstMuscle, lastMuscle;
+  const unsigned char (*colors)[3]; ///< per label
+  uint32_t hashYZ;
+  double amplitude;
+  double * texture;
+  double * color[3];
+  TComponent * channel[3];
+  TComponent * rgb; ///< n packed RGB pixels
+  TLabel * labelOut;
+};
+
+/** A line of the phantom from its labels, for ColorVolumeMath::Dispatch: run by run of one
+ * tissue, its color and, where there is muscle, the fibre texture (a sine across the fibres);
+ * then PhantomColorLine, and the three channels packed into RGB pixels. */
+struct PhantomLine
+{
+  template <typename TComponent, typename TLabel>
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const PhantomLineArgs<TComponent, TLabel> * a)
+  {
+    // Local copies: the byte stores below may alias anything, *a included.
+    const SizeValueType n = a->n;
+    const uint8_t * labels = a->labels;
+    double * texture = a->texture;
+    TLabel * labelOut = a->labelOut;
+    for (SizeValueType i = 0; i < n;)
+    {
+      const uint8_t label = labels[i];
+      SizeValueType end = i + 1;
+      const uint64_t eight = 0x0101010101010101ull * label; // eight voxels of this label
+      uint64_t word = 0;
+      while (end + 8 <= n && (std::memcpy(&word, labels + end, 8), word == eight))
+      {
+        end += 8;
+      }
+      while (end < n && labels[end] == label)
+      {
+        ++end;
+      }
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        const double value = double(a->colors[label][c]);
+        double * row = a->color[c];
+        for (SizeValueType j = i; j < end; ++j)
+        {
+          row[j] = value;
+        }
+      }
+      if (label >= a->firstMuscle && label <= a->lastMuscle)
+      {
+        const double * nrm = a->normals[label - a->firstMuscle];
+        for (SizeValueType j = i; j < end; ++j)
+        {
+          const double p0 = a->origin0 + double(a->x0 + IndexValueType(j)) * a->spacing0;
+          texture[j] = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * nrm[0] + a->p1 * nrm[1]) / a->period);
+        }
+      }
+      else
+      {
+        for (SizeValueType j = i; j < end; ++j)
+        {
+          texture[j] = 1.0;
+        }
+      }
+      for (SizeValueType j = i; j < end; ++j)
+      {
+        labelOut[j] = static_cast<TLabel>(label);
+      }
+      i = end;
+    }
+    PhantomColorLine::Run(a->color, a->texture, n, a->x0, a->hashYZ, a->amplitude, a->channel);
+    const TComponent * c0 = a->channel[0];
+    const TComponent * c1 = a->channel[1];
+    const TComponent * c2 = a->channel[2];
+    TComponent * rgb = a->rgb;
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      rgb[3 * i] = c0[i];
+      rgb[3 * i + 1] = c1[i];
+      rgb[3 * i + 2] = c2[i];
     }
   }
 };
