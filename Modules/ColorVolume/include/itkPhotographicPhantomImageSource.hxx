@@ -199,7 +199,7 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::ColorAt(const LineFra
   {
     const double p0 = m_Origin[0] + double(x) * m_Spacing[0];
     const double * nrm = f.normals[label - MuscleA];
-    factor = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * nrm[0] + f.p[1] * nrm[1]) / f.period);
+    factor = FibreTexture(p0, f.p[1], nrm, f.period);
   }
   PixelType value;
   for (unsigned int c = 0; c < 3; ++c)
@@ -343,6 +343,25 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::DynamicThreadedGenera
     color[c].resize(lineLength);
     channels[c].resize(lineLength);
   }
+  // What the kernel's arguments share across lines; the rest is set per line.
+  const LineFrame first = this->MakeLineFrame(region.GetIndex());
+  PhantomLineArgs<ComponentType, typename LabelImageType::PixelType> args{};
+  args.labels = lineLabels.data();
+  args.n = lineLength;
+  args.origin0 = m_Origin[0];
+  args.spacing0 = m_Spacing[0];
+  args.period = first.period;
+  args.normals = first.normals;
+  args.firstMuscle = MuscleA;
+  args.lastMuscle = MuscleC;
+  args.colors = Colors;
+  args.amplitude = m_NoiseAmplitude;
+  args.texture = texture.data();
+  for (unsigned int c = 0; c < 3; ++c)
+  {
+    args.color[c] = color[c].data();
+    args.channel[c] = channels[c].data();
+  }
   ImageScanlineIterator<OutputImageType> it(output, region);
   while (!it.IsAtEnd())
   {
@@ -351,26 +370,9 @@ PhotographicPhantomImageSource<TOutputImage, TLabelImage>::DynamicThreadedGenera
     typename LabelImageType::PixelType * lab = labels->GetBufferPointer() + labels->ComputeOffset(start);
     const LineFrame frame = this->MakeLineFrame(start);
     this->LineLabels(frame, start[0], lineLength, lineLabels.data());
-    PhantomLineArgs<ComponentType, typename LabelImageType::PixelType> args{};
-    args.labels = lineLabels.data();
-    args.n = lineLength;
     args.x0 = start[0];
-    args.origin0 = m_Origin[0];
-    args.spacing0 = m_Spacing[0];
     args.p1 = frame.p[1];
-    args.period = frame.period;
-    args.normals = frame.normals;
-    args.firstMuscle = MuscleA;
-    args.lastMuscle = MuscleC;
-    args.colors = Colors;
     args.hashYZ = frame.hashYZ;
-    args.amplitude = m_NoiseAmplitude;
-    args.texture = texture.data();
-    for (unsigned int c = 0; c < 3; ++c)
-    {
-      args.color[c] = color[c].data();
-      args.channel[c] = channels[c].data();
-    }
     args.rgb = reinterpret_cast<ComponentType *>(out); // RGBPixel: three packed components
     args.labelOut = lab;
     // The same operations as ColorAt, voxel for voxel.

@@ -54,6 +54,14 @@ Noise(IndexValueType x, uint32_t hashYZ, unsigned int c, double amplitude)
   return amplitude * (UnitQuotient(double(hc)) * 2.0 - 1.0);
 }
 
+/** The fibre texture of a muscle voxel at (p0, p1): a sine across the fibres, whose normal in the
+ * axial plane is \a normal, with the given period. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+FibreTexture(double p0, double p1, const double * normal, double period)
+{
+  return 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * normal[0] + p1 * normal[1]) / period);
+}
+
 /** One channel of one voxel from its textured color and noise: clamped to [0, 255], rounded to
  * the nearest code for integer components, scaled to [0, 1] for floating-point ones. */
 template <typename TComponent>
@@ -168,7 +176,7 @@ struct PhantomLine
         for (SizeValueType j = i; j < end; ++j)
         {
           const double p0 = a->origin0 + double(a->x0 + IndexValueType(j)) * a->spacing0;
-          texture[j] = 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * nrm[0] + a->p1 * nrm[1]) / a->period);
+          texture[j] = FibreTexture(p0, a->p1, nrm, a->period);
         }
       }
       else
