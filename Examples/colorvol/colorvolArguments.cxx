@@ -6,6 +6,7 @@
 #include "colorvolArguments.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -125,6 +126,33 @@ double
 Number(const std::string & option, const std::string & text)
 {
   return Numbers(option, text, 1)[0];
+}
+
+/** A size in bytes: a number with an optional binary suffix K, M, G or T (1024-based). */
+itk::SizeValueType
+ByteSize(const std::string & option, const std::string & text)
+{
+  double factor = 1.0;
+  std::string digits = text;
+  if (!digits.empty())
+  {
+    const char last = static_cast<char>(std::toupper(static_cast<unsigned char>(digits.back())));
+    const std::string units = "KMGT";
+    const size_t unit = units.find(last);
+    if (unit != std::string::npos)
+    {
+      factor = std::ldexp(1.0, 10 * int(unit + 1));
+      digits.pop_back();
+    }
+  }
+  char * end = nullptr;
+  const double x = std::strtod(digits.c_str(), &end);
+  const double bytes = x * factor;
+  if (digits.empty() || end == digits.c_str() || *end != '\0' || !(bytes >= 1.0 && bytes <= std::ldexp(1.0, 60)))
+  {
+    throw UsageError(option + " expects a size in bytes with an optional K, M, G or T, such as 2G, got '" + text + "'");
+  }
+  return static_cast<itk::SizeValueType>(bytes);
 }
 
 /** Numbers that are voxel indices or counts: within +-1e9, rounded. */

@@ -6,6 +6,8 @@
 #ifndef colorvolArguments_h
 #define colorvolArguments_h
 
+#include "itkIntTypes.h"
+
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -70,6 +72,10 @@ std::vector<double>
 Numbers(const std::string & option, const std::string & text, size_t count);
 double
 Number(const std::string & option, const std::string & text);
+
+/** A size in bytes: a number with an optional binary suffix K, M, G or T, such as 2G. */
+itk::SizeValueType
+ByteSize(const std::string & option, const std::string & text);
 /** Numbers that are voxel indices or counts: within +-1e9, rounded. */
 std::vector<long>
 Indices(const std::string & option, const std::string & text, size_t count);

@@ -8,6 +8,7 @@
 
 #include "itkBorderColorCalculator.h"
 #include "itkForegroundRegionCalculator.h"
+#include "itkExtractImageFilter.h"
 #include "itkImageFileChecks.h"
 #include "itkImageFileReader.h"
 #include "itkPhotographicOpacityImageFilter.h"
@@ -63,9 +64,13 @@ ReadStack(const std::string & in, const InputOptions & o)
   return reader->GetOutput();
 }
 
-/** phantom:WxHxD: the photographic phantom, generated in memory; with --slices, only those. */
-RGBImage::Pointer
-ReadPhantom(const std::string & in, const InputOptions & o)
+RGBImage::RegionType
+InPlaneRegion(const std::string & r, const RGBImage::RegionType & region);
+
+/** phantom:WxHxD: the photographic phantom's pipeline (not updated): its --slices, and of them
+ * the in-plane --region X,Y,W,H when \a inPlane. */
+StreamedInput
+PhantomPipeline(const std::string & in, const InputOptions & o, bool inPlane)
 {
   const std::string spec = in.substr(std::string("phantom:").size());
   unsigned long size[3] = { 0, 0, 0 };
@@ -94,6 +99,7 @@ ReadPhantom(const std::string & in, const InputOptions & o)
     source->SetSpacing(spacing);
   }
   RGBImage::RegionType region({ { 0, 0, 0 } }, { { size[0], size[1], size[2] } });
+  const RGBImage::RegionType whole = region;
   if (o.useSlices)
   {
     if (o.sliceFirst < 0 || o.sliceLast >= static_cast<long>(size[2]))
@@ -104,12 +110,52 @@ ReadPhantom(const std::string & in, const InputOptions & o)
     region.SetIndex(2, o.sliceFirst);
     region.SetSize(2, static_cast<itk::SizeValueType>(o.sliceLast - o.sliceFirst + 1));
   }
-  CheckVoxelBudget(double(region.GetNumberOfPixels()), in);
-  auto roi = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New(); // generates only the region
-  roi->SetInput(source->GetOutput());
-  roi->SetRegionOfInterest(region);
-  roi->Update();
-  RGBImage::Pointer out = roi->GetOutput();
+  if (inPlane && !o.region.empty() && o.region != "auto")
+  {
+    const RGBImage::RegionType plane = InPlaneRegion(o.region, region);
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      region.SetIndex(k, plane.GetIndex(k));
+      region.SetSize(k, plane.GetSize(k));
+    }
+  }
+  StreamedInput streamed;
+  if (region == whole || !inPlane)
+  {
+    // The sub-volume whole (RegionOfInterestImageFilter asks its input for all of it, and its
+    // output starts at index 0, as files read do).
+    auto roi = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New();
+    roi->SetInput(source->GetOutput());
+    roi->SetRegionOfInterest(region);
+    streamed.image = roi->GetOutput();
+    streamed.pipeline = { source.GetPointer(), roi.GetPointer() };
+    if (inPlane)
+    {
+      streamed.image = source->GetOutput(); // the whole phantom: the source itself
+      streamed.pipeline = { source.GetPointer() };
+    }
+    return streamed;
+  }
+  // A sub-volume streamed: ExtractImageFilter asks its input only for what is asked of it (its
+  // output keeps the input's index and origin: the same voxels in physical space).
+  auto extract = itk::ExtractImageFilter<RGBImage, RGBImage>::New();
+  extract->SetInput(source->GetOutput());
+  extract->SetExtractionRegion(region);
+  extract->SetDirectionCollapseToSubmatrix();
+  streamed.image = extract->GetOutput();
+  streamed.pipeline = { source.GetPointer(), extract.GetPointer() };
+  return streamed;
+}
+
+/** phantom:WxHxD generated in memory; with --slices, only those. */
+RGBImage::Pointer
+ReadPhantom(const std::string & in, const InputOptions & o)
+{
+  const StreamedInput streamed = PhantomPipeline(in, o, false);
+  RGBImage::Pointer out = streamed.image;
+  out->UpdateOutputInformation();
+  CheckVoxelBudget(double(out->GetLargestPossibleRegion().GetNumberOfPixels()), in);
+  out->Update();
   out->DisconnectPipeline();
   return out;
 }
@@ -317,6 +363,26 @@ ReadInput(const std::string & in, const InputOptions & o)
   return image;
 }
 
+StreamedInput
+StreamInput(const Arguments & a)
+{
+  const std::string & in = a.positional[0];
+  if (in.rfind("phantom:", 0) != 0 || a.Get("--region") == "auto" || a.Has("--direction"))
+  {
+    return {};
+  }
+  StreamedInput streamed = PhantomPipeline(in, ReadInputOptions(a), true);
+  try
+  {
+    streamed.image->UpdateOutputInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure("cannot read '" + in + "': " + itk::ImageFileChecks::OneLine(e));
+  }
+  return streamed;
+}
+
 RGBImage::Pointer
 ReadInputWithRegion(const Arguments & a)
 {
@@ -385,8 +451,8 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image)
   return o;
 }
 
-FloatImage::Pointer
-ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, GradientImage::Pointer * gradient)
+itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::Pointer
+MakeOpacityFilter(const RGBImage * image, const OpacitySettings & settings)
 {
   auto filter = itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::New();
   filter->SetInput(image);
@@ -396,6 +462,13 @@ ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, Gradien
   filter->SetSuppressBackground(settings.suppressBackground);
   filter->SetBackgroundRGB(settings.background);
   filter->SetBackgroundTolerance(settings.backgroundTolerance);
+  return filter;
+}
+
+FloatImage::Pointer
+ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, GradientImage::Pointer * gradient)
+{
+  auto filter = MakeOpacityFilter(image, settings);
   filter->SetProduceGradient(gradient != nullptr && itk::PhotographicTransferFunction::UsesGradient(settings.tf));
   filter->Update();
   FloatImage::Pointer out = filter->GetOutput();

@@ -10,6 +10,8 @@
 #include "colorvolArguments.h"
 
 #include "itkImage.h"
+#include "itkProcessObject.h"
+#include "itkPhotographicOpacityImageFilter.h"
 #include "itkPhotographicTransferFunction.h"
 #include "itkRGBPixel.h"
 #include "itkVector.h"
@@ -67,6 +69,25 @@ struct OpacitySettings
 /** The opacity options of \a a (--background auto estimates the background from \a image). */
 OpacitySettings
 ReadOpacitySettings(const Arguments & a, const RGBImage * image);
+
+/** An input as a pipeline's output, not updated, and the filters that make it (an image holds
+ * its source weakly: they live as long as this). */
+struct StreamedInput
+{
+  RGBImage::Pointer image;
+  std::vector<itk::ProcessObject::Pointer> pipeline;
+};
+
+/** For an input the tool can generate region by region (phantom:WxHxD, without --region auto
+ * or --direction): its pipeline, so that a consumer pulls only the regions it needs; otherwise
+ * an empty one (read it with ReadInputWithRegion). */
+StreamedInput
+StreamInput(const Arguments & a);
+
+/** The opacity filter of \a image for \a settings (PhotographicOpacityImageFilter), not updated:
+ * its output, pulled region by region by a consumer, computes only what is asked for. */
+itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::Pointer
+MakeOpacityFilter(const RGBImage * image, const OpacitySettings & settings);
 
 /** The opacity of \a image for \a settings (PhotographicOpacityImageFilter); \a gradient, when
  * given, receives the color distance gradient it was computed from. */

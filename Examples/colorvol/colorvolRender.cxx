@@ -117,6 +117,11 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
   --shadows on|off         shadows (default off)
   --crop X0,Y0,Z0,X1,Y1,Z1 render only this index box
   --clip PX,PY,PZ,NX,NY,NZ keep the half-space the normal points into (up to 6)
+  --memory-budget SIZE     most memory for the voxel records, e.g. 2G, 512M (default: a quarter
+                           of the machine's); a larger volume renders brick by brick, pulling
+                           only the bricks rays reach (phantom: inputs are generated so)
+  --brick-size N           bricks of N^3 voxels, a multiple of 8 (default: whole records when
+                           they fit the budget, else 64)
   --quiet                  no progress bar
 )";
 
@@ -137,7 +142,9 @@ Render(int argc, char * argv[])
                            "--shading",
                            "--shadows",
                            "--crop",
-                           "--clip" },
+                           "--clip",
+                           "--memory-budget",
+                           "--brick-size" },
                          { "--perspective", "--quiet" },
                          std::string(RenderHelp) + InputHelp,
                          a))
@@ -145,18 +152,46 @@ Render(int argc, char * argv[])
     return 0;
   }
   const std::string out = OutputPath(a, a.positional[0]);
-  const auto image = ReadInputWithRegion(a);
-  const auto settings = ReadOpacitySettings(a, image);
-
   auto caster = Caster::New();
+  if (a.Has("--memory-budget"))
+  {
+    caster->SetMemoryBudget(ByteSize("--memory-budget", a.Get("--memory-budget")));
+  }
+  if (a.Has("--brick-size"))
+  {
+    const double n = Number("--brick-size", a.Get("--brick-size"));
+    if (!(n >= 8.0 && n <= 4096.0 && std::fmod(n, 8.0) == 0.0))
+    {
+      throw UsageError("--brick-size expects a multiple of 8 in 8..4096, got '" + a.Get("--brick-size") + "'");
+    }
+    caster->SetBrickSize(static_cast<unsigned int>(n));
+  }
+  // A generated input stays a pipeline: the caster pulls the regions it needs through the opacity
+  // filter (whole, or brick by brick); a read one is in memory.
+  const StreamedInput streamed = StreamInput(a);
+  RGBImage::Pointer image = streamed.image;
+  if (!image)
+  {
+    image = ReadInputWithRegion(a);
+  }
+  OpacitySettings settings;
+  try
+  {
+    settings = ReadOpacitySettings(a, image);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(itk::ImageFileChecks::OneLine(e));
+  }
+  const auto opacity = MakeOpacityFilter(image, settings);
+
   caster->SetColorImage(image);
   SetCamera(a, caster);
   SetCutAways(a, caster);
   itk::FixedArray<double, 4> background;
   background.Fill(0.0);
   caster->SetBackground(background);
-
-  caster->SetOpacityImage(ComputeOpacity(image, settings));
+  caster->SetOpacityImage(opacity->GetOutput());
   if (!a.Has("--quiet"))
   {
     auto bar = ProgressBar::New();
@@ -173,6 +208,14 @@ Render(int argc, char * argv[])
   }
   Write(caster->GetOutput(), out);
   std::cout << out << "\n";
+  if (!a.Has("--quiet") && caster->GetBrickSizeUsed() > 0)
+  {
+    const double voxels = double(caster->GetRenderRegion().GetNumberOfPixels());
+    std::cerr << "colorvol render: " << caster->GetNumberOfBrickBuilds() << " of " << caster->GetNumberOfBricks()
+              << " bricks of " << caster->GetBrickSizeUsed() << "^3 built, records peak "
+              << double(caster->GetPeakRecordBytes()) / double(1 << 20) << " MiB ("
+              << double(caster->GetPeakRecordBytes()) / voxels << " bytes per voxel)\n";
+  }
   return 0;
 }
 

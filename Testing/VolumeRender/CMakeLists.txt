@@ -1,5 +1,6 @@
 colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest
   itkColorVolumeRayCastImageFilterGTest.cxx
   ColorVolumePipelineGTest.cxx
-  ColorVolumeRenderRegressionGTest.cxx)
+  ColorVolumeRenderRegressionGTest.cxx
+  ColorVolumeRayCastBricksGTest.cxx)
 target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender ColorVol::ColorVolumeIO)

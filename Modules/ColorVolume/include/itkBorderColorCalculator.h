@@ -7,12 +7,13 @@
 #ifndef itkBorderColorCalculator_h
 #define itkBorderColorCalculator_h
 
-#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkMacro.h"
 #include "itkObject.h"
 #include "itkObjectFactory.h"
 
 #include <cmath>
+#include <vector>
 
 namespace itk
 {
@@ -23,7 +24,8 @@ namespace itk
  * specimen does not touch it).
  *
  * SetImage, Compute, then GetBorderColor. An empty image throws. Ties nothing to the data's
- * extremes: every border pixel weighs the same.
+ * extremes: every border pixel weighs the same. Only the border is read: an image made by a
+ * pipeline has just its border strips generated (a streamed source stays cheap).
  *
  * \ingroup ColorVolume
  */
@@ -51,24 +53,67 @@ public:
   void
   Compute()
   {
+    if (m_Image && m_Image->GetSource())
+    {
+      const_cast<ImageType *>(m_Image.GetPointer())->UpdateOutputInformation();
+    }
     if (!m_Image || m_Image->GetLargestPossibleRegion().GetNumberOfPixels() == 0)
     {
       itkExceptionMacro(<< "the image is missing or empty");
     }
     const auto region = m_Image->GetLargestPossibleRegion();
+    // The border strips of all slices: the first and last rows, then the first and last columns
+    // between them (each border pixel once).
+    std::vector<typename ImageType::RegionType> strips;
+    const IndexValueType x0 = region.GetIndex(0), y0 = region.GetIndex(1);
+    const IndexValueType x1 = x0 + IndexValueType(region.GetSize(0)) - 1,
+                         y1 = y0 + IndexValueType(region.GetSize(1)) - 1;
+    for (const IndexValueType y : { y0, y1 })
+    {
+      auto strip = region;
+      strip.SetIndex(1, y);
+      strip.SetSize(1, 1);
+      strips.push_back(strip);
+      if (y1 == y0)
+      {
+        break;
+      }
+    }
+    if (y1 - y0 >= 2)
+    {
+      for (const IndexValueType x : { x0, x1 })
+      {
+        auto strip = region;
+        strip.SetIndex(0, x);
+        strip.SetSize(0, 1);
+        strip.SetIndex(1, y0 + 1);
+        strip.SetSize(1, SizeValueType(y1 - y0 - 1));
+        strips.push_back(strip);
+        if (x1 == x0)
+        {
+          break;
+        }
+      }
+    }
     double sum[3] = { 0, 0, 0 };
     double n = 0;
-    ImageRegionConstIteratorWithIndex<ImageType> it(m_Image, region);
-    for (; !it.IsAtEnd(); ++it)
+    for (const auto & strip : strips)
     {
-      const auto & i = it.GetIndex();
-      bool border = false;
-      for (unsigned int k = 0; k < 2; ++k)
+      if (m_Image->GetSource())
       {
-        border = border || i[k] == region.GetIndex(k) ||
-                 i[k] == region.GetIndex(k) + static_cast<IndexValueType>(region.GetSize(k)) - 1;
+        // From a pipeline: only the strip is generated.
+        auto * image = const_cast<ImageType *>(m_Image.GetPointer());
+        image->SetRequestedRegion(strip);
+        image->PropagateRequestedRegion();
+        image->UpdateOutputData();
       }
-      if (border)
+      if (!m_Image->GetBufferedRegion().IsInside(strip))
+      {
+        itkExceptionMacro(<< "the image's buffer " << m_Image->GetBufferedRegion() << " does not hold its border "
+                          << strip);
+      }
+      ImageRegionConstIterator<ImageType> it(m_Image, strip);
+      for (; !it.IsAtEnd(); ++it)
       {
         for (int c = 0; c < 3; ++c)
         {

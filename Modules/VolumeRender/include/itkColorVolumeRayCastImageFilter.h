@@ -13,6 +13,8 @@
 #include "itkImageToImageFilter.h"
 #include "itkPoint.h"
 #include "itkRGBAPixel.h"
+#include "itkRayCastBrickCache.h"
+#include "itkRayCastRay.h"
 #include "itkRGBPixel.h"
 #include "itkRayCastScene.h"
 #include "itkVector.h"
@@ -87,6 +89,23 @@ namespace itk
  * bit-identical to not skipping; rays that miss the box cost one intersection test. Every pixel is
  * computed independently (rays in tiles of 8 x 8 for cache reuse), so the output is bit-identical
  * for any number of threads, and no input produces NaN.
+ *
+ * Any size, on demand (MemoryBudget, BrickSize): the voxel records (16 bytes per voxel) are held
+ * whole when they fit in MemoryBudget (default: a quarter of the machine's physical memory) and
+ * BrickSize is 0; otherwise the render region is cut into bricks of BrickSize^3 voxels (default 64,
+ * a multiple of 8) and the filter pulls each brick's color and opacity through the pipeline (the
+ * inputs' requested regions: the brick, and one voxel more of opacity) only when a ray reaches it:
+ * never for bricks outside the crop region, cut away by the clip planes, behind what stopped the
+ * rays, or (beyond their opacity) whose opacity is all 0. The bricks are visited front to back
+ * (RayCastBrickCache::VisibilityOrder); each ray marches the samples a brick serves, keeps its
+ * premultiplied color and opacity, and continues in the next brick it enters: front-to-back over
+ * compositing of the bricks' parts, with the very operations of a march through the whole records,
+ * so the image is bit-identical to the one-pass rendering for any budget, brick size and thread
+ * count. Built bricks are kept in a cache of at most MemoryBudget bytes (least recently used
+ * evicted), so a new camera reuses them; Update() throws when the budget cannot hold one brick.
+ * Shadow rays cross the volume toward the light: with ShadowsOn the records are held whole, and a
+ * budget below them throws. Float color's scale (its largest component) is found first, brick by
+ * brick. GetPeakRecordBytes() and GetNumberOfBrickBuilds() tell what a render held and built.
  *
  * Precision: the voxels are first quantised to 16 bits (alpha in 1/65535, so an opacity below
  * 2^-17 reads as 0; 8-bit color exactly as c * 257, float color in 1/65535 of its largest finite
@@ -322,6 +341,43 @@ public:
   /** The index region rendered (crop region, or the largest region), after UpdateOutputInformation(). */
   itkGetConstReferenceMacro(RenderRegion, RegionType);
 
+  // Memory.
+  /** The most bytes of voxel records held at once, bricks kept for later renders included (0:
+   * DefaultMemoryBudget()). */
+  itkSetMacro(MemoryBudget, SizeValueType);
+  itkGetConstMacro(MemoryBudget, SizeValueType);
+  /** The bricks' edge in voxels, a multiple of 8 (0, default: the records whole when they fit in
+   * the budget, else 64). */
+  itkSetMacro(BrickSize, unsigned int);
+  itkGetConstMacro(BrickSize, unsigned int);
+  /** A quarter of the machine's physical memory (1 GiB when it cannot be found). */
+  static SizeValueType
+  DefaultMemoryBudget();
+  /** The brick edge in voxels of the last update (0: the records whole), the number of bricks,
+   * the bricks built in it, and the most bytes of records held during it. */
+  itkGetConstMacro(BrickSizeUsed, unsigned int);
+  SizeValueType
+  GetNumberOfBricks() const
+  {
+    return SizeValueType(m_Cache.GetNumberOfBricks());
+  }
+  SizeValueType
+  GetNumberOfBrickBuilds() const
+  {
+    return SizeValueType(m_Cache.GetNumberOfBuilds());
+  }
+  SizeValueType
+  GetPeakRecordBytes() const
+  {
+    return SizeValueType(m_Cache.GetPeakBytes());
+  }
+  /** Drops the records kept for later renders. */
+  void
+  ReleaseRecords()
+  {
+    m_Cache.Clear();
+  }
+
 protected:
   ColorVolumeRayCastImageFilter();
   ~ColorVolumeRayCastImageFilter() override = default;
@@ -335,6 +391,13 @@ protected:
   GenerateOutputInformation() override;
   void
   GenerateInputRequestedRegion() override;
+  /** With bricks the inputs are updated brick by brick in GenerateData (as StreamingImageFilter
+   * does): no requested region is propagated to them here. */
+  void
+  PropagateRequestedRegion(DataObject * output) override;
+  /** With bricks: the pipeline's UpdateOutputData without updating the inputs first. */
+  void
+  UpdateOutputData(DataObject * output) override;
   void
   BeforeThreadedGenerateData() override;
   /** AllocateOutputs, BeforeThreadedGenerateData, then the rows of tiles (8 image rows each) are
@@ -366,6 +429,53 @@ private:
    * sampling, lighting, clip planes and the tiles' prefetching. */
   void
   UpdateScene();
+  /** Chooses between the records whole and bricks (m_BrickSizeUsed) from the budget. */
+  void
+  ChooseBricks();
+  /** The records' layout and key for the inputs and the render region. */
+  RayCastDetail::RayCastVoxelRecords
+  MakeLayout() const;
+  /** The render with the records in bricks, pulled through the pipeline as rays reach them. */
+  void
+  RenderBricks();
+  /** Brick \a id's records, from the cache or built (its inputs pulled). */
+  const RayCastDetail::RayCastVoxelRecords *
+  AcquireBrick(long id, const RayCastDetail::RayCastVoxelRecords::Key & key, float colorScale);
+  /** Updates \a image (input \a name) for \a region. */
+  template <typename TImage>
+  void
+  PullRegion(const TImage * image, const RegionType & region, const char * name);
+  /** Float color's scale over the render region, brick by brick (1 for integer color). */
+  float
+  ColorScaleByBricks();
+  /** A ray's march between bricks: the next segment, and the color and opacity so far. */
+  struct RayState
+  {
+    long next;
+    RayCastDetail::RayAccumulation acc;
+  };
+  using PausedRays = std::vector<std::pair<uint32_t, long>>; // pixel, the brick it needs next
+  /** Marches the rays of \a pixels (offsets in the output's requested region) through the scene's
+   * records from \a states; those that stop at the edge of the records go to \a paused. */
+  template <bool VF16C>
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  MarchRays(const uint32_t * pixels, size_t count, RayState * states, PausedRays * paused) const;
+  template <bool VF16C>
+  struct MarchKernel
+  {
+    static ITK_COLORVOLUME_ALWAYS_INLINE void
+    Run(const Self * self, const uint32_t * pixels, size_t count, RayState * states, PausedRays * paused)
+    {
+      self->template MarchRays<VF16C>(pixels, count, states, paused);
+    }
+  };
+  /** MarchRays for \a count rays on the work units, in chunks. */
+  void
+  MarchRaysInParallel(const uint32_t * pixels, size_t count, RayState * states, PausedRays & paused);
+  /** A ray's premultiplied RGBA over the background, as an output pixel. */
+  OutputPixelType
+  OverBackground(const float rgba[4]) const;
+
   /** Renders \a region of \a output in tiles of TileSize x TileSize pixels. */
   template <bool VF16C>
   ITK_COLORVOLUME_ALWAYS_INLINE void
@@ -415,8 +525,12 @@ private:
 
   // Derived at GenerateOutputInformation / BeforeThreadedGenerateData; the voxel records and the
   // empty-space map in the scene are kept across updates while the inputs do not change.
+  SizeValueType m_MemoryBudget{ 0 };
+  unsigned int m_BrickSize{ 0 };
   RegionType m_RenderRegion{};
   RayCastDetail::RayCastScene m_Scene;
+  unsigned int m_BrickSizeUsed{ 0 };
+  RayCastDetail::RayCastBrickCache m_Cache;
 
   static VectorType
   MakeVector(double x, double y, double z)

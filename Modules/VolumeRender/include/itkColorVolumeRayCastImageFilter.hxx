@@ -12,10 +12,16 @@
 #include "itkRayCastRenderPixel.h"
 #include "itkTotalProgressReporter.h"
 
+#include "itkImageRegionConstIterator.h"
+#include "itkProcessObject.h"
+
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <type_traits>
 
 namespace itk
@@ -110,6 +116,11 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::VerifyP
   if (m_OutputSize[0] == 0 || m_OutputSize[1] == 0)
   {
     itkExceptionMacro(<< "OutputSize must be non-zero, got " << m_OutputSize);
+  }
+  if (m_BrickSize % 8 != 0)
+  {
+    itkExceptionMacro(<< "BrickSize must be a multiple of 8 voxels (the empty-space blocks), or 0 for the default, got "
+                      << m_BrickSize);
   }
   if (m_ClipPlanes.size() > MaximumNumberOfClipPlanes)
   {
@@ -313,6 +324,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Generat
   // No call to the superclass: the 2-D output geometry is the camera's image plane.
   OutputImageType * output = this->GetOutput();
   this->UpdateScene();
+  this->ChooseBricks();
   typename OutputImageType::RegionType region;
   region.SetSize(m_OutputSize);
   output->SetLargestPossibleRegion(region);
@@ -346,19 +358,178 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Generat
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+SizeValueType
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::DefaultMemoryBudget()
+{
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || pageSize <= 0)
+  {
+    return SizeValueType(1) << 30;
+  }
+  return SizeValueType(pages) * SizeValueType(pageSize) / 4;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MakeLayout() const
+  -> RayCastDetail::RayCastVoxelRecords
+{
+  RayCastDetail::RayCastVoxelRecords layout;
+  layout.SetLayout(this->GetInput()->GetLargestPossibleRegion().GetIndex(), m_Scene.lo, m_Scene.hi, m_Shading);
+  return layout;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ChooseBricks()
+{
+  const SizeValueType budget = m_MemoryBudget > 0 ? m_MemoryBudget : DefaultMemoryBudget();
+  const RayCastDetail::RayCastVoxelRecords layout = this->MakeLayout();
+  const long zero[3] = { 0, 0, 0 };
+  const long * padded = layout.GetPadded();
+  const long last[3] = { padded[0] - 1, padded[1] - 1, padded[2] - 1 };
+  const SizeValueType whole = RayCastDetail::RayCastVoxelRecords::WindowBytes(zero, last);
+  const auto megabytes = [](SizeValueType bytes) { return double(bytes) / double(1 << 20); };
+  if (m_Shadows || (m_BrickSize == 0 && whole <= budget))
+  {
+    if (whole > budget)
+    {
+      itkExceptionMacro(<< "with shadows the voxel records are held whole (" << megabytes(whole)
+                        << " MiB for the render region " << m_RenderRegion.GetSize() << "), above the MemoryBudget of "
+                        << megabytes(budget) << " MiB: raise the budget, crop, or turn shadows off");
+    }
+    m_BrickSizeUsed = 0;
+    return;
+  }
+  m_BrickSizeUsed = m_BrickSize > 0 ? m_BrickSize : 64u;
+  // The largest brick: S + 1 records along each axis, the first and last also the padding.
+  SizeValueType largest = 16;
+  for (int k = 0; k < 3; ++k)
+  {
+    const long size =
+      padded[k] - RayCastDetail::RayCastVoxelRecords::PadLow - RayCastDetail::RayCastVoxelRecords::PadHigh;
+    const long S = long(m_BrickSizeUsed);
+    const long count = std::max(1L, (size + S - 1) / S);
+    const long first = count == 1 ? padded[k] : RayCastDetail::RayCastVoxelRecords::PadLow + S + 1;
+    const long lastWidth = padded[k] - 1 - (RayCastDetail::RayCastVoxelRecords::PadLow + (count - 1) * S) + 1;
+    largest *= SizeValueType(std::max({ first, count > 2 ? S + 1 : 0L, count > 1 ? lastWidth : 0L }));
+  }
+  if (largest > budget)
+  {
+    itkExceptionMacro(<< "MemoryBudget of " << megabytes(budget) << " MiB cannot hold one brick of " << m_BrickSizeUsed
+                      << "^3 voxels (" << megabytes(largest)
+                      << " MiB of voxel records): raise the budget or lower BrickSize");
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PropagateRequestedRegion(DataObject * output)
+{
+  if (m_BrickSizeUsed == 0)
+  {
+    Superclass::PropagateRequestedRegion(output);
+    return;
+  }
+  if (this->m_Updating)
+  {
+    return;
+  }
+  ColorVolumeDetail::VerifyInputNotEmpty(this);
+  this->EnlargeOutputRequestedRegion(output);
+  this->GenerateOutputRequestedRegion(output);
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::UpdateOutputData(DataObject * output)
+{
+  if (m_BrickSizeUsed == 0)
+  {
+    Superclass::UpdateOutputData(output);
+    return;
+  }
+  if (this->m_Updating)
+  {
+    return;
+  }
+  this->PrepareOutputs();
+  this->InvokeEvent(StartEvent());
+  this->SetAbortGenerateData(false);
+  this->m_Updating = true;
+  try
+  {
+    this->GenerateData();
+  }
+  catch (...)
+  {
+    this->m_Updating = false;
+    throw;
+  }
+  this->InvokeEvent(EndEvent());
+  for (auto & name : this->GetOutputNames())
+  {
+    if (this->ProcessObject::GetOutput(name))
+    {
+      this->ProcessObject::GetOutput(name)->DataHasBeenGenerated();
+    }
+  }
+  this->ReleaseInputs();
+  this->m_Updating = false;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeThreadedGenerateData()
 {
   this->UpdateScene();
   const ColorImageType * color = this->GetInput();
   const OpacityImageType * opacity = this->GetOpacityImage();
-  RayCastDetail::RayCastVoxelRecords & records = m_Scene.records;
-  records.SetLayout(color->GetLargestPossibleRegion().GetIndex(), m_Scene.lo, m_Scene.hi, m_Shading);
+  const RayCastDetail::RayCastVoxelRecords layout = this->MakeLayout();
   const auto key = RayCastDetail::RayCastVoxelRecords::MakeKey(color, opacity, m_RenderRegion, m_Shading);
-  if (!records.Holds(key)) // else only the camera, lighting or sampling changed
+  const SizeValueType budget = m_MemoryBudget > 0 ? m_MemoryBudget : DefaultMemoryBudget();
+  m_Cache.Configure(layout, key, 0, budget, m_Scene.emptySpace);
+  m_Cache.ResetStatistics();
+  const RayCastDetail::RayCastVoxelRecords * records = m_Cache.Find(0);
+  if (!records || !records->Holds(key)) // else only the camera, lighting or sampling changed
   {
-    records.Build(color, opacity, key, m_Scene.camera.physicalToIndex, this->GetMultiThreader(), m_Scene.emptySpace);
+    auto brick = m_Cache.MakeBrick(0);
+    brick->Build(color, opacity, key, m_Scene.camera.physicalToIndex, this->GetMultiThreader(), m_Scene.emptySpace);
+    records = m_Cache.Insert(0, std::move(brick));
   }
+  m_Scene.records = records;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::OverBackground(const float rgba[4]) const
+  -> OutputPixelType
+{
+  constexpr bool integerOutput = std::is_integral<OutputComponentType>::value;
+  const double bgAlpha = m_Background[3];
+  // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
+  const double rest = 1.0 - double(rgba[3]);
+  const double out[4] = { double(rgba[0]) + rest * bgAlpha * m_Background[0],
+                          double(rgba[1]) + rest * bgAlpha * m_Background[1],
+                          double(rgba[2]) + rest * bgAlpha * m_Background[2],
+                          double(rgba[3]) + rest * bgAlpha };
+  OutputPixelType value;
+  for (unsigned int c = 0; c < 4; ++c)
+  {
+    double v = std::isfinite(out[c]) ? out[c] : 0.0;
+    if constexpr (integerOutput)
+    {
+      v = std::min(std::max(v, 0.0), 1.0);
+      value[c] =
+        static_cast<OutputComponentType>(std::lround(v * double(std::numeric_limits<OutputComponentType>::max())));
+    }
+    else
+    {
+      value[c] = static_cast<OutputComponentType>(v);
+    }
+  }
+  return value;
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
@@ -368,8 +539,6 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
   const OutputImageRegionType & region,
   OutputImageType * output) const
 {
-  constexpr bool integerOutput = std::is_integral<OutputComponentType>::value;
-  const double bgAlpha = m_Background[3];
   const bool shading = m_Shading;
   OutputPixelType * buffer = output->GetBufferPointer();
   // Tiles of 8 x 8 rays: neighbouring rays read the same voxel records, so a tile's rays find
@@ -395,28 +564,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderT
           {
             RayCastDetail::RenderPixel<false, VF16C>(m_Scene, pixel, rgba, (x - tx) % m_Scene.fetchEvery == 0);
           }
-          // Over the background: C + (1 - A) b_a b_rgb, alpha A + (1 - A) b_a.
-          const double rest = 1.0 - double(rgba[3]);
-          const double out[4] = { double(rgba[0]) + rest * bgAlpha * m_Background[0],
-                                  double(rgba[1]) + rest * bgAlpha * m_Background[1],
-                                  double(rgba[2]) + rest * bgAlpha * m_Background[2],
-                                  double(rgba[3]) + rest * bgAlpha };
-          OutputPixelType value;
-          for (unsigned int c = 0; c < 4; ++c)
-          {
-            double v = std::isfinite(out[c]) ? out[c] : 0.0;
-            if constexpr (integerOutput)
-            {
-              v = std::min(std::max(v, 0.0), 1.0);
-              value[c] = static_cast<OutputComponentType>(
-                std::lround(v * double(std::numeric_limits<OutputComponentType>::max())));
-            }
-            else
-            {
-              value[c] = static_cast<OutputComponentType>(v);
-            }
-          }
-          buffer[output->ComputeOffset(pixel)] = value;
+          buffer[output->ComputeOffset(pixel)] = this->OverBackground(rgba);
         }
       }
     }
@@ -431,6 +579,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Generat
   // ProgressEvent only from it), 1 in AfterThreadedGenerateData.
   this->UpdateProgress(0.0f);
   this->AllocateOutputs();
+  if (m_BrickSizeUsed > 0)
+  {
+    this->RenderBricks();
+    this->AfterThreadedGenerateData();
+    return;
+  }
   this->BeforeThreadedGenerateData();
   const OutputImageRegionType region = this->GetOutput()->GetRequestedRegion();
   const SizeValueType bands = (region.GetSize(1) + TileSize - 1) / TileSize;
@@ -465,6 +619,277 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Dynamic
   ColorVolumeMath::DispatchWithVectorKernel<RenderKernel<false>, RenderKernel<true>>(
     this, &outputRegionForThread, output);
   progress.Completed(outputRegionForThread.GetNumberOfPixels());
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <typename TImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PullRegion(const TImage * image,
+                                                                                    const RegionType & region,
+                                                                                    const char * name)
+{
+  auto * data = const_cast<TImage *>(image);
+  data->SetRequestedRegion(region);
+  data->PropagateRequestedRegion();
+  data->UpdateOutputData();
+  if (!data->GetBufferedRegion().IsInside(region))
+  {
+    itkExceptionMacro(<< "the " << name << " buffer " << data->GetBufferedRegion()
+                      << " does not hold the brick's region " << region);
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+float
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ColorScaleByBricks()
+{
+  if constexpr (std::is_integral<ColorComponentType>::value)
+  {
+    return 1.0f;
+  }
+  float scale = 1.0f;
+  if (m_Cache.GetColorScale(scale))
+  {
+    return scale;
+  }
+  // The largest finite component of the render region, brick by brick (as the records find it).
+  const ColorImageType * color = this->GetInput();
+  for (long id = 0; id < m_Cache.GetNumberOfBricks(); ++id)
+  {
+    RegionType colorRegion, opacityRegion;
+    if (!m_Cache.MakeBrick(id)->InputRegions(colorRegion, opacityRegion) || colorRegion.GetNumberOfPixels() == 0)
+    {
+      continue;
+    }
+    this->PullRegion(color, colorRegion, "color image");
+    ImageRegionConstIterator<ColorImageType> it(color, colorRegion);
+    for (; !it.IsAtEnd(); ++it)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        const float v = static_cast<float>(it.Get()[k]);
+        scale = (std::isfinite(v) && v > scale) ? v : scale;
+      }
+    }
+  }
+  m_Cache.SetColorScale(scale);
+  return scale;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::AcquireBrick(
+  long id,
+  const RayCastDetail::RayCastVoxelRecords::Key & key,
+  float colorScale) -> const RayCastDetail::RayCastVoxelRecords *
+{
+  if (const RayCastDetail::RayCastVoxelRecords * held = m_Cache.Find(id))
+  {
+    return held;
+  }
+  auto brick = m_Cache.MakeBrick(id);
+  RegionType colorRegion, opacityRegion;
+  bool any = brick->InputRegions(colorRegion, opacityRegion);
+  const OpacityImageType * opacity = this->GetOpacityImage();
+  if (any)
+  {
+    this->PullRegion(opacity, opacityRegion, "OpacityImage");
+    // Any opacity that the records' 16 bits keep (NaN and negatives are transparent)?
+    any = false;
+    ImageRegionConstIterator<OpacityImageType> it(opacity, opacityRegion);
+    for (; !it.IsAtEnd() && !any; ++it)
+    {
+      const float a = static_cast<float>(it.Get());
+      any = a > 0.0f && std::min(a, 1.0f) * 65535.0f >= 0.5f;
+    }
+  }
+  if (!any)
+  {
+    brick->UseZeros(m_Cache.Zeros(), key, colorScale); // its empty-space blocks stay empty
+  }
+  else
+  {
+    const ColorImageType * color = this->GetInput();
+    this->PullRegion(color, colorRegion, "color image");
+    brick->Build(
+      color, opacity, key, m_Scene.camera.physicalToIndex, this->GetMultiThreader(), m_Scene.emptySpace, colorScale);
+  }
+  return m_Cache.Insert(id, std::move(brick));
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRays(const uint32_t * pixels,
+                                                                                   size_t count,
+                                                                                   RayState * states,
+                                                                                   PausedRays * paused) const
+{
+  const OutputImageRegionType region = this->GetOutput()->GetRequestedRegion();
+  const SizeValueType width = region.GetSize(0);
+  for (size_t i = 0; i < count; ++i)
+  {
+    const uint32_t p = pixels[i];
+    const Index<2> pixel = { { region.GetIndex(0) + IndexValueType(p % width),
+                               region.GetIndex(1) + IndexValueType(p / width) } };
+    RayCastDetail::RayMarchState state;
+    state.next = states[p].next;
+    state.acc = states[p].acc;
+    const bool stopped = m_Shading ? RayCastDetail::MarchPixel<true, VF16C>(m_Scene, pixel, state, false)
+                                   : RayCastDetail::MarchPixel<false, VF16C>(m_Scene, pixel, state, false);
+    states[p].next = state.next;
+    states[p].acc = state.acc;
+    if (stopped)
+    {
+      paused->emplace_back(p, m_Cache.BrickOf(state.cell));
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRaysInParallel(const uint32_t * pixels,
+                                                                                             size_t count,
+                                                                                             RayState * states,
+                                                                                             PausedRays & paused)
+{
+  constexpr size_t Chunk = 64;
+  const size_t chunks = (count + Chunk - 1) / Chunk;
+  const SizeValueType units =
+    std::max<SizeValueType>(1, std::min<SizeValueType>(std::max(this->GetNumberOfWorkUnits(), 1u), chunks));
+  std::vector<PausedRays> parts(units);
+  std::atomic<size_t> next{ 0 };
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(static_cast<ThreadIdType>(units));
+  threader->ParallelizeArray(
+    0,
+    units,
+    [&](SizeValueType unit) {
+      for (size_t chunk = next++; chunk < chunks; chunk = next++)
+      {
+        const size_t first = chunk * Chunk;
+        ColorVolumeMath::DispatchWithVectorKernel<MarchKernel<false>, MarchKernel<true>>(
+          this, pixels + first, std::min(Chunk, count - first), states, &parts[unit]);
+      }
+    },
+    nullptr);
+  for (const PausedRays & part : parts)
+  {
+    paused.insert(paused.end(), part.begin(), part.end());
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderBricks()
+{
+  using namespace RayCastDetail;
+  this->UpdateScene();
+  const ColorImageType * color = this->GetInput();
+  const OpacityImageType * opacity = this->GetOpacityImage();
+  const RayCastVoxelRecords layout = this->MakeLayout();
+  const auto key = RayCastVoxelRecords::MakeKey(color, opacity, m_RenderRegion, m_Shading);
+  const SizeValueType budget = m_MemoryBudget > 0 ? m_MemoryBudget : DefaultMemoryBudget();
+  m_Cache.Configure(layout, key, long(m_BrickSizeUsed), budget, m_Scene.emptySpace);
+  m_Cache.ResetStatistics();
+  const float colorScale = this->ColorScaleByBricks();
+
+  OutputImageType * output = this->GetOutput();
+  const OutputImageRegionType region = output->GetRequestedRegion();
+  const size_t pixels = region.GetNumberOfPixels();
+  if (pixels > size_t(std::numeric_limits<uint32_t>::max()))
+  {
+    itkExceptionMacro(<< "OutputSize " << m_OutputSize << " has too many pixels for rendering in bricks");
+  }
+  std::vector<RayState> states(pixels, RayState{ std::numeric_limits<long>::min(), RayAccumulation{} });
+  std::vector<std::vector<uint32_t>> queues(size_t(m_Cache.GetNumberOfBricks()));
+  const auto enqueue = [&](const PausedRays & paused) {
+    for (const auto & ray : paused)
+    {
+      queues[size_t(ray.second)].push_back(ray.first);
+    }
+  };
+
+  // Every ray marched through no records stops at its first sample: the brick it starts in.
+  {
+    RayCastVoxelRecords none = layout;
+    const long nowhere[3] = { 0, 0, 0 };
+    none.SetWindow(nowhere, nowhere);
+    none.UseZeros(m_Cache.Zeros(), key, colorScale);
+    m_Scene.records = &none;
+    std::vector<uint32_t> all(pixels);
+    std::iota(all.begin(), all.end(), 0u);
+    PausedRays paused;
+    this->MarchRaysInParallel(all.data(), all.size(), states.data(), paused);
+    enqueue(paused);
+    m_Scene.records = nullptr;
+  }
+
+  // The bricks front to back; each ray continues in the brick it enters, later in the order.
+  double eye[3], direction[3];
+  {
+    const double rel[3] = { m_Scene.camera.eye[0] - m_Scene.camera.origin[0],
+                            m_Scene.camera.eye[1] - m_Scene.camera.origin[1],
+                            m_Scene.camera.eye[2] - m_Scene.camera.origin[2] };
+    RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, rel, eye);
+    RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, m_Scene.camera.forward, direction);
+    for (int k = 0; k < 3; ++k)
+    {
+      eye[k] -= double(m_Scene.lo[k] - RayCastVoxelRecords::PadLow); // padded coordinates
+    }
+  }
+  const std::vector<long> order = m_Cache.VisibilityOrder(m_Scene.camera.perspective, eye, direction);
+  std::vector<size_t> rank(order.size());
+  for (size_t i = 0; i < order.size(); ++i)
+  {
+    rank[size_t(order[i])] = i;
+  }
+  for (bool again = true; again;)
+  {
+    again = false;
+    for (size_t i = 0; i < order.size(); ++i)
+    {
+      const long id = order[i];
+      std::vector<uint32_t> & queue = queues[size_t(id)];
+      if (queue.empty())
+      {
+        continue;
+      }
+      if (this->GetAbortGenerateData())
+      {
+        ProcessAborted aborted(__FILE__, __LINE__);
+        aborted.SetDescription("ColorVolumeRayCastImageFilter: render aborted");
+        throw aborted;
+      }
+      m_Scene.records = this->AcquireBrick(id, key, colorScale);
+      std::vector<uint32_t> rays;
+      rays.swap(queue);
+      std::sort(rays.begin(), rays.end()); // neighbouring rays read neighbouring records
+      PausedRays paused;
+      this->MarchRaysInParallel(rays.data(), rays.size(), states.data(), paused);
+      m_Scene.records = nullptr;
+      for (const auto & ray : paused)
+      {
+        if (ray.second == id)
+        {
+          itkExceptionMacro(<< "a ray stopped in brick " << id << " at a cell that brick serves");
+        }
+        again = again || rank[size_t(ray.second)] < i; // a ray back toward the eye (not in a valid order)
+      }
+      enqueue(paused);
+      this->UpdateProgress(float(i + 1) / float(order.size() + 1));
+    }
+  }
+
+  OutputPixelType * buffer = output->GetBufferPointer();
+  const SizeValueType width = region.GetSize(0);
+  for (size_t p = 0; p < pixels; ++p)
+  {
+    const Index<2> pixel = { { region.GetIndex(0) + IndexValueType(p % width),
+                               region.GetIndex(1) + IndexValueType(p / width) } };
+    const float rgba[4] = { states[p].acc.C[0], states[p].acc.C[1], states[p].acc.C[2], states[p].acc.A };
+    buffer[output->ComputeOffset(pixel)] = this->OverBackground(rgba);
+  }
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
@@ -516,6 +941,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PrintSe
   os << indent << "CropBox: " << (m_UseCropBox ? "" : "(unused) ") << m_CropBoxCorners[0] << " - "
      << m_CropBoxCorners[1] << std::endl;
   os << indent << "CutAway: " << (m_CutAway ? "On" : "Off") << std::endl;
+  os << indent << "MemoryBudget: " << m_MemoryBudget << (m_MemoryBudget ? "" : " (default)") << std::endl;
+  os << indent << "BrickSize: " << m_BrickSize << (m_BrickSize ? "" : " (default)") << std::endl;
   os << indent << "ClipPlanes: " << m_ClipPlanes.size() << std::endl;
   for (const auto & plane : m_ClipPlanes)
   {

@@ -27,31 +27,51 @@ public:
   static constexpr long BlockSize = 8;
   static constexpr int BlockShift = 3; // BlockSize = 2^BlockShift
 
-  /** Builds the map of a render region of \a size voxels from its 16-bit voxel records \a records
-   * (\a recordSize channels each, alpha first, zero padded by \a padLow before each axis, on a
-   * grid of \a padded records). */
+  /** Sizes the map for a render region of \a size voxels, every block empty until built. */
   void
-  Build(const uint16_t * records,
-        const long padded[3],
-        long padLow,
-        unsigned int recordSize,
-        const long size[3],
-        MultiThreaderBase * threader)
+  Reset(const long size[3])
   {
-    const long sx = size[0], sy = size[1], sz = size[2];
-    const long px = padded[0], py = padded[1];
     for (int k = 0; k < 3; ++k)
     {
+      m_Size[k] = size[k];
       m_Count[k] = (size[k] + BlockSize - 1) / BlockSize;
     }
     m_Occupied.assign(size_t(m_Count[0] * m_Count[1] * m_Count[2]), 0);
+  }
+
+  /** Builds the blocks whose cells lie in the padded cells [cellLo, cellHi) from 16-bit voxel
+   * records \a records (\a recordSize channels each, alpha first) of the box of the padded grid
+   * (zero padded by \a padLow before each axis) at \a stageLo of \a stageSize records, which holds
+   * those blocks and the next voxel along each axis. */
+  void
+  Build(const uint16_t * records,
+        const long stageLo[3],
+        const long stageSize[3],
+        long padLow,
+        unsigned int recordSize,
+        const long cellLo[3],
+        const long cellHi[3],
+        MultiThreaderBase * threader)
+  {
+    const long sx = m_Size[0], sy = m_Size[1], sz = m_Size[2];
+    const long px = stageSize[0], py = stageSize[1];
+    long first[3], last[3]; // blocks [first, last)
+    for (int k = 0; k < 3; ++k)
+    {
+      first[k] = (std::max(cellLo[k] - padLow, 0L) + BlockSize - 1) / BlockSize;
+      last[k] = std::min(m_Count[k], (std::max(cellHi[k] - padLow, 0L) + BlockSize - 1) / BlockSize);
+    }
+    if (last[2] <= first[2])
+    {
+      return;
+    }
     threader->ParallelizeArray(
-      0,
-      SizeValueType(m_Count[2]),
+      SizeValueType(first[2]),
+      SizeValueType(last[2]),
       [&](SizeValueType bz) {
-        for (long by = 0; by < m_Count[1]; ++by)
+        for (long by = first[1]; by < last[1]; ++by)
         {
-          for (long bx = 0; bx < m_Count[0]; ++bx)
+          for (long bx = first[0]; bx < last[0]; ++bx)
           {
             bool occupied = false;
             for (long z = 8 * long(bz); z <= std::min(8 * long(bz) + 8, sz - 1) && !occupied; ++z)
@@ -60,7 +80,9 @@ public:
               {
                 const uint16_t * r =
                   records +
-                  ((size_t(z + padLow) * size_t(py) + size_t(y + padLow)) * size_t(px) + size_t(padLow)) * recordSize;
+                  ((size_t(z + padLow - stageLo[2]) * size_t(py) + size_t(y + padLow - stageLo[1])) * size_t(px) +
+                   size_t(padLow - stageLo[0])) *
+                    recordSize;
                 for (long x = 8 * bx; x <= std::min(8 * bx + 8, sx - 1); ++x)
                 {
                   occupied = occupied || r[size_t(x) * recordSize] != 0;
@@ -89,6 +111,7 @@ public:
   }
 
 private:
+  long m_Size[3]{};
   long m_Count[3]{};
   std::vector<uint8_t> m_Occupied;
 };

@@ -76,24 +76,27 @@ SkipEmptyBlock(const RayCastScene & scene,
  * fetches them for the next one. */
 template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE void
-PrefetchAcross(const RayCastScene & scene, const MarchConstants & mc, const double q[3])
+PrefetchAcross(const RayCastScene & scene, const double q[3])
 {
+  const RayCastVoxelRecords & records = *scene.records;
+  const long * lo = records.GetCellLo();
+  const long * window = records.GetWindow();
   bool ahead = true;
   size_t index[3];
   for (int a = 0; a < 3; ++a)
   {
-    const double qa = q[a] + scene.tileAcross[a];
-    ahead = ahead && qa >= 0.0 && qa < mc.cellLimit[a];
+    const double qa = q[a] + scene.tileAcross[a] - double(lo[a]);
+    ahead = ahead && qa >= 0.0 && qa < double(window[a] - 1);
     index[a] = ahead ? static_cast<size_t>(qa) : 0;
   }
   if (ahead)
   {
-    const uintptr_t records = VShading ? reinterpret_cast<uintptr_t>(scene.records.GetHalves())
-                                       : reinterpret_cast<uintptr_t>(scene.records.GetPremultiplied());
+    const uintptr_t base = VShading ? reinterpret_cast<uintptr_t>(records.GetHalves())
+                                    : reinterpret_cast<uintptr_t>(records.GetPremultiplied());
     constexpr size_t RecordBytes = 16; // either record: eight halves or four floats
-    const size_t rowBytes = size_t(scene.records.GetPadded()[0]) * RecordBytes;
-    const size_t sliceBytes = rowBytes * size_t(scene.records.GetPadded()[1]);
-    const uintptr_t at = records + index[2] * sliceBytes + index[1] * rowBytes + index[0] * RecordBytes;
+    const size_t rowBytes = size_t(window[0]) * RecordBytes;
+    const size_t sliceBytes = rowBytes * size_t(window[1]);
+    const uintptr_t at = base + index[2] * sliceBytes + index[1] * rowBytes + index[0] * RecordBytes;
     __builtin_prefetch(reinterpret_cast<const void *>(at));
     __builtin_prefetch(reinterpret_cast<const void *>(at + rowBytes));
     __builtin_prefetch(reinterpret_cast<const void *>(at + sliceBytes));
@@ -218,22 +221,27 @@ CompositePremultipliedSample(const MarchConstants & mc, const float sample[4], f
  * segment's length, lit (VShading: RayCastLighting, with shadow rays where the scene has them) and
  * composited front to back; a ray that reaches the termination threshold is completed with its
  * last sample's color, C += (1 - A) c, A = 1 (what the ray gives if the material goes on).
- * Result: premultiplied RGBA before the background. */
+ * It marches from \a state (premultiplied RGBA before the background so far) and stops at the
+ * first sample whose cell the scene's records do not serve (true, \a state says where), or at
+ * the end of the ray (false, \a state done). */
 template <bool VShading, bool VF16C>
-ITK_COLORVOLUME_ALWAYS_INLINE void
-GeneralMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, float rgba[4])
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+GeneralMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, RayMarchState & state)
 {
   const MarchConstants mc(scene, ray);
   const RaySegments segments(ray, mc.step);
+  const RayCastVoxelRecords & records = *scene.records;
   // Of the records' alpha: half floats times HalfScale with shading, float without.
   constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
   const double base[3] = { ray.o[0] + 0.5 * mc.step * ray.d[0] - mc.lo[0],
                            ray.o[1] + 0.5 * mc.step * ray.d[1] - mc.lo[1],
                            ray.o[2] + 0.5 * mc.step * ray.d[2] - mc.lo[2] };
   const double stepAxis[3] = { mc.step * ray.d[0], mc.step * ray.d[1], mc.step * ray.d[2] };
-  RayAccumulation acc;
-  long blockCheckFrom = segments.first; // samples before it lie in an occupied block already looked up
-  for (long k = segments.first; k <= segments.last; ++k)
+  RayAccumulation acc = state.acc;
+  const long from = std::max(segments.first, state.next);
+  long blockCheckFrom = from; // samples before it lie in an occupied block already looked up
+  bool paused = false;
+  for (long k = from; k <= segments.last; ++k)
   {
     const bool whole = segments.IsWhole(k);
     double length;
@@ -244,23 +252,30 @@ GeneralMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcros
     {
       continue;
     }
+    if (!records.Serves(cell))
+    {
+      state.next = k;
+      std::copy(cell, cell + 3, state.cell);
+      paused = true;
+      break;
+    }
     if (scene.emptySpaceSkipping && k >= blockCheckFrom && SkipEmptyBlock(scene, ray, mc, cell, k, blockCheckFrom))
     {
       continue;
     }
     if (mc.prefetch && fetchAcross)
     {
-      PrefetchAcross<VShading>(scene, mc, q);
+      PrefetchAcross<VShading>(scene, q);
     }
     alignas(32) float sample[8];
     bool opaque;
     if constexpr (VShading)
     {
-      opaque = scene.records.InterpolateCell<8, VF16C>(cell, f, sample);
+      opaque = records.InterpolateCell<8, VF16C>(cell, f, sample);
     }
     else
     {
-      opaque = scene.records.InterpolateCell<4>(cell, f, sample);
+      opaque = records.InterpolateCell<4>(cell, f, sample);
     }
     if (!opaque)
     {
@@ -301,10 +316,9 @@ GeneralMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcros
       break;
     }
   }
-  rgba[0] = acc.C[0];
-  rgba[1] = acc.C[1];
-  rgba[2] = acc.C[2];
-  rgba[3] = acc.A;
+  state.acc = acc;
+  state.done = !paused;
+  return paused;
 }
 } // namespace RayCastDetail
 } // end namespace itk

@@ -105,6 +105,19 @@ struct RayAccumulation
   float A{ 0.0f };
 };
 
+/** A ray's march between the records' windows (bricks): the next segment to march (the lowest
+ * long: from the first), the composited color and opacity so far, whether it is done (left the
+ * volume or reached the termination threshold), and where it stopped otherwise: the padded cell
+ * of its next sample, outside the window it was marched in. A march resumed in the window that
+ * serves that cell continues exactly as if it had not stopped. */
+struct RayMarchState
+{
+  long next{ std::numeric_limits<long>::min() };
+  RayAccumulation acc;
+  bool done{ false };
+  long cell[3]{};
+};
+
 /** What every sample of a ray's march shares: compositing (early termination), shading, the
  * opacity correction of whole segments and the padded record grid. */
 struct MarchConstants
@@ -124,7 +137,7 @@ struct MarchConstants
 
   MarchConstants(const RayCastScene & scene, const RayCastRay & ray)
   {
-    const RayCastVoxelRecords & records = scene.records;
+    const RayCastVoxelRecords & records = *scene.records;
     threshold = static_cast<float>(scene.earlyRayTerminationThreshold);
     terminate = scene.earlyRayTerminationThreshold < 1.0;
     scene.lighting.Halfway(ray.dir, half);

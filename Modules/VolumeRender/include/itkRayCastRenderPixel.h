@@ -14,20 +14,23 @@ namespace itk
 {
 namespace RayCastDetail
 {
-/** Casts the ray of \a pixel through \a scene: premultiplied RGBA before the background (0 where
- * the ray misses the volume). Shaded rays without shadows or specular light that run parallel to
- * an index axis with a whole number of segments per voxel take the sub-sampled march, all others
- * the general march. With \a fetchAcross the ray also prefetches the records that the ray one tile
- * to the right will read. VF16C: the caller is compiled for AVX2 or AVX-512 (F16C). */
+/** Marches the ray of \a pixel through \a scene from \a state: true when it stopped at the edge
+ * of the scene's records' window (\a state says where, and a march resumed there continues it
+ * exactly), false when it is done (\a state.acc is then its premultiplied RGBA before the
+ * background: 0 where the ray misses the volume). Shaded rays without shadows or specular light
+ * that run parallel to an index axis with a whole number of segments per voxel take the
+ * sub-sampled march, all others the general march. With \a fetchAcross the ray also prefetches
+ * the records that the ray one tile to the right will read. VF16C: the caller is compiled for AVX2
+ * or AVX-512 (F16C). */
 template <bool VShading, bool VF16C>
-ITK_COLORVOLUME_ALWAYS_INLINE void
-RenderPixel(const RayCastScene & scene, const Index<2> & pixel, float rgba[4], bool fetchAcross)
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & state, bool fetchAcross)
 {
-  rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
   RayCastRay ray;
   if (!ray.SetUp(scene, pixel))
   {
-    return;
+    state.done = true;
+    return false;
   }
   int sliceAxis = 0;
   long segmentsPerVoxel = 0;
@@ -36,14 +39,27 @@ RenderPixel(const RayCastScene & scene, const Index<2> & pixel, float rgba[4], b
   {
     const MarchConstants constants(scene, ray);
     const FaceRay face = MakeFaceRay(scene, ray, constants, sliceAxis);
-    if (face.base)
+    if (face.column)
     {
-      SubSampledMarch<VF16C>(scene, ray, constants, face, segmentsPerVoxel, fetchAcross, rgba);
-      return;
+      return SubSampledMarch<VF16C>(scene, ray, constants, face, segmentsPerVoxel, fetchAcross, state);
     }
     // The ray's column lies outside the padded records: the general march finds no sample either.
   }
-  GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, rgba);
+  return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state);
+}
+
+/** Casts the whole ray of \a pixel through \a scene, whose records' window is the whole padded
+ * grid: premultiplied RGBA before the background (0 where the ray misses the volume). */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+RenderPixel(const RayCastScene & scene, const Index<2> & pixel, float rgba[4], bool fetchAcross)
+{
+  RayMarchState state;
+  MarchPixel<VShading, VF16C>(scene, pixel, state, fetchAcross);
+  rgba[0] = state.acc.C[0];
+  rgba[1] = state.acc.C[1];
+  rgba[2] = state.acc.C[2];
+  rgba[3] = state.acc.A;
 }
 } // namespace RayCastDetail
 } // end namespace itk

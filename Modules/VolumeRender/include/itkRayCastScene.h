@@ -19,9 +19,10 @@ namespace itk
 namespace RayCastDetail
 {
 /** Everything a ray needs, resolved once per render by ColorVolumeRayCastImageFilter: the camera,
- * the render region, the sampling, the lighting, the clip planes, the voxel records and their
- * empty-space map (both kept across renders while the inputs do not change), and the tiles'
- * prefetching. RenderPixel (itkRayCastRenderPixel.h) casts one ray through it. */
+ * the render region, the sampling, the lighting, the clip planes, the voxel records a ray may read
+ * now (the whole padded grid, or one brick of it: a window) and the empty-space map (kept across
+ * renders while the inputs do not change), and the tiles' prefetching. RenderPixel
+ * (itkRayCastRenderPixel.h) casts one ray through it, or the part of it in the records' window. */
 struct RayCastScene
 {
   RayCastCamera camera;
@@ -29,7 +30,7 @@ struct RayCastScene
   RayCastSampling sampling;
   RayCastLighting lighting;
   RayCastClipPlanes clipPlanes;
-  RayCastVoxelRecords records;
+  const RayCastVoxelRecords * records{ nullptr };
   RayCastEmptySpaceMap emptySpace;
   bool shading{ true };
   bool emptySpaceSkipping{ true };

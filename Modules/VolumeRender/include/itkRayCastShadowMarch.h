@@ -40,7 +40,7 @@ ShadowTransmittance(const RayCastScene & scene, const double p[3])
       continue; // cut away: casts no shadow
     }
     float sample[1];
-    scene.records.Interpolate<1>(q, sample);
+    scene.records->Interpolate<1>(q, sample);
     const double alpha = double(sample[0]) * (1.0 / double(HalfScale));
     if (alpha > 0.0)
     {

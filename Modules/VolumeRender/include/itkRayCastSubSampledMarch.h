@@ -41,7 +41,9 @@ struct FaceRay
 {
   // No default member initialisers: MakeFaceRay sets what each use reads (a face ray is made for
   // every aligned ray, and zeroing all of it compiles to 512-bit stores on the AVX-512 level).
-  const uint16_t * base;
+  bool column;           // the ray's column lies in the padded grid
+  const uint16_t * base; // plane planeLo's records of the column in the records' window, or null
+  long planeLo;
   size_t planeStride;
   size_t offsets[4];
   float weights[4];
@@ -82,13 +84,15 @@ AlignToVoxelPlanes(RayCastRay & ray, double step, int & sliceAxis, long & segmen
   return true;
 }
 
-/** The FaceRay of an aligned ray along \a sliceAxis; its base stays null where the ray's column
- * lies outside the padded records (then no sample of it is inside them). */
+/** The FaceRay of an aligned ray along \a sliceAxis; column is false where the ray's column lies
+ * outside the padded records (then no sample of it is inside them), base null where it lies
+ * outside the records' window. */
 ITK_COLORVOLUME_ALWAYS_INLINE FaceRay
 MakeFaceRay(const RayCastScene & scene, const RayCastRay & ray, const MarchConstants & mc, int sliceAxis)
 {
-  const RayCastVoxelRecords & records = scene.records;
+  const RayCastVoxelRecords & records = *scene.records;
   FaceRay face;
+  face.column = false;
   face.base = nullptr;
   face.across = nullptr;
   face.axis = sliceAxis;
@@ -96,9 +100,10 @@ MakeFaceRay(const RayCastScene & scene, const RayCastRay & ray, const MarchConst
   face.slope = ray.d[sliceAxis];
   face.planes = mc.cellLimit[sliceAxis];
   const size_t R = records.GetRecordSize();
-  const size_t stride[3] = { R,
-                             size_t(records.GetPadded()[0]) * R,
-                             size_t(records.GetPadded()[0]) * size_t(records.GetPadded()[1]) * R };
+  const long * window = records.GetWindow();
+  const long * lo = records.GetCellLo();
+  const long * hi = records.GetCellHi();
+  const size_t stride[3] = { R, size_t(window[0]) * R, size_t(window[0]) * size_t(window[1]) * R };
   const int a1 = sliceAxis == 0 ? 1 : 0, a2 = sliceAxis == 2 ? 1 : 2;
   const double middle = 0.5 * (std::max(ray.r0, ray.t0) + std::min(ray.r1, ray.t1));
   const double q1 = ray.o[a1] + middle * ray.d[a1] - mc.lo[a1], q2 = ray.o[a2] + middle * ray.d[a2] - mc.lo[a2];
@@ -118,13 +123,19 @@ MakeFaceRay(const RayCastScene & scene, const RayCastRay & ray, const MarchConst
   face.offsets[2] = stride[a2];
   face.offsets[3] = stride[a1] + stride[a2];
   face.planeStride = stride[sliceAxis];
-  face.base = records.GetHalves() + size_t(c1) * stride[a1] + size_t(c2) * stride[a2];
+  face.planeLo = lo[sliceAxis];
+  face.column = true;
   face.minor[0] = a1;
   face.minor[1] = a2;
   face.cell[0] = c1;
   face.cell[1] = c2;
-  const double n1 = q1 + scene.tileAcross[a1], n2 = q2 + scene.tileAcross[a2];
-  if (n1 >= 0.0 && n1 < mc.cellLimit[a1] && n2 >= 0.0 && n2 < mc.cellLimit[a2])
+  if (!(c1 >= lo[a1] && c1 < hi[a1] && c2 >= lo[a2] && c2 < hi[a2]))
+  {
+    return face;
+  }
+  face.base = records.GetHalves() + size_t(c1 - lo[a1]) * stride[a1] + size_t(c2 - lo[a2]) * stride[a2];
+  const double n1 = q1 + scene.tileAcross[a1] - double(lo[a1]), n2 = q2 + scene.tileAcross[a2] - double(lo[a2]);
+  if (n1 >= 0.0 && n1 < double(window[a1] - 1) && n2 >= 0.0 && n2 < double(window[a2] - 1))
   {
     face.across = records.GetHalves() + size_t(n1) * stride[a1] + size_t(n2) * stride[a2];
   }
@@ -136,7 +147,7 @@ template <bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 FacePlane(const FaceRay & face, long plane, float out[8])
 {
-  const uint16_t * p = face.base + size_t(plane) * face.planeStride;
+  const uint16_t * p = face.base + size_t(plane - face.planeLo) * face.planeStride;
   Float8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
   for (int c = 0; c < 4; ++c)
   {
@@ -179,11 +190,18 @@ SampleAt(const RayCastVoxelRecords & records,
   if (std::abs(q - plane) <= 1e-6 && plane < mc.cellLimit[axis])
   {
     const size_t R = records.GetRecordSize();
-    const long * padded = records.GetPadded();
-    const size_t stride[3] = { R, size_t(padded[0]) * R, size_t(padded[0]) * size_t(padded[1]) * R };
+    const long * window = records.GetWindow();
+    const size_t stride[3] = { R, size_t(window[0]) * R, size_t(window[0]) * size_t(window[1]) * R };
     const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
     cell[axis] = static_cast<long>(plane);
-    const size_t first = size_t(cell[0]) * stride[0] + size_t(cell[1]) * stride[1] + size_t(cell[2]) * stride[2];
+    const int minor[2] = { a1, a2 };
+    for (int a : minor)
+    {
+      // (a ray parallel to within 1e-9 may cross a cell's side in a brick's last cell: read the
+      // brick's own, at a weight of that order)
+      cell[a] = std::min(std::max(cell[a], records.GetCellLo()[a]), records.GetCellHi()[a] - 1);
+    }
+    const size_t first = records.Offset(cell);
     const float g1 = 1.0f - f[a1], g2 = 1.0f - f[a2];
     const float w[4] = { g1 * g2, f[a1] * g2, g1 * f[a2], f[a1] * f[a2] };
     const size_t offsets[4] = { 0, stride[a1], stride[a2], stride[a1] + stride[a2] };
@@ -198,6 +216,10 @@ SampleAt(const RayCastVoxelRecords & records,
     acc[0] += acc[7];
     std::memcpy(out, &acc, sizeof(acc));
     return;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    cell[a] = std::min(std::max(cell[a], records.GetCellLo()[a]), records.GetCellHi()[a] - 1);
   }
   records.InterpolateCell<8, VF16C>(cell, f, out);
 }
@@ -377,23 +399,25 @@ struct FaceBlocks
 };
 
 /** The sub-sampled march of an aligned ray with \a m segments per voxel and a face (see
- * SubSamples above). Segment k of whole segments lies in the cell between planes
- * plane0 + sigma (k / m) and the next, whose four records each are all it reads; its ends are at
- * (k mod m) / m and (k mod m + 1) / m of the way (for m = 1 the planes). */
+ * SubSamples above). Segment k lies in the cell between planes plane0 + sigma floor(k / m) and
+ * the next, whose four records each are all a whole segment reads; its ends are at (k mod m) / m
+ * and (k mod m + 1) / m of the way (for m = 1 the planes). It marches from \a state and stops at
+ * the first segment whose cell the scene's records do not serve (true), or at the end of the ray
+ * (false, \a state done); see GeneralMarch. */
 template <bool VF16C>
-ITK_COLORVOLUME_ALWAYS_INLINE void
+ITK_COLORVOLUME_ALWAYS_INLINE bool
 SubSampledMarch(const RayCastScene & scene,
                 const RayCastRay & ray,
                 const MarchConstants & mc,
                 const FaceRay & face,
                 long m,
                 bool fetchAcross,
-                float rgba[4])
+                RayMarchState & state)
 {
   const RaySegments segments(ray, mc.step);
   const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 2, mc.stepOverUnit / SubSamples };
   const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
-  RayAccumulation acc;
+  RayAccumulation acc = state.acc;
   // The records at the start of the next segment (the end of the last one), at ray parameter
   // startAt (NaN: none yet).
   alignas(32) float records[2][8];
@@ -403,13 +427,32 @@ SubSampledMarch(const RayCastScene & scene,
   const long sigma = face.slope > 0.0 ? 1 : -1;
   const long plane0 = std::lround(face.origin);
   const size_t planeBytes = face.planeStride * sizeof(uint16_t), rowBytes = face.offsets[2] * sizeof(uint16_t);
-  FaceBlocks blocks(scene, face, segments.first);
+  const long from = std::max(segments.first, state.next);
+  FaceBlocks blocks(scene, face, from);
   alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
   float * nearPlane = planes[0];
   float * farPlane = planes[1];
   long planesOf = std::numeric_limits<long>::min();
-  for (long k = segments.first; k <= segments.last; ++k)
+  // The window's cells along the axis; segments of cells outside the grid read its first or last.
+  const int axis = face.axis;
+  const long cellLo = scene.records->GetCellLo()[axis], cellHi = scene.records->GetCellHi()[axis];
+  const long lastCell = long(mc.cellLimit[axis]) - 1;
+  bool paused = false;
+  for (long k = from; k <= segments.last; ++k)
   {
+    {
+      const long cellOfK = plane0 + sigma * (k >= 0 ? k / m : -((m - 1 - k) / m)) - (sigma > 0 ? 0 : 1);
+      const long c = std::min(std::max(cellOfK, 0L), lastCell);
+      if (!face.base || c < cellLo || c >= cellHi)
+      {
+        state.next = k;
+        state.cell[axis] = c;
+        state.cell[face.minor[0]] = face.cell[0];
+        state.cell[face.minor[1]] = face.cell[1];
+        paused = true;
+        break;
+      }
+    }
     if (!segments.IsWhole(k))
     {
       // A segment clipped to D (or beyond it): its ends wherever they are.
@@ -421,9 +464,9 @@ SubSampledMarch(const RayCastScene & scene,
       }
       if (!(startAt == sA))
       {
-        FaceSample<VF16C>(scene.records, face, ray, mc, sA, start);
+        FaceSample<VF16C>(*scene.records, face, ray, mc, sA, start);
       }
-      FaceSample<VF16C>(scene.records, face, ray, mc, sB, end);
+      FaceSample<VF16C>(*scene.records, face, ray, mc, sB, end);
       startAt = sB;
       const SubSampleParts clippedParts{ false, 0, (sB - sA) / (SubSamples * scene.sampling.unitDistance) };
       const bool stopped =
@@ -497,10 +540,9 @@ SubSampledMarch(const RayCastScene & scene,
       break;
     }
   }
-  rgba[0] = acc.C[0];
-  rgba[1] = acc.C[1];
-  rgba[2] = acc.C[2];
-  rgba[3] = acc.A;
+  state.acc = acc;
+  state.done = !paused;
+  return paused;
 }
 } // namespace RayCastDetail
 } // end namespace itk

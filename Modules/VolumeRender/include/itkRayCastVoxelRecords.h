@@ -46,7 +46,13 @@ namespace RayCastDetail
  * p +- one voxel (trilinear interpolation is linear, and a shift by one voxel keeps the weights);
  * so does interpolating their linear map to a physical normal.
  *
- * The records are kept with a key (the inputs' modification times and buffers, the region and
+ * The records may hold a window of that padded grid (SetWindow): the records of the cells
+ * [cellLo, cellHi) and their far corners, records cellLo ... cellHi along each axis, exactly the
+ * values of the whole grid's records there (a brick, built from inputs whose buffers hold the
+ * window and one voxel around it). Cells are always named by their index in the whole padded
+ * grid; a window subtracts its first index.
+ *
+ * The records are kept with a key (the inputs' identities and modification times, the region and
  * the record kind), so that a new camera, lighting or sampling reuses them. Large blocks come from
  * ColorVolumeDetail::HugePageAllocator. */
 class RayCastVoxelRecords
@@ -76,16 +82,28 @@ public:
   };
 
   /** The key of the records of \a region of \a color and \a opacity, with (8 channels) or without
-   * (4) shading. */
+   * (4) shading: an input made by a pipeline is named by its source and its pipeline time (its
+   * buffer changes with every region pulled from it), any other by its buffer and modification
+   * time. */
   template <typename TColorImage, typename TOpacityImage>
   static Key
   MakeKey(const TColorImage * color, const TOpacityImage * opacity, const ImageRegion<3> & region, bool shading)
   {
     Key key;
-    key.colorTime = color->GetMTime();
-    key.opacityTime = opacity->GetMTime();
-    key.colorBuffer = color->GetBufferPointer();
-    key.opacityBuffer = opacity->GetBufferPointer();
+    const auto identify = [](const DataObject * image, const void * buffer, ModifiedTimeType & time, const void *& id) {
+      if (image->GetSource())
+      {
+        time = std::max(image->GetPipelineMTime(), image->GetSource()->GetMTime());
+        id = image->GetSource();
+      }
+      else
+      {
+        time = image->GetMTime();
+        id = buffer;
+      }
+    };
+    identify(color, color->GetBufferPointer(), key.colorTime, key.colorBuffer);
+    identify(opacity, opacity->GetBufferPointer(), key.opacityTime, key.opacityBuffer);
     key.region = region;
     key.recordSize = shading ? 8u : 4u;
     return key;
@@ -95,11 +113,13 @@ public:
   bool
   Holds(const Key & key) const
   {
-    return m_Key == key && m_Key.recordSize != 0 && !(m_RecordSize == 4 ? m_Premultiplied.empty() : m_Halves.empty());
+    return m_Key == key && m_Key.recordSize != 0 &&
+           (m_RecordSize == 4 ? m_PremultipliedData != nullptr : m_HalvesData != nullptr);
   }
 
   /** Sets the layout for the render region [lo, hi] (inclusive, index relative to the largest
-   * region's start \a start) with or without shading; Build or the kept records then fill it. */
+   * region's start \a start) with or without shading, its window the whole padded grid; Build or
+   * the kept records then fill it. */
   void
   SetLayout(const Index<3> & start, const long lo[3], const long hi[3], bool shading)
   {
@@ -110,11 +130,51 @@ public:
       m_Lo[k] = lo[k];
       m_Size[k] = hi[k] - lo[k] + 1;
       m_Padded[k] = m_Size[k] + PadLow + PadHigh;
+      m_CellLo[k] = 0;
+      m_CellHi[k] = m_Padded[k] - 1;
+      m_Window[k] = m_Padded[k];
     }
   }
 
-  /** Builds the records of the layout's region of \a color and \a opacity (their buffers hold it),
-   * and \a emptySpace from them. \a physicalToIndex maps the opacity gradient to a physical normal. */
+  /** Restricts the records to the cells [cellLo, cellHi) of the padded grid (0 <= cellLo <
+   * cellHi <= padded - 1 along each axis): records cellLo ... cellHi are kept. */
+  void
+  SetWindow(const long cellLo[3], const long cellHi[3])
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      m_CellLo[k] = cellLo[k];
+      m_CellHi[k] = cellHi[k];
+      m_Window[k] = cellHi[k] - cellLo[k] + 1;
+    }
+  }
+
+  /** The region of the color image (index space) that Build reads: the window's voxels within
+   * the render region, and the opacity's: one voxel more around (the gradients); false when the
+   * window holds no voxel of the render region or of its one-voxel apron (its records are all 0). */
+  bool
+  InputRegions(ImageRegion<3> & colorRegion, ImageRegion<3> & opacityRegion) const
+  {
+    bool any = true;
+    for (int k = 0; k < 3; ++k)
+    {
+      // Window records cellLo ... cellHi are region voxels cellLo - PadLow ... cellHi - PadLow.
+      const long first = m_CellLo[k] - PadLow, last = m_CellHi[k] - PadLow;
+      const long c0 = std::max(first, 0L), c1 = std::min(last, m_Size[k] - 1);
+      const long o0 = std::max(first - 1, 0L), o1 = std::min(last + 1, m_Size[k] - 1);
+      any = any && o0 <= o1;
+      colorRegion.SetIndex(k, m_Start[k] + m_Lo[k] + c0);
+      colorRegion.SetSize(k, c1 >= c0 ? SizeValueType(c1 - c0 + 1) : 0);
+      opacityRegion.SetIndex(k, m_Start[k] + m_Lo[k] + o0);
+      opacityRegion.SetSize(k, o1 >= o0 ? SizeValueType(o1 - o0 + 1) : 0);
+    }
+    return any;
+  }
+
+  /** Builds the window's records of \a color and \a opacity (their buffers hold InputRegions),
+   * and the blocks of \a emptySpace whose cells lie in the window. \a physicalToIndex maps the
+   * opacity gradient to a physical normal; \a colorScale is float color's scale (0: found from
+   * the color's render region, which its buffer then holds). */
   template <typename TColorImage, typename TOpacityImage>
   void
   Build(const TColorImage * color,
@@ -122,7 +182,72 @@ public:
         const Key & key,
         const double physicalToIndex[3][3],
         MultiThreaderBase * threader,
-        RayCastEmptySpaceMap & emptySpace);
+        RayCastEmptySpaceMap & emptySpace,
+        float colorScale = 0.0f);
+
+  /** The records of a window whose opacity and its neighbours' is all 0: \a zeros (at least
+   * the window's records, all zero bits), which the records then read without holding them. */
+  void
+  UseZeros(const void * zeros, const Key & key, float colorScale)
+  {
+    m_Halves.clear();
+    m_Premultiplied.clear();
+    m_HalvesData = static_cast<const uint16_t *>(zeros);
+    m_PremultipliedData = static_cast<const float *>(zeros);
+    m_ColorScale = colorScale > 0.0f ? colorScale : 1.0f;
+    m_Key = key;
+  }
+
+  /** The float color scale of \a color's render region (its buffer holds it); 1 for integer color. */
+  template <typename TColorImage>
+  float
+  FloatColorScale(const TColorImage * color, MultiThreaderBase * threader) const;
+
+  /** The bytes the records hold. */
+  size_t
+  GetBytes() const
+  {
+    return m_Halves.size() * sizeof(uint16_t) + m_Premultiplied.size() * sizeof(float);
+  }
+  /** The bytes of a window's records (16 per record). */
+  static size_t
+  WindowBytes(const long cellLo[3], const long cellHi[3])
+  {
+    return size_t(cellHi[0] - cellLo[0] + 1) * size_t(cellHi[1] - cellLo[1] + 1) * size_t(cellHi[2] - cellLo[2] + 1) *
+           16u;
+  }
+  /** The window's cells, [GetCellLo(), GetCellHi()) in padded indices, and its records' grid. */
+  const long *
+  GetCellLo() const
+  {
+    return m_CellLo;
+  }
+  const long *
+  GetCellHi() const
+  {
+    return m_CellHi;
+  }
+  const long *
+  GetWindow() const
+  {
+    return m_Window;
+  }
+  /** Whether padded cell \a cell lies in the window. */
+  ITK_COLORVOLUME_ALWAYS_INLINE bool
+  Serves(const long cell[3]) const
+  {
+    return cell[0] >= m_CellLo[0] && cell[0] < m_CellHi[0] && cell[1] >= m_CellLo[1] && cell[1] < m_CellHi[1] &&
+           cell[2] >= m_CellLo[2] && cell[2] < m_CellHi[2];
+  }
+  /** The offset (in 16-bit or float channels) of the record of padded index \a cell in the window. */
+  ITK_COLORVOLUME_ALWAYS_INLINE size_t
+  Offset(const long cell[3]) const
+  {
+    return ((size_t(cell[2] - m_CellLo[2]) * size_t(m_Window[1]) + size_t(cell[1] - m_CellLo[1])) *
+              size_t(m_Window[0]) +
+            size_t(cell[0] - m_CellLo[0])) *
+           m_RecordSize;
+  }
 
   unsigned int
   GetRecordSize() const
@@ -144,12 +269,12 @@ public:
   const uint16_t *
   GetHalves() const
   {
-    return m_Halves.data();
+    return m_HalvesData;
   }
   const float *
   GetPremultiplied() const
   {
-    return m_Premultiplied.data();
+    return m_PremultipliedData;
   }
 
   /** Trilinear interpolation of the first \a VChannels channels at padded cell \a cell with
@@ -171,21 +296,28 @@ public:
 private:
   using Records16 = std::vector<uint16_t, ColorVolumeDetail::HugePageAllocator<uint16_t>>;
 
-  /** The records' 16-bit stage: alpha and color quantised; \a records holds the padded grid. */
+  /** A box of the padded grid: first index and size. */
+  struct Box
+  {
+    long lo[3];
+    long size[3];
+  };
+  /** The records' 16-bit stage: alpha and color quantised, in box \a stage of the padded grid. */
   template <typename TColorImage, typename TOpacityImage>
   void
-  Quantize(const TColorImage * color, const TOpacityImage * opacity, MultiThreaderBase * threader, uint16_t * out);
-  /** The color scale of float color: its largest finite component, at least 1. */
-  template <typename TColorImage>
-  float
-  FloatColorScale(const TColorImage * color, MultiThreaderBase * threader) const;
-  /** The 16-bit stage's gradient channels: half central differences of the zero-padded opacity. */
+  Quantize(const TColorImage * color,
+           const TOpacityImage * opacity,
+           const Box & stage,
+           MultiThreaderBase * threader,
+           uint16_t * out);
+  /** The 16-bit stage's gradient channels in the window: half central differences of the
+   * zero-padded opacity (\a stage holds the window and one record around it in the grid). */
   void
-  AddGradients(MultiThreaderBase * threader, uint16_t * out) const;
-  /** The 16-bit stage as half floats, in place (shading). */
+  AddGradients(const Box & stage, MultiThreaderBase * threader, uint16_t * out) const;
+  /** The 16-bit stage of the window as half floats, in place (shading). */
   void
   PackHalves(const double physicalToIndex[3][3], MultiThreaderBase * threader, uint16_t * out) const;
-  /** The 16-bit stage as float records (no shading). */
+  /** The 16-bit stage of the window as float records (no shading). */
   void
   PackPremultiplied(const uint16_t * in, MultiThreaderBase * threader);
 
@@ -195,9 +327,15 @@ private:
   long m_Lo[3]{};
   long m_Size[3]{};
   long m_Padded[3]{};
+  long m_CellLo[3]{};
+  long m_CellHi[3]{};
+  long m_Window[3]{};
   float m_ColorScale{ 1.0f };
   Records16 m_Halves;
   std::vector<float, ColorVolumeDetail::HugePageAllocator<float>> m_Premultiplied;
+  // What the records read: the vectors' data, or a block of zeros (UseZeros).
+  const uint16_t * m_HalvesData{ nullptr };
+  const float * m_PremultipliedData{ nullptr };
 };
 } // namespace RayCastDetail
 } // end namespace itk

@@ -20,14 +20,32 @@ RayCastVoxelRecords::Build(const TColorImage * color,
                            const Key & key,
                            const double physicalToIndex[3][3],
                            MultiThreaderBase * threader,
-                           RayCastEmptySpaceMap & emptySpace)
+                           RayCastEmptySpaceMap & emptySpace,
+                           float colorScale)
 {
+  using ColorComponentType = typename TColorImage::PixelType::ValueType;
   // Invalid until complete.
   m_Halves.clear();
   m_Premultiplied.clear();
+  m_HalvesData = nullptr;
+  m_PremultipliedData = nullptr;
   m_Key = Key{};
 
-  const size_t records = size_t(m_Padded[0]) * size_t(m_Padded[1]) * size_t(m_Padded[2]);
+  // The 16-bit stage: the window and one record around it (the gradients' neighbours).
+  Box stage;
+  bool whole = true;
+  for (int k = 0; k < 3; ++k)
+  {
+    stage.lo[k] = std::max(m_CellLo[k] - 1, 0L);
+    stage.size[k] = std::min(m_CellHi[k] + 1, m_Padded[k] - 1) - stage.lo[k] + 1;
+    whole = whole && stage.lo[k] == m_CellLo[k] && stage.size[k] == m_Window[k];
+  }
+  m_ColorScale = 1.0f;
+  if constexpr (!std::is_integral<ColorComponentType>::value)
+  {
+    m_ColorScale = colorScale > 0.0f ? colorScale : this->FloatColorScale(color, threader);
+  }
+  const size_t records = size_t(stage.size[0]) * size_t(stage.size[1]) * size_t(stage.size[2]);
   // An empty record (the padding) is alpha = color = 0, gradient 0.
   Records16 voxels(records * m_RecordSize, uint16_t(0));
   if (m_RecordSize == 8)
@@ -37,12 +55,32 @@ RayCastVoxelRecords::Build(const TColorImage * color,
       voxels[8 * i + 4] = voxels[8 * i + 5] = voxels[8 * i + 6] = uint16_t(GradientOffset);
     }
   }
-  this->Quantize(color, opacity, threader, voxels.data());
+  this->Quantize(color, opacity, stage, threader, voxels.data());
   if (m_RecordSize == 8)
   {
-    this->AddGradients(threader, voxels.data());
+    this->AddGradients(stage, threader, voxels.data());
   }
-  emptySpace.Build(voxels.data(), m_Padded, PadLow, m_RecordSize, m_Size, threader);
+  emptySpace.Build(voxels.data(), stage.lo, stage.size, PadLow, m_RecordSize, m_CellLo, m_CellHi, threader);
+  if (!whole)
+  {
+    // The window's records out of the stage.
+    const size_t R = m_RecordSize;
+    Records16 window(size_t(m_Window[0]) * size_t(m_Window[1]) * size_t(m_Window[2]) * R);
+    for (long z = 0; z < m_Window[2]; ++z)
+    {
+      for (long y = 0; y < m_Window[1]; ++y)
+      {
+        const size_t from =
+          ((size_t(z + m_CellLo[2] - stage.lo[2]) * size_t(stage.size[1]) + size_t(y + m_CellLo[1] - stage.lo[1])) *
+             size_t(stage.size[0]) +
+           size_t(m_CellLo[0] - stage.lo[0])) *
+          R;
+        const size_t to = (size_t(z) * size_t(m_Window[1]) + size_t(y)) * size_t(m_Window[0]) * R;
+        std::memcpy(window.data() + to, voxels.data() + from, size_t(m_Window[0]) * R * sizeof(uint16_t));
+      }
+    }
+    voxels.swap(window);
+  }
   if (m_RecordSize == 8)
   {
     this->PackHalves(physicalToIndex, threader, voxels.data());
@@ -52,6 +90,8 @@ RayCastVoxelRecords::Build(const TColorImage * color,
   {
     this->PackPremultiplied(voxels.data(), threader);
   }
+  m_HalvesData = m_Halves.empty() ? nullptr : m_Halves.data();
+  m_PremultipliedData = m_Premultiplied.empty() ? nullptr : m_Premultiplied.data();
   m_Key = key;
 }
 
@@ -60,6 +100,10 @@ float
 RayCastVoxelRecords::FloatColorScale(const TColorImage * color, MultiThreaderBase * threader) const
 {
   using ColorPixelType = typename TColorImage::PixelType;
+  if constexpr (std::is_integral<typename ColorPixelType::ValueType>::value)
+  {
+    return 1.0f;
+  }
   std::vector<float> rowMax(size_t(m_Size[2]), 1.0f);
   threader->ParallelizeArray(
     0,
@@ -91,35 +135,47 @@ template <typename TColorImage, typename TOpacityImage>
 void
 RayCastVoxelRecords::Quantize(const TColorImage * color,
                               const TOpacityImage * opacity,
+                              const Box & stage,
                               MultiThreaderBase * threader,
                               uint16_t * out)
 {
   using ColorPixelType = typename TColorImage::PixelType;
   using ColorComponentType = typename ColorPixelType::ValueType;
   constexpr bool integerColor = std::is_integral<ColorComponentType>::value;
-  m_ColorScale = 1.0f;
-  if constexpr (!integerColor)
-  {
-    m_ColorScale = this->FloatColorScale(color, threader);
-  }
   const float colorToUnit =
     integerColor ? 1.0f / float(std::numeric_limits<ColorComponentType>::max()) : 1.0f / m_ColorScale;
   const unsigned int R = m_RecordSize;
-  const size_t px = size_t(m_Padded[0]), py = size_t(m_Padded[1]);
-  // The records of the render region, slice by slice in parallel, from the inputs' buffers.
+  const size_t px = size_t(stage.size[0]), py = size_t(stage.size[1]);
+  // The render region's voxels in the stage (region voxel v is padded index v + PadLow).
+  long first[3], count[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    first[k] = std::max(stage.lo[k] - PadLow, 0L);
+    const long last = std::min(stage.lo[k] + stage.size[k] - 1 - PadLow, m_Size[k] - 1);
+    count[k] = std::max(last - first[k] + 1, 0L);
+  }
+  if (count[0] == 0 || count[1] == 0 || count[2] == 0)
+  {
+    return;
+  }
+  // The records of the region's voxels in the stage, slice by slice in parallel, from the inputs'
+  // buffers.
   threader->ParallelizeArray(
     0,
-    SizeValueType(m_Size[2]),
-    [&](SizeValueType z) {
-      for (long y = 0; y < m_Size[1]; ++y)
+    SizeValueType(count[2]),
+    [&](SizeValueType zz) {
+      const long z = first[2] + long(zz);
+      for (long y = first[1]; y < first[1] + count[1]; ++y)
       {
         const typename TColorImage::IndexType index = {
-          { m_Start[0] + m_Lo[0], m_Start[1] + m_Lo[1] + y, m_Start[2] + m_Lo[2] + long(z) }
+          { m_Start[0] + m_Lo[0] + first[0], m_Start[1] + m_Lo[1] + y, m_Start[2] + m_Lo[2] + z }
         };
         const ColorPixelType * c = color->GetBufferPointer() + color->ComputeOffset(index);
         const typename TOpacityImage::PixelType * o = opacity->GetBufferPointer() + opacity->ComputeOffset(index);
-        uint16_t * r = out + ((size_t(long(z) + PadLow) * py + size_t(y + PadLow)) * px + size_t(PadLow)) * R;
-        for (long x = 0; x < m_Size[0]; ++x, r += R)
+        uint16_t * r = out + ((size_t(z + PadLow - stage.lo[2]) * py + size_t(y + PadLow - stage.lo[1])) * px +
+                              size_t(first[0] + PadLow - stage.lo[0])) *
+                               R;
+        for (long x = 0; x < count[0]; ++x, r += R)
         {
           float a = static_cast<float>(o[x]);
           a = (a > 0.0f) ? (a < 1.0f ? a : 1.0f) : 0.0f; // NaN and negatives: transparent
@@ -145,24 +201,34 @@ RayCastVoxelRecords::Quantize(const TColorImage * color,
 }
 
 inline void
-RayCastVoxelRecords::AddGradients(MultiThreaderBase * threader, uint16_t * out) const
+RayCastVoxelRecords::AddGradients(const Box & stage, MultiThreaderBase * threader, uint16_t * out) const
 {
   // Nonzero only within one voxel of the render region: padded indices 1 ... size + 2; in units
-  // of 1/65535, truncated toward 0.
+  // of 1/65535, truncated toward 0. Those of the window, whose neighbours the stage holds.
   const size_t R = m_RecordSize;
-  const size_t px = size_t(m_Padded[0]), py = size_t(m_Padded[1]);
+  const size_t px = size_t(stage.size[0]), py = size_t(stage.size[1]);
   const size_t strideY = px * R, strideZ = px * py * R;
   const auto half = [](int d) { return uint16_t(GradientOffset + d / 2); };
+  long first[3], last[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    first[k] = std::max(m_CellLo[k], 1L);
+    last[k] = std::min(m_CellHi[k], m_Size[k] + 2);
+  }
+  if (last[2] < first[2])
+  {
+    return;
+  }
   threader->ParallelizeArray(
-    1,
-    SizeValueType(m_Size[2] + 3),
+    SizeValueType(first[2]),
+    SizeValueType(last[2] + 1),
     [&](SizeValueType z) {
-      for (long y = 1; y <= m_Size[1] + 2; ++y)
+      for (long y = first[1]; y <= last[1]; ++y)
       {
-        uint16_t * r = out + (size_t(z) * py + size_t(y)) * px * R;
-        for (long x = 1; x <= m_Size[0] + 2; ++x)
+        uint16_t * r = out + (size_t(long(z) - stage.lo[2]) * py + size_t(y - stage.lo[1])) * px * R;
+        for (long x = first[0]; x <= last[0]; ++x)
         {
-          uint16_t * v = r + size_t(x) * R;
+          uint16_t * v = r + size_t(x - stage.lo[0]) * R;
           v[4] = half(int(v[R]) - int(v[-long(R)]));
           v[5] = half(int(v[strideY]) - int(v[-long(strideY)]));
           v[6] = half(int(v[strideZ]) - int(v[-long(strideZ)]));
@@ -191,10 +257,10 @@ RayCastVoxelRecords::PackHalves(const double physicalToIndex[3][3], MultiThreade
     largestRow = std::max(largestRow, row);
   }
   const float normalScale = static_cast<float>(double(HalfScale) / largestRow); // |normal| <= HalfScale / 2
-  const size_t px = size_t(m_Padded[0]), py = size_t(m_Padded[1]);
+  const size_t px = size_t(m_Window[0]), py = size_t(m_Window[1]);
   threader->ParallelizeArray(
     0,
-    SizeValueType(m_Padded[2]),
+    SizeValueType(m_Window[2]),
     [&](SizeValueType z) {
       const size_t first = size_t(z) * px * py, last = first + px * py;
       constexpr float unit = 1.0f / 65535.0f;
@@ -239,12 +305,12 @@ RayCastVoxelRecords::PackHalves(const double physicalToIndex[3][3], MultiThreade
 inline void
 RayCastVoxelRecords::PackPremultiplied(const uint16_t * in, MultiThreaderBase * threader)
 {
-  const size_t px = size_t(m_Padded[0]), py = size_t(m_Padded[1]);
-  std::vector<float, ColorVolumeDetail::HugePageAllocator<float>> premultiplied(px * py * size_t(m_Padded[2]) * 4);
+  const size_t px = size_t(m_Window[0]), py = size_t(m_Window[1]);
+  std::vector<float, ColorVolumeDetail::HugePageAllocator<float>> premultiplied(px * py * size_t(m_Window[2]) * 4);
   float * f = premultiplied.data();
   threader->ParallelizeArray(
     0,
-    SizeValueType(m_Padded[2]),
+    SizeValueType(m_Window[2]),
     [&](SizeValueType z) {
       const size_t first = size_t(z) * px * py, last = first + px * py;
       for (size_t i = first; i < last; ++i)
@@ -269,8 +335,8 @@ RayCastVoxelRecords::InterpolateCell(const long cell[3], const float f[3], float
   using F4 = float __attribute__((vector_size(16)));
   using F8 = Float8;
   const size_t R = m_RecordSize;
-  const size_t sy = size_t(m_Padded[0]) * R, sz = size_t(m_Padded[0]) * size_t(m_Padded[1]) * R;
-  const size_t first = size_t(cell[2]) * sz + size_t(cell[1]) * sy + size_t(cell[0]) * R;
+  const size_t sy = size_t(m_Window[0]) * R, sz = size_t(m_Window[0]) * size_t(m_Window[1]) * R;
+  const size_t first = this->Offset(cell);
   const float gx = 1.0f - f[0], gy = 1.0f - f[1], gz = 1.0f - f[2];
   const float w[8] = { gx * gy * gz,   f[0] * gy * gz,   gx * f[1] * gz,   f[0] * f[1] * gz,
                        gx * gy * f[2], f[0] * gy * f[2], gx * f[1] * f[2], f[0] * f[1] * f[2] };
@@ -278,7 +344,7 @@ RayCastVoxelRecords::InterpolateCell(const long cell[3], const float f[3], float
   if constexpr (VChannels == 1)
   {
     // The half-float alpha of the shading records (shadows): its two parts.
-    const uint16_t * base = m_Halves.data() + first;
+    const uint16_t * base = m_HalvesData + first;
     float a = 0.0f;
     for (int c = 0; c < 8; ++c)
     {
@@ -292,7 +358,7 @@ RayCastVoxelRecords::InterpolateCell(const long cell[3], const float f[3], float
     // Float records: alpha and the alpha-weighted color. The two corners along x are adjacent
     // (32 bytes): one 8-float load per row, the four rows weighted by their (y, z) weights and
     // summed as a tree, then by (1 - fx, fx) and the halves added.
-    const float * fbase = m_Premultiplied.data() + first;
+    const float * fbase = m_PremultipliedData + first;
     const float wyz[4] = { gy * gz, f[1] * gz, gy * f[2], f[1] * f[2] };
     F8 row[4];
     for (int j = 0; j < 4; ++j)
@@ -309,7 +375,7 @@ RayCastVoxelRecords::InterpolateCell(const long cell[3], const float f[3], float
   {
     // Half-float records: alpha, the alpha-weighted color, the normal and the rest of alpha;
     // out: alpha (both parts), the alpha-weighted color, the normal.
-    const uint16_t * base = m_Halves.data() + first;
+    const uint16_t * base = m_HalvesData + first;
     F8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
     for (int c = 0; c < 8; ++c)
     {
