@@ -259,6 +259,27 @@ TEST(colorvol, PhantomAsInput)
     fromFile.GetPointer(), ColorVolumeTest::ReadImage<Opacity>(Out("cli_ph_other.mha")).GetPointer()));
 }
 
+TEST(colorvol, RenderInBricksEqualsTheWholeRender)
+{
+  // The streamed phantom rendered in bricks of 16 within a budget of a few bricks, and from the
+  // same phantom read from a file with the records whole: the same PNG (compare, 0 codes).
+  const std::string in = PhantomFile(); // 48 x 40 x 12, spacing 1,1,2
+  const std::string options = " --tf luv-dot18 --size 64 --view 0.3,1,-0.4";
+  Result r = RunColorvol("render '" + in + "' -o cli_bricks_whole.png --quiet" + options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunColorvol("render phantom:48x40x12 --spacing 1,1,2 -o cli_bricks.png --brick-size 16 --memory-budget 300K" +
+                  options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("bricks of 16^3 built"), std::string::npos) << r.err;
+  EXPECT_EQ(RunColorvol("compare cli_bricks_whole.png cli_bricks.png").code, 0);
+  // Negative control: another view differs.
+  ASSERT_EQ(RunColorvol("render phantom:48x40x12 --spacing 1,1,2 -o cli_bricks_other.png --brick-size 16 --quiet "
+                        "--tf luv-dot18 --size 64 --view 0.3,1,-0.35")
+              .code,
+            0);
+  EXPECT_EQ(RunColorvol("compare cli_bricks_whole.png cli_bricks_other.png").code, 1);
+}
+
 TEST(colorvol, SliceStacksFromFolderGlobAndPattern)
 {
   // Three numbered slices of the phantom as PNGs, in a folder of their own (numbers 8, 9, 10 so
@@ -544,6 +565,21 @@ BadInputs()
       "render phantom:40x0x12 -o cli_bad.png",
       2,
       "phantom:WxHxD expects three whole numbers in 1..100000, got 'phantom:40x0x12'" },
+    { "MemoryBudgetNotASize",
+      nullptr,
+      "render phantom:40x32x12 -o cli_bad.png --memory-budget 2Q",
+      2,
+      "--memory-budget expects a size in bytes with an optional K, M, G or T, such as 2G, got '2Q'" },
+    { "BrickSizeNotAMultipleOfEight",
+      nullptr,
+      "render phantom:40x32x12 -o cli_bad.png --brick-size 20",
+      2,
+      "--brick-size expects a multiple of 8 in 8..4096, got '20'" },
+    { "MemoryBudgetBelowOneBrick",
+      nullptr,
+      "render phantom:40x32x12 -o cli_bad.png --brick-size 64 --memory-budget 100K",
+      1,
+      "cannot hold one brick of 64^3 voxels" },
     { "PhantomSlicesOutside",
       nullptr,
       "opacity phantom:40x32x12 -o cli_bad.mha --slices 5-12",
