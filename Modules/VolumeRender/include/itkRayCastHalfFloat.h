@@ -97,6 +97,28 @@ HalvesToFloats(const uint16_t * p, Float8 & v)
   bits |= (i & 0x8000u) << 16;
   std::memcpy(&v, &bits, sizeof(v));
 }
+/** Eight floats at \a v as binary16 at \a p, rounded to nearest even: one F16C instruction where
+ * VF16C (see HalvesToFloats), otherwise FloatToHalf per lane; the same bits for finite
+ * |x| < 65520. */
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+FloatsToHalves(const Float8 & v, uint16_t * p)
+{
+#if ITK_COLORVOLUME_DISPATCH && !defined(__clang__)
+  if constexpr (VF16C)
+  {
+    using Half8 = uint16_t __attribute__((vector_size(16)));
+    Half8 h;
+    __asm__("vcvtps2ph $0, %1, %0" : "=x"(h) : "x"(v)); // imm 0: round to nearest even
+    std::memcpy(p, &h, sizeof(h));
+    return;
+  }
+#endif
+  for (int c = 0; c < 8; ++c)
+  {
+    p[c] = FloatToHalf(v[c]);
+  }
+}
 } // namespace RayCastDetail
 } // end namespace itk
 

@@ -317,6 +317,20 @@ private:
   /** The 16-bit stage of the window as half floats, in place (shading). */
   void
   PackHalves(const double physicalToIndex[3][3], MultiThreaderBase * threader, uint16_t * out) const;
+  /** PackHalves' work on one plane of records, for ColorVolumeMath::DispatchWithVectorKernel. */
+  struct PackHalvesArgs
+  {
+    uint16_t * records;
+    size_t count;
+    float normalMatrix[3][3];
+    float normalScale;
+  };
+  template <bool VF16C>
+  struct PackHalvesKernel
+  {
+    static ITK_COLORVOLUME_ALWAYS_INLINE void
+    Run(const PackHalvesArgs * args);
+  };
   /** The 16-bit stage of the window as float records (no shading). */
   void
   PackPremultiplied(const uint16_t * in, MultiThreaderBase * threader);

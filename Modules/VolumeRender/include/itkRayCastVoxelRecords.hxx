@@ -7,6 +7,7 @@
 #ifndef itkRayCastVoxelRecords_hxx
 #define itkRayCastVoxelRecords_hxx
 
+#include "itkColorVolumeDispatch.h"
 #include "itkRayCastVoxelRecords.h"
 
 namespace itk
@@ -257,49 +258,61 @@ RayCastVoxelRecords::PackHalves(const double physicalToIndex[3][3], MultiThreade
     largestRow = std::max(largestRow, row);
   }
   const float normalScale = static_cast<float>(double(HalfScale) / largestRow); // |normal| <= HalfScale / 2
+  PackHalvesArgs args;
+  std::memcpy(args.normalMatrix, normalMatrix, sizeof(normalMatrix));
+  args.normalScale = normalScale;
   const size_t px = size_t(m_Window[0]), py = size_t(m_Window[1]);
+  args.count = px * py;
   threader->ParallelizeArray(
     0,
     SizeValueType(m_Window[2]),
     [&](SizeValueType z) {
-      const size_t first = size_t(z) * px * py, last = first + px * py;
-      constexpr float unit = 1.0f / 65535.0f;
-      for (size_t i = first; i < last; ++i)
-      {
-        uint16_t * r = out + 8 * i;
-        const float g[3] = { float(int(r[4]) - GradientOffset) * unit,
-                             float(int(r[5]) - GradientOffset) * unit,
-                             float(int(r[6]) - GradientOffset) * unit };
-        float n[3];
-        for (int k = 0; k < 3; ++k)
-        {
-          n[k] = (normalMatrix[k][0] * g[0] + normalMatrix[k][1] * g[1] + normalMatrix[k][2] * g[2]) * normalScale;
-        }
-        // The unit normal (times HalfScale), or 0 where the gradient vanishes: the samples
-        // interpolate unit normals (RayCastLighting).
-        const float norm2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-        const float toUnit = norm2 > 0.0f ? HalfScale / std::sqrt(norm2) : 0.0f;
-        for (int k = 0; k < 3; ++k)
-        {
-          n[k] *= toUnit;
-        }
-        const float a = float(r[0]) * unit;
-        const uint16_t alphaHigh = FloatToHalf(a * HalfScale);
-        const float values[7] = { a * (float(r[1]) * unit) * HalfScale,
-                                  a * (float(r[2]) * unit) * HalfScale,
-                                  a * (float(r[3]) * unit) * HalfScale,
-                                  n[0],
-                                  n[1],
-                                  n[2],
-                                  a * HalfScale - HalfToFloat(alphaHigh) }; // exact
-        r[0] = alphaHigh;
-        for (unsigned int k = 0; k < 7; ++k)
-        {
-          r[1 + k] = FloatToHalf(values[k]);
-        }
-      }
+      PackHalvesArgs plane = args;
+      plane.records = out + 8 * size_t(z) * px * py;
+      ColorVolumeMath::DispatchWithVectorKernel<PackHalvesKernel<false>, PackHalvesKernel<true>>(&plane);
     },
     nullptr);
+}
+
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+RayCastVoxelRecords::PackHalvesKernel<VF16C>::Run(const PackHalvesArgs * args)
+{
+  constexpr float unit = 1.0f / 65535.0f;
+  const float(*normalMatrix)[3] = args->normalMatrix;
+  const float normalScale = args->normalScale;
+  for (size_t i = 0; i < args->count; ++i)
+  {
+    uint16_t * r = args->records + 8 * i;
+    const float g[3] = { float(int(r[4]) - GradientOffset) * unit,
+                         float(int(r[5]) - GradientOffset) * unit,
+                         float(int(r[6]) - GradientOffset) * unit };
+    float n[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      n[k] = (normalMatrix[k][0] * g[0] + normalMatrix[k][1] * g[1] + normalMatrix[k][2] * g[2]) * normalScale;
+    }
+    // The unit normal (times HalfScale), or 0 where the gradient vanishes: the samples
+    // interpolate unit normals (RayCastLighting).
+    const float norm2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    const float toUnit = norm2 > 0.0f ? HalfScale / std::sqrt(norm2) : 0.0f;
+    for (int k = 0; k < 3; ++k)
+    {
+      n[k] *= toUnit;
+    }
+    const float a = float(r[0]) * unit;
+    const float high = HalfToFloat(FloatToHalf(a * HalfScale));
+    // alpha's half, the alpha-weighted color, the normal, and what alpha's half leaves (exact).
+    const Float8 values = { a * HalfScale,
+                            a * (float(r[1]) * unit) * HalfScale,
+                            a * (float(r[2]) * unit) * HalfScale,
+                            a * (float(r[3]) * unit) * HalfScale,
+                            n[0],
+                            n[1],
+                            n[2],
+                            a * HalfScale - high };
+    FloatsToHalves<VF16C>(values, r);
+  }
 }
 
 inline void
