@@ -124,15 +124,22 @@ public:
   size_t
   LargestBrickBytes() const
   {
+    return LargestBrickBytes(m_Layout.GetPadded(), m_BrickSize);
+  }
+  /** The same for a padded grid of \a padded records in bricks of \a brickSize cells (0: one). */
+  static size_t
+  LargestBrickBytes(const long padded[3], long brickSize)
+  {
     size_t bytes = 16;
     for (int k = 0; k < 3; ++k)
     {
+      const long size = padded[k] - RayCastVoxelRecords::PadLow - RayCastVoxelRecords::PadHigh;
+      const long count = brickSize > 0 ? std::max(1L, (size + brickSize - 1) / brickSize) : 1;
       long widest = 0;
-      for (long b : { 0L, std::min(1L, m_Count[k] - 1), m_Count[k] - 1 })
+      for (long b : { 0L, std::min(1L, count - 1), count - 1 })
       {
-        const long lo = b == 0 ? 0 : RayCastVoxelRecords::PadLow + b * m_BrickSize;
-        const long hi =
-          b == m_Count[k] - 1 ? m_Layout.GetPadded()[k] - 1 : RayCastVoxelRecords::PadLow + (b + 1) * m_BrickSize;
+        const long lo = b == 0 ? 0 : RayCastVoxelRecords::PadLow + b * brickSize;
+        const long hi = b == count - 1 ? padded[k] - 1 : RayCastVoxelRecords::PadLow + (b + 1) * brickSize;
         widest = std::max(widest, hi - lo + 1);
       }
       bytes *= size_t(widest);

@@ -1,0 +1,296 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkColorVolumeRayCastImageFilterBricks_hxx
+#define itkColorVolumeRayCastImageFilterBricks_hxx
+
+// The render in bricks of ColorVolumeRayCastImageFilter (included by its .hxx): pulling a brick's
+// inputs, building or finding its records, and marching the rays brick by brick.
+
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkRayCastRenderPixel.h"
+
+#include <algorithm>
+#include <atomic>
+#include <numeric>
+
+namespace itk
+{
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <typename TImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PullRegion(const TImage * image,
+                                                                                    const RegionType & region,
+                                                                                    const char * name)
+{
+  auto * data = const_cast<TImage *>(image);
+  data->SetRequestedRegion(region);
+  data->PropagateRequestedRegion();
+  data->UpdateOutputData();
+  if (!data->GetBufferedRegion().IsInside(region))
+  {
+    itkExceptionMacro(<< "the " << name << " buffer " << data->GetBufferedRegion()
+                      << " does not hold the brick's region " << region);
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+float
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ColorScaleByBricks()
+{
+  if constexpr (std::is_integral<ColorComponentType>::value)
+  {
+    return 1.0f;
+  }
+  float scale = 1.0f;
+  if (m_Cache.GetColorScale(scale))
+  {
+    return scale;
+  }
+  // The largest finite component of the render region, brick by brick (as the records find it).
+  const ColorImageType * color = this->GetInput();
+  for (long id = 0; id < m_Cache.GetNumberOfBricks(); ++id)
+  {
+    RegionType colorRegion, opacityRegion;
+    if (!m_Cache.MakeBrick(id)->InputRegions(colorRegion, opacityRegion) || colorRegion.GetNumberOfPixels() == 0)
+    {
+      continue;
+    }
+    this->PullRegion(color, colorRegion, "color image");
+    ImageRegionConstIterator<ColorImageType> it(color, colorRegion);
+    for (; !it.IsAtEnd(); ++it)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        const float v = static_cast<float>(it.Get()[k]);
+        scale = (std::isfinite(v) && v > scale) ? v : scale;
+      }
+    }
+  }
+  m_Cache.SetColorScale(scale);
+  return scale;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::AcquireBrick(
+  long id,
+  const RayCastDetail::RayCastVoxelRecords::Key & key,
+  float colorScale) -> const RayCastDetail::RayCastVoxelRecords *
+{
+  if (const RayCastDetail::RayCastVoxelRecords * held = m_Cache.Find(id))
+  {
+    return held;
+  }
+  auto brick = m_Cache.MakeBrick(id);
+  RegionType colorRegion, opacityRegion;
+  bool any = brick->InputRegions(colorRegion, opacityRegion);
+  const OpacityImageType * opacity = this->GetOpacityImage();
+  if (any)
+  {
+    this->PullRegion(opacity, opacityRegion, "OpacityImage");
+    // Any opacity that the records' 16 bits keep (NaN and negatives are transparent)?
+    any = false;
+    ImageRegionConstIterator<OpacityImageType> it(opacity, opacityRegion);
+    for (; !it.IsAtEnd() && !any; ++it)
+    {
+      const float a = static_cast<float>(it.Get());
+      any = a > 0.0f && std::min(a, 1.0f) * 65535.0f >= 0.5f;
+    }
+  }
+  if (!any)
+  {
+    brick->UseZeros(m_Cache.Zeros(), key, colorScale); // its empty-space blocks stay empty
+  }
+  else
+  {
+    const ColorImageType * color = this->GetInput();
+    this->PullRegion(color, colorRegion, "color image");
+    brick->Build(
+      color, opacity, key, m_Scene.camera.physicalToIndex, this->GetMultiThreader(), m_Scene.emptySpace, colorScale);
+  }
+  return m_Cache.Insert(id, std::move(brick));
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+template <bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRays(const uint32_t * pixels,
+                                                                                   size_t count,
+                                                                                   RayState * states,
+                                                                                   PausedRays * paused) const
+{
+  const OutputImageRegionType region = this->GetOutput()->GetRequestedRegion();
+  const SizeValueType width = region.GetSize(0);
+  for (size_t i = 0; i < count; ++i)
+  {
+    const uint32_t p = pixels[i];
+    const Index<2> pixel = { { region.GetIndex(0) + IndexValueType(p % width),
+                               region.GetIndex(1) + IndexValueType(p / width) } };
+    RayCastDetail::RayMarchState state;
+    state.next = states[p].next;
+    state.acc = states[p].acc;
+    const bool stopped = m_Shading ? RayCastDetail::MarchPixel<true, VF16C>(m_Scene, pixel, state, false)
+                                   : RayCastDetail::MarchPixel<false, VF16C>(m_Scene, pixel, state, false);
+    states[p].next = state.next;
+    states[p].acc = state.acc;
+    if (stopped)
+    {
+      paused->emplace_back(p, m_Cache.BrickOf(state.cell));
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRaysInParallel(const uint32_t * pixels,
+                                                                                             size_t count,
+                                                                                             RayState * states,
+                                                                                             PausedRays & paused)
+{
+  constexpr size_t Chunk = 64;
+  const size_t chunks = (count + Chunk - 1) / Chunk;
+  const SizeValueType units =
+    std::max<SizeValueType>(1, std::min<SizeValueType>(std::max(this->GetNumberOfWorkUnits(), 1u), chunks));
+  std::vector<PausedRays> parts(units);
+  std::atomic<size_t> next{ 0 };
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(static_cast<ThreadIdType>(units));
+  threader->ParallelizeArray(
+    0,
+    units,
+    [&](SizeValueType unit) {
+      for (size_t chunk = next++; chunk < chunks; chunk = next++)
+      {
+        const size_t first = chunk * Chunk;
+        ColorVolumeMath::DispatchWithVectorKernel<MarchKernel<false>, MarchKernel<true>>(
+          this, pixels + first, std::min(Chunk, count - first), states, &parts[unit]);
+      }
+    },
+    nullptr);
+  for (const PausedRays & part : parts)
+  {
+    paused.insert(paused.end(), part.begin(), part.end());
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderBricks()
+{
+  using namespace RayCastDetail;
+  this->UpdateScene();
+  const ColorImageType * color = this->GetInput();
+  const OpacityImageType * opacity = this->GetOpacityImage();
+  const RayCastVoxelRecords layout = this->MakeLayout();
+  const auto key = RayCastVoxelRecords::MakeKey(color, opacity, m_RenderRegion, m_Shading);
+  const SizeValueType budget = m_MemoryBudget > 0 ? m_MemoryBudget : DefaultMemoryBudget();
+  m_Cache.Configure(layout, key, long(m_BrickSizeUsed), budget, m_Scene.emptySpace);
+  m_Cache.ResetStatistics();
+  const float colorScale = this->ColorScaleByBricks();
+
+  OutputImageType * output = this->GetOutput();
+  const OutputImageRegionType region = output->GetRequestedRegion();
+  const size_t pixels = region.GetNumberOfPixels();
+  if (pixels > size_t(std::numeric_limits<uint32_t>::max()))
+  {
+    itkExceptionMacro(<< "OutputSize " << m_OutputSize << " has too many pixels for rendering in bricks");
+  }
+  std::vector<RayState> states(pixels, RayState{ std::numeric_limits<long>::min(), RayAccumulation{} });
+  std::vector<std::vector<uint32_t>> queues(size_t(m_Cache.GetNumberOfBricks()));
+  const auto enqueue = [&](const PausedRays & paused) {
+    for (const auto & ray : paused)
+    {
+      queues[size_t(ray.second)].push_back(ray.first);
+    }
+  };
+
+  // Every ray marched through no records stops at its first sample: the brick it starts in.
+  {
+    RayCastVoxelRecords none = layout;
+    const long nowhere[3] = { 0, 0, 0 };
+    none.SetWindow(nowhere, nowhere);
+    none.UseZeros(m_Cache.Zeros(), key, colorScale);
+    m_Scene.records = &none;
+    std::vector<uint32_t> all(pixels);
+    std::iota(all.begin(), all.end(), 0u);
+    PausedRays paused;
+    this->MarchRaysInParallel(all.data(), all.size(), states.data(), paused);
+    enqueue(paused);
+    m_Scene.records = nullptr;
+  }
+
+  // The bricks front to back; each ray continues in the brick it enters, later in the order.
+  double eye[3], direction[3];
+  {
+    const double rel[3] = { m_Scene.camera.eye[0] - m_Scene.camera.origin[0],
+                            m_Scene.camera.eye[1] - m_Scene.camera.origin[1],
+                            m_Scene.camera.eye[2] - m_Scene.camera.origin[2] };
+    RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, rel, eye);
+    RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, m_Scene.camera.forward, direction);
+    for (int k = 0; k < 3; ++k)
+    {
+      eye[k] -= double(m_Scene.lo[k] - RayCastVoxelRecords::PadLow); // padded coordinates
+    }
+  }
+  const std::vector<long> order = m_Cache.VisibilityOrder(m_Scene.camera.perspective, eye, direction);
+  std::vector<size_t> rank(order.size());
+  for (size_t i = 0; i < order.size(); ++i)
+  {
+    rank[size_t(order[i])] = i;
+  }
+  for (bool again = true; again;)
+  {
+    again = false;
+    for (size_t i = 0; i < order.size(); ++i)
+    {
+      const long id = order[i];
+      std::vector<uint32_t> & queue = queues[size_t(id)];
+      if (queue.empty())
+      {
+        continue;
+      }
+      if (this->GetAbortGenerateData())
+      {
+        ProcessAborted aborted(__FILE__, __LINE__);
+        aborted.SetDescription("ColorVolumeRayCastImageFilter: render aborted");
+        throw aborted;
+      }
+      m_Scene.records = this->AcquireBrick(id, key, colorScale);
+      std::vector<uint32_t> rays;
+      rays.swap(queue);
+      std::sort(rays.begin(), rays.end()); // neighbouring rays read neighbouring records
+      PausedRays paused;
+      this->MarchRaysInParallel(rays.data(), rays.size(), states.data(), paused);
+      m_Scene.records = nullptr;
+      for (const auto & ray : paused)
+      {
+        if (ray.second == id)
+        {
+          itkExceptionMacro(<< "a ray stopped in brick " << id << " at a cell that brick serves");
+        }
+        again = again || rank[size_t(ray.second)] < i; // a ray back toward the eye (not in a valid order)
+      }
+      enqueue(paused);
+      this->UpdateProgress(float(i + 1) / float(order.size() + 1));
+    }
+  }
+
+  OutputPixelType * buffer = output->GetBufferPointer();
+  const SizeValueType width = region.GetSize(0);
+  for (size_t p = 0; p < pixels; ++p)
+  {
+    const Index<2> pixel = { { region.GetIndex(0) + IndexValueType(p % width),
+                               region.GetIndex(1) + IndexValueType(p / width) } };
+    const float rgba[4] = { states[p].acc.C[0], states[p].acc.C[1], states[p].acc.C[2], states[p].acc.A };
+    buffer[output->ComputeOffset(pixel)] = this->OverBackground(rgba);
+  }
+}
+
+} // end namespace itk
+
+#endif
