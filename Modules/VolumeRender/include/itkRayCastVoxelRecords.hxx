@@ -147,13 +147,17 @@ RayCastVoxelRecords::Quantize(const TColorImage * color,
     integerColor ? 1.0f / float(std::numeric_limits<ColorComponentType>::max()) : 1.0f / m_ColorScale;
   const unsigned int R = m_RecordSize;
   const size_t px = size_t(stage.size[0]), py = size_t(stage.size[1]);
-  // The render region's voxels in the stage (region voxel v is padded index v + PadLow).
-  long first[3], count[3];
+  // The render region's voxels in the stage (region voxel v is padded index v + PadLow): their
+  // opacity; their color only within the window (what InputRegions names: the stage's ring of
+  // records around the window serves the gradients alone, and its color is never read back).
+  long first[3], count[3], colorFirst[3], colorLast[3];
   for (int k = 0; k < 3; ++k)
   {
     first[k] = std::max(stage.lo[k] - PadLow, 0L);
     const long last = std::min(stage.lo[k] + stage.size[k] - 1 - PadLow, m_Size[k] - 1);
     count[k] = std::max(last - first[k] + 1, 0L);
+    colorFirst[k] = std::max(m_CellLo[k] - PadLow, first[k]);
+    colorLast[k] = std::min(m_CellHi[k] - PadLow, last);
   }
   if (count[0] == 0 || count[1] == 0 || count[2] == 0)
   {
@@ -168,19 +172,32 @@ RayCastVoxelRecords::Quantize(const TColorImage * color,
       const long z = first[2] + long(zz);
       for (long y = first[1]; y < first[1] + count[1]; ++y)
       {
-        const typename TColorImage::IndexType index = {
+        const typename TOpacityImage::IndexType index = {
           { m_Start[0] + m_Lo[0] + first[0], m_Start[1] + m_Lo[1] + y, m_Start[2] + m_Lo[2] + z }
         };
-        const ColorPixelType * c = color->GetBufferPointer() + color->ComputeOffset(index);
         const typename TOpacityImage::PixelType * o = opacity->GetBufferPointer() + opacity->ComputeOffset(index);
-        uint16_t * r = out + ((size_t(z + PadLow - stage.lo[2]) * py + size_t(y + PadLow - stage.lo[1])) * px +
-                              size_t(first[0] + PadLow - stage.lo[0])) *
-                               R;
+        uint16_t * row = out + ((size_t(z + PadLow - stage.lo[2]) * py + size_t(y + PadLow - stage.lo[1])) * px +
+                                size_t(first[0] + PadLow - stage.lo[0])) *
+                                 R;
+        uint16_t * r = row;
         for (long x = 0; x < count[0]; ++x, r += R)
         {
           float a = static_cast<float>(o[x]);
           a = (a > 0.0f) ? (a < 1.0f ? a : 1.0f) : 0.0f; // NaN and negatives: transparent
           r[0] = uint16_t(std::lround(a * 65535.0f));
+        }
+        if (y < colorFirst[1] || y > colorLast[1] || z < colorFirst[2] || z > colorLast[2] ||
+            colorFirst[0] > colorLast[0])
+        {
+          continue;
+        }
+        const typename TColorImage::IndexType colorIndex = {
+          { m_Start[0] + m_Lo[0] + colorFirst[0], m_Start[1] + m_Lo[1] + y, m_Start[2] + m_Lo[2] + z }
+        };
+        const ColorPixelType * c = color->GetBufferPointer() + color->ComputeOffset(colorIndex);
+        r = row + size_t(colorFirst[0] - first[0]) * R;
+        for (long x = 0; x <= colorLast[0] - colorFirst[0]; ++x, r += R)
+        {
           for (unsigned int k = 0; k < 3; ++k)
           {
             if constexpr (integerColor && sizeof(ColorComponentType) == 1)
