@@ -1,6 +1,7 @@
 /*=========================================================================
  *
- *  Tests of the fast cube roots (itkColorVolumeFastMath.h): under one ulp over their ranges.
+ *  Tests of the fast cube roots and power (itkColorVolumeFastMath.h): cube roots under one ulp
+ *  over their ranges, the power within 1e-13.
  *
  *=========================================================================*/
 #include "itkColorVolumeMath.h"
@@ -10,12 +11,14 @@
 #include "ColorVolumeTestHelpers.h"
 #include "LuvTestHelpers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 using namespace LuvTest;
 
@@ -99,4 +102,84 @@ TEST(ColorVolumeMath, FastCbrtUnitWithinOneUlpFromEpsilonToTwo)
     EXPECT_TRUE(std::isfinite(itk::ColorVolumeMath::FastCbrtUnit(x))) << x;
   }
   EXPECT_EQ(0.0f, itk::ColorVolumeMath::FastCbrtUnit(0.0f));
+}
+
+namespace
+{
+/** ColorVolumeMath::FastPow over arrays, compiled for the CPU's level as in the filters. */
+struct FastPowKernel
+{
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  Run(const double * x, const double * e, double * y, size_t n)
+  {
+    for (size_t i = 0; i < n; ++i)
+    {
+      y[i] = itk::ColorVolumeMath::FastPow(x[i], e[i]);
+    }
+  }
+};
+} // namespace
+
+TEST(ColorVolumeMath, FastPowWithin1e13OfThePowerAndAsFloatThePowersFloat)
+{
+  namespace M = itk::ColorVolumeMath;
+  // Bases over 2^-1074 (subnormal) ... 2^20 and exponents 0.05 ... 12, every power a float can
+  // hold (|e log2 x| <= 150), against std::pow in long double.
+  std::mt19937_64 random(20261217);
+  std::uniform_real_distribution<double> mantissa(1.0, 2.0), exponent(0.05, 12.0);
+  std::vector<double> x, e;
+  while (x.size() < 2000000)
+  {
+    const double base = std::ldexp(mantissa(random), int(random() % 1095) - 1075);
+    const double power = exponent(random);
+    if (std::abs(power * std::log2(base)) <= 150.0)
+    {
+      x.push_back(base);
+      e.push_back(power);
+    }
+  }
+  for (double special : { 1.0, 0.5, 2.0, std::nextafter(1.0, 0.0), std::nextafter(1.0, 2.0), 1.0 / 3.0 })
+  {
+    x.push_back(special);
+    e.push_back(1.5);
+  }
+  std::vector<double> y(x.size()), base(x.size());
+  M::SetInstructionSetLimit(M::InstructionSet::Baseline);
+  FastPowKernel::Run(x.data(), e.data(), base.data(), x.size());
+  M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+  M::Dispatch<FastPowKernel>(x.data(), e.data(), y.data(), x.size());
+  EXPECT_EQ(0, std::memcmp(base.data(), y.data(), y.size() * sizeof(double))) << "levels differ";
+  double worst = 0.0, worstOff = 0.0;
+  size_t floatDiffers = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+  {
+    const long double exact = std::pow(static_cast<long double>(x[i]), static_cast<long double>(e[i]));
+    worst = std::max(worst, double(std::abs(y[i] / exact - 1.0L)));
+    // Negative control: the power of an exponent 1e-12 off.
+    const double off = M::FastPow(x[i], e[i] * (1.0 + 1e-12));
+    worstOff = std::max(worstOff, double(std::abs(off / exact - 1.0L)));
+    const float asFloat = static_cast<float>(y[i]), nearest = static_cast<float>(exact);
+    if (asFloat != nearest)
+    {
+      ++floatDiffers;
+      EXPECT_EQ(std::nextafter(asFloat, nearest), nearest) << x[i] << "^" << e[i] << ": more than one float off";
+    }
+  }
+  std::cout << "FastPow: max relative error " << worst << " over " << x.size() << " powers; as float " << floatDiffers
+            << " differ from the nearest float, level " << M::InstructionSetName(M::GetInstructionSet()) << std::endl;
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_GT(worstOff, 1e-13);
+  EXPECT_LE(floatDiffers, x.size() / 100000);
+  // Exact where the power is: 1^e, 2^n, (1/2)^n.
+  EXPECT_EQ(1.0, M::FastPow(1.0, 2.4));
+  EXPECT_EQ(8.0, M::FastPow(2.0, 3.0));
+  EXPECT_EQ(0.0625, M::FastPow(0.5, 4.0));
+  EXPECT_EQ(0x1p-1000, M::FastExp2(-1000.0));
+  // Subnormal bases.
+  EXPECT_NEAR(M::FastPow(0x1p-1074, 0.1) / std::pow(0x1p-1074, 0.1), 1.0, 1e-13);
+  EXPECT_NEAR(M::FastPow(3e-310, 0.05) / std::pow(3e-310, 0.05), 1.0, 1e-13);
+  // Saturation: a power below 2^-1022 is 2^-1022 (0 as a float), above 2^1023 it is 2^1023.
+  EXPECT_EQ(0x1p-1022, M::FastPow(1e-300, 5.0));
+  EXPECT_EQ(0.0f, static_cast<float>(M::FastPow(1e-300, 5.0)));
+  EXPECT_EQ(0x1p1023, M::FastPow(1e300, 5.0));
 }

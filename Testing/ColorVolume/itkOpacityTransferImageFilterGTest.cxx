@@ -10,8 +10,10 @@
 
 #include "ColorVolumeTestHelpers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 namespace
 {
@@ -55,6 +57,101 @@ TEST(OpacityTransferImageFilter, Equation13)
   EXPECT_EQ(Transfer(std::numeric_limits<float>::quiet_NaN(), 1.0, 1.0), 0.0f);
   EXPECT_EQ(Transfer(std::numeric_limits<float>::infinity(), 1.0, 2.0), 1.0f);
   EXPECT_EQ(Transfer(-std::numeric_limits<float>::infinity(), 1.0, 2.0), 0.0f);
+}
+
+TEST(OpacityTransferImageFilter, EveryVoxelOfLongLinesWithinHalfAnUlpOfThePower)
+{
+  // 997 x 61 voxels (lines with vector bodies and tails) of alpha over 2^-149 ... 2^30, the hard
+  // values among them (0, -0, denormals, NaN, +-Inf, 1 / scale and its neighbours), on 1 and 2
+  // threads: each voxel within half an ulp of clamp((alpha * scale)^exponent, 0, 1) in long
+  // double, the float that std::pow in double gives (or for a value within 1e-13 of a tie one
+  // float beside it), and the functor's value for one voxel the filter's.
+  using Functor = itk::Functor::OpacityTransfer<float, float>;
+  auto image = FloatImage2::New();
+  image->SetRegions(FloatImage2::SizeType{ { 997, 61 } });
+  image->Allocate();
+  const double scale = 0.37;
+  std::mt19937 random(13);
+  std::uniform_real_distribution<float> mantissa(1.0f, 2.0f);
+  float * a = image->GetBufferPointer();
+  const size_t n = image->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (size_t i = 0; i < n; ++i)
+  {
+    a[i] = std::ldexp(mantissa(random), int(random() % 180) - 150);
+  }
+  const float hard[] = { 0.0f,
+                         -0.0f,
+                         1e-45f,
+                         1e-40f,
+                         std::numeric_limits<float>::quiet_NaN(),
+                         std::numeric_limits<float>::infinity(),
+                         -std::numeric_limits<float>::infinity(),
+                         -1.0f,
+                         float(1.0 / scale),
+                         std::nextafter(float(1.0 / scale), 0.0f),
+                         std::nextafter(float(1.0 / scale), 10.0f),
+                         1.0f };
+  for (size_t i = 0; i < sizeof(hard) / sizeof(hard[0]); ++i)
+  {
+    a[i * 101] = hard[i];
+  }
+  for (double exponent : { 1.0, 1.5, 0.3, 7.0 })
+  {
+    for (int threads : { 1, 2 })
+    {
+      auto filter = itk::OpacityTransferImageFilter<FloatImage2>::New();
+      filter->SetInput(image);
+      filter->SetScale(scale);
+      filter->SetExponent(exponent);
+      filter->SetNumberOfWorkUnits(threads);
+      filter->Update();
+      const float * out = filter->GetOutput()->GetBufferPointer();
+      Functor functor;
+      functor.SetScale(scale);
+      functor.SetExponent(exponent);
+      size_t beside = 0;
+      for (size_t i = 0; i < n; ++i)
+      {
+        const long double v = static_cast<long double>(a[i]) * static_cast<long double>(scale);
+        const long double exact =
+          !(v > 0.0L) ? 0.0L : (v >= 1.0L ? 1.0L : std::pow(v, static_cast<long double>(exponent)));
+        const float nearest = static_cast<float>(exact);
+        ASSERT_FALSE(std::isnan(out[i])) << a[i];
+        ASSERT_EQ(out[i], functor(a[i])) << a[i];
+        // Within half an ulp of the exact value (and 1e-6 ulp for the double rounding of
+        // double -> float).
+        const long double ulp = std::max(std::nextafter(nearest, 2.0f) - nearest, 0x1p-149f);
+        ASSERT_LE(std::abs(static_cast<long double>(out[i]) - exact), 0.500001L * ulp)
+          << a[i] << " * " << scale << " ^ " << exponent << " gave " << out[i];
+        // The old formula in double with std::pow: the same float, or for a value within 1e-13
+        // of a tie one ulp beside it.
+        const double d = static_cast<double>(a[i]) * scale;
+        const float old = !(d > 0.0) ? 0.0f : (d >= 1.0 ? 1.0f : float(std::min(std::pow(d, exponent), 1.0)));
+        if (out[i] != old)
+        {
+          ++beside;
+          ASSERT_EQ(std::nextafter(out[i], old), old) << a[i] << " * " << scale << " ^ " << exponent;
+        }
+      }
+      EXPECT_LE(beside, size_t(2)) << "exponent " << exponent;
+    }
+  }
+  // Negative control: an exponent 1e-5 off breaks the half-ulp bound.
+  auto off = itk::OpacityTransferImageFilter<FloatImage2>::New();
+  off->SetInput(image);
+  off->SetScale(scale);
+  off->SetExponent(1.5 * (1.0 + 1e-5));
+  off->Update();
+  size_t outside = 0;
+  for (size_t i = 0; i < n; ++i)
+  {
+    const long double v = static_cast<long double>(a[i]) * static_cast<long double>(scale);
+    const long double exact = !(v > 0.0L) ? 0.0L : (v >= 1.0L ? 1.0L : std::pow(v, 1.5L));
+    const float nearest = static_cast<float>(exact);
+    const long double ulp = std::max(std::nextafter(nearest, 2.0f) - nearest, 0x1p-149f);
+    outside += std::abs(static_cast<long double>(off->GetOutput()->GetBufferPointer()[i]) - exact) > 0.500001L * ulp;
+  }
+  EXPECT_GT(outside, n / 10);
 }
 
 TEST(OpacityTransferImageFilter, BadParametersThrowAtUpdate)

@@ -22,6 +22,8 @@
 #  define ITK_COLORVOLUME_ALWAYS_INLINE inline __attribute__((always_inline))
 #  define ITK_COLORVOLUME_TARGET_AVX2 __attribute__((target("avx2,fma")))
 #  define ITK_COLORVOLUME_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma")))
+#  define ITK_COLORVOLUME_TARGET_AVX512_WIDE                                                                           \
+    __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,prefer-vector-width=512")))
 #  define ITK_COLORVOLUME_TARGET_AVX512VBMI                                                                            \
     __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma")))
 #else
@@ -29,6 +31,7 @@
 #  define ITK_COLORVOLUME_ALWAYS_INLINE inline
 #  define ITK_COLORVOLUME_TARGET_AVX2
 #  define ITK_COLORVOLUME_TARGET_AVX512
+#  define ITK_COLORVOLUME_TARGET_AVX512_WIDE
 #  define ITK_COLORVOLUME_TARGET_AVX512VBMI
 #endif
 
@@ -169,6 +172,12 @@ RunAVX512(TArgs... args)
   TKernel::Run(args...);
 }
 template <typename TKernel, typename... TArgs>
+ITK_COLORVOLUME_TARGET_AVX512_WIDE void
+RunAVX512Wide(TArgs... args)
+{
+  TKernel::Run(args...);
+}
+template <typename TKernel, typename... TArgs>
 ITK_COLORVOLUME_TARGET_AVX2 void
 RunAVX2(TArgs... args)
 {
@@ -208,6 +217,29 @@ inline void
 Dispatch(TArgs... args)
 {
   DispatchWithVectorKernel<TKernel, TKernel>(args...);
+}
+
+/** As Dispatch, but with 512-bit vectors on the AVX-512 level (the compiler's default there is
+ * 256-bit): for kernels bound by arithmetic rather than memory, such as FastPow's. The same
+ * operations, so the same bits. */
+template <typename TKernel, typename... TArgs>
+inline void
+DispatchWide(TArgs... args)
+{
+#if ITK_COLORVOLUME_DISPATCH
+  switch (GetInstructionSet())
+  {
+    case InstructionSet::AVX512:
+      Detail::RunAVX512Wide<TKernel>(args...);
+      return;
+    case InstructionSet::AVX2:
+      Detail::RunAVX2<TKernel>(args...);
+      return;
+    default:
+      break;
+  }
+#endif
+  TKernel::Run(args...);
 }
 } // end namespace ColorVolumeMath
 } // end namespace itk

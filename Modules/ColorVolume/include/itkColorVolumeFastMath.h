@@ -111,6 +111,93 @@ FastCbrt(double x)
   y = y * (y3 + 2.0 * x) / (2.0 * y3 + x);
   return y;
 }
+/** log2 of a positive, finite double \a x (subnormals included), as plain branch-free code that
+ * vectorises: x = 2^k m with m in [sqrt(1/2), sqrt(2)) from x's bits, then
+ * log2(m) = (2 / ln 2) atanh(s) with s = (m - 1) / (m + 1), |s| <= 0.172, by its series to s^21
+ * (the first term left out is below 1e-17 of the sum). Relative error below 1e-15 (absolute
+ * below 1e-15 near x = 1). For 0, negative, NaN or infinite x the result is finite but
+ * meaningless: callers select around it. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+FastLog2(double x)
+{
+  // Subnormals: scaled into the normal range first.
+  const bool subnormal = x < 0x1p-1022;
+  x = subnormal ? x * 0x1p54 : x;
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  // bits + (bits of 1) - (bits of sqrt(1/2)): its exponent field is k + 1023.
+  const uint64_t shifted = bits + 0x00095f619980c433ULL;
+  const uint64_t kBits = (shifted >> 52) | 0x4330000000000000ULL; // 2^52 + k + 1023, exactly
+  double kPlus;
+  std::memcpy(&kPlus, &kBits, sizeof(kPlus));
+  const double k = (kPlus - (0x1p52 + 1023.0)) - (subnormal ? 54.0 : 0.0);
+  const uint64_t mBits = bits - (shifted & 0xfff0000000000000ULL) + 0x3ff0000000000000ULL;
+  double m;
+  std::memcpy(&m, &mBits, sizeof(m));
+  const double s = (m - 1.0) / (m + 1.0); // m - 1 exact
+  const double z = s * s;
+  double p = 1.0 / 21.0;
+  p = std::fma(p, z, 1.0 / 19.0);
+  p = std::fma(p, z, 1.0 / 17.0);
+  p = std::fma(p, z, 1.0 / 15.0);
+  p = std::fma(p, z, 1.0 / 13.0);
+  p = std::fma(p, z, 1.0 / 11.0);
+  p = std::fma(p, z, 1.0 / 9.0);
+  p = std::fma(p, z, 1.0 / 7.0);
+  p = std::fma(p, z, 1.0 / 5.0);
+  p = std::fma(p, z, 1.0 / 3.0);
+  const double t = s * 2.8853900817779268; // 2 / ln 2
+  return std::fma(t * z, p, t) + k;
+}
+
+/** 2^\a y for finite y, as plain branch-free code that vectorises: y = n + f with n the nearest
+ * integer (f in [-1/2, 1/2]), 2^f by its Taylor series to f^13 (the first term left out is below
+ * 2e-16 of the sum), times 2^n from n's bits. y is clamped to [-1022, 1023] first, so the result
+ * is a normal double: 2^-1022 stands for every smaller value (0 once rounded to float). Relative
+ * error below 3e-16. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+FastExp2(double y)
+{
+  y = y < -1022.0 ? -1022.0 : (y > 1023.0 ? 1023.0 : y);
+  constexpr double round = 0x1.8p52; // y + 1.5 * 2^52 rounds y to an integer, held in the low bits
+  const double shifted = y + round;
+  const double n = shifted - round;
+  const double f = y - n;
+  uint64_t bits;
+  std::memcpy(&bits, &shifted, sizeof(bits));
+  const uint64_t scaleBits = (bits + 1023ULL) << 52;
+  double scale;
+  std::memcpy(&scale, &scaleBits, sizeof(scale));
+  // (ln 2)^k / k!
+  double p = 1.3691488853904124e-12;
+  p = std::fma(p, f, 2.5678435993488203e-11);
+  p = std::fma(p, f, 4.4455382718708114e-10);
+  p = std::fma(p, f, 7.0549116208011233e-09);
+  p = std::fma(p, f, 1.0178086009239699e-07);
+  p = std::fma(p, f, 1.3215486790144309e-06);
+  p = std::fma(p, f, 1.5252733804059841e-05);
+  p = std::fma(p, f, 1.5403530393381609e-04);
+  p = std::fma(p, f, 1.3333558146428443e-03);
+  p = std::fma(p, f, 9.6181291076284772e-03);
+  p = std::fma(p, f, 5.5504108664821580e-02);
+  p = std::fma(p, f, 2.4022650695910071e-01);
+  p = std::fma(p, f, 6.9314718055994531e-01);
+  p = std::fma(p, f, 1.0);
+  return p * scale;
+}
+
+/** x^e = 2^(e log2 x) for positive finite \a x and finite \a e with |e log2 x| <= 1022 (outside,
+ * the result saturates at 2^-1022 or 2^1023), as plain branch-free code that vectorises (the
+ * filters' std::pow was a call per value). Relative error below 1e-13 for |e log2 x| <= 150 (every
+ * value a float can hold; FastLog2's error grows by |e log2 x|): rounded to float, as the filters
+ * store it, it is the float nearest to the exact power except where that lies within 1e-13 of a
+ * tie between two floats (then one ulp off: none in 2e7 random cases, tested). Every dispatch
+ * level gives the same bits (std::fma is one correctly rounded operation on each). */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+FastPow(double x, double e)
+{
+  return FastExp2(e * FastLog2(x));
+}
 } // end namespace ColorVolumeMath
 } // end namespace itk
 

@@ -7,7 +7,9 @@
 #ifndef itkOpacityTransferImageFilter_h
 #define itkOpacityTransferImageFilter_h
 
+#include "itkColorVolumeFastMath.h"
 #include "itkColorVolumeImageFilter.h"
+#include "itkImageScanlineIterator.h"
 #include "itkUnaryFunctorImageFilter.h"
 
 #include <cmath>
@@ -19,8 +21,11 @@ namespace Functor
 /** \class OpacityTransfer
  * \brief rendered opacity = clamp((alpha * scale)^exponent, 0, 1) (Ebert et al. 2002, eq. 13).
  *
- * A non-positive alpha * scale gives 0 (pow is never called on a negative base); a value >= 1
- * gives 1 without calling pow; NaN input gives 0 (transparent), +Inf gives 1.
+ * A non-positive alpha * scale gives 0 (the power is never taken of a negative base); a value >= 1
+ * gives 1; NaN input gives 0 (transparent), +Inf gives 1. The power is
+ * ColorVolumeMath::FastPow in double precision (rounded to a float output, the float nearest
+ * to the exact power but for values within 1e-13 of a tie; see there), written branch-free so
+ * that OpacityTransferImageFilter's loop over a line vectorises.
  * \ingroup ColorVolume
  */
 template <typename TInput, typename TOutput>
@@ -62,18 +67,42 @@ public:
   inline TOutput
   operator()(const TInput & alpha) const
   {
-    const double a = static_cast<double>(alpha) * m_Scale;
-    if (!(a > 0.0)) // also NaN
-    {
-      return TOutput(0);
-    }
-    if (a >= 1.0)
-    {
-      return TOutput(1);
-    }
-    const double r = m_Exponent == 1.0 ? a : std::pow(a, m_Exponent);
-    return static_cast<TOutput>(r < 1.0 ? r : 1.0);
+    return m_Exponent == 1.0 ? Linear(static_cast<double>(alpha), m_Scale)
+                             : Power(static_cast<double>(alpha), m_Scale, m_Exponent);
   }
+
+  /** eq. 13 with exponent 1: clamp(alpha * scale, 0, 1). */
+  static ITK_COLORVOLUME_ALWAYS_INLINE TOutput
+  Linear(double alpha, double scale)
+  {
+    const double a = alpha * scale;
+    return static_cast<TOutput>(a > 0.0 ? (a < 1.0 ? a : 1.0) : 0.0); // NaN: 0
+  }
+  /** eq. 13: clamp((alpha * scale)^exponent, 0, 1), the power taken only of a base in (0, 1). */
+  static ITK_COLORVOLUME_ALWAYS_INLINE TOutput
+  Power(double alpha, double scale, double exponent)
+  {
+    const double a = alpha * scale;
+    const bool inside = a > 0.0 && a < 1.0; // false for NaN
+    const double r = ColorVolumeMath::FastPow(inside ? a : 0.5, exponent);
+    return static_cast<TOutput>(inside ? (r < 1.0 ? r : 1.0) : (a >= 1.0 ? 1.0 : 0.0));
+  }
+
+  /** A line of \a n values, for ColorVolumeMath::Dispatch (\a in may be \a out). */
+  template <bool VPower>
+  struct LineKernel
+  {
+    static ITK_COLORVOLUME_ALWAYS_INLINE void
+    Run(const TInput * in, TOutput * out, size_t n, double scale, double exponent)
+    {
+      ITK_COLORVOLUME_INDEPENDENT_ITERATIONS
+      for (size_t i = 0; i < n; ++i)
+      {
+        out[i] =
+          VPower ? Power(static_cast<double>(in[i]), scale, exponent) : Linear(static_cast<double>(in[i]), scale);
+      }
+    }
+  };
 
 private:
   double m_Scale{ 1.0 };
@@ -155,6 +184,34 @@ protected:
     if (!(std::isfinite(exponent) && exponent > 0.0))
     {
       itkExceptionMacro(<< "Exponent must be finite and > 0, got " << exponent);
+    }
+  }
+
+  /** Line by line, each line one vectorised kernel call (the functor's values, the same bits). */
+  void
+  DynamicThreadedGenerateData(const typename TOutputImage::RegionType & region) override
+  {
+    if (region.GetNumberOfPixels() == 0)
+    {
+      return;
+    }
+    const FunctorType & functor = this->GetFunctor();
+    const double scale = functor.GetScale(), exponent = functor.GetExponent();
+    ImageScanlineConstIterator<TInputImage> in(this->GetInput(), region);
+    ImageScanlineIterator<TOutputImage> out(this->GetOutput(), region);
+    const size_t n = region.GetSize(0);
+    for (; !in.IsAtEnd(); in.NextLine(), out.NextLine())
+    {
+      const auto * src = &in.Value();
+      auto * dst = &out.Value();
+      if (exponent == 1.0)
+      {
+        ColorVolumeMath::Dispatch<typename FunctorType::template LineKernel<false>>(src, dst, n, scale, exponent);
+      }
+      else
+      {
+        ColorVolumeMath::DispatchWide<typename FunctorType::template LineKernel<true>>(src, dst, n, scale, exponent);
+      }
     }
   }
 

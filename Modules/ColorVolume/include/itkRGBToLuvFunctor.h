@@ -209,10 +209,63 @@ public:
     }
     else
     {
-      double v = static_cast<double>(c);
-      v = (v == v) ? v : 0.0; // NaN reads as 0
-      v = std::min(std::max(v, -InputSaturation), InputSaturation);
-      return static_cast<RealType>(m_Profile.ToLinear(v));
+      const double v = static_cast<double>(c);
+      switch (m_Profile.GetTransfer())
+      {
+        case ColorProfileEnums::Transfer::SRGB:
+          return static_cast<RealType>(LinearizeFloat<ColorProfileEnums::Transfer::SRGB>(v, 0.0));
+        case ColorProfileEnums::Transfer::Gamma:
+          return static_cast<RealType>(LinearizeFloat<ColorProfileEnums::Transfer::Gamma>(v, m_Profile.GetGamma()));
+        default:
+          return static_cast<RealType>(LinearizeFloat<ColorProfileEnums::Transfer::Linear>(v, 0.0));
+      }
+    }
+  }
+
+  /** Linear light of an encoded float component \a v: ColorProfile::ToLinear's curve (\a VTransfer,
+   * with \a gamma for a gamma curve), its powers by ColorVolumeMath::FastPow (relative error below
+   * 1e-13, so the float result is ToLinear's but for values within 1e-13 of a tie between two
+   * floats), branch-free so that a line of them vectorises. NaN reads as 0; values clamp to
+   * +-InputSaturation. */
+  template <ColorProfileEnums::Transfer VTransfer>
+  static ITK_COLORVOLUME_ALWAYS_INLINE double
+  LinearizeFloat(double v, double gamma)
+  {
+    v = (v == v) ? v : 0.0;
+    v = std::min(std::max(v, -InputSaturation), InputSaturation);
+    if constexpr (VTransfer == ColorProfileEnums::Transfer::SRGB)
+    {
+      const bool power = v > 0.04045;
+      const double p = ColorVolumeMath::FastPow(power ? (v + 0.055) / 1.055 : 1.0, 2.4);
+      return power ? p : v / 12.92;
+    }
+    else if constexpr (VTransfer == ColorProfileEnums::Transfer::Gamma)
+    {
+      const double a = std::fabs(v);
+      const double p = ColorVolumeMath::FastPow(a > 0.0 ? a : 1.0, gamma);
+      return a > 0.0 ? (v > 0.0 ? p : -p) : 0.0;
+    }
+    else
+    {
+      return v;
+    }
+  }
+
+  /** Linearize for a run of \a n float pixels into planar \a r, \a g, \a b. */
+  template <ColorProfileEnums::Transfer VTransfer>
+  static ITK_COLORVOLUME_ALWAYS_INLINE void
+  LinearizeLine(const TInput * __restrict p,
+                RealType * __restrict r,
+                RealType * __restrict g,
+                RealType * __restrict b,
+                size_t n,
+                double gamma)
+  {
+    for (size_t i = 0; i < n; ++i)
+    {
+      r[i] = static_cast<RealType>(LinearizeFloat<VTransfer>(static_cast<double>(p[i][0]), gamma));
+      g[i] = static_cast<RealType>(LinearizeFloat<VTransfer>(static_cast<double>(p[i][1]), gamma));
+      b[i] = static_cast<RealType>(LinearizeFloat<VTransfer>(static_cast<double>(p[i][2]), gamma));
     }
   }
 
@@ -285,7 +338,14 @@ public:
 #endif
     if (n > 0)
     {
-      ColorVolumeMath::Dispatch<ConvertKernel>(this, in, out, n);
+      if constexpr (InputIsInteger)
+      {
+        ColorVolumeMath::Dispatch<ConvertKernel>(this, in, out, n);
+      }
+      else
+      {
+        ColorVolumeMath::DispatchWide<ConvertKernel>(this, in, out, n); // FastPow's arithmetic bounds it
+      }
     }
   }
 
@@ -334,11 +394,17 @@ public:
       }
       else
       {
-        for (size_t i = 0; i < m; ++i)
+        switch (m_Profile.GetTransfer())
         {
-          r[i] = Linearize(p[i][0]);
-          g[i] = Linearize(p[i][1]);
-          b[i] = Linearize(p[i][2]);
+          case ColorProfileEnums::Transfer::SRGB:
+            LinearizeLine<ColorProfileEnums::Transfer::SRGB>(p, r, g, b, m, 0.0);
+            break;
+          case ColorProfileEnums::Transfer::Gamma:
+            LinearizeLine<ColorProfileEnums::Transfer::Gamma>(p, r, g, b, m, m_Profile.GetGamma());
+            break;
+          default:
+            LinearizeLine<ColorProfileEnums::Transfer::Linear>(p, r, g, b, m, 0.0);
+            break;
         }
       }
       this->LinearToLuvOf(r, g, b, L, u, v, m);
