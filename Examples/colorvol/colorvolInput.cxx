@@ -5,6 +5,7 @@
  *
  *=========================================================================*/
 #include "colorvolInput.h"
+#include "colorvolOutput.h"
 
 #include "itkBorderColorCalculator.h"
 #include "itkForegroundRegionCalculator.h"
@@ -58,6 +59,10 @@ ReadStack(const std::string & in, const InputOptions & o)
   if (o.useSlices)
   {
     reader->SetSliceRange(o.sliceFirst, o.sliceLast);
+  }
+  if (JobProgress * job = JobProgress::Current())
+  {
+    job->Observe(reader, "reading");
   }
   const itk::QuietStandardError quiet;
   reader->Update();
@@ -174,6 +179,10 @@ ReadVolume(const std::string & in, const InputOptions & o)
   auto reader = itk::ImageFileReader<RGBImage>::New();
   reader->SetFileName(in);
   reader->SetImageIO(itk::ImageFileChecks::CreateReadIO(in));
+  if (JobProgress * job = JobProgress::Current())
+  {
+    job->Observe(reader, "reading");
+  }
   {
     const itk::QuietStandardError quiet;
     reader->Update();
@@ -470,6 +479,10 @@ ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, Gradien
 {
   auto filter = MakeOpacityFilter(image, settings);
   filter->SetProduceGradient(gradient != nullptr && itk::PhotographicTransferFunction::UsesGradient(settings.tf));
+  if (JobProgress * job = JobProgress::Current())
+  {
+    job->Observe(filter, "opacity");
+  }
   filter->Update();
   FloatImage::Pointer out = filter->GetOutput();
   out->DisconnectPipeline();

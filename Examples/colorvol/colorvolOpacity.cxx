@@ -10,24 +10,46 @@
 
 #include <iostream>
 
+#include <memory>
+
 namespace colorvol
 {
 const char * const OpacityHelp = R"(usage: colorvol opacity IN -o OUT.mha [options]
 
   --tf NAME --scale S --exponent E   as for render
   --gradient G.mha                   also write the color distance gradient (Vector<float, 3>)
+  --quiet                            no progress bar (one bar on standard error over reading,
+                                     opacity and writing, with the time left)
 )";
 
 int
 Opacity(int argc, char * argv[])
 {
   Arguments a;
-  if (!ParseInputCommand(
-        argc, argv, { "--tf", "--scale", "--exponent", "--gradient" }, {}, std::string(OpacityHelp) + InputHelp, a))
+  if (!ParseInputCommand(argc,
+                         argv,
+                         { "--tf", "--scale", "--exponent", "--gradient" },
+                         { "--quiet" },
+                         std::string(OpacityHelp) + InputHelp,
+                         a))
   {
     return 0;
   }
   const std::string out = OutputPath(a, a.positional[0]);
+  // Checked before any work (an unknown name is ReadOpacitySettings' message).
+  TransferFunctionEnum tf;
+  if (a.Has("--gradient") && itk::PhotographicTransferFunction::FromName(a.Get("--tf", "luv-grad"), tf) &&
+      !itk::PhotographicTransferFunction::UsesGradient(tf))
+  {
+    throw UsageError("--gradient needs a gradient transfer function (rgb-*, luv-*), not --tf " + Name(tf));
+  }
+  std::unique_ptr<JobProgress> job;
+  if (!a.Has("--quiet"))
+  {
+    job = std::make_unique<JobProgress>(
+      "colorvol opacity",
+      std::vector<JobProgress::Phase>{ { "reading", 1.0 }, { "opacity", 3.0 }, { "writing", 1.0 } });
+  }
   const auto image = ReadInputWithRegion(a);
   const auto settings = ReadOpacitySettings(a, image);
   GradientImage::Pointer gradient;
@@ -40,14 +62,19 @@ Opacity(int argc, char * argv[])
   {
     throw Failure(itk::ImageFileChecks::OneLine(e));
   }
+  if (job)
+  {
+    job->Report(2, 0.0);
+  }
   Write(opacity.GetPointer(), out);
+  if (job)
+  {
+    job->Finish();
+    job.reset();
+  }
   std::cout << out << "\n";
   if (a.Has("--gradient"))
   {
-    if (!gradient)
-    {
-      throw UsageError("--gradient needs a gradient transfer function (rgb-*, luv-*), not --tf " + Name(settings.tf));
-    }
     const std::string path = OptionOutputPath(a, "--gradient", a.positional[0]);
     Write(gradient.GetPointer(), path);
     std::cout << path << "\n";

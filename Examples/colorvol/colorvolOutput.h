@@ -13,7 +13,9 @@
 #include "itkCommand.h"
 #include "itkImageFileChecks.h"
 
+#include <chrono>
 #include <string>
+#include <vector>
 
 namespace colorvol
 {
@@ -45,31 +47,60 @@ Write(const TImage * image, const std::string & path)
   }
 }
 
-/** A progress bar on standard error from ITK progress events. */
-class ProgressBar : public itk::Command
+/** One progress bar on standard error for a whole command: its phases in order (a name and a
+ * share of the job's time each); every observed filter reports into its phase, and the bar shows
+ * the phase's name, the job's percentage and, once a second has passed, the time left at the pace
+ * so far. A bar that goes back (a phase reported again) holds its place. At most one job is
+ * current (Current()), so that the readers and filters built deep in the tool join its bar. */
+class JobProgress
 {
 public:
-  ITK_DISALLOW_COPY_AND_MOVE(ProgressBar);
-  using Self = ProgressBar;
-  using Pointer = itk::SmartPointer<Self>;
-  itkNewMacro(Self);
+  ITK_DISALLOW_COPY_AND_MOVE(JobProgress);
 
-  std::string label;
-
-  void
-  Execute(itk::Object * caller, const itk::EventObject & event) override
+  struct Phase
   {
-    Execute(static_cast<const itk::Object *>(caller), event);
-  }
-  void
-  Execute(const itk::Object * caller, const itk::EventObject & event) override;
+    std::string name;
+    double share;
+  };
+  JobProgress(std::string label, std::vector<Phase> phases);
+  /** Ends the bar's line when the job finished; erases the bar when it did not (an error follows). */
+  ~JobProgress();
 
-protected:
-  ProgressBar() = default;
+  /** The running command's job, or nullptr (none, or --quiet). */
+  static JobProgress *
+  Current();
+
+  /** Replaces the phases from \a first on (once the job knows how it will run), their shares
+   * scaled into what the earlier phases leave. */
+  void
+  ReplacePhases(size_t first, std::vector<Phase> phases);
+  /** Reports \a filter's ITK progress as phase \a phase's (a name given at construction). */
+  void
+  Observe(itk::ProcessObject * filter, const std::string & phase);
+  /** Phase \a phase is \a fraction done. */
+  void
+  Report(size_t phase, double fraction);
+  size_t
+  GetNumberOfPhases() const
+  {
+    return m_Phases.size();
+  }
+  /** The job is done: the bar shows 100%. */
+  void
+  Finish();
 
 private:
-  int m_Last{ -1 };
+  std::string m_Label;
+  std::vector<Phase> m_Phases;
+  std::chrono::steady_clock::time_point m_Start;
+  double m_Done{ 0.0 };
+  int m_LastPercent{ -1 };
+  size_t m_LastPhase{ size_t(-1) };
+  long m_LastSecondsLeft{ -1 };
+  bool m_Open{ false };
+  size_t m_Width{ 0 };
 };
+
 } // namespace colorvol
 
 #endif

@@ -14,6 +14,8 @@
 #include <iostream>
 #include <map>
 
+#include <memory>
+
 namespace colorvol
 {
 namespace
@@ -168,6 +170,12 @@ Render(int argc, char * argv[])
   }
   // A generated input stays a pipeline: the caster pulls the regions it needs through the opacity
   // filter (whole, or brick by brick); a read one is in memory.
+  std::unique_ptr<JobProgress> job;
+  if (!a.Has("--quiet"))
+  {
+    job = std::make_unique<JobProgress>("colorvol render",
+                                        std::vector<JobProgress::Phase>{ { "reading", 1.0 }, { "rendering", 9.0 } });
+  }
   const StreamedInput streamed = StreamInput(a);
   RGBImage::Pointer image = streamed.image;
   if (!image)
@@ -192,21 +200,42 @@ Render(int argc, char * argv[])
   background.Fill(0.0);
   caster->SetBackground(background);
   caster->SetOpacityImage(opacity->GetOutput());
-  if (!a.Has("--quiet"))
-  {
-    auto bar = ProgressBar::New();
-    bar->label = "colorvol render";
-    caster->AddObserver(itk::ProgressEvent(), bar);
-  }
   try
   {
+    if (job)
+    {
+      // In bricks the caster computes the opacity brick by brick as its rays reach them, and its
+      // progress covers both; whole, the opacity is computed first.
+      caster->UpdateOutputInformation();
+      if (caster->GetBrickSizeUsed() > 0)
+      {
+        job->ReplacePhases(streamed.image ? 0 : 1,
+                           { { "opacity and rendering, brick by brick", 9.0 }, { "writing", 0.3 } });
+        job->Observe(caster.GetPointer(), "opacity and rendering, brick by brick");
+      }
+      else
+      {
+        job->ReplacePhases(streamed.image ? 0 : 1, { { "opacity", 4.0 }, { "rendering", 5.0 }, { "writing", 0.3 } });
+        job->Observe(opacity.GetPointer(), "opacity");
+        job->Observe(caster.GetPointer(), "rendering");
+      }
+    }
     caster->Update();
   }
   catch (const itk::ExceptionObject & e)
   {
     throw Failure(itk::ImageFileChecks::OneLine(e));
   }
+  if (job)
+  {
+    job->Report(job->GetNumberOfPhases() - 1, 0.0);
+  }
   Write(caster->GetOutput(), out);
+  if (job)
+  {
+    job->Finish();
+    job.reset();
+  }
   std::cout << out << "\n";
   if (!a.Has("--quiet") && caster->GetBrickSizeUsed() > 0)
   {

@@ -12,10 +12,12 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
+#include <utility>
 #include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -278,6 +280,60 @@ TEST(colorvol, RenderInBricksEqualsTheWholeRender)
               .code,
             0);
   EXPECT_EQ(RunColorvol("compare cli_bricks_whole.png cli_bricks_other.png").code, 1);
+}
+
+TEST(colorvol, OneProgressBarOverEveryPhase)
+{
+  // render, whole: the opacity, then the rays, then the file, one bar rising to 100%; in bricks
+  // one phase for both; opacity: the opacity, then the file; --quiet: no bar.
+  const std::string in = PhantomFile();
+  const auto phases = [](const std::string & err) {
+    // The phase names in the order the bar shows them, and its percentages never going back.
+    std::vector<std::string> names;
+    int last = -1;
+    bool monotone = true;
+    std::istringstream lines(err);
+    std::string line;
+    while (std::getline(lines, line, '\r'))
+    {
+      const size_t colon = line.find(": "), open = line.find(" ["), close = line.find("] ");
+      if (colon == std::string::npos || open == std::string::npos || close == std::string::npos)
+      {
+        continue;
+      }
+      const std::string name = line.substr(colon + 2, open - colon - 2);
+      if (names.empty() || names.back() != name)
+      {
+        names.push_back(name);
+      }
+      const int percent = std::atoi(line.c_str() + close + 2);
+      monotone = monotone && percent >= last;
+      last = percent;
+    }
+    return std::make_pair(names, monotone && last == 100);
+  };
+  Result r = RunColorvol("render '" + in + "' -o cli_progress.png --tf luv-dot18 --size 48");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto seen = phases(r.err);
+  EXPECT_TRUE(seen.second) << "a bar that rises to 100%: " << r.err;
+  EXPECT_EQ(seen.first, (std::vector<std::string>{ "opacity", "rendering", "writing" })) << r.err;
+  r = RunColorvol("render phantom:48x40x12 -o cli_progress_bricks.png --tf luv-dot18 --size 48 --brick-size 16");
+  ASSERT_EQ(r.code, 0) << r.err;
+  seen = phases(r.err);
+  EXPECT_TRUE(seen.second) << r.err;
+  EXPECT_EQ(seen.first, (std::vector<std::string>{ "opacity and rendering, brick by brick", "writing" })) << r.err;
+  r = RunColorvol("opacity '" + in + "' -o cli_progress.mha --tf luv-dot18");
+  ASSERT_EQ(r.code, 0) << r.err;
+  seen = phases(r.err);
+  EXPECT_TRUE(seen.second) << r.err;
+  ASSERT_FALSE(seen.first.empty()) << r.err;
+  EXPECT_EQ(seen.first.back(), "writing") << r.err;
+  EXPECT_NE(std::find(seen.first.begin(), seen.first.end(), "opacity"), seen.first.end()) << r.err;
+  // Negative control: --quiet shows none.
+  r = RunColorvol("opacity '" + in + "' -o cli_progress_quiet.mha --tf luv-dot18 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(phases(r.err).first.empty()) << r.err;
+  EXPECT_EQ(r.err.find('['), std::string::npos) << r.err;
 }
 
 TEST(colorvol, SliceStacksFromFolderGlobAndPattern)
