@@ -6,9 +6,14 @@
  *=========================================================================*/
 #include "itkImageFileChecks.h"
 #include "itkRGBPixel.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageSeriesReader.h"
 #include "itkSliceStackImageReader.h"
 
 #include "ColorVolumeTestHelpers.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace
 {
@@ -82,4 +87,76 @@ TEST(SliceStackImageReader, TheVisibleHumanHeadStack)
   const auto middle = volume->GetPixel({ { 256, 152, 14 } });
   EXPECT_GT(int(corner[0]) + corner[1] + corner[2], 3 * 240);
   EXPECT_LT(int(middle[0]) + middle[1] + middle[2], 3 * 220);
+}
+
+TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeriesReaderReadsThem)
+{
+  // Nine 37 x 23 PNG slices of varied colors; then slices 0-1 and 7-8 truncated after their
+  // headers (the stack still checks: its headers are whole). The middle slab (slices 3-5, a box
+  // within them) reads on 1 and 2 threads, the same voxels as ITK's ImageSeriesReader gives
+  // from the whole files; the whole stack fails, naming a truncated slice (the negative control:
+  // a slab read did not decode them).
+  itk::ImageFileChecks::PreferOpenImageIOForPNGAndJPEG();
+  const std::string dir = ColorVolumeTest::OutputDir() + "/stack_slab";
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  std::vector<std::string> files;
+  for (int n = 0; n < 9; ++n)
+  {
+    const auto image =
+      ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>({ { 37, 23 } }, [&](const itk::Index<2> & i) {
+        itk::RGBPixel<unsigned char> c;
+        c[0] = static_cast<unsigned char>(7 * i[0] + 3 * n);
+        c[1] = static_cast<unsigned char>(11 * i[1] + 29 * n);
+        c[2] = static_cast<unsigned char>((i[0] * i[1] + 5 * n) % 256);
+        return c;
+      });
+    files.push_back(dir + "/s" + std::to_string(10 + n) + ".png");
+    ColorVolumeTest::WriteImage(image.GetPointer(), files.back());
+  }
+  auto series = itk::ImageSeriesReader<RGBImage3>::New();
+  series->SetFileNames(files);
+  series->Update();
+  const RGBImage3 * whole = series->GetOutput();
+  for (int n : { 0, 1, 7, 8 })
+  {
+    struct stat st;
+    ASSERT_EQ(::stat(files[size_t(n)].c_str(), &st), 0);
+    ASSERT_EQ(::truncate(files[size_t(n)].c_str(), st.st_size / 2), 0); // header whole, pixels cut
+  }
+  itk::ImageRegion<3> slab;
+  slab.SetIndex({ { 5, 2, 3 } });
+  slab.SetSize({ { 30, 19, 3 } });
+  for (int threads : { 1, 2 })
+  {
+    auto reader = itk::SliceStackImageReader<RGBImage3>::New();
+    reader->SetPattern(dir);
+    reader->SetNumberOfWorkUnits(threads);
+    reader->UpdateOutputInformation();
+    reader->GetOutput()->SetRequestedRegion(slab);
+    reader->Update();
+    const RGBImage3 * out = reader->GetOutput();
+    EXPECT_EQ(out->GetBufferedRegion(), slab);
+    size_t differ = 0;
+    itk::ImageRegionConstIteratorWithIndex<RGBImage3> it(out, slab);
+    for (; !it.IsAtEnd(); ++it)
+    {
+      differ += it.Get() != whole->GetPixel(it.GetIndex());
+    }
+    EXPECT_EQ(differ, 0u) << threads << " threads";
+  }
+  auto reader = itk::SliceStackImageReader<RGBImage3>::New();
+  reader->SetPattern(dir);
+  std::string message;
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    message = e.GetDescription();
+  }
+  const bool namesACutSlice =
+    message.find("/s10.png") != std::string::npos || message.find("/s11.png") != std::string::npos ||
+    message.find("/s17.png") != std::string::npos || message.find("/s18.png") != std::string::npos;
+  EXPECT_TRUE(namesACutSlice) << "the whole stack's error: '" << message << "'";
 }

@@ -8,7 +8,10 @@
 #define itkBackgroundSuppressionImageFilter_h
 
 #include "itkBinaryFunctorImageFilter.h"
+#include "itkColorVolumeDispatch.h"
 #include "itkColorVolumeImageFilter.h"
+#include "itkImageScanlineIterator.h"
+#include "itkTotalProgressReporter.h"
 #include "itkRGBPixel.h"
 #include "itkRGBToLuvFunctor.h"
 #include "itkVector.h"
@@ -79,10 +82,31 @@ public:
   inline TOpacity
   operator()(const TLuvPixel & c, const TOpacity & alpha) const
   {
-    const double dL = double(c[0]) - m_Background[0], du = double(c[1]) - m_Background[1],
-                 dv = double(c[2]) - m_Background[2];
-    return (dL * dL + du * du + dv * dv) < m_Tolerance2 ? TOpacity(0) : alpha;
+    return Suppress(c, alpha, m_Background[0], m_Background[1], m_Background[2], m_Tolerance2);
   }
+
+  static ITK_COLORVOLUME_ALWAYS_INLINE TOpacity
+  Suppress(const TLuvPixel & c, const TOpacity & alpha, double L, double u, double v, double tolerance2)
+  {
+    const double dL = double(c[0]) - L, du = double(c[1]) - u, dv = double(c[2]) - v;
+    return (dL * dL + du * du + dv * dv) < tolerance2 ? TOpacity(0) : alpha;
+  }
+
+  /** A line of \a n voxels, for ColorVolumeMath::Dispatch. */
+  struct LineKernel
+  {
+    static ITK_COLORVOLUME_ALWAYS_INLINE void
+    Run(const TLuvPixel * c, const TOpacity * alpha, TOpacity * out, size_t n, const BackgroundSuppression * self)
+    {
+      const double L = self->m_Background[0], u = self->m_Background[1], v = self->m_Background[2];
+      const double tolerance2 = self->m_Tolerance2;
+      ITK_COLORVOLUME_INDEPENDENT_ITERATIONS
+      for (size_t i = 0; i < n; ++i)
+      {
+        out[i] = Suppress(c[i], alpha[i], L, u, v, tolerance2);
+      }
+    }
+  };
 
 private:
   LuvType m_Background{ LuvType(100.0) };
@@ -193,6 +217,54 @@ protected:
     }
   }
 
+  /** Run by run (ColorVolumeDetail::ForEachRun), each one vectorised kernel call (the functor's
+   * values); a constant input
+   * (SetConstant1/2) takes BinaryFunctorImageFilter's path. */
+  void
+  DynamicThreadedGenerateData(const typename TOpacityImage::RegionType & region) override
+  {
+    const auto * luv = dynamic_cast<const TLuvImage *>(ProcessObject::GetInput(0));
+    const auto * alpha = dynamic_cast<const TOpacityImage *>(ProcessObject::GetInput(1));
+    if (luv == nullptr || alpha == nullptr)
+    {
+      Superclass::DynamicThreadedGenerateData(region);
+      return;
+    }
+    if (region.GetNumberOfPixels() == 0)
+    {
+      return;
+    }
+    TOpacityImage * output = this->GetOutput();
+    TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
+    ColorVolumeDetail::ForEachRun(
+      region,
+      [&](const typename TOpacityImage::IndexType & index, size_t n) {
+        ColorVolumeMath::Dispatch<typename FunctorType::LineKernel>(
+          luv->GetBufferPointer() + luv->ComputeOffset(index),
+          alpha->GetBufferPointer() + alpha->ComputeOffset(index),
+          output->GetBufferPointer() + output->ComputeOffset(index),
+          n,
+          &this->GetFunctor());
+        progress.Completed(n);
+      },
+      luv,
+      alpha,
+      static_cast<const TOpacityImage *>(output));
+  }
+
+  /** The output's buffer recycled across updates (ColorVolumeDetail::OutputBufferRecycler), unless
+   * the filter runs in place. */
+  void
+  AllocateOutputs() override
+  {
+    if (this->GetInPlace() && this->CanRunInPlace())
+    {
+      Superclass::AllocateOutputs();
+      return;
+    }
+    m_OutputRecycler.Allocate(this->GetOutput());
+  }
+
   void
   PrintSelf(std::ostream & os, Indent indent) const override
   {
@@ -200,6 +272,9 @@ protected:
     os << indent << "BackgroundColor (L*u*v*): " << this->GetBackgroundColor() << std::endl;
     os << indent << "Tolerance: " << this->GetTolerance() << std::endl;
   }
+
+private:
+  ColorVolumeDetail::OutputBufferRecycler<TOpacityImage> m_OutputRecycler;
 };
 } // end namespace itk
 

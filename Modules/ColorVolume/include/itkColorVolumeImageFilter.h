@@ -50,6 +50,55 @@ PadAndCropRequestedRegion(TInputImage * input, const TRegion & outputRequested, 
   requested.Crop(input->GetLargestPossibleRegion());
   input->SetRequestedRegion(requested);
 }
+/** Calls \a function(index, n) for runs of n pixels of \a region, from \a index along x, that
+ * lie one after the other in the buffer of each of \a images (which hold \a region): whole
+ * lines, merged across lines and slices wherever the region spans the buffers' width (and
+ * height), so that a kernel's set-up and the walk to the next line come once per run, not once
+ * per short line (a brick's lines are some 70 pixels). */
+template <typename TRegion, typename TFunction, typename... TImages>
+void
+ForEachRun(const TRegion & region, TFunction && function, const TImages *... images)
+{
+  constexpr unsigned int Dimension = TRegion::ImageDimension;
+  if (region.GetNumberOfPixels() == 0)
+  {
+    return;
+  }
+  size_t run = region.GetSize(0);
+  unsigned int merged = 1; // dimensions 0 ... merged - 1 make one run
+  while (merged < Dimension)
+  {
+    bool spans = true;
+    for (const auto & buffered : { images->GetBufferedRegion()... })
+    {
+      spans = spans && buffered.GetSize(merged - 1) == region.GetSize(merged - 1);
+    }
+    if (!spans)
+    {
+      break;
+    }
+    run *= region.GetSize(merged);
+    ++merged;
+  }
+  typename TRegion::IndexType index = region.GetIndex();
+  while (true)
+  {
+    function(index, run);
+    unsigned int d = merged;
+    for (; d < Dimension; ++d)
+    {
+      if (++index[d] < region.GetIndex(d) + static_cast<IndexValueType>(region.GetSize(d)))
+      {
+        break;
+      }
+      index[d] = region.GetIndex(d);
+    }
+    if (d == Dimension)
+    {
+      return;
+    }
+  }
+}
 } // end namespace ColorVolumeDetail
 
 /** \class ColorVolumeImageFilter

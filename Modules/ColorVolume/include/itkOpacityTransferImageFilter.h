@@ -10,6 +10,7 @@
 #include "itkColorVolumeFastMath.h"
 #include "itkColorVolumeImageFilter.h"
 #include "itkImageScanlineIterator.h"
+#include "itkTotalProgressReporter.h"
 #include "itkUnaryFunctorImageFilter.h"
 
 #include <cmath>
@@ -187,7 +188,8 @@ protected:
     }
   }
 
-  /** Line by line, each line one vectorised kernel call (the functor's values, the same bits). */
+  /** Run by run (ColorVolumeDetail::ForEachRun), each one vectorised kernel call (the functor's
+   * values, the same bits). */
   void
   DynamicThreadedGenerateData(const typename TOutputImage::RegionType & region) override
   {
@@ -197,22 +199,39 @@ protected:
     }
     const FunctorType & functor = this->GetFunctor();
     const double scale = functor.GetScale(), exponent = functor.GetExponent();
-    ImageScanlineConstIterator<TInputImage> in(this->GetInput(), region);
-    ImageScanlineIterator<TOutputImage> out(this->GetOutput(), region);
-    const size_t n = region.GetSize(0);
-    for (; !in.IsAtEnd(); in.NextLine(), out.NextLine())
+    const TInputImage * input = this->GetInput();
+    TOutputImage * output = this->GetOutput();
+    TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
+    ColorVolumeDetail::ForEachRun(
+      region,
+      [&](const typename TOutputImage::IndexType & index, size_t n) {
+        const auto * src = input->GetBufferPointer() + input->ComputeOffset(index);
+        auto * dst = output->GetBufferPointer() + output->ComputeOffset(index);
+        if (exponent == 1.0)
+        {
+          ColorVolumeMath::Dispatch<typename FunctorType::template LineKernel<false>>(src, dst, n, scale, exponent);
+        }
+        else
+        {
+          ColorVolumeMath::DispatchWide<typename FunctorType::template LineKernel<true>>(src, dst, n, scale, exponent);
+        }
+        progress.Completed(n);
+      },
+      input,
+      output);
+  }
+
+  /** The output's buffer recycled across updates (ColorVolumeDetail::OutputBufferRecycler), unless
+   * the filter runs in place. */
+  void
+  AllocateOutputs() override
+  {
+    if (this->GetInPlace() && this->CanRunInPlace())
     {
-      const auto * src = &in.Value();
-      auto * dst = &out.Value();
-      if (exponent == 1.0)
-      {
-        ColorVolumeMath::Dispatch<typename FunctorType::template LineKernel<false>>(src, dst, n, scale, exponent);
-      }
-      else
-      {
-        ColorVolumeMath::DispatchWide<typename FunctorType::template LineKernel<true>>(src, dst, n, scale, exponent);
-      }
+      Superclass::AllocateOutputs();
+      return;
     }
+    m_OutputRecycler.Allocate(this->GetOutput());
   }
 
   void
@@ -222,6 +241,9 @@ protected:
     os << indent << "Scale: " << this->GetScale() << std::endl;
     os << indent << "Exponent: " << this->GetExponent() << std::endl;
   }
+
+private:
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
 };
 } // end namespace itk
 

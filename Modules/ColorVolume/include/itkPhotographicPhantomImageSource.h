@@ -7,6 +7,7 @@
 #ifndef itkPhotographicPhantomImageSource_h
 #define itkPhotographicPhantomImageSource_h
 
+#include "itkColorVolumeOutputBufferRecycler.h"
 #include "itkImageSource.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
@@ -160,10 +161,21 @@ protected:
   {
     this->UpdateProgress(1.0f);
   }
+  /** Both outputs' buffers recycled across updates (ColorVolumeDetail::OutputBufferRecycler):
+   * a streamed or bricked pipeline asks for one piece after another. */
+  void
+  AllocateOutputs() override
+  {
+    m_ColorRecycler.Allocate(this->GetOutput());
+    m_LabelRecycler.Allocate(this->GetLabelOutput());
+  }
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_ColorRecycler;
+  ColorVolumeDetail::OutputBufferRecycler<TLabelImage> m_LabelRecycler;
+
   /** What a line of voxels along x shares. */
   struct LineFrame
   {

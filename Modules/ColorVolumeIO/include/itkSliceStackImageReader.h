@@ -7,11 +7,14 @@
 #ifndef itkSliceStackImageReader_h
 #define itkSliceStackImageReader_h
 
+#include "itkImageAlgorithm.h"
 #include "itkImageFileChecks.h"
+#include "itkImageFileReader.h"
 #include "itkImageSeriesReader.h"
 #include "itkSliceStackFileNames.h"
 
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,12 @@ namespace itk
  * (ImageFileChecks::CheckVoxelBudget). Each failure throws at Update() an ExceptionObject whose
  * description names the slice and what differs. The slices are read with the IO
  * ImageFileChecks::CreateReadIO picks for the first.
+ *
+ * Only the slices of the requested region are decoded, several at a time (one per work unit of
+ * the reader's MultiThreader, each slice with its own IO), into the requested region's buffer:
+ * a pipeline that asks for a slab reads that slab's slices and no others. The slices' own
+ * metadata dictionaries are not gathered (GetMetaDataDictionaryArray stays empty): photographs
+ * carry no geometry, and reading every header twice would cost a second pass over the stack.
  *
  * \ingroup ColorVolumeIO
  */
@@ -106,6 +115,9 @@ protected:
   /** Finds and checks the slices, then reads the first one's information (ImageSeriesReader). */
   void
   GenerateOutputInformation() override;
+  /** Decodes the requested region's slices in parallel. */
+  void
+  GenerateData() override;
 
   void
   PrintSelf(std::ostream & os, Indent indent) const override
@@ -202,6 +214,71 @@ SliceStackImageReader<TOutputImage>::GenerateOutputInformation()
   if (m_UseOutputDirection)
   {
     this->GetOutput()->SetDirection(m_OutputDirection);
+  }
+}
+template <typename TOutputImage>
+void
+SliceStackImageReader<TOutputImage>::GenerateData()
+{
+  constexpr unsigned int Dimension = TOutputImage::ImageDimension;
+  constexpr unsigned int SliceAxis = Dimension - 1;
+  using RegionType = typename TOutputImage::RegionType;
+  using ReaderType = ImageFileReader<TOutputImage>;
+  if (this->m_NumberOfDimensionsInImage != int(SliceAxis))
+  {
+    Superclass::GenerateData(); // not a stack of 2-D slices into a volume
+    return;
+  }
+  TOutputImage * output = this->GetOutput();
+  const RegionType requested = output->GetRequestedRegion();
+  output->SetBufferedRegion(requested);
+  output->Allocate();
+  const std::vector<std::string> & files = this->GetFileNames();
+  const auto count = static_cast<IndexValueType>(files.size());
+  const typename TOutputImage::SizeType sliceSize = output->GetLargestPossibleRegion().GetSize();
+  std::mutex failureMutex;
+  std::string failure;
+  this->GetMultiThreader()->ParallelizeArray(
+    0,
+    requested.GetSize(SliceAxis),
+    [&](SizeValueType k) {
+      const IndexValueType z = requested.GetIndex(SliceAxis) + static_cast<IndexValueType>(k);
+      const std::string & file = files[size_t(this->GetReverseOrder() ? count - 1 - z : z)];
+      try
+      {
+        auto reader = ReaderType::New();
+        reader->SetFileName(file);
+        reader->SetImageIO(ImageFileChecks::CreateReadIO(file));
+        RegionType slice = requested;
+        slice.SetIndex(SliceAxis, 0);
+        slice.SetSize(SliceAxis, 1);
+        reader->GetOutput()->SetRequestedRegion(slice);
+        reader->Update();
+        typename TOutputImage::SizeType size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+        size[SliceAxis] = sliceSize[SliceAxis];
+        if (size != sliceSize)
+        {
+          ImageFileChecks::Fail("slice '" + file + "' changed size since the stack was checked");
+        }
+        RegionType into = slice;
+        into.SetIndex(SliceAxis, z);
+        ImageAlgorithm::Copy(reader->GetOutput(), output, slice, into);
+      }
+      catch (const ExceptionObject & e)
+      {
+        const std::lock_guard<std::mutex> lock(failureMutex);
+        failure = failure.empty() ? std::string(e.GetDescription()) : failure;
+      }
+      catch (const std::exception & e)
+      {
+        const std::lock_guard<std::mutex> lock(failureMutex);
+        failure = failure.empty() ? "cannot read '" + file + "': " + e.what() : failure;
+      }
+    },
+    this);
+  if (!failure.empty())
+  {
+    ImageFileChecks::Fail(failure);
   }
 }
 } // end namespace itk
