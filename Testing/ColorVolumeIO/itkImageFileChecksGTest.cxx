@@ -4,12 +4,20 @@
  *
  *=========================================================================*/
 #include "itkImageFileChecks.h"
+#include "itkQuietStandardError.h"
 #include "itkRGBPixel.h"
 
 #include "ColorVolumeTestHelpers.h"
 
 #include <fstream>
 
+#include <atomic>
+#include <memory>
+#include <thread>
+#include <utility>
+#include <vector>
+#include <sys/stat.h>
+#include <unistd.h>
 namespace
 {
 void
@@ -65,4 +73,48 @@ TEST(ImageFileChecks, TheVoxelBudget)
                                 "a volume has 1001 voxels, more than COLORVOL_MAX_VOXELS=1000");
   ::unsetenv("COLORVOL_MAX_VOXELS");
   EXPECT_NO_THROW(itk::ImageFileChecks::CheckVoxelBudget(1e12, "a volume"));
+}
+
+TEST(QuietStandardError, ScopesOfSeveralThreadsLeaveStandardErrorWhereItWas)
+{
+  // Two threads open and close quiet scopes in turn (as the slice-stack reader's slices do, each
+  // probing its file's format), inside an enclosing scope and then outside any: standard error is
+  // /dev/null while any scope lives and the original file again when the last one ends.
+  const auto identity = [] {
+    struct stat st;
+    EXPECT_EQ(::fstat(STDERR_FILENO, &st), 0);
+    return std::make_pair(st.st_dev, st.st_ino);
+  };
+  struct stat null;
+  ASSERT_EQ(::stat("/dev/null", &null), 0);
+  const auto original = identity();
+  ASSERT_NE(original, std::make_pair(null.st_dev, null.st_ino)) << "the test's standard error is /dev/null already";
+  for (bool enclosed : { true, false })
+  {
+    std::unique_ptr<itk::QuietStandardError> outer;
+    if (enclosed)
+    {
+      outer = std::make_unique<itk::QuietStandardError>();
+    }
+    std::vector<std::thread> threads;
+    std::atomic<int> quietInside{ 0 };
+    for (int t = 0; t < 2; ++t)
+    {
+      threads.emplace_back([&] {
+        for (int i = 0; i < 2000; ++i)
+        {
+          const itk::QuietStandardError quiet;
+          struct stat st;
+          quietInside += ::fstat(STDERR_FILENO, &st) == 0 && st.st_ino == null.st_ino && st.st_dev == null.st_dev;
+        }
+      });
+    }
+    for (auto & thread : threads)
+    {
+      thread.join();
+    }
+    EXPECT_EQ(quietInside.load(), 4000) << (enclosed ? "enclosed" : "alone");
+    outer.reset();
+    EXPECT_EQ(identity(), original) << (enclosed ? "enclosed" : "alone");
+  }
 }

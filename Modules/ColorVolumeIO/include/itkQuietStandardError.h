@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fcntl.h>
+#include <mutex>
 #include <unistd.h>
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -40,14 +41,20 @@ class QuietStandardError
 public:
   QuietStandardError()
   {
+    Shared & shared = GetShared();
+    const std::lock_guard<std::mutex> lock(shared.mutex);
+    if (shared.depth++ > 0)
+    {
+      return; // already quiet: an enclosing scope, or another thread, restores it
+    }
     std::fflush(stderr);
-    m_Saved = ::dup(STDERR_FILENO);
+    shared.saved = ::dup(STDERR_FILENO);
     const int null = ::open("/dev/null", O_WRONLY);
-    if (m_Saved >= 0 && null >= 0)
+    if (shared.saved >= 0 && null >= 0)
     {
       ::dup2(null, STDERR_FILENO);
 #if ITK_COLORVOLUME_HAS_SANITIZER
-      __sanitizer_set_report_fd(reinterpret_cast<void *>(static_cast<std::intptr_t>(m_Saved)));
+      __sanitizer_set_report_fd(reinterpret_cast<void *>(static_cast<std::intptr_t>(shared.saved)));
 #endif
     }
     if (null >= 0)
@@ -57,14 +64,21 @@ public:
   }
   ~QuietStandardError()
   {
-    std::fflush(stderr);
-    if (m_Saved >= 0)
+    Shared & shared = GetShared();
+    const std::lock_guard<std::mutex> lock(shared.mutex);
+    if (--shared.depth > 0)
     {
-      ::dup2(m_Saved, STDERR_FILENO);
+      return;
+    }
+    std::fflush(stderr);
+    if (shared.saved >= 0)
+    {
+      ::dup2(shared.saved, STDERR_FILENO);
 #if ITK_COLORVOLUME_HAS_SANITIZER
       __sanitizer_set_report_fd(reinterpret_cast<void *>(static_cast<std::intptr_t>(STDERR_FILENO)));
 #endif
-      ::close(m_Saved);
+      ::close(shared.saved);
+      shared.saved = -1;
     }
   }
   QuietStandardError(const QuietStandardError &) = delete;
@@ -72,7 +86,21 @@ public:
   operator=(const QuietStandardError &) = delete;
 
 private:
-  int m_Saved{ -1 };
+  /** File descriptor 2 is the process's: the scopes of every thread share one redirection, made
+   * by the first and undone by the last (each scope saving and restoring its own would let two
+   * threads' scopes interleave and leave standard error on /dev/null). */
+  struct Shared
+  {
+    std::mutex mutex;
+    int depth{ 0 };
+    int saved{ -1 };
+  };
+  static Shared &
+  GetShared()
+  {
+    static Shared shared;
+    return shared;
+  }
 };
 } // end namespace itk
 
