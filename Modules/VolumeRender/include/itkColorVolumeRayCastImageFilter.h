@@ -376,6 +376,7 @@ public:
   ReleaseRecords()
   {
     m_Cache.Clear();
+    m_Cache.GetPool().Clear();
   }
 
 protected:

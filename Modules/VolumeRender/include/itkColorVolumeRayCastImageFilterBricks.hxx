@@ -110,8 +110,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Acquire
   {
     const ColorImageType * color = this->GetInput();
     this->PullRegion(color, colorRegion, "color image");
-    brick->Build(
-      color, opacity, key, m_Scene.camera.physicalToIndex, this->GetMultiThreader(), m_Scene.emptySpace, colorScale);
+    brick->Build(color,
+                 opacity,
+                 key,
+                 m_Scene.camera.physicalToIndex,
+                 this->GetMultiThreader(),
+                 m_Scene.emptySpace,
+                 colorScale,
+                 &m_Cache.GetPool());
   }
   return m_Cache.Insert(id, std::move(brick));
 }

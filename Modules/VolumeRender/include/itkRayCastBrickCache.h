@@ -65,6 +65,7 @@ public:
       same = same && layout.GetPadded()[k] == m_Layout.GetPadded()[k];
     }
     m_Budget = budget;
+    m_Pool.SetLimit(budget / 16);
     if (!same)
     {
       this->Clear();
@@ -82,6 +83,13 @@ public:
       m_ColorScaleKnown = false;
     }
     this->Evict(0);
+  }
+
+  /** The blocks of evicted bricks, for the next builds (a sixteenth of the budget at most). */
+  RayCastRecordsPool &
+  GetPool()
+  {
+    return m_Pool;
   }
 
   /** Drops every brick. */
@@ -243,6 +251,7 @@ public:
     {
       m_Bytes -= entry.records->GetBytes();
       m_Recent.erase(entry.recent);
+      entry.records->ReleaseInto(m_Pool);
     }
     entry.records = std::move(records);
     m_Bytes += entry.records->GetBytes();
@@ -308,6 +317,7 @@ private:
       m_Recent.pop_back();
       Entry & entry = m_Bricks[size_t(id)];
       m_Bytes -= entry.records->GetBytes();
+      entry.records->ReleaseInto(m_Pool);
       entry.records.reset();
     }
   }
@@ -323,6 +333,7 @@ private:
   size_t m_Builds{ 0 };
   size_t m_Budget{ 0 };
   std::vector<float> m_Zeros;
+  RayCastRecordsPool m_Pool;
   float m_ColorScale{ 1.0f };
   bool m_ColorScaleKnown{ false };
 };

@@ -15,6 +15,7 @@
 #include "itkRayCastHalfFloat.h"
 
 #include <algorithm>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -26,6 +27,92 @@ namespace itk
 {
 namespace RayCastDetail
 {
+/** Blocks of 16-bit records kept for reuse: the brick cache gives back the blocks of the bricks it
+ * evicts, and a build its stage, so that the next brick's records go into memory already mapped
+ * rather than into fresh pages the kernel must fault in and zero. Holds at most a byte limit, the
+ * smallest blocks dropped first. Not thread-safe (the caster builds bricks from one thread). */
+class RayCastRecordsPool
+{
+public:
+  using Block = std::vector<uint16_t, ColorVolumeDetail::HugePageAllocator<uint16_t>>;
+
+  /** A block of \a n channels, all 0: a kept one that holds n (and at most twice n), or a new one. */
+  Block
+  Take(size_t n)
+  {
+    size_t best = m_Blocks.size();
+    for (size_t i = 0; i < m_Blocks.size(); ++i)
+    {
+      const size_t capacity = m_Blocks[i].capacity();
+      if (capacity >= n && capacity / 2 <= n && (best == m_Blocks.size() || capacity < m_Blocks[best].capacity()))
+      {
+        best = i;
+      }
+    }
+    Block block;
+    if (best < m_Blocks.size())
+    {
+      block.swap(m_Blocks[best]);
+      m_Blocks.erase(m_Blocks.begin() + std::ptrdiff_t(best));
+      m_Bytes -= block.capacity() * sizeof(uint16_t);
+    }
+    block.assign(n, uint16_t(0));
+    return block;
+  }
+
+  /** Keeps \a block for a later Take (or frees it, beyond the limit). */
+  void
+  Give(Block && block)
+  {
+    const size_t bytes = block.capacity() * sizeof(uint16_t);
+    if (bytes == 0 || bytes > m_Limit)
+    {
+      Block().swap(block);
+      return;
+    }
+    m_Blocks.emplace_back();
+    m_Blocks.back().swap(block);
+    m_Bytes += bytes;
+    this->Trim();
+  }
+
+  /** The most bytes the pool keeps (default 64 MiB; 0 keeps none). */
+  void
+  SetLimit(size_t bytes)
+  {
+    m_Limit = bytes;
+    this->Trim();
+  }
+  size_t
+  GetBytes() const
+  {
+    return m_Bytes;
+  }
+  void
+  Clear()
+  {
+    m_Blocks.clear();
+    m_Bytes = 0;
+  }
+
+private:
+  void
+  Trim()
+  {
+    while (m_Bytes > m_Limit && !m_Blocks.empty())
+    {
+      const auto smallest = std::min_element(
+        m_Blocks.begin(), m_Blocks.end(), [](const Block & a, const Block & b) { return a.capacity() < b.capacity(); });
+      m_Bytes -= smallest->capacity() * sizeof(uint16_t);
+      m_Blocks.erase(smallest);
+    }
+  }
+
+  std::vector<Block> m_Blocks;
+  size_t m_Bytes{ 0 };
+  size_t m_Limit{ size_t(64) << 20 };
+};
+
 /** The voxel records a ray caster interpolates: the render region of the color and opacity
  * volumes, zero padded by PadLow below and PadHigh above along every axis so that trilinear
  * interpolation needs no bounds checks.
@@ -174,7 +261,8 @@ public:
   /** Builds the window's records of \a color and \a opacity (their buffers hold InputRegions),
    * and the blocks of \a emptySpace whose cells lie in the window. \a physicalToIndex maps the
    * opacity gradient to a physical normal; \a colorScale is float color's scale (0: found from
-   * the color's render region, which its buffer then holds). */
+   * the color's render region, which its buffer then holds); \a pool, when given, supplies the
+   * blocks and takes back the stage. */
   template <typename TColorImage, typename TOpacityImage>
   void
   Build(const TColorImage * color,
@@ -183,7 +271,21 @@ public:
         const double physicalToIndex[3][3],
         MultiThreaderBase * threader,
         RayCastEmptySpaceMap & emptySpace,
-        float colorScale = 0.0f);
+        float colorScale = 0.0f,
+        RayCastRecordsPool * pool = nullptr);
+
+  /** Gives the records' blocks to \a pool (for the next brick) and holds none. */
+  void
+  ReleaseInto(RayCastRecordsPool & pool)
+  {
+    pool.Give(std::move(m_Halves));
+    m_Halves = Records16();
+    m_Premultiplied.clear();
+    m_Premultiplied.shrink_to_fit();
+    m_HalvesData = nullptr;
+    m_PremultipliedData = nullptr;
+    m_Key = Key{};
+  }
 
   /** The records of a window whose opacity and its neighbours' is all 0: \a zeros (at least
    * the window's records, all zero bits), which the records then read without holding them. */
@@ -294,7 +396,7 @@ public:
   Interpolate(const double p[3], float out[VChannels]) const;
 
 private:
-  using Records16 = std::vector<uint16_t, ColorVolumeDetail::HugePageAllocator<uint16_t>>;
+  using Records16 = RayCastRecordsPool::Block;
 
   /** A box of the padded grid: first index and size. */
   struct Box

@@ -22,7 +22,8 @@ RayCastVoxelRecords::Build(const TColorImage * color,
                            const double physicalToIndex[3][3],
                            MultiThreaderBase * threader,
                            RayCastEmptySpaceMap & emptySpace,
-                           float colorScale)
+                           float colorScale,
+                           RayCastRecordsPool * pool)
 {
   using ColorComponentType = typename TColorImage::PixelType::ValueType;
   // Invalid until complete.
@@ -48,7 +49,7 @@ RayCastVoxelRecords::Build(const TColorImage * color,
   }
   const size_t records = size_t(stage.size[0]) * size_t(stage.size[1]) * size_t(stage.size[2]);
   // An empty record (the padding) is alpha = color = 0, gradient 0.
-  Records16 voxels(records * m_RecordSize, uint16_t(0));
+  Records16 voxels = pool ? pool->Take(records * m_RecordSize) : Records16(records * m_RecordSize, uint16_t(0));
   if (m_RecordSize == 8)
   {
     for (size_t i = 0; i < records; ++i)
@@ -66,7 +67,8 @@ RayCastVoxelRecords::Build(const TColorImage * color,
   {
     // The window's records out of the stage.
     const size_t R = m_RecordSize;
-    Records16 window(size_t(m_Window[0]) * size_t(m_Window[1]) * size_t(m_Window[2]) * R);
+    const size_t windowChannels = size_t(m_Window[0]) * size_t(m_Window[1]) * size_t(m_Window[2]) * R;
+    Records16 window = pool ? pool->Take(windowChannels) : Records16(windowChannels);
     for (long z = 0; z < m_Window[2]; ++z)
     {
       for (long y = 0; y < m_Window[1]; ++y)
@@ -81,6 +83,10 @@ RayCastVoxelRecords::Build(const TColorImage * color,
       }
     }
     voxels.swap(window);
+    if (pool)
+    {
+      pool->Give(std::move(window)); // the stage
+    }
   }
   if (m_RecordSize == 8)
   {
@@ -90,6 +96,10 @@ RayCastVoxelRecords::Build(const TColorImage * color,
   else
   {
     this->PackPremultiplied(voxels.data(), threader);
+    if (pool)
+    {
+      pool->Give(std::move(voxels));
+    }
   }
   m_HalvesData = m_Halves.empty() ? nullptr : m_Halves.data();
   m_PremultipliedData = m_Premultiplied.empty() ? nullptr : m_Premultiplied.data();
