@@ -376,6 +376,33 @@ StreamedInput
 StreamInput(const Arguments & a)
 {
   const std::string & in = a.positional[0];
+  if (in.rfind("phantom:", 0) != 0 && IsFile(in) && itk::ImageFileChecks::ReadsRegions(in))
+  {
+    // An uncompressed MetaImage as it is (no option that reshapes it): ITK's reader, streaming,
+    // reads each region a consumer asks for (a brick) from the file, and no more.
+    const InputOptions o = ReadInputOptions(a);
+    if (o.useSlices || !o.spacing.empty() || !o.direction.empty() || !o.region.empty())
+    {
+      return {};
+    }
+    StreamedInput streamed;
+    try
+    {
+      itk::ImageFileChecks::ReadHeader(in);
+      auto reader = itk::ImageFileReader<RGBImage>::New();
+      reader->SetFileName(in);
+      reader->SetImageIO(itk::ImageFileChecks::CreateReadIO(in));
+      reader->SetUseStreaming(true);
+      streamed.image = reader->GetOutput();
+      streamed.pipeline = { reader.GetPointer() };
+      streamed.image->UpdateOutputInformation();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      throw Failure(itk::ImageFileChecks::OneLine(e));
+    }
+    return streamed;
+  }
   if (in.rfind("phantom:", 0) != 0 || a.Get("--region") == "auto" || a.Has("--direction"))
   {
     return {};

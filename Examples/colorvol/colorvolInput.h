@@ -78,9 +78,10 @@ struct StreamedInput
   std::vector<itk::ProcessObject::Pointer> pipeline;
 };
 
-/** For an input the tool can generate region by region (phantom:WxHxD, without --region auto
- * or --direction): its pipeline, so that a consumer pulls only the regions it needs; otherwise
- * an empty one (read it with ReadInputWithRegion). */
+/** For an input the tool can generate or read region by region (phantom:WxHxD, without --region
+ * auto or --direction; an uncompressed MetaImage without --slices, --spacing, --direction or
+ * --region, itk::ImageFileChecks::ReadsRegions): its pipeline, so that a consumer pulls only the
+ * regions it needs; otherwise an empty one (read it with ReadInputWithRegion). */
 StreamedInput
 StreamInput(const Arguments & a);
 

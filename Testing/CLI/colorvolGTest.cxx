@@ -336,6 +336,27 @@ TEST(colorvol, OneProgressBarOverEveryPhase)
   EXPECT_EQ(r.err.find('['), std::string::npos) << r.err;
 }
 
+TEST(colorvol, AnUncompressedMetaImageIsReadBrickByBrick)
+{
+  // The phantom file rewritten uncompressed is streamed into the bricked caster (each brick read
+  // from the file as its rays reach it): the same PNG as the whole render of the compressed file;
+  // negative control: another view differs.
+  const std::string in = PhantomFile();
+  const auto image = ColorVolumeTest::ReadImage<itk::Image<itk::RGBPixel<unsigned char>, 3>>(in);
+  ColorVolumeTest::WriteImage(image.GetPointer(), Out("cli_raw_phantom.mha"), false);
+  const std::string options = " --tf luv-dot18 --size 64 --view 0.3,1,-0.4 --quiet";
+  Result r = RunColorvol("render '" + in + "' -o cli_raw_whole.png" + options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunColorvol("render cli_raw_phantom.mha -o cli_raw_bricks.png --brick-size 16 --memory-budget 300K" + options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(RunColorvol("compare cli_raw_whole.png cli_raw_bricks.png").code, 0);
+  ASSERT_EQ(RunColorvol("render cli_raw_phantom.mha -o cli_raw_other.png --brick-size 16 --quiet --tf luv-dot18 "
+                        "--size 64 --view 0.3,1,-0.35")
+              .code,
+            0);
+  EXPECT_EQ(RunColorvol("compare cli_raw_whole.png cli_raw_other.png").code, 1);
+}
+
 TEST(colorvol, SliceStacksFromFolderGlobAndPattern)
 {
   // Three numbered slices of the phantom as PNGs, in a folder of their own (numbers 8, 9, 10 so

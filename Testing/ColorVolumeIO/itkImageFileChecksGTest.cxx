@@ -4,6 +4,8 @@
  *
  *=========================================================================*/
 #include "itkImageFileChecks.h"
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkQuietStandardError.h"
 #include "itkRGBPixel.h"
 
@@ -117,4 +119,45 @@ TEST(QuietStandardError, ScopesOfSeveralThreadsLeaveStandardErrorWhereItWas)
     outer.reset();
     EXPECT_EQ(identity(), original) << (enclosed ? "enclosed" : "alone");
   }
+}
+
+TEST(ImageFileChecks, ReadsRegionsOfUncompressedMetaImagesOnly)
+{
+  // An uncompressed .mha and .mhd can be read region by region; the same compressed, a PNG and a
+  // NRRD cannot (they are read whole). Then a region read through ITK's streaming reader holds the
+  // same voxels as the whole file, and only that region is buffered.
+  using Image3 = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+  const auto image =
+    ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>({ { 19, 13, 7 } }, [](const itk::Index<3> & i) {
+      itk::RGBPixel<unsigned char> c;
+      c[0] = static_cast<unsigned char>(i[0] * 13);
+      c[1] = static_cast<unsigned char>(i[1] * 17);
+      c[2] = static_cast<unsigned char>(i[2] * 31);
+      return c;
+    });
+  const std::string dir = ColorVolumeTest::OutputDir() + "/";
+  ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_raw.mha", false);
+  ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_raw.mhd", false);
+  ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_zip.mha", true);
+  ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_raw.nrrd", false);
+  EXPECT_TRUE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.mha"));
+  EXPECT_TRUE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.mhd"));
+  EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "regions_zip.mha"));
+  EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.nrrd"));
+  EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "no_such_file.mha"));
+  auto reader = itk::ImageFileReader<Image3>::New();
+  reader->SetFileName(dir + "regions_raw.mha");
+  reader->SetUseStreaming(true);
+  reader->UpdateOutputInformation();
+  itk::ImageRegion<3> region({ { 3, 2, 1 } }, { { 9, 5, 4 } });
+  reader->GetOutput()->SetRequestedRegion(region);
+  reader->Update();
+  EXPECT_EQ(reader->GetOutput()->GetBufferedRegion(), region);
+  size_t differ = 0;
+  itk::ImageRegionConstIteratorWithIndex<Image3> it(reader->GetOutput(), region);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    differ += it.Get() != image->GetPixel(it.GetIndex());
+  }
+  EXPECT_EQ(differ, 0u);
 }

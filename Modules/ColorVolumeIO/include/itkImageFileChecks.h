@@ -134,6 +134,45 @@ public:
     }
   }
 
+  /** Whether ITK's reader can read any region of \a path without the rest: an uncompressed
+   * MetaImage (.mha/.mhd) whose pixels lie in one file (LOCAL or one named data file), which
+   * MetaImageIO reads row by row. A compressed one must be inflated from its start, and the other
+   * formats are read whole. */
+  static bool
+  ReadsRegions(const std::string & path)
+  {
+    const auto dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    if (ext != ".mha" && ext != ".mhd")
+    {
+      return false;
+    }
+    std::ifstream header(path, std::ios::binary);
+    std::string line;
+    bool compressed = false;
+    while (std::getline(header, line))
+    {
+      const auto eq = line.find('=');
+      if (eq == std::string::npos)
+      {
+        continue;
+      }
+      std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+      key.erase(key.find_last_not_of(" \t\r") + 1);
+      value.erase(0, value.find_first_not_of(" \t"));
+      value.erase(value.find_last_not_of(" \t\r") + 1);
+      if (key == "CompressedData")
+      {
+        compressed = value == "True" || value == "true" || value == "1";
+      }
+      if (key == "ElementDataFile")
+      {
+        return !compressed && value != "LIST" && value.find('%') == std::string::npos;
+      }
+    }
+    return false;
+  }
+
   /** Throws when the MetaImage \a path (.mha/.mhd; other files pass) has a DimSize that is not a
    * list of sizes >= 1, a missing data file, or less pixel data than \a io's header says. */
   static void
