@@ -209,6 +209,10 @@ JobProgress::Observe(itk::ProcessObject * filter, const std::string & phase)
 void
 JobProgress::Report(size_t phase, double fraction)
 {
+  if (phase >= m_Phases.size())
+  {
+    return; // a phase ReplacePhases has dropped
+  }
   fraction = std::min(std::max(fraction, 0.0), 1.0);
   double before = 0.0;
   for (size_t i = 0; i < phase && i < m_Phases.size(); ++i)
