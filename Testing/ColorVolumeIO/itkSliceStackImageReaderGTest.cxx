@@ -12,8 +12,7 @@
 
 #include "ColorVolumeTestHelpers.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
+#include <cstdio>
 
 namespace
 {
@@ -91,14 +90,14 @@ TEST(SliceStackImageReader, TheVisibleHumanHeadStack)
 
 TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeriesReaderReadsThem)
 {
-  // Nine 37 x 23 PNG slices of varied colors; then slices 0-1 and 7-8 truncated after their
-  // headers (the stack still checks: its headers are whole). The middle slab (slices 3-5, a box
-  // within them) reads on 1 and 2 threads, the same voxels as ITK's ImageSeriesReader gives
-  // from the whole files; the whole stack fails, naming a truncated slice (the negative control:
-  // a slab read did not decode them).
+  // Nine 37 x 23 PNG slices of varied colors. After the stack's headers are checked
+  // (UpdateOutputInformation), slices 0-1 and 7-8 are moved away: the middle slab (slices 3-5, a
+  // box within them) still reads, on 1 and 2 threads, the same voxels as ITK's ImageSeriesReader
+  // gives from the whole files; the whole stack, asked for the same way, fails naming a moved
+  // slice (the negative control: a slab read did not open them).
   itk::ImageFileChecks::PreferOpenImageIOForPNGAndJPEG();
   const std::string dir = ColorVolumeTest::OutputDir() + "/stack_slab";
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  std::system(("rm -rf '" + dir + "' '" + dir + "_away' && mkdir -p '" + dir + "' '" + dir + "_away'").c_str());
   std::vector<std::string> files;
   for (int n = 0; n < 9; ++n)
   {
@@ -117,12 +116,14 @@ TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeri
   series->SetFileNames(files);
   series->Update();
   const RGBImage3 * whole = series->GetOutput();
-  for (int n : { 0, 1, 7, 8 })
-  {
-    struct stat st;
-    ASSERT_EQ(::stat(files[size_t(n)].c_str(), &st), 0);
-    ASSERT_EQ(::truncate(files[size_t(n)].c_str(), st.st_size / 2), 0); // header whole, pixels cut
-  }
+  const auto moveAway = [&](bool away) {
+    for (int n : { 0, 1, 7, 8 })
+    {
+      const std::string name = "/s" + std::to_string(10 + n) + ".png";
+      const std::string from = away ? dir + name : dir + "_away" + name, to = away ? dir + "_away" + name : dir + name;
+      ASSERT_EQ(std::rename(from.c_str(), to.c_str()), 0) << from;
+    }
+  };
   itk::ImageRegion<3> slab;
   slab.SetIndex({ { 5, 2, 3 } });
   slab.SetSize({ { 30, 19, 3 } });
@@ -132,8 +133,10 @@ TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeri
     reader->SetPattern(dir);
     reader->SetNumberOfWorkUnits(threads);
     reader->UpdateOutputInformation();
+    moveAway(true);
     reader->GetOutput()->SetRequestedRegion(slab);
-    reader->Update();
+    EXPECT_NO_THROW(reader->Update());
+    moveAway(false);
     const RGBImage3 * out = reader->GetOutput();
     EXPECT_EQ(out->GetBufferedRegion(), slab);
     size_t differ = 0;
@@ -146,6 +149,8 @@ TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeri
   }
   auto reader = itk::SliceStackImageReader<RGBImage3>::New();
   reader->SetPattern(dir);
+  reader->UpdateOutputInformation();
+  moveAway(true);
   std::string message;
   try
   {
@@ -155,8 +160,9 @@ TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeri
   {
     message = e.GetDescription();
   }
-  const bool namesACutSlice =
-    message.find("/s10.png") != std::string::npos || message.find("/s11.png") != std::string::npos ||
-    message.find("/s17.png") != std::string::npos || message.find("/s18.png") != std::string::npos;
-  EXPECT_TRUE(namesACutSlice) << "the whole stack's error: '" << message << "'";
+  moveAway(false);
+  const bool namesAMovedSlice =
+    message.find("s10.png") != std::string::npos || message.find("s11.png") != std::string::npos ||
+    message.find("s17.png") != std::string::npos || message.find("s18.png") != std::string::npos;
+  EXPECT_TRUE(namesAMovedSlice) << "the whole stack's error: '" << message << "'";
 }
