@@ -18,6 +18,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <vector>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -141,17 +143,43 @@ public:
   static bool
   ReadsRegions(const std::string & path)
   {
+    const std::vector<std::pair<std::string, std::string>> fields = MetaImageHeader(path);
+    bool compressed = false;
+    for (const auto & field : fields)
+    {
+      compressed = field.first == "CompressedData" ? IsTrue(field.second) : compressed;
+      if (field.first == "ElementDataFile")
+      {
+        return !compressed && field.second != "LIST" && field.second.find('%') == std::string::npos;
+      }
+    }
+    return false;
+  }
+
+  static bool
+  IsTrue(const std::string & value)
+  {
+    return value == "True" || value == "true" || value == "1";
+  }
+
+  /** The key = value lines of the MetaImage header \a path (.mha/.mhd; empty for other files), up
+   * to ElementDataFile, the last; \a headerBytes, when given, receives the header's length. */
+  static std::vector<std::pair<std::string, std::string>>
+  MetaImageHeader(const std::string & path, long long * headerBytes = nullptr)
+  {
+    std::vector<std::pair<std::string, std::string>> fields;
     const auto dot = path.find_last_of('.');
     const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
     if (ext != ".mha" && ext != ".mhd")
     {
-      return false;
+      return fields;
     }
     std::ifstream header(path, std::ios::binary);
     std::string line;
-    bool compressed = false;
+    long long bytes = 0;
     while (std::getline(header, line))
     {
+      bytes += static_cast<long long>(line.size()) + 1;
       const auto eq = line.find('=');
       if (eq == std::string::npos)
       {
@@ -161,16 +189,17 @@ public:
       key.erase(key.find_last_not_of(" \t\r") + 1);
       value.erase(0, value.find_first_not_of(" \t"));
       value.erase(value.find_last_not_of(" \t\r") + 1);
-      if (key == "CompressedData")
-      {
-        compressed = value == "True" || value == "true" || value == "1";
-      }
+      fields.emplace_back(key, value);
       if (key == "ElementDataFile")
       {
-        return !compressed && value != "LIST" && value.find('%') == std::string::npos;
+        break;
       }
     }
-    return false;
+    if (headerBytes)
+    {
+      *headerBytes = bytes;
+    }
+    return fields;
   }
 
   /** Throws when the MetaImage \a path (.mha/.mhd; other files pass) has a DimSize that is not a
@@ -266,28 +295,13 @@ private:
 inline void
 ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOBase * io)
 {
-  const auto dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-  if (ext != ".mha" && ext != ".mhd")
-  {
-    return;
-  }
-  std::ifstream header(path, std::ios::binary);
-  std::string line, dataFile;
+  std::string dataFile;
   bool compressed = false;
   long long compressedSize = -1, headerBytes = 0;
-  while (std::getline(header, line))
+  for (const auto & field : MetaImageHeader(path, &headerBytes))
   {
-    headerBytes += static_cast<long long>(line.size()) + 1;
-    const auto eq = line.find('=');
-    if (eq == std::string::npos)
-    {
-      continue;
-    }
-    std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-    key.erase(key.find_last_not_of(" \t\r") + 1);
-    value.erase(0, value.find_first_not_of(" \t"));
-    value.erase(value.find_last_not_of(" \t\r") + 1);
+    const std::string & key = field.first;
+    const std::string & value = field.second;
     if (key == "DimSize")
     {
       std::istringstream tokens(value);
@@ -300,19 +314,9 @@ ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOB
         }
       }
     }
-    if (key == "CompressedDataSize")
-    {
-      compressedSize = std::atoll(value.c_str());
-    }
-    if (key == "CompressedData")
-    {
-      compressed = value == "True" || value == "true" || value == "1";
-    }
-    if (key == "ElementDataFile")
-    {
-      dataFile = value;
-      break; // the last header line
-    }
+    compressedSize = key == "CompressedDataSize" ? std::atoll(value.c_str()) : compressedSize;
+    compressed = key == "CompressedData" ? IsTrue(value) : compressed;
+    dataFile = key == "ElementDataFile" ? value : dataFile;
   }
   if (dataFile.empty() || (compressed && compressedSize < 0))
   {
