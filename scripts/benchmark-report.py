@@ -87,7 +87,7 @@ def table(header, rows):
 
 def main():
     folder = sys.argv[1] if len(sys.argv) > 1 else "out/benchmarks"
-    programs = ["luv", "opacity", "render", "growth", "scale"]
+    programs = ["luv", "opacity", "render", "growth", "scale", "bricks", "stack"]
     everything, contexts = [], {}
     loaded = {}
     for p in programs:
@@ -250,6 +250,27 @@ def main():
         for r in sc:
             floors.append(("streamed VHM-size peak RSS", "<= 3 GB", r.get("peak_rss_MB", 0) / 1024.0,
                            r.get("peak_rss_MB", 1e9) <= 3072))
+
+    br = loaded["bricks"]
+    if br:
+        md.append("## Slices to picture in bricks (phantom, eq. 18, shading, 2 GiB budget, 2 threads)\n")
+        body = []
+        for r in br:
+            args = dict(kv.split(":") for kv in r["name"].split("/")[1:] if ":" in kv and not kv.startswith(("iter", "real")))
+            what = "%sx%sx%s, %s, %s^2%s" % (args.get("x"), args.get("y"), args.get("z"),
+                                            "left" if args.get("view") == "0" else "superior", args.get("pixels"),
+                                            ", crop 1/%s per axis" % args["crop"] if args.get("crop", "1") != "1" else "")
+            body.append([what, ms(r) / 1e3, r.get("Mvoxps"), r.get("peak_rss_MB"), "%d of %d" % (
+                r.get("bricks_built", 0), r.get("bricks", 0)), r.get("records_bytes_per_voxel"),
+                r.get("rss_bytes_per_voxel")])
+        md.append(table(["run", "wall s", "Mvoxel/s", "peak RSS MB", "bricks built", "records bytes/voxel",
+                         "RSS bytes/voxel"], body))
+    st = loaded["stack"]
+    if st:
+        md.append("## A 2048 x 1216 x 64 JPEG stack, 512^2 from the top (2 threads)\n")
+        body = [[r["name"].split("/iterations")[0].replace("BM_", ""), ms(r), r.get("bricks_built"),
+                 r.get("slice_decodes"), r.get("peak_rss_MB")] for r in st]
+        md.append(table(["run", "ms per frame", "bricks built per frame", "slice decodes", "peak RSS MB"], body))
 
     if floors:
         md.append("## Floors (issue 5)\n")

@@ -6,8 +6,8 @@
 #
 #   bash scripts/run-benchmarks.sh [OUTDIR]
 #
-# COLORVOL_BENCHMARK_SCALE=0 skips the streamed Visible-Male-size run (about 3-5 minutes and
-# 5 GB of scratch disk in $TMPDIR or COLORVOL_BENCHMARK_SCRATCH).
+# COLORVOL_BENCHMARK_SCALE=0 skips the Visible-Male-size runs (streamed opacity, about 3-5 minutes and
+# 5 GB of scratch disk in $TMPDIR or COLORVOL_BENCHMARK_SCRATCH; rendered in bricks, about 15 minutes).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/benchmarks}"
@@ -42,10 +42,12 @@ else
   run render "$bin/ColorVolumeRenderBenchmark" "${reps[@]}"
 fi
 run growth "$bin/ColorVolumePipelineBenchmark" --benchmark_filter=Growth --benchmark_report_aggregates_only=true
+run stack "$bin/ColorVolumePipelineBenchmark" --benchmark_filter=Stack --benchmark_report_aggregates_only=true
 if [ "${COLORVOL_BENCHMARK_SCALE:-1}" != 0 ]; then
   run scale "$bin/ColorVolumePipelineBenchmark" --benchmark_filter=Scale
+  run bricks "$bin/ColorVolumePipelineBenchmark" --benchmark_filter=BrickedRender
 else
-  rm -f "$out/scale.json"
+  rm -f "$out/scale.json" "$out/bricks.json"
 fi
 # The JSONs name the programs by their path in the build folder, not on this machine.
 sed -i -E 's|"executable": "[^"]*/(Testing/Benchmarks/[^"/]*)"|"executable": "\1"|' "$out"/*.json

@@ -372,10 +372,81 @@ ReadInput(const std::string & in, const InputOptions & o)
   return image;
 }
 
+namespace
+{
+/** A slice stack as the slice reader's pipeline: its --slices, --spacing and --direction, and the
+ * in-plane --region X,Y,W,H streamed through ExtractImageFilter (its output keeps the stack's
+ * index: the same voxels in physical space). The reader keeps up to \a cacheBytes of decoded
+ * slices, at most the stack. */
 StreamedInput
-StreamInput(const Arguments & a)
+StreamStack(const std::string & in, const InputOptions & o, itk::SizeValueType cacheBytes)
+{
+  using Reader = itk::SliceStackImageReader<RGBImage>;
+  auto reader = Reader::New();
+  reader->SetPattern(in);
+  if (o.useSlices)
+  {
+    reader->SetSliceRange(o.sliceFirst, o.sliceLast);
+  }
+  if (!o.spacing.empty())
+  {
+    Reader::SpacingType spacing;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      spacing[k] = o.spacing[k];
+    }
+    reader->SetOutputSpacing(spacing);
+  }
+  if (!o.direction.empty())
+  {
+    Reader::DirectionType d;
+    d.SetIdentity();
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      d(k, k) = o.direction[k];
+    }
+    reader->SetOutputDirection(d);
+  }
+  StreamedInput streamed;
+  try
+  {
+    reader->UpdateOutputInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string d = itk::ImageFileChecks::OneLine(e);
+    throw Failure(itk::ImageFileChecks::IsCheckFailure(e) ? d : "cannot read '" + in + "': " + d);
+  }
+  const RGBImage::RegionType whole = reader->GetOutput()->GetLargestPossibleRegion();
+  streamed.sliceCacheBytes = std::min<itk::SizeValueType>(
+    cacheBytes, itk::SizeValueType(whole.GetNumberOfPixels()) * sizeof(RGBImage::PixelType));
+  reader->SetSliceCacheBytes(streamed.sliceCacheBytes);
+  streamed.image = reader->GetOutput();
+  streamed.pipeline = { reader.GetPointer() };
+  if (!o.region.empty())
+  {
+    auto extract = itk::ExtractImageFilter<RGBImage, RGBImage>::New();
+    extract->SetInput(reader->GetOutput());
+    extract->SetExtractionRegion(InPlaneRegion(o.region, whole));
+    extract->SetDirectionCollapseToSubmatrix();
+    streamed.image = extract->GetOutput();
+    streamed.pipeline.push_back(extract.GetPointer());
+    streamed.image->UpdateOutputInformation();
+  }
+  return streamed;
+}
+} // namespace
+
+StreamedInput
+StreamInput(const Arguments & a, itk::SizeValueType memoryBudget)
 {
   const std::string & in = a.positional[0];
+  if (in.rfind("phantom:", 0) != 0 && a.Get("--region") != "auto" && itk::SliceStackFileNames::IsStack(in))
+  {
+    // Decoded slices take up to half the budget, so that bricks pulled from the stack decode
+    // each slice once while the stack fits.
+    return StreamStack(in, ReadInputOptions(a), memoryBudget / 2);
+  }
   if (in.rfind("phantom:", 0) != 0 && IsFile(in) && itk::ImageFileChecks::ReadsRegions(in))
   {
     // An uncompressed MetaImage as it is (no option that reshapes it): ITK's reader, streaming,

@@ -76,14 +76,17 @@ struct StreamedInput
 {
   RGBImage::Pointer image;
   std::vector<itk::ProcessObject::Pointer> pipeline;
+  /** The bytes of decoded slices a slice stack's reader may keep (0 for other inputs). */
+  itk::SizeValueType sliceCacheBytes{ 0 };
 };
 
 /** For an input the tool can generate or read region by region (phantom:WxHxD, without --region
- * auto or --direction; an uncompressed MetaImage without --slices, --spacing, --direction or
+ * auto or --direction; a slice stack without --region auto, its decoded slices kept within half
+ * of \a memoryBudget; an uncompressed MetaImage without --slices, --spacing, --direction or
  * --region, itk::ImageFileChecks::ReadsRegions): its pipeline, so that a consumer pulls only the
  * regions it needs; otherwise an empty one (read it with ReadInputWithRegion). */
 StreamedInput
-StreamInput(const Arguments & a);
+StreamInput(const Arguments & a, itk::SizeValueType memoryBudget);
 
 /** The opacity filter of \a image for \a settings (PhotographicOpacityImageFilter), not updated:
  * its output, pulled region by region by a consumer, computes only what is asked for. */

@@ -7,9 +7,24 @@
  *  - Scale: a streamed run on a volume the size of the Visible Human Male (2048 x 1216 x 1871,
  *    14 GB of RGB), the 8-bit opacity written to a MetaImage with N stream divisions; wall time
  *    and peak RSS. Only what each division needs is ever in memory.
+ *  - BrickedRender: slices to picture in bricks, as `colorvol render phantom:WxHxD --tf luv-dot18`
+ *    does (shading on, 1024^2, 2 GiB budget, two threads): the phantom at a quarter, half and all
+ *    of the Visible Male's 1871 slices from the left and from the top (time linear in voxels),
+ *    a crop of 1/64 of the volume, and a 64^2 rendering; wall time, peak RSS, bricks built and
+ *    the bytes per voxel held.
+ *  - StackFrames: a 2048 x 1216 x 64 stack of JPEG slices made from the phantom: the time to the
+ *    first 512^2 image from the top (the reader, opacity and caster made anew), then each later
+ *    frame at a new view once the bricks are cached.
  *
  *=========================================================================*/
 #include "ColorVolumeBenchmarkCommon.h"
+
+#include "itkBorderColorCalculator.h"
+#include "itkColorVolumeRayCastImageFilter.h"
+#include "itkExtractImageFilter.h"
+#include "itkImageFileChecks.h"
+#include "itkPhotographicOpacityImageFilter.h"
+#include "itkSliceStackImageReader.h"
 
 #include "itkColorDistanceGradientFilter.h"
 #include "itkGradientDotOpacityFilter.h"
@@ -20,6 +35,7 @@
 #include "itkPhotographicPhantomImageSource.h"
 #include "itkRGBToLuvImageFilter.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -157,6 +173,217 @@ BM_StreamedScale(benchmark::State & state)
   state.counters["written_GB"] = fileBytes * 1e-9;
   state.counters["Mvoxps"] = benchmark::Counter(voxels * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
+using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, OpacityImage>;
+using PhotographicOpacity = itk::PhotographicOpacityImageFilter<RGBImage, OpacityImage>;
+
+/** What `colorvol render IN --tf luv-dot18` builds on the streamed input \a image: the eq. 18
+ * opacity with the border color suppressed, pulled by a caster with shading on. */
+struct RenderPipeline
+{
+  PhotographicOpacity::Pointer opacity;
+  Caster::Pointer caster;
+};
+
+RenderPipeline
+MakeRenderPipeline(RGBImage * image, Caster::ViewEnum view, unsigned int size, itk::SizeValueType budget)
+{
+  RenderPipeline r;
+  auto border = itk::BorderColorCalculator<RGBImage>::New();
+  border->SetImage(image);
+  border->Compute();
+  r.opacity = PhotographicOpacity::New();
+  r.opacity->SetInput(image);
+  r.opacity->SetTransferFunction(itk::PhotographicTransferFunctionEnums::TransferFunction::LuvDot18);
+  r.opacity->SetScale(itk::PhotographicTransferFunction::DefaultScale(
+    itk::PhotographicTransferFunctionEnums::TransferFunction::LuvDot18));
+  r.opacity->SetSuppressBackground(true);
+  r.opacity->SetBackgroundRGB(border->GetBorderColor());
+  r.caster = Caster::New();
+  r.caster->SetColorImage(image);
+  r.caster->SetOpacityImage(r.opacity->GetOutput());
+  r.caster->SetView(view);
+  r.caster->SetOutputSize({ { size, size } });
+  r.caster->SetShading(true);
+  r.caster->SetMemoryBudget(budget);
+  return r;
+}
+
+void
+SetRenderCounters(benchmark::State & state, const Caster * caster, double voxels, double peakRSS)
+{
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(voxels));
+  state.counters["Mvoxels"] = voxels * 1e-6;
+  state.counters["peak_rss_MB"] = peakRSS / double(1 << 20);
+  state.counters["bricks_built"] = double(caster->GetNumberOfBrickBuilds());
+  state.counters["bricks"] = double(caster->GetNumberOfBricks());
+  state.counters["brick_size"] = double(caster->GetBrickSizeUsed());
+  state.counters["records_MB"] = double(caster->GetPeakRecordBytes()) / double(1 << 20);
+  state.counters["records_bytes_per_voxel"] = double(caster->GetPeakRecordBytes()) / voxels;
+  state.counters["rss_bytes_per_voxel"] = peakRSS / voxels;
+  state.counters["Mvoxps"] = benchmark::Counter(voxels * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+/** phantom:WxHxD --spacing 0.33,0.33,1 rendered in bricks: view (0 left, 1 superior), output
+ * size, and a crop of 1/crop of every axis's extent (1: none) at the volume's centre. */
+void
+BM_BrickedRender(benchmark::State & state)
+{
+  const RGBImage::SizeType size = {
+    { itk::SizeValueType(state.range(0)), itk::SizeValueType(state.range(1)), itk::SizeValueType(state.range(2)) }
+  };
+  const auto view = state.range(3) == 0 ? Caster::ViewEnum::Left : Caster::ViewEnum::Superior;
+  const auto pixels = static_cast<unsigned int>(state.range(4));
+  const auto crop = static_cast<itk::SizeValueType>(state.range(5));
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(2);
+  double voxels = double(size[0]) * double(size[1]) * double(size[2]);
+  double peakRSS = 0;
+  Caster::Pointer last;
+  for (auto _ : state)
+  {
+    malloc_trim(0);
+    ResetPeakRSS();
+    auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
+    phantom->SetSize(size);
+    const double spacing[3] = { 0.33, 0.33, 1.0 };
+    phantom->SetSpacing(spacing);
+    RenderPipeline r = MakeRenderPipeline(phantom->GetOutput(), view, pixels, itk::SizeValueType(2) << 30);
+    if (crop > 1)
+    {
+      RGBImage::RegionType box;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        box.SetSize(k, size[k] / crop);
+        box.SetIndex(k, itk::IndexValueType((size[k] - box.GetSize(k)) / 2));
+      }
+      r.caster->SetCropRegion(box);
+      voxels = double(box.GetNumberOfPixels());
+    }
+    r.caster->Update();
+    peakRSS = std::max(peakRSS, HighWaterRSSBytes());
+    last = r.caster;
+  }
+  SetRenderCounters(state, last, voxels, peakRSS);
+  state.counters["view"] = double(state.range(3));
+  state.counters["pixels"] = double(pixels) * pixels;
+}
+
+/** A 2048 x 1216 x 64 stack of JPEG slices of the phantom (0.33 x 0.33 x 1 mm), made once. */
+std::string
+JPEGStack()
+{
+  // Removed when the program ends.
+  static struct Folder
+  {
+    std::string path;
+    ~Folder()
+    {
+      if (!path.empty())
+      {
+        std::system(("rm -rf '" + path + "'").c_str());
+      }
+    }
+  } made;
+  std::string & folder = made.path;
+  if (!folder.empty())
+  {
+    return folder;
+  }
+  folder = ScratchFolder() + "/colorvol-jpeg-stack-" + std::to_string(getpid());
+  std::system(("mkdir -p '" + folder + "'").c_str());
+  itk::ImageFileChecks::PreferOpenImageIOForPNGAndJPEG();
+  using Slice = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+  auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  phantom->SetSize({ { 2048, 1216, 64 } });
+  for (itk::IndexValueType z = 0; z < 64; ++z)
+  {
+    RGBImage::RegionType slice({ { 0, 0, z } }, { { 2048, 1216, 0 } });
+    auto extract = itk::ExtractImageFilter<RGBImage, Slice>::New();
+    extract->SetInput(phantom->GetOutput());
+    extract->SetExtractionRegion(slice);
+    extract->SetDirectionCollapseToSubmatrix();
+    auto writer = itk::ImageFileWriter<Slice>::New();
+    writer->SetInput(extract->GetOutput());
+    char name[32];
+    std::snprintf(name, sizeof(name), "/s%03ld.jpg", long(z));
+    writer->SetFileName(folder + name);
+    writer->Update();
+  }
+  return folder;
+}
+
+/** The stack read as `colorvol render STACK --spacing 0.33,0.33,1` reads it: streamed, half the
+ * budget for its decoded slices. */
+itk::SliceStackImageReader<RGBImage>::Pointer
+StackReader(itk::SizeValueType budget)
+{
+  auto reader = itk::SliceStackImageReader<RGBImage>::New();
+  reader->SetPattern(JPEGStack());
+  itk::SliceStackImageReader<RGBImage>::SpacingType spacing;
+  spacing[0] = 0.33;
+  spacing[1] = 0.33;
+  spacing[2] = 1.0;
+  reader->SetOutputSpacing(spacing);
+  reader->SetSliceCacheBytes(budget / 2);
+  return reader;
+}
+
+/** The first 512^2 frame of the JPEG stack from the top: headers, decoding, opacity and rays. */
+void
+BM_StackFirstFrame(benchmark::State & state)
+{
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(2);
+  const itk::SizeValueType budget = itk::SizeValueType(2) << 30;
+  JPEGStack();
+  double peakRSS = 0;
+  Caster::Pointer last;
+  itk::SizeValueType decodes = 0;
+  for (auto _ : state)
+  {
+    malloc_trim(0);
+    ResetPeakRSS();
+    auto reader = StackReader(budget);
+    reader->UpdateOutputInformation();
+    RenderPipeline r = MakeRenderPipeline(reader->GetOutput(), Caster::ViewEnum::Superior, 512, budget / 2);
+    r.caster->SetBrickSize(64);
+    r.caster->Update();
+    peakRSS = std::max(peakRSS, HighWaterRSSBytes());
+    decodes = reader->GetNumberOfSliceDecodes();
+    last = r.caster;
+  }
+  SetRenderCounters(state, last, 2048.0 * 1216.0 * 64.0, peakRSS);
+  state.counters["slice_decodes"] = double(decodes);
+}
+
+/** Later 512^2 frames of the JPEG stack, each at a new view (the camera turned by 7 degrees about
+ * the slice axis and tilted 25 degrees from the top), the bricks cached by the first. */
+void
+BM_StackLaterFrames(benchmark::State & state)
+{
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(2);
+  const itk::SizeValueType budget = itk::SizeValueType(2) << 30;
+  auto reader = StackReader(budget);
+  reader->UpdateOutputInformation();
+  RenderPipeline r = MakeRenderPipeline(reader->GetOutput(), Caster::ViewEnum::Superior, 512, budget / 2);
+  r.caster->SetBrickSize(64);
+  r.caster->Update();
+  const itk::SizeValueType firstBuilds = r.caster->GetNumberOfBrickBuilds();
+  itk::SizeValueType builds = 0;
+  int frame = 0;
+  for (auto _ : state)
+  {
+    ++frame;
+    const double a = 7.0 * frame * 3.14159265358979 / 180.0, tilt = 25.0 * 3.14159265358979 / 180.0;
+    const double d[3] = { std::sin(tilt) * std::cos(a), std::sin(tilt) * std::sin(a), -std::cos(tilt) };
+    r.caster->SetViewDirection(itk::Vector<double, 3>(d));
+    r.caster->SetViewUp(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()));
+    r.caster->Update();
+    builds += r.caster->GetNumberOfBrickBuilds();
+  }
+  SetRenderCounters(state, r.caster, 2048.0 * 1216.0 * 64.0, HighWaterRSSBytes());
+  state.counters["first_frame_builds"] = double(firstBuilds);
+  state.counters["builds_per_later_frame"] = double(builds) / double(state.iterations());
+  state.counters["slice_decodes"] = double(reader->GetNumberOfSliceDecodes());
+}
 } // namespace
 
 BENCHMARK(BM_PipelineGrowth)
@@ -185,5 +412,24 @@ BENCHMARK(BM_StreamedScale)
   ->Iterations(1)
   ->UseRealTime()
   ->Unit(benchmark::kSecond);
+
+// The Visible Male's size at a quarter, half and all of its slices, from the left and the top;
+// then a crop of 1/4 of every axis (1/64 of the volume) and a 64^2 rendering, from the left.
+BENCHMARK(BM_BrickedRender)
+  ->ArgNames({ "x", "y", "z", "view", "pixels", "crop" })
+  ->Args({ 2048, 1216, 468, 0, 1024, 1 })
+  ->Args({ 2048, 1216, 935, 0, 1024, 1 })
+  ->Args({ 2048, 1216, 1871, 0, 1024, 1 })
+  ->Args({ 2048, 1216, 468, 1, 1024, 1 })
+  ->Args({ 2048, 1216, 935, 1, 1024, 1 })
+  ->Args({ 2048, 1216, 1871, 1, 1024, 1 })
+  ->Args({ 2048, 1216, 1871, 0, 1024, 4 })
+  ->Args({ 2048, 1216, 1871, 0, 64, 1 })
+  ->Iterations(1)
+  ->UseRealTime()
+  ->Unit(benchmark::kSecond);
+
+BENCHMARK(BM_StackFirstFrame)->Iterations(1)->Repetitions(3)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StackLaterFrames)->Iterations(10)->Repetitions(3)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

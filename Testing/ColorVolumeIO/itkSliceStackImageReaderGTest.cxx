@@ -166,3 +166,78 @@ TEST(SliceStackImageReader, OnlyTheRequestedSlicesAreDecodedInParallelAsITKsSeri
     message.find("s17.png") != std::string::npos || message.find("s18.png") != std::string::npos;
   EXPECT_TRUE(namesAMovedSlice) << "the whole stack's error: '" << message << "'";
 }
+
+TEST(SliceStackImageReader, BricksOfAStackDecodeEachSliceOnceWhileTheSlicesFitTheCache)
+{
+  // Nine 37 x 23 PNG slices, pulled as 3 x 3 x 3 = 27 bricks of at most 13 x 8 x 3 voxels (a
+  // bricked caster's requests), on 1 and 2 threads. With a cache that holds the stack, every slice
+  // is decoded once and the voxels equal ITK's ImageSeriesReader's; with a cache of two slices and
+  // without a cache the voxels are the same, and the slices are decoded again for later bricks
+  // (the negative control: the count does see repeated decodes).
+  itk::ImageFileChecks::PreferOpenImageIOForPNGAndJPEG();
+  const std::string dir = ColorVolumeTest::OutputDir() + "/stack_cache";
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  std::vector<std::string> files;
+  for (int n = 0; n < 9; ++n)
+  {
+    const auto image =
+      ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>({ { 37, 23 } }, [&](const itk::Index<2> & i) {
+        itk::RGBPixel<unsigned char> c;
+        c[0] = static_cast<unsigned char>(5 * i[0] + 13 * n);
+        c[1] = static_cast<unsigned char>(9 * i[1] + 31 * n);
+        c[2] = static_cast<unsigned char>((i[0] * i[1] + 7 * n) % 256);
+        return c;
+      });
+    files.push_back(dir + "/s" + std::to_string(n) + ".png");
+    ColorVolumeTest::WriteImage(image.GetPointer(), files.back());
+  }
+  auto series = itk::ImageSeriesReader<RGBImage3>::New();
+  series->SetFileNames(files);
+  series->Update();
+  const RGBImage3 * whole = series->GetOutput();
+  const itk::SizeValueType sliceBytes = 37 * 23 * 3;
+  struct Case
+  {
+    itk::SizeValueType cacheBytes;
+    itk::SizeValueType minDecodes, maxDecodes;
+  };
+  // 27 bricks of 3 slices: 81 slice requests, 9 slices.
+  for (const Case c : { Case{ 9 * sliceBytes, 9, 9 }, Case{ 2 * sliceBytes, 10, 81 }, Case{ 0, 81, 81 } })
+  {
+    for (int threads : { 1, 2 })
+    {
+      auto reader = itk::SliceStackImageReader<RGBImage3>::New();
+      reader->SetPattern(dir);
+      reader->SetNumberOfWorkUnits(threads);
+      reader->SetSliceCacheBytes(c.cacheBytes);
+      reader->UpdateOutputInformation();
+      size_t differ = 0;
+      for (long bz = 0; bz < 3; ++bz)
+      {
+        for (long by = 0; by < 3; ++by)
+        {
+          for (long bx = 0; bx < 3; ++bx)
+          {
+            itk::ImageRegion<3> brick;
+            brick.SetIndex({ { 13 * bx, 8 * by, 3 * bz } });
+            brick.SetSize({ { bx < 2 ? 13u : 11u, by < 2 ? 8u : 7u, 3u } });
+            reader->GetOutput()->SetRequestedRegion(brick);
+            reader->GetOutput()->PropagateRequestedRegion();
+            reader->GetOutput()->UpdateOutputData();
+            const RGBImage3 * out = reader->GetOutput();
+            EXPECT_TRUE(out->GetBufferedRegion().IsInside(brick));
+            itk::ImageRegionConstIteratorWithIndex<RGBImage3> it(out, brick);
+            for (; !it.IsAtEnd(); ++it)
+            {
+              differ += it.Get() != whole->GetPixel(it.GetIndex());
+            }
+          }
+        }
+      }
+      EXPECT_EQ(differ, 0u) << c.cacheBytes << " bytes of cache, " << threads << " threads";
+      EXPECT_GE(reader->GetNumberOfSliceDecodes(), c.minDecodes) << c.cacheBytes << " bytes of cache";
+      EXPECT_LE(reader->GetNumberOfSliceDecodes(), c.maxDecodes) << c.cacheBytes << " bytes of cache";
+      EXPECT_LE(reader->GetSliceCacheBytesUsed(), c.cacheBytes);
+    }
+  }
+}

@@ -13,7 +13,10 @@
 #include "itkImageSeriesReader.h"
 #include "itkSliceStackFileNames.h"
 
+#include <atomic>
 #include <cstring>
+#include <list>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -38,6 +41,14 @@ namespace itk
  * a pipeline that asks for a slab reads that slab's slices and no others. The slices' own
  * metadata dictionaries are not gathered (GetMetaDataDictionaryArray stays empty): photographs
  * carry no geometry, and reading every header twice would cost a second pass over the stack.
+ *
+ * A consumer that pulls the stack brick by brick (a bricked ray caster, a border-color estimate)
+ * asks for many small regions of the same slices. With SliceCacheBytes above 0 the reader decodes
+ * each slice whole and keeps it, least recently used evicted first, within that many bytes, so
+ * that while the slices fit each is decoded once however many regions are asked of it
+ * (GetNumberOfSliceDecodes counts the decodes). Photographic formats (JPEG, PNG, TIFF strips)
+ * cannot decode a column range, so a stack larger than the cache is decoded again for every part
+ * of its slices that a new request needs.
  *
  * \ingroup ColorVolumeIO
  */
@@ -97,6 +108,34 @@ public:
     this->Modified();
   }
 
+  /** The most bytes of decoded slices kept between requests (0, default: none kept). Changing it
+   * empties the cache. */
+  void
+  SetSliceCacheBytes(SizeValueType bytes)
+  {
+    if (bytes != m_SliceCacheBytes)
+    {
+      m_SliceCacheBytes = bytes;
+      const std::lock_guard<std::mutex> lock(m_CacheMutex);
+      ClearCache();
+      this->Modified();
+    }
+  }
+  itkGetConstMacro(SliceCacheBytes, SizeValueType);
+  /** The slices decoded since the reader was made (each decode of a slice file counts once). */
+  SizeValueType
+  GetNumberOfSliceDecodes() const
+  {
+    return m_SliceDecodes.load();
+  }
+  /** The bytes of decoded slices the cache holds now. */
+  SizeValueType
+  GetSliceCacheBytesUsed() const
+  {
+    const std::lock_guard<std::mutex> lock(m_CacheMutex);
+    return m_CachedBytes;
+  }
+
   /** The slice files of the pattern (after the last Update, or now). */
   std::vector<std::string>
   GetSliceFileNames() const
@@ -127,7 +166,37 @@ protected:
   }
 
 private:
+  /** One decoded slice file, whole, as the file reader gave it. */
+  struct CachedSlice
+  {
+    std::string file;
+    typename TOutputImage::Pointer image;
+    SizeValueType bytes;
+  };
+  using CacheList = std::list<CachedSlice>;
+
+  void
+  ClearCache()
+  {
+    m_Cache.clear();
+    m_CacheIndex.clear();
+    m_CachedBytes = 0;
+  }
+  /** The cached decode of \a file (moved to the front), or null. */
+  typename TOutputImage::Pointer
+  FindCached(const std::string & file);
+  /** Keeps \a image, the decode of \a file, evicting the least recently used beyond the budget. */
+  void
+  Keep(const std::string & file, TOutputImage * image);
+
   SliceStackFileNames::Pointer m_Names{ SliceStackFileNames::New() };
+  SizeValueType m_SliceCacheBytes{ 0 };
+  mutable std::mutex m_CacheMutex;
+  CacheList m_Cache; // most recently used first
+  std::map<std::string, typename CacheList::iterator> m_CacheIndex;
+  SizeValueType m_CachedBytes{ 0 };
+  std::vector<std::string> m_CachedFiles; // the stack the cache was filled from
+  std::atomic<SizeValueType> m_SliceDecodes{ 0 };
   SpacingType m_OutputSpacing{};
   bool m_UseOutputSpacing{ false };
   DirectionType m_OutputDirection{};
@@ -205,6 +274,15 @@ SliceStackImageReader<TOutputImage>::GenerateOutputInformation()
   ImageFileChecks::CheckVoxelBudget(double(first->GetDimensions(0)) * first->GetDimensions(1) * double(files.size()),
                                     "the slice stack '" + std::string(m_Names->GetPattern()) + "'");
   this->SetFileNames(files);
+  {
+    // A cache filled from other files (a new pattern or range) is of no use.
+    const std::lock_guard<std::mutex> lock(m_CacheMutex);
+    if (files != m_CachedFiles)
+    {
+      ClearCache();
+      m_CachedFiles = files;
+    }
+  }
   this->SetImageIO(ImageFileChecks::CreateReadIO(files[0])); // CheckSliceStack: every slice has its format
   Superclass::GenerateOutputInformation();
   if (m_UseOutputSpacing)
@@ -238,6 +316,7 @@ SliceStackImageReader<TOutputImage>::GenerateData()
   const typename TOutputImage::SizeType sliceSize = output->GetLargestPossibleRegion().GetSize();
   std::mutex failureMutex;
   std::string failure;
+  const bool cache = m_SliceCacheBytes > 0;
   this->GetMultiThreader()->ParallelizeArray(
     0,
     requested.GetSize(SliceAxis),
@@ -246,23 +325,37 @@ SliceStackImageReader<TOutputImage>::GenerateData()
       const std::string & file = files[size_t(this->GetReverseOrder() ? count - 1 - z : z)];
       try
       {
-        auto reader = ReaderType::New();
-        reader->SetFileName(file);
-        reader->SetImageIO(ImageFileChecks::CreateReadIO(file));
         RegionType slice = requested;
         slice.SetIndex(SliceAxis, 0);
         slice.SetSize(SliceAxis, 1);
-        reader->GetOutput()->SetRequestedRegion(slice);
-        reader->Update();
-        typename TOutputImage::SizeType size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
-        size[SliceAxis] = sliceSize[SliceAxis];
-        if (size != sliceSize)
+        typename TOutputImage::Pointer decoded = cache ? FindCached(file) : nullptr;
+        if (!decoded)
         {
-          ImageFileChecks::Fail("slice '" + file + "' changed size since the stack was checked");
+          auto reader = ReaderType::New();
+          reader->SetFileName(file);
+          reader->SetImageIO(ImageFileChecks::CreateReadIO(file));
+          RegionType whole = output->GetLargestPossibleRegion();
+          whole.SetIndex(SliceAxis, 0);
+          whole.SetSize(SliceAxis, 1);
+          reader->GetOutput()->SetRequestedRegion(cache ? whole : slice);
+          reader->Update();
+          ++m_SliceDecodes;
+          typename TOutputImage::SizeType size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+          size[SliceAxis] = sliceSize[SliceAxis];
+          if (size != sliceSize)
+          {
+            ImageFileChecks::Fail("slice '" + file + "' changed size since the stack was checked");
+          }
+          decoded = reader->GetOutput();
+          decoded->DisconnectPipeline();
+          if (cache)
+          {
+            Keep(file, decoded);
+          }
         }
         RegionType into = slice;
         into.SetIndex(SliceAxis, z);
-        ImageAlgorithm::Copy(reader->GetOutput(), output, slice, into);
+        ImageAlgorithm::Copy(decoded.GetPointer(), output, slice, into);
       }
       catch (const ExceptionObject & e)
       {
@@ -280,6 +373,42 @@ SliceStackImageReader<TOutputImage>::GenerateData()
   {
     ImageFileChecks::Fail(failure);
   }
+}
+
+template <typename TOutputImage>
+auto
+SliceStackImageReader<TOutputImage>::FindCached(const std::string & file) -> typename TOutputImage::Pointer
+{
+  const std::lock_guard<std::mutex> lock(m_CacheMutex);
+  const auto found = m_CacheIndex.find(file);
+  if (found == m_CacheIndex.end())
+  {
+    return nullptr;
+  }
+  m_Cache.splice(m_Cache.begin(), m_Cache, found->second);
+  return found->second->image;
+}
+
+template <typename TOutputImage>
+void
+SliceStackImageReader<TOutputImage>::Keep(const std::string & file, TOutputImage * image)
+{
+  const SizeValueType bytes =
+    SizeValueType(image->GetBufferedRegion().GetNumberOfPixels()) * sizeof(typename TOutputImage::PixelType);
+  const std::lock_guard<std::mutex> lock(m_CacheMutex);
+  if (bytes > m_SliceCacheBytes || m_CacheIndex.count(file))
+  {
+    return;
+  }
+  while (m_CachedBytes + bytes > m_SliceCacheBytes)
+  {
+    m_CachedBytes -= m_Cache.back().bytes;
+    m_CacheIndex.erase(m_Cache.back().file);
+    m_Cache.pop_back();
+  }
+  m_Cache.push_front(CachedSlice{ file, image, bytes });
+  m_CacheIndex[file] = m_Cache.begin();
+  m_CachedBytes += bytes;
 }
 } // end namespace itk
 
