@@ -11,6 +11,7 @@
  *
  *=========================================================================*/
 #include "itkAtomicImageFileWriter.h"
+#include "itkStraightAlphaImageFilter.h"
 #include "itkColorVolumeRayCastImageFilter.h"
 #include "itkForegroundRegionCalculator.h"
 #include "itkPhotographicOpacityImageFilter.h"
@@ -26,7 +27,9 @@ namespace
 {
 using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
 using FloatImage = itk::Image<float, 3>;
-using RenderImage = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
+// The caster's premultiplied float RGBA, and the PNGs' straight 8-bit RGBA (StraightAlphaImageFilter).
+using RenderImage = itk::Image<itk::RGBAPixel<float>, 2>;
+using PictureImage = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
 using TF = itk::PhotographicTransferFunctionEnums::TransferFunction;
 
 /** The vhp-head stack (1020.jpg ... 1160.jpg) in LPS: 1.32 x 1.32 x 5 mm; the photographs look
@@ -106,8 +109,10 @@ main(int argc, char * argv[])
     caster->SetColorImage(head->GetOutput());
     caster->SetOpacityImage(opacity->GetOutput());
     caster->SetOutputSize({ { size, size } });
-    auto writer = itk::AtomicImageFileWriter<RenderImage>::New();
-    writer->SetInput(caster->GetOutput());
+    auto straight = itk::StraightAlphaImageFilter<RenderImage, PictureImage>::New();
+    straight->SetInput(caster->GetOutput());
+    auto writer = itk::AtomicImageFileWriter<PictureImage>::New();
+    writer->SetInput(straight->GetOutput());
     for (const TF tf : { TF::LuvGradient, TF::LuvDot18 })
     {
       opacity->SetTransferFunction(tf);

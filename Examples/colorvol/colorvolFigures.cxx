@@ -35,7 +35,7 @@ and parameters.
 
 namespace
 {
-using RenderImage = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
+using RenderImage = itk::Image<itk::RGBAPixel<float>, 2>; // premultiplied; written straight (WriteRendering)
 
 /** One file of the set, and what the contact sheet says of it. */
 struct Entry
@@ -214,7 +214,7 @@ WriteRenderings(const RGBImage * image,
          << ", " << (shot.top ? "top (superior) view" : "side (left) view")
          << (shot.cut ? ", cut away through the middle" : "");
     const std::string file = figure + "_" + Name(shot.tf) + ".png";
-    Write(render.GetPointer(), dir + "/" + file);
+    WriteRendering(render.GetPointer(), dir + "/" + file);
     entries.push_back({ file, shot.figure, what.str() });
     std::cout << dir << "/" << file << "\n";
   }

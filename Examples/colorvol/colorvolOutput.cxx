@@ -39,6 +39,11 @@ OutputPath(const Arguments & a, const std::string & input)
     throw UsageError("-o OUT is required");
   }
   const std::string out = a.Get("-o");
+  if (IsDirectory(out) || (!out.empty() && out.back() == '/'))
+  {
+    throw Failure("output '" + out + "' is a folder; -o names the file to write (e.g. " +
+                  (out.back() == '/' ? out : out + "/") + "out.png)");
+  }
   const auto slash = out.find_last_of('/');
   const std::string folder = slash == std::string::npos ? "." : out.substr(0, std::max<size_t>(slash, 1));
   if (!IsDirectory(folder))

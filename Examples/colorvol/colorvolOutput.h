@@ -10,6 +10,7 @@
 #include "colorvolArguments.h"
 
 #include "itkAtomicImageFileWriter.h"
+#include "itkRenderingFileWriter.h"
 #include "itkCommand.h"
 #include "itkImageFileChecks.h"
 
@@ -40,6 +41,22 @@ Write(const TImage * image, const std::string & path)
   try
   {
     itk::WriteImageFileAtomically(image, path);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(itk::ImageFileChecks::OneLine(e));
+  }
+}
+
+/** Writes the premultiplied float rendering \a image to \a path in its format's alpha convention
+ * (itk::WriteRenderingAtomically). */
+template <typename TImage>
+void
+WriteRendering(const TImage * image, const std::string & path)
+{
+  try
+  {
+    itk::WriteRenderingAtomically(image, path);
   }
   catch (const itk::ExceptionObject & e)
   {

@@ -8,19 +8,24 @@
 #include "colorvolOutput.h"
 
 #include "itkColorVolumeRayCastImageFilter.h"
+#include "itkImageFileChecks.h"
 #include "itkRGBAPixel.h"
+#include "itkSliceStackFileNames.h"
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 #include <map>
 
 #include <memory>
+#include <sys/stat.h>
 
 namespace colorvol
 {
 namespace
 {
-using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, itk::Image<itk::RGBAPixel<unsigned char>, 2>>;
+// Float premultiplied RGBA: the file gets its format's convention from it exactly (WriteRendering).
+using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, itk::Image<itk::RGBAPixel<float>, 2>>;
 
 /** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows. */
 void
@@ -75,6 +80,43 @@ SetCamera(const Arguments & a, Caster * caster)
   caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
 }
 
+/** A file that cannot stream (compressed, or a format read whole) must fit the budget whole: its
+ * RGB and the opacity computed from it (4 bytes per voxel) at the least. */
+void
+CheckWholeReadFits(const std::string & in, itk::SizeValueType budget)
+{
+  struct stat st;
+  if (in.rfind("phantom:", 0) == 0 || itk::SliceStackFileNames::IsStack(in) || ::stat(in.c_str(), &st) != 0 ||
+      !S_ISREG(st.st_mode))
+  {
+    return; // not a file: ReadInput says what it is
+  }
+  itk::ImageIOBase::Pointer io;
+  try
+  {
+    io = itk::ImageFileChecks::ReadHeader(in);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw Failure(itk::ImageFileChecks::OneLine(e));
+  }
+  double voxels = 1.0;
+  for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
+  {
+    voxels *= double(io->GetDimensions(d));
+  }
+  const double bytes = voxels * (3.0 + 4.0);
+  if (bytes > double(budget))
+  {
+    std::ostringstream os;
+    os.precision(3);
+    os << "'" << in << "' cannot be read region by region (only uncompressed MetaImage streams) and read whole "
+       << "its " << voxels * 1e-6 << " Mvoxel need " << bytes / double(1 << 30) << " GiB, more than --memory-budget "
+       << double(budget) / double(1 << 30) << " GiB; write it as uncompressed .mha to render it brick by brick";
+    throw Failure(os.str());
+  }
+}
+
 /** --crop and --clip. */
 void
 SetCutAways(const Arguments & a, Caster * caster)
@@ -119,9 +161,10 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
   --shadows on|off         shadows (default off)
   --crop X0,Y0,Z0,X1,Y1,Z1 render only this index box
   --clip PX,PY,PZ,NX,NY,NZ keep the half-space the normal points into (up to 6)
-  --memory-budget SIZE     most memory for the voxel records, e.g. 2G, 512M (default: a quarter
-                           of the machine's); a larger volume renders brick by brick, pulling
-                           only the bricks rays reach (phantom: inputs are generated so)
+  --memory-budget SIZE     most memory for the voxel records and a stack's decoded slices (at
+                           most half), e.g. 2G, 512M (default: a quarter of the machine's); a
+                           larger volume renders brick by brick, reading or generating only the
+                           bricks rays reach (phantom:, slice stacks, uncompressed MetaImage)
   --brick-size N           bricks of N^3 voxels, a multiple of 8 (default: whole records when
                            they fit the budget, else 64)
   --quiet                  no progress bar
@@ -176,10 +219,14 @@ Render(int argc, char * argv[])
     job = std::make_unique<JobProgress>("colorvol render",
                                         std::vector<JobProgress::Phase>{ { "reading", 1.0 }, { "rendering", 9.0 } });
   }
-  const StreamedInput streamed = StreamInput(a);
+  const itk::SizeValueType budget =
+    caster->GetMemoryBudget() > 0 ? caster->GetMemoryBudget() : Caster::DefaultMemoryBudget();
+  const StreamedInput streamed = StreamInput(a, budget);
+  caster->SetMemoryBudget(budget - streamed.sliceCacheBytes); // a stack's decoded slices share it
   RGBImage::Pointer image = streamed.image;
   if (!image)
   {
+    CheckWholeReadFits(a.positional[0], budget);
     image = ReadInputWithRegion(a);
   }
   OpacitySettings settings;
@@ -230,7 +277,7 @@ Render(int argc, char * argv[])
   {
     job->Report(job->GetNumberOfPhases() - 1, 0.0);
   }
-  Write(caster->GetOutput(), out);
+  WriteRendering(caster->GetOutput(), out);
   if (job)
   {
     job->Finish();

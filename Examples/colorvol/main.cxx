@@ -8,10 +8,15 @@
 #include "itkAtomicImageFileWriter.h"
 #include "itkRGBPixel.h"
 
+#include <csignal>
+
 int
 main(int argc, char * argv[])
 {
   // A signal leaves no temporary file behind (the fuzzers, which call ColorvolMain, keep theirs).
   itk::AtomicImageFileWriter<itk::Image<itk::RGBPixel<unsigned char>, 2>>::RemoveTemporaryFilesOnSignals();
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, reported as a failed write naming
+  // the file, instead of ending the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   return ColorvolMain(argc, argv);
 }

@@ -5,10 +5,13 @@
  *  one-line messages (nothing written on failure).
  *
  *=========================================================================*/
+#include "itkAtomicImageFileWriter.h"
 #include "itkRGBAPixel.h"
 #include "itkRGBPixel.h"
 
 #include "ColorVolumeTestHelpers.h"
+
+#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <csignal>
@@ -355,6 +358,208 @@ TEST(colorvol, AnUncompressedMetaImageIsReadBrickByBrick)
               .code,
             0);
   EXPECT_EQ(RunColorvol("compare cli_raw_whole.png cli_raw_other.png").code, 1);
+  // The compressed file cannot stream: read whole, its 23,040 voxels need 161 KB, more than a
+  // 100 KB budget (the uncompressed one renders within it).
+  ExpectFailure("render '" + in + "' -o cli_raw_refused.png --memory-budget 100K --quiet",
+                1,
+                "cannot be read region by region (only uncompressed MetaImage streams)",
+                "cli_raw_refused.png");
+  r = RunColorvol("render cli_raw_phantom.mha -o cli_raw_small.png --memory-budget 100K --brick-size 8" + options);
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+namespace
+{
+/** The pixel (x, y) of \a path as OpenImageIO's own reader gives it, as float RGBA in [0, 1]:
+ * with its defaults (unassociated files come back premultiplied), or with \a straight the
+ * values as stored ("oiio:UnassociatedAlpha"). */
+std::vector<float>
+ReadWithOpenImageIO(const std::string & path, int x, int y, bool straight = false)
+{
+  OIIO::ImageSpec config;
+  if (straight)
+  {
+    config.attribute("oiio:UnassociatedAlpha", 1);
+  }
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in)
+  {
+    ADD_FAILURE() << "OpenImageIO cannot open " << path << ": " << OIIO::geterror();
+    return {};
+  }
+  const OIIO::ImageSpec & spec = in->spec();
+  std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) << in->geterror();
+  EXPECT_EQ(spec.nchannels, 4) << path;
+  const size_t at = (size_t(y) * size_t(spec.width) + size_t(x)) * size_t(spec.nchannels);
+  return std::vector<float>(pixels.begin() + long(at), pixels.begin() + long(at) + 4);
+}
+} // namespace
+
+TEST(colorvol, EachFileFormatGetsTheAlphaConventionItDeclares)
+{
+  // A uniform 33^3 cube of color (200, 120, 80), --tf L --scale 0.02, no shading, 1 mm voxels:
+  // every voxel's opacity is a = 0.02 L*/100 (L* from the CIE formulas of sRGB), and the centre
+  // ray crosses 32 mm of it at one sample per mm, so by Beer-Lambert its alpha is
+  // A = 1 - (1 - a)^32 and its premultiplied color C A. Written to PNG and TIFF (straight color)
+  // and OpenEXR (associated float), each read back by OpenImageIO's own reader with its defaults
+  // (which premultiplies an unassociated file) gives C A within one code; PNG read as stored
+  // holds C itself. Negative control: a PNG holding C A (the premultiplied color) reads as C A^2,
+  // many codes off.
+  const unsigned char rgb[3] = { 200, 120, 80 };
+  const auto cube = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
+    itk::Size<3>{ { 33, 33, 33 } }, [&](const itk::Index<3> &) { return itk::RGBPixel<unsigned char>(rgb); });
+  ColorVolumeTest::WriteImage(cube.GetPointer(), Out("cli_alpha_cube.mha"));
+  const auto linear = [](double c) {
+    c /= 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  const double Y = 0.2126729 * linear(200) + 0.7151522 * linear(120) + 0.0721750 * linear(80);
+  const double L = Y > 216.0 / 24389.0 ? 116.0 * std::cbrt(Y) - 16.0 : Y * 24389.0 / 27.0;
+  const double a = 0.02 * L / 100.0;
+  const double A = 1.0 - std::pow(1.0 - a, 32.0);
+  const double C[3] = { 200.0 / 255.0, 120.0 / 255.0, 80.0 / 255.0 };
+  ASSERT_GT(A, 0.2);
+  ASSERT_LT(A, 0.6);
+  const double code = 1.0 / 255.0 + 1e-6;
+  for (const std::string ext : { ".png", ".tif", ".exr" })
+  {
+    const std::string name = "cli_alpha" + ext;
+    const Result r = RunColorvol("render cli_alpha_cube.mha -o " + name +
+                                 " --tf L --scale 0.02 --shading off --background none --size 33 --quiet");
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    const auto px = ReadWithOpenImageIO(Out(name), 16, 16);
+    ASSERT_EQ(px.size(), 4u) << name;
+    EXPECT_NEAR(px[3], A, code) << name;
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_NEAR(px[k], C[k] * A, code) << name << " channel " << k;
+    }
+  }
+  const auto stored = ReadWithOpenImageIO(Out("cli_alpha.png"), 16, 16, true);
+  ASSERT_EQ(stored.size(), 4u);
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_NEAR(stored[k], C[k], code) << "the PNG's straight color, channel " << k;
+  }
+  // Negative control: the premultiplied color stored as if straight.
+  auto wrong = ColorVolumeTest::MakeImage<itk::RGBAPixel<unsigned char>, 2>(
+    itk::Size<2>{ { 33, 33 } }, [&](const itk::Index<2> &) {
+      itk::RGBAPixel<unsigned char> p;
+      for (int k = 0; k < 3; ++k)
+      {
+        p[k] = static_cast<unsigned char>(std::lround(255.0 * C[k] * A));
+      }
+      p[3] = static_cast<unsigned char>(std::lround(255.0 * A));
+      return p;
+    });
+  ColorVolumeTest::WriteImage(wrong.GetPointer(), Out("cli_alpha_wrong.png"));
+  const auto squared = ReadWithOpenImageIO(Out("cli_alpha_wrong.png"), 16, 16);
+  ASSERT_EQ(squared.size(), 4u);
+  EXPECT_GT(std::abs(squared[0] - C[0] * A), 20.0 / 255.0) << "a premultiplied PNG reads as C A^2";
+}
+
+namespace
+{
+uint32_t
+Crc32(const std::string & bytes)
+{
+  uint32_t crc = 0xffffffffu;
+  for (const char ch : bytes)
+  {
+    crc ^= static_cast<unsigned char>(ch);
+    for (int k = 0; k < 8; ++k)
+    {
+      crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+  }
+  return ~crc;
+}
+
+std::string
+BigEndian32(uint32_t v)
+{
+  return std::string{ char(v >> 24), char(v >> 16), char(v >> 8), char(v) };
+}
+
+/** A PNG chunk: length, type, data and CRC. */
+std::string
+Chunk(const std::string & type, const std::string & data)
+{
+  return BigEndian32(uint32_t(data.size())) + type + data + BigEndian32(Crc32(type + data));
+}
+} // namespace
+
+TEST(colorvol, APNGDeclaringMorePixelsThanItCanHoldFailsBeforeAllocating)
+{
+  // A valid PNG header declaring 60000 x 60000 RGB pixels (10.8 GB), then 9 KB of image data (a
+  // zlib stream of stored blocks: three rows) and no end: refused from its header, in one line
+  // naming the file and the declared size, before any pixel is allocated. Negative control: the
+  // same construction declaring 60 x 60 pixels is not refused for its size.
+  for (const unsigned width : { 60000u, 60u })
+  {
+    std::string ihdr = BigEndian32(width) + BigEndian32(width) + std::string{ 8, 2, 0, 0, 0 };
+    std::string row(1 + 3 * size_t(std::min(width, 3000u)), '\x40');
+    row[0] = 0; // filter: none
+    std::string zlib = "\x78\x01";
+    for (int r = 0; r < 3; ++r)
+    {
+      const uint16_t n = uint16_t(row.size());
+      zlib += std::string{ 0, char(n & 0xff), char(n >> 8), char(~n & 0xff), char((~n >> 8) & 0xff) } + row;
+    }
+    const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + Chunk("IHDR", ihdr) + Chunk("IDAT", zlib);
+    std::ofstream(Out("cli_declared.png"), std::ios::binary) << png;
+    const Result r = RunColorvol("opacity cli_declared.png -o cli_declared.mha --quiet");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    const bool refusedForSize = r.err.find("declares 60000x60000 pixels") != std::string::npos;
+    EXPECT_EQ(refusedForSize, width == 60000u) << r.err;
+    EXPECT_NE(r.err.find("cli_declared.png"), std::string::npos) << r.err;
+  }
+}
+
+TEST(colorvol, ASliceStackIsDecodedBrickByBrick)
+{
+  // The phantom's 12 slices as PNGs: rendered in bricks of 16 from the stack (the caster pulls
+  // each brick's slices through the slice reader, which keeps them decoded within half the budget),
+  // with --slices, --region and --spacing, gives the PNG of the same voxels read whole from a
+  // compressed MetaImage; negative control: another view differs.
+  const std::string dir = Out("cli_brick_slices");
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  using RGBVolume = itk::Image<itk::RGBPixel<unsigned char>, 3>;
+  auto volume = ColorVolumeTest::ReadImage<RGBVolume>(PhantomFile());
+  const auto size = volume->GetLargestPossibleRegion().GetSize();
+  ASSERT_EQ(size[2], 12u);
+  for (int z = 0; z < 12; ++z)
+  {
+    auto slice = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 2>(
+      itk::Size<2>{ { size[0], size[1] } }, [&](const itk::Index<2> & i) {
+        return volume->GetPixel({ { i[0], i[1], z } });
+      });
+    char name[64];
+    std::snprintf(name, sizeof(name), "/s%03d.png", 100 + z);
+    ColorVolumeTest::WriteImage(slice.GetPointer(), dir + name);
+  }
+  // The same voxels as one volume: slices 102-110, in-plane 5,3,36,30.
+  const auto part = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
+    itk::Size<3>{ { 36, 30, 9 } }, [&](const itk::Index<3> & i) {
+      return volume->GetPixel({ { 5 + i[0], 3 + i[1], 2 + i[2] } });
+    });
+  ColorVolumeTest::WriteImage(part.GetPointer(), Out("cli_brick_part.mha"), true);
+  const std::string options = " --tf luv-dot18 --size 64 --view 0.3,1,-0.4 --spacing 1,1.5,2 --quiet";
+  Result r = RunColorvol("render cli_brick_part.mha -o cli_brick_whole.png" + options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunColorvol("render '" + dir +
+                  "' -o cli_brick_stack.png --brick-size 16 --memory-budget 400K --slices 102-110 "
+                  "--region 5,3,36,30" +
+                  options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(RunColorvol("compare cli_brick_whole.png cli_brick_stack.png").code, 0);
+  r = RunColorvol("render '" + dir +
+                  "' -o cli_brick_other.png --brick-size 16 --memory-budget 400K --slices 102-110 "
+                  "--region 5,3,36,30 --tf luv-dot18 --size 64 --view 0.3,1,-0.35 --spacing 1,1.5,2 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(RunColorvol("compare cli_brick_whole.png cli_brick_other.png").code, 1);
 }
 
 TEST(colorvol, SliceStacksFromFolderGlobAndPattern)
@@ -739,51 +944,91 @@ TEST(colorvol, EvenlySpacedSliceNumbersAreAStack)
   EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
-TEST(colorvol, AWriteFailingPartWayLeavesThePreviousFileAndNoPartialFile)
+namespace
 {
-  // A file-size limit makes every write past 16 KB fail (EFBIG, SIGXFSZ ignored), part-way through
-  // the temporary file; ITK 5.2's MetaIO does not report it, so WriteAtomically reads the file
-  // back before renaming it. The previous output must survive unchanged, with no temporary file
-  // left. Both a volume (.mha, MetaIO) and a rendering (.png, which goes through OpenImageIO:
-  // ITK 5.2's PNG writer corrupted the heap on a libpng write error, a crash with exit 139).
-  const std::string dir = Out("cli_atomic");
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
-  const Result first = RunColorvol("phantom -o cli_atomic/keep.mha --size 8,8,4");
-  ASSERT_EQ(first.code, 0) << first.err;
-  const std::string before = Slurp(Out("cli_atomic/keep.mha"));
-  ASSERT_FALSE(before.empty());
-  const std::string large = "phantom -o cli_atomic/keep.mha --size 96,96,24";
-  const Result failed = RunColorvol(large, "ulimit -f 32; trap '' XFSZ;");
-  EXPECT_EQ(failed.code, 1) << failed.err;
-  EXPECT_NE(failed.err.find("cannot write 'cli_atomic/keep.mha': the written file does not read back complete"),
-            std::string::npos)
-    << failed.err;
-  EXPECT_TRUE(Slurp(Out("cli_atomic/keep.mha")) == before) << "keep.mha changed by the failed run";
-  std::system(("ls -a '" + dir + "' > '" + Out("cli_atomic_listing.txt") + "'").c_str());
-  const std::string files = Slurp(Out("cli_atomic_listing.txt"));
-  EXPECT_EQ(files.find("partial"), std::string::npos) << "temporary file left behind:\n" << files;
-  // Negative control: without the limit the same command replaces the file.
-  const Result ok = RunColorvol(large);
-  EXPECT_EQ(ok.code, 0) << ok.err;
-  EXPECT_FALSE(Slurp(Out("cli_atomic/keep.mha")) == before);
+/** Every file of \a dir (name and content), to see what a command changed. */
+std::map<std::string, std::string>
+FolderContents(const std::string & dir)
+{
+  std::map<std::string, std::string> files;
+  const std::string listing = Out("cli_listing.txt");
+  std::system(("ls -A '" + dir + "' > '" + listing + "'").c_str());
+  std::istringstream names(Slurp(listing));
+  std::string name;
+  while (std::getline(names, name))
+  {
+    files[name] = Slurp(dir + "/" + name);
+  }
+  return files;
+}
+} // namespace
 
-  // The same for a rendering.
-  ASSERT_EQ(RunColorvol("render cli_atomic/keep.mha -o cli_atomic/keep.png --size 32").code, 0);
-  const std::string png = Slurp(Out("cli_atomic/keep.png"));
-  ASSERT_FALSE(png.empty());
-  const std::string render = "render cli_atomic/keep.mha -o cli_atomic/keep.png --size 512";
-  const Result failedPng = RunColorvol(render, "ulimit -f 32; trap '' XFSZ;");
-  EXPECT_EQ(failedPng.code, 1) << failedPng.err;
-  EXPECT_NE(failedPng.err.find("cannot write 'cli_atomic/keep.png': the written file does not read back complete"),
-            std::string::npos)
-    << failedPng.err;
-  EXPECT_EQ(failedPng.err.find("libpng"), std::string::npos) << failedPng.err;
-  EXPECT_TRUE(Slurp(Out("cli_atomic/keep.png")) == png) << "keep.png changed by the failed run";
-  std::system(("ls -a '" + dir + "' > '" + Out("cli_atomic_listing.txt") + "'").c_str());
-  EXPECT_EQ(Slurp(Out("cli_atomic_listing.txt")).find("partial"), std::string::npos);
-  const Result okPng = RunColorvol(render);
-  EXPECT_EQ(okPng.code, 0) << okPng.err;
-  EXPECT_FALSE(Slurp(Out("cli_atomic/keep.png")) == png);
+TEST(colorvol, AWriteFailingAtAnyPointLeavesThePreviousFilesByteIdentical)
+{
+  // For each format (detached headers .mhd and .nhdr, single files .mha, .nrrd, .png, .tif): a
+  // first output, then a larger one over it that fails part-way, with the file-size limit
+  // (ulimit -f) at several sizes, so that it strikes the data file, the header or the picture at
+  // different points (the tool ignores SIGXFSZ: exit 1 and one line naming the file, never a
+  // signal). After each failure the folder is byte-identical to before (the previous header still
+  // names its complete data file; no temporary left). Detached headers also fail at the data file's
+  // rename (a folder in the way). Negative control: some limits do fail, and without a limit the
+  // write replaces the files, leaving one header naming one complete data file, the old one gone.
+  for (const std::string ext : { ".mhd", ".nhdr", ".mha", ".nrrd", ".png", ".tif" })
+  {
+    const bool picture = ext == ".png" || ext == ".tif";
+    const std::string dir = Out("cli_atomic");
+    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+    const std::string name = "cli_atomic/keep" + ext;
+    const auto command = [&](bool large) {
+      return picture ? "render '" + PhantomFile() + "' -o " + name + " --quiet --size " + (large ? "400" : "24")
+                     : "phantom -o " + name + " --size " + (large ? "96,96,24" : "8,8,4");
+    };
+    const Result first = RunColorvol(command(false));
+    ASSERT_EQ(first.code, 0) << ext << ": " << first.err;
+    const auto before = FolderContents(dir);
+    ASSERT_EQ(before.size(), itk::AtomicWriteDetail::IsDetachedHeader(ext) ? 2u : 1u) << ext;
+    int failures = 0;
+    for (const int blocks : { 1, 8, 40, 120 })
+    {
+      const Result r = RunColorvol(command(true), "ulimit -f " + std::to_string(blocks) + ";");
+      if (r.code == 0)
+      {
+        continue; // the limit was above what this format writes
+      }
+      ++failures;
+      EXPECT_EQ(r.code, 1) << ext << ", limit " << blocks << ": " << r.err;
+      EXPECT_NE(r.err.find("cannot write '" + name + "'"), std::string::npos) << ext << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << ext << ": one line, got " << r.err;
+      EXPECT_TRUE(FolderContents(dir) == before) << ext << ", limit " << blocks << ": the folder changed";
+    }
+    EXPECT_GE(failures, 2) << ext << ": the limits did not make the write fail";
+    if (itk::AtomicWriteDetail::IsDetachedHeader(ext))
+    {
+      // The data file's rename fails: the name it would take is a folder.
+      std::string data;
+      size_t start = 0, length = 0;
+      ASSERT_TRUE(itk::AtomicWriteDetail::FindDataFileName(before.at("keep" + ext), start, length)) << ext;
+      data = before.at("keep" + ext).substr(start, length);
+      EXPECT_EQ(data.rfind("keep.", 0), 0u) << ext << ": the header names " << data;
+      EXPECT_EQ(data.find("partial"), std::string::npos) << ext << ": the header names " << data;
+      const std::string other = "keep.1" + data.substr(4);
+      std::system(("mkdir '" + dir + "/" + other + "'").c_str());
+      const Result r = RunColorvol(command(true));
+      EXPECT_EQ(r.code, 1) << ext << ": " << r.err;
+      std::system(("rmdir '" + dir + "/" + other + "'").c_str());
+      EXPECT_TRUE(FolderContents(dir) == before) << ext << ": the folder changed after a failed rename";
+    }
+    const Result ok = RunColorvol(command(true));
+    ASSERT_EQ(ok.code, 0) << ext << ": " << ok.err;
+    const auto after = FolderContents(dir);
+    EXPECT_EQ(after.size(), before.size()) << ext << ": the previous data file was not removed";
+    EXPECT_FALSE(after.at("keep" + ext) == before.at("keep" + ext)) << ext;
+    if (!picture)
+    {
+      const auto volume = ColorVolumeTest::ReadImage<itk::Image<itk::RGBPixel<unsigned char>, 3>>(Out(name));
+      EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 96, 96, 24 } })) << ext;
+    }
+  }
 }
 
 TEST(colorvol, AKilledRunLeavesThePreviousOutputAndNoPartialFile)

@@ -41,6 +41,7 @@ while(NOT open EQUAL -1)
 #include \"itkImageFileWriter.h\"
 #include \"itkOpacityTransferImageFilter.h\"
 #include \"itkPhotographicOpacityImageFilter.h\"
+#include \"itkRenderingFileWriter.h\"
 #include \"itkRGBToLuvImageFilter.h\"
 #include \"itkSliceStackImageReader.h\"
 int main()

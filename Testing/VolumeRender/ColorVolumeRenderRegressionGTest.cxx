@@ -12,6 +12,7 @@
 #include "itkColorImageFileComparison.h"
 #include "itkColorVolumeRayCastImageFilter.h"
 #include "itkPhotographicOpacityImageFilter.h"
+#include "itkStraightAlphaImageFilter.h"
 
 #include "ColorVolumeHeadStack.h"
 #include "ColorVolumeTestHelpers.h"
@@ -46,19 +47,23 @@ Opacity(const RGBImage * head, TF tf, double exponent)
   return opacity->GetOutput();
 }
 
-/** From the patient's left or the top, optionally cut away through the middle. */
+/** From the patient's left or the top, optionally cut away through the middle: the caster's float
+ * premultiplied RGBA as a PNG holds it, straight 8-bit color (as ColorVolumeRenderExample and
+ * colorvol render write it). */
 RenderImage::Pointer
 Render(const RGBImage * head, const FloatImage * opacity, bool top, bool cut)
 {
-  using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, RenderImage>;
+  using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, itk::Image<itk::RGBAPixel<float>, 2>>;
   auto caster = Caster::New();
   caster->SetColorImage(head);
   caster->SetOpacityImage(opacity);
   caster->SetView(top ? Caster::ViewEnum::Superior : Caster::ViewEnum::Left);
   caster->SetOutputSize({ { RenderSize, RenderSize } });
   caster->SetCutAway(cut);
-  caster->Update();
-  return caster->GetOutput();
+  auto straight = itk::StraightAlphaImageFilter<Caster::OutputImageType, RenderImage>::New();
+  straight->SetInput(caster->GetOutput());
+  straight->Update();
+  return straight->GetOutput();
 }
 
 /** \a test against \a baseline within the tolerance. */

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -121,6 +122,7 @@ public:
     CheckHeaderSize(path, io);
     CheckVoxelBudget(double(VoxelCount(io)), "'" + path + "'");
     CheckMetaImageComplete(path, io);
+    CheckInflatedSize(path, io);
     return io;
   }
 
@@ -268,6 +270,36 @@ private:
     return voxels;
   }
 
+  /** zlib (deflate) inflates at most 1032:1: a PNG whose declared pixels need more bytes than
+   * that times the file's size cannot hold them (a truncated or hostile file), and is refused
+   * before anything is allocated. */
+  static void
+  CheckInflatedSize(const std::string & path, const ImageIOBase * io)
+  {
+    const auto dot = path.find_last_of('.');
+    std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    for (char & c : ext)
+    {
+      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    if (ext != ".png")
+    {
+      return;
+    }
+    const long long fileBytes = FileSize(path);
+    // The rows' filter bytes are part of what is compressed.
+    const double declared =
+      double(io->GetImageSizeInBytes()) + double(io->GetNumberOfDimensions() > 1 ? io->GetDimensions(1) : 1);
+    if (fileBytes > 0 && declared > ZlibMaximumRatio * double(fileBytes))
+    {
+      Fail("cannot read '" + path + "': it declares " + std::to_string(io->GetDimensions(0)) + "x" +
+           std::to_string(io->GetNumberOfDimensions() > 1 ? io->GetDimensions(1) : 1) + " pixels (" +
+           std::to_string(static_cast<long long>(declared)) + " bytes), more than its " + std::to_string(fileBytes) +
+           " bytes can hold (zlib inflates at most 1032:1): truncated or corrupt");
+    }
+  }
+  static constexpr double ZlibMaximumRatio = 1032.0;
+
   /** A header may claim more voxels than any byte count holds (a corrupt or hostile file). */
   static void
   CheckHeaderSize(const std::string & path, const ImageIOBase * io)
@@ -339,6 +371,12 @@ ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOB
   else
   {
     return;
+  }
+  if (compressed && double(io->GetImageSizeInBytes()) > ZlibMaximumRatio * double(std::max(compressedSize, 1LL)))
+  {
+    Fail("cannot read '" + path + "': its " + std::to_string(io->GetImageSizeInBytes()) +
+         " bytes of pixels cannot come from " + std::to_string(compressedSize) +
+         " bytes of compressed data (zlib inflates at most 1032:1)");
   }
   const long long expected = compressed ? compressedSize : static_cast<long long>(io->GetImageSizeInBytes());
   if (available < expected)
