@@ -518,6 +518,82 @@ TEST(colorvol, APNGDeclaringMorePixelsThanItCanHoldFailsBeforeAllocating)
   }
 }
 
+TEST(colorvol, HardGeometriesEndToEnd)
+{
+  // Uniform volumes of color (200, 120, 80), --tf L --scale s, no shading, 1 mm voxels, read back
+  // by OpenImageIO (straight color as stored). A ray crossing a length l (mm, voxel centre to
+  // voxel centre) has alpha 1 - (1 - a)^l, a = min(1, s L* / 100) with L* from the CIE formulas,
+  // and, wherever alpha > 0, the straight color (200, 120, 80); a ray crossing nothing is (0, 0, 0,
+  // 0). Cases: a slab one voxel thick along each axis seen face on (no length: transparent) and
+  // edge on (33 mm), a 1 x 1 x 33 column along its axis, a 1 x 1 rendering, alpha exactly 1 in
+  // every voxel (A = 1 exactly), and a camera exactly along the cube's diagonal (32 sqrt(3) mm).
+  const auto linear = [](double c) {
+    c /= 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  const double Y = 0.2126729 * linear(200) + 0.7151522 * linear(120) + 0.0721750 * linear(80);
+  const double Lstar = 116.0 * std::cbrt(Y) - 16.0;
+  const unsigned char rgb[3] = { 200, 120, 80 };
+  const auto volume = [&](const std::string & name, itk::Size<3> size) {
+    const auto image = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
+      size, [&](const itk::Index<3> &) { return itk::RGBPixel<unsigned char>(rgb); });
+    ColorVolumeTest::WriteImage(image.GetPointer(), Out(name));
+  };
+  volume("cli_hard_z.mha", { { 33, 33, 1 } });
+  volume("cli_hard_x.mha", { { 1, 33, 33 } });
+  volume("cli_hard_y.mha", { { 33, 1, 33 } });
+  volume("cli_hard_column.mha", { { 1, 1, 33 } });
+  volume("cli_hard_cube.mha", { { 33, 33, 33 } });
+  struct Case
+  {
+    std::string in, view, size;
+    double scale, length; // length < 0: transparent
+    int x, y;
+  };
+  const double diagonal = 32.0 * std::sqrt(3.0);
+  const std::vector<Case> cases = { { "cli_hard_z.mha", "superior", "33", 0.02, -1, 16, 16 },
+                                    { "cli_hard_z.mha", "left", "33", 0.02, 32, 16, 16 },
+                                    { "cli_hard_x.mha", "left", "33", 0.02, -1, 16, 16 },
+                                    { "cli_hard_x.mha", "anterior", "33", 0.02, 32, 16, 16 },
+                                    { "cli_hard_y.mha", "anterior", "33", 0.02, -1, 16, 16 },
+                                    { "cli_hard_y.mha", "superior", "33", 0.02, 32, 16, 16 },
+                                    { "cli_hard_column.mha", "superior", "33", 0.02, 32, 16, 16 },
+                                    { "cli_hard_cube.mha", "left", "1", 0.02, 32, 0, 0 },
+                                    { "cli_hard_cube.mha", "left", "33", 100.0, 32, 16, 16 },
+                                    { "cli_hard_cube.mha", "1,1,1", "33", 0.02, diagonal, 16, 16 } };
+  int n = 0;
+  for (const Case & c : cases)
+  {
+    const std::string out = "cli_hard_" + std::to_string(n++) + ".png";
+    const Result r = RunColorvol("render " + c.in + " -o " + out + " --tf L --scale " + std::to_string(c.scale) +
+                                 " --shading off --background none --quiet --view " + c.view + " --size " + c.size);
+    ASSERT_EQ(r.code, 0) << c.in << " " << c.view << ": " << r.err;
+    const auto px = ReadWithOpenImageIO(Out(out), c.x, c.y, true);
+    ASSERT_EQ(px.size(), 4u);
+    const double a = std::min(1.0, c.scale * Lstar / 100.0);
+    const double A = c.length < 0 ? 0.0 : 1.0 - std::pow(1.0 - a, c.length);
+    const std::string what = c.in + " from " + c.view + " at " + c.size;
+    EXPECT_NEAR(px[3], A, 1.0 / 255.0 + 1e-6) << what;
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_NEAR(px[k], A > 0 ? rgb[k] / 255.0 : 0.0, 1.0 / 255.0 + 1e-6) << what << ", channel " << k;
+      EXPECT_TRUE(std::isfinite(px[k])) << what;
+    }
+    if (c.scale > 1.0)
+    {
+      EXPECT_EQ(px[3], 1.0f) << what << ": alpha 1 in every voxel composites to exactly 1";
+    }
+  }
+}
+
+TEST(colorvol, AnOutputThatIsAFolderIsRefusedNamingIt)
+{
+  std::system(("mkdir -p '" + Out("cli_out_folder") + "'").c_str());
+  ExpectFailure("render '" + PhantomFile() + "' -o cli_out_folder --quiet", 1, "output 'cli_out_folder' is a folder");
+  ExpectFailure(
+    "opacity '" + PhantomFile() + "' -o cli_out_folder/ --quiet", 1, "output 'cli_out_folder/' is a folder");
+}
+
 TEST(colorvol, ASliceStackIsDecodedBrickByBrick)
 {
   // The phantom's 12 slices as PNGs: rendered in bricks of 16 from the stack (the caster pulls
