@@ -305,40 +305,49 @@ template <bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 RayCastVoxelRecords::PackHalvesKernel<VF16C>::Run(const PackHalvesArgs * args)
 {
+  // One loop over the voxels, each read and rewritten in place, with no branch and no call, so
+  // that it vectorises across voxels (the eight channels an interleaved group): the same
+  // operations in the same order on every instruction set, and FloatToHalf gives the bits of
+  // F16C's rounding (finite |x| < 65520), so every level packs the same halves.
   constexpr float unit = 1.0f / 65535.0f;
-  const float(*normalMatrix)[3] = args->normalMatrix;
+  const float m00 = args->normalMatrix[0][0], m01 = args->normalMatrix[0][1], m02 = args->normalMatrix[0][2];
+  const float m10 = args->normalMatrix[1][0], m11 = args->normalMatrix[1][1], m12 = args->normalMatrix[1][2];
+  const float m20 = args->normalMatrix[2][0], m21 = args->normalMatrix[2][1], m22 = args->normalMatrix[2][2];
   const float normalScale = args->normalScale;
-  for (size_t i = 0; i < args->count; ++i)
+  uint16_t * __restrict records = args->records;
+  const size_t count = args->count;
+  for (size_t i = 0; i < count; ++i)
   {
-    uint16_t * r = args->records + 8 * i;
-    const float g[3] = { float(int(r[4]) - GradientOffset) * unit,
-                         float(int(r[5]) - GradientOffset) * unit,
-                         float(int(r[6]) - GradientOffset) * unit };
-    float n[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      n[k] = (normalMatrix[k][0] * g[0] + normalMatrix[k][1] * g[1] + normalMatrix[k][2] * g[2]) * normalScale;
-    }
+    uint16_t * r = records + 8 * i;
+    const float g0 = float(int(r[4]) - GradientOffset) * unit;
+    const float g1 = float(int(r[5]) - GradientOffset) * unit;
+    const float g2 = float(int(r[6]) - GradientOffset) * unit;
+    float n0 = (m00 * g0 + m01 * g1 + m02 * g2) * normalScale;
+    float n1 = (m10 * g0 + m11 * g1 + m12 * g2) * normalScale;
+    float n2 = (m20 * g0 + m21 * g1 + m22 * g2) * normalScale;
     // The unit normal (times HalfScale), or 0 where the gradient vanishes: the samples
     // interpolate unit normals (RayCastLighting).
-    const float norm2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-    const float toUnit = norm2 > 0.0f ? HalfScale / std::sqrt(norm2) : 0.0f;
-    for (int k = 0; k < 3; ++k)
-    {
-      n[k] *= toUnit;
-    }
+    const float norm2 = n0 * n0 + n1 * n1 + n2 * n2;
+    const float root = std::sqrt(norm2);
+    const float toUnit = norm2 > 0.0f ? HalfScale / root : 0.0f;
+    n0 *= toUnit;
+    n1 *= toUnit;
+    n2 *= toUnit;
     const float a = float(r[0]) * unit;
-    const float high = HalfToFloat(FloatToHalf(a * HalfScale));
+    const float scaled = a * HalfScale;
+    const float high = HalfToFloat(FloatToHalf(scaled));
     // alpha's half, the alpha-weighted color, the normal, and what alpha's half leaves (exact).
-    const Float8 values = { a * HalfScale,
-                            a * (float(r[1]) * unit) * HalfScale,
-                            a * (float(r[2]) * unit) * HalfScale,
-                            a * (float(r[3]) * unit) * HalfScale,
-                            n[0],
-                            n[1],
-                            n[2],
-                            a * HalfScale - high };
-    FloatsToHalves<VF16C>(values, r);
+    const float c1 = a * (float(r[1]) * unit) * HalfScale;
+    const float c2 = a * (float(r[2]) * unit) * HalfScale;
+    const float c3 = a * (float(r[3]) * unit) * HalfScale;
+    r[0] = FloatToHalf(scaled);
+    r[1] = FloatToHalf(c1);
+    r[2] = FloatToHalf(c2);
+    r[3] = FloatToHalf(c3);
+    r[4] = FloatToHalf(n0);
+    r[5] = FloatToHalf(n1);
+    r[6] = FloatToHalf(n2);
+    r[7] = FloatToHalf(scaled - high);
   }
 }
 
