@@ -195,10 +195,10 @@ TEST(ColorVolumeRayCastBricks, ABudgetOfOneBrickHoldsOneAndBuildsEachBrickOnce)
   auto caster = MakeCaster(p, 48);
   caster->SetViewDirection(V(0.4, 0.9, -0.3));
   const OutImage::Pointer whole = Render(caster);
-  // 16^3 bricks: the largest (with the padding) is 19 x 19 x 19 records of 16 bytes; the budget
-  // holds one of them, far below a slab of the volume.
+  // 16^3 bricks: the largest (with the padding) is 19 x 19 x 19 records of 16 bytes, 109,760 bytes
+  // in whole 64-byte lines; the budget holds one of them, far below a slab of the volume.
   caster->SetBrickSize(16);
-  caster->SetMemoryBudget(19 * 19 * 19 * 16);
+  caster->SetMemoryBudget((19 * 19 * 19 * 16 + 63) / 64 * 64);
   const OutImage::Pointer bricked = Render(caster);
   EXPECT_TRUE(ColorVolumeTest::BitIdentical(whole.GetPointer(), bricked.GetPointer()));
   EXPECT_EQ(caster->GetNumberOfBricks(), 3u * 3u * 2u);

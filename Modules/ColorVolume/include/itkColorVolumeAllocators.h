@@ -51,6 +51,21 @@ AllocateLinesOrHugePages(size_t bytes) noexcept
   return p;
 }
 
+/** The bytes AllocateLinesOrHugePages makes resident for \a bytes once they are written: 64-byte
+ * lines, or from 2 MiB on whole 2 MiB pages (a touched transparent huge page is resident whole),
+ * so that a memory budget counts what a block really costs. */
+inline size_t
+AllocatedBytes(size_t bytes) noexcept
+{
+  constexpr size_t Line = 64, HugePage = size_t(1) << 21;
+  if (bytes == 0)
+  {
+    return 0;
+  }
+  const size_t alignment = bytes >= HugePage ? HugePage : Line;
+  return (bytes + alignment - 1) / alignment * alignment;
+}
+
 /** An image pixel container whose own allocations start at a 64-byte line, and those of 2 MiB or
  * more at a 2 MiB page marked for transparent huge pages (as HugePageAllocator's), so that a
  * kernel's 64-byte vector stores never span two lines (operator new[], ImportImageContainer's,

@@ -342,7 +342,8 @@ public:
   itkGetConstReferenceMacro(RenderRegion, RegionType);
 
   // Memory.
-  /** The most bytes of voxel records held at once, bricks kept for later renders included (0:
+  /** The most bytes of voxel records held at once, bricks kept for later renders included, each
+   * block counted as the memory it occupies (whole 2 MiB huge pages from 2 MiB on) (0:
    * DefaultMemoryBudget()). */
   itkSetMacro(MemoryBudget, SizeValueType);
   itkGetConstMacro(MemoryBudget, SizeValueType);

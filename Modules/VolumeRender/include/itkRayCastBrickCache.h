@@ -152,7 +152,7 @@ public:
       }
       bytes *= size_t(widest);
     }
-    return bytes;
+    return ColorVolumeDetail::AllocatedBytes(bytes); // in whole huge pages, as the records are held
   }
 
   /** Zeros for the records of any brick (an all-transparent brick reads them). */

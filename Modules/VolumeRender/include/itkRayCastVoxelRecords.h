@@ -305,18 +305,20 @@ public:
   float
   FloatColorScale(const TColorImage * color, MultiThreaderBase * threader) const;
 
-  /** The bytes the records hold. */
+  /** The bytes the records hold in memory: their blocks' capacity as the allocator maps it
+   * (ColorVolumeDetail::AllocatedBytes: whole huge pages). */
   size_t
   GetBytes() const
   {
-    return m_Halves.size() * sizeof(uint16_t) + m_Premultiplied.size() * sizeof(float);
+    return ColorVolumeDetail::AllocatedBytes(m_Halves.capacity() * sizeof(uint16_t)) +
+           ColorVolumeDetail::AllocatedBytes(m_Premultiplied.capacity() * sizeof(float));
   }
-  /** The bytes of a window's records (16 per record). */
+  /** The bytes of a window's records in memory (16 per record, in whole huge pages). */
   static size_t
   WindowBytes(const long cellLo[3], const long cellHi[3])
   {
-    return size_t(cellHi[0] - cellLo[0] + 1) * size_t(cellHi[1] - cellLo[1] + 1) * size_t(cellHi[2] - cellLo[2] + 1) *
-           16u;
+    return ColorVolumeDetail::AllocatedBytes(size_t(cellHi[0] - cellLo[0] + 1) * size_t(cellHi[1] - cellLo[1] + 1) *
+                                             size_t(cellHi[2] - cellLo[2] + 1) * 16u);
   }
   /** The window's cells, [GetCellLo(), GetCellHi()) in padded indices, and its records' grid. */
   const long *
