@@ -44,6 +44,31 @@ input options:
 
 namespace
 {
+/** --spacing as the image's spacing (given). */
+RGBImage::SpacingType
+Spacing(const InputOptions & o)
+{
+  RGBImage::SpacingType spacing;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    spacing[k] = o.spacing[k];
+  }
+  return spacing;
+}
+
+/** --direction's axis signs as the image's direction (given). */
+RGBImage::DirectionType
+Direction(const InputOptions & o)
+{
+  RGBImage::DirectionType d;
+  d.SetIdentity();
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    d(k, k) = o.direction[k];
+  }
+  return d;
+}
+
 bool
 IsFile(const std::string & path)
 {
@@ -96,12 +121,7 @@ PhantomPipeline(const std::string & in, const InputOptions & o, bool inPlane)
   source->SetSize({ { size[0], size[1], size[2] } });
   if (!o.spacing.empty())
   {
-    Source::SpacingType spacing;
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      spacing[k] = o.spacing[k];
-    }
-    source->SetSpacing(spacing);
+    source->SetSpacing(Spacing(o));
   }
   RGBImage::RegionType region({ { 0, 0, 0 } }, { { size[0], size[1], size[2] } });
   const RGBImage::RegionType whole = region;
@@ -352,18 +372,11 @@ ReadInput(const std::string & in, const InputOptions & o)
   image->DisconnectPipeline();
   if (!o.spacing.empty())
   {
-    const double s[3] = { o.spacing[0], o.spacing[1], o.spacing[2] };
-    image->SetSpacing(s);
+    image->SetSpacing(Spacing(o));
   }
   if (!o.direction.empty())
   {
-    RGBImage::DirectionType d;
-    d.SetIdentity();
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      d(k, k) = o.direction[k];
-    }
-    image->SetDirection(d);
+    image->SetDirection(Direction(o));
   }
   if (!o.region.empty() && o.region != "auto")
   {
@@ -390,22 +403,11 @@ StreamStack(const std::string & in, const InputOptions & o, itk::SizeValueType c
   }
   if (!o.spacing.empty())
   {
-    Reader::SpacingType spacing;
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      spacing[k] = o.spacing[k];
-    }
-    reader->SetOutputSpacing(spacing);
+    reader->SetOutputSpacing(Spacing(o));
   }
   if (!o.direction.empty())
   {
-    Reader::DirectionType d;
-    d.SetIdentity();
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      d(k, k) = o.direction[k];
-    }
-    reader->SetOutputDirection(d);
+    reader->SetOutputDirection(Direction(o));
   }
   StreamedInput streamed;
   try
