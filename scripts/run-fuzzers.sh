@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the three libFuzzer targets (clang, ASan + UBSan, in ${COLORVOL_FUZZ_BUILD_DIR:-<repo>/build-fuzz})
+# Builds the four libFuzzer targets (clang, ASan + UBSan, in ${COLORVOL_FUZZ_BUILD_DIR:-<repo>/build-fuzz})
 # and runs each for a bounded time, starting from the committed seeds (Testing/Data/Fuzz/<target>/)
 # and the corpus earlier runs grew (build-fuzz/corpus/<target>/). Writes OUTDIR/fuzz-report.md
 # (executions, corpus size, coverage, crashes) and keeps every crashing input in OUTDIR/crashes/.
@@ -7,6 +7,10 @@
 # regression test (the test suite replays those folders) and fix the cause.
 #
 #   bash scripts/run-fuzzers.sh [SECONDS_PER_TARGET [OUTDIR]]     (default 60 s, build-fuzz/report)
+#
+# COLORVOL_FUZZ_TARGETS="a b" runs only those targets; COLORVOL_FUZZ_RUNS=N stops a target after N
+# executions (when SECONDS_PER_TARGET does not stop it first): the campaign of docs/fuzzing.md runs
+# colorvolOptionsFuzzer with COLORVOL_FUZZ_RUNS=1000000.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
@@ -19,7 +23,7 @@ fi
 mkdir -p "$build" "$out/crashes"
 out="$(cd "$out" && pwd)"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCOLORVOL_BUILD_FUZZERS=ON -DCOLORVOL_BUILD_TESTING=OFF \
-  -DCOLORVOL_BUILD_EXAMPLES=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log" 2>&1 \
+  -DCOLORVOL_BUILD_EXAMPLES=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log" 2>&1 \
   || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "${COLORVOL_JOBS:-2}"
 export GLIBC_TUNABLES=glibc.malloc.hugetlb=1
@@ -36,14 +40,16 @@ status=0
   echo "| target | executions | exec/s | corpus (inputs) | coverage (edges) | crashes |"
   echo "|---|---:|---:|---:|---:|---:|"
 } > "$out/fuzz-report.md"
-for target in colorvolArgumentsFuzzer colorvolSliceStackFuzzer itkOpenImageIOImageIOFuzzer; do
+runs=()
+if [ -n "${COLORVOL_FUZZ_RUNS:-}" ]; then runs=(-runs="$COLORVOL_FUZZ_RUNS"); fi
+for target in ${COLORVOL_FUZZ_TARGETS:-colorvolArgumentsFuzzer colorvolOptionsFuzzer colorvolSliceStackFuzzer itkOpenImageIOImageIOFuzzer}; do
   corpus="$build/corpus/$target"
   artifacts="$out/crashes/$target"
   mkdir -p "$corpus" "$artifacts"
   log="$out/$target.log"
   echo "fuzzing $target for $seconds s"
   set +e
-  (cd "$build" && "$build/Testing/Fuzz/$target" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 \
+  (cd "$build" && "$build/Testing/Fuzz/$target" -max_total_time="$seconds" "${runs[@]}" -timeout=30 -rss_limit_mb=4096 \
     -max_len=65536 -print_final_stats=1 -close_fd_mask=3 -artifact_prefix="$artifacts/" \
     "$corpus" "$root/Testing/Data/Fuzz/$target") > "$log" 2>&1
   rc=$?

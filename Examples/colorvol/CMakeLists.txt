@@ -7,6 +7,7 @@ add_library(colorvol_commands STATIC
   colorvolOutput.cxx
   colorvolMain.cxx
   colorvolRender.cxx
+  colorvolRenderOptions.cxx
   colorvolOpacity.cxx
   colorvolPhantom.cxx
   colorvolFigures.cxx

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 #include <sys/stat.h>
 
@@ -93,9 +94,6 @@ ReadStack(const std::string & in, const InputOptions & o)
   reader->Update();
   return reader->GetOutput();
 }
-
-RGBImage::RegionType
-InPlaneRegion(const std::string & r, const RGBImage::RegionType & region);
 
 /** phantom:WxHxD: the photographic phantom's pipeline (not updated): its --slices, and of them
  * the in-plane --region X,Y,W,H when \a inPlane. */
@@ -198,7 +196,8 @@ ReadVolume(const std::string & in, const InputOptions & o)
   itk::ImageFileChecks::ReadHeader(in);
   auto reader = itk::ImageFileReader<RGBImage>::New();
   reader->SetFileName(in);
-  reader->SetImageIO(itk::ImageFileChecks::CreateReadIO(in));
+  const auto io = itk::ImageFileChecks::CreateEightBitReadIO(in);
+  reader->SetImageIO(io);
   if (JobProgress * job = JobProgress::Current())
   {
     job->Observe(reader, "reading");
@@ -206,6 +205,11 @@ ReadVolume(const std::string & in, const InputOptions & o)
   {
     const itk::QuietStandardError quiet;
     reader->Update();
+  }
+  if (const auto nonFinite = static_cast<itk::EightBitImageIO *>(io.GetPointer())->GetNumberOfNonFiniteComponents())
+  {
+    std::cerr << "colorvol: warning: '" << in << "' holds " << nonFinite
+              << " NaN or infinite components, read as 0 (NaN, -inf) or 255 (+inf)\n";
   }
   RGBImage::Pointer image = reader->GetOutput();
   if (o.useSlices)
@@ -223,41 +227,6 @@ ReadVolume(const std::string & in, const InputOptions & o)
   return image;
 }
 
-/** --region X,Y,W,H or center:WxH. */
-RGBImage::RegionType
-InPlaneRegion(const std::string & r, const RGBImage::RegionType & region)
-{
-  long x = 0, y = 0, w = 0, h = 0;
-  if (r.rfind("center:", 0) == 0)
-  {
-    const auto xpos = r.find('x', 7);
-    if (xpos == std::string::npos)
-    {
-      throw UsageError("--region center: expects center:WxH, got '" + r + "'");
-    }
-    w = Indices("--region", r.substr(7, xpos - 7), 1)[0];
-    h = Indices("--region", r.substr(xpos + 1), 1)[0];
-    x = region.GetIndex(0) + (static_cast<long>(region.GetSize(0)) - w) / 2;
-    y = region.GetIndex(1) + (static_cast<long>(region.GetSize(1)) - h) / 2;
-  }
-  else
-  {
-    const auto v = Indices("--region", r, 4);
-    x = v[0], y = v[1], w = v[2], h = v[3];
-  }
-  RGBImage::RegionType wanted = region;
-  wanted.SetIndex(0, x);
-  wanted.SetIndex(1, y);
-  wanted.SetSize(0, static_cast<itk::SizeValueType>(std::max(w, 0L)));
-  wanted.SetSize(1, static_cast<itk::SizeValueType>(std::max(h, 0L)));
-  if (w <= 0 || h <= 0 || !region.IsInside(wanted))
-  {
-    std::ostringstream os;
-    os << "--region " << r << " is not inside the " << region.GetSize(0) << "x" << region.GetSize(1) << " slices";
-    throw Failure(os.str());
-  }
-  return wanted;
-}
 
 /** --background: the color and whether to suppress it. */
 itk::RGBPixel<unsigned char>
@@ -297,6 +266,42 @@ BackgroundColor(const std::string & text, const RGBImage * image, bool & suppres
   return itk::RGBPixel<unsigned char>(c);
 }
 } // namespace
+
+/** --region X,Y,W,H or center:WxH. */
+RGBImage::RegionType
+InPlaneRegion(const std::string & r, const RGBImage::RegionType & region)
+{
+  long x = 0, y = 0, w = 0, h = 0;
+  if (r.rfind("center:", 0) == 0)
+  {
+    const auto xpos = r.find('x', 7);
+    if (xpos == std::string::npos)
+    {
+      throw UsageError("--region center: expects center:WxH, got '" + r + "'");
+    }
+    w = Indices("--region", r.substr(7, xpos - 7), 1)[0];
+    h = Indices("--region", r.substr(xpos + 1), 1)[0];
+    x = region.GetIndex(0) + (static_cast<long>(region.GetSize(0)) - w) / 2;
+    y = region.GetIndex(1) + (static_cast<long>(region.GetSize(1)) - h) / 2;
+  }
+  else
+  {
+    const auto v = Indices("--region", r, 4);
+    x = v[0], y = v[1], w = v[2], h = v[3];
+  }
+  RGBImage::RegionType wanted = region;
+  wanted.SetIndex(0, x);
+  wanted.SetIndex(1, y);
+  wanted.SetSize(0, static_cast<itk::SizeValueType>(std::max(w, 0L)));
+  wanted.SetSize(1, static_cast<itk::SizeValueType>(std::max(h, 0L)));
+  if (w <= 0 || h <= 0 || !region.IsInside(wanted))
+  {
+    std::ostringstream os;
+    os << "--region " << r << " is not inside the " << region.GetSize(0) << "x" << region.GetSize(1) << " slices";
+    throw Failure(os.str());
+  }
+  return wanted;
+}
 
 InputOptions
 ReadInputOptions(const Arguments & a)
@@ -451,7 +456,7 @@ StreamInput(const Arguments & a, itk::SizeValueType memoryBudget)
   }
   if (in.rfind("phantom:", 0) != 0 && IsFile(in) && itk::ImageFileChecks::ReadsRegions(in))
   {
-    // An uncompressed MetaImage as it is (no option that reshapes it): ITK's reader, streaming,
+    // An uncompressed MetaImage or raw NRRD as it is (no option that reshapes it): ITK's reader, streaming,
     // reads each region a consumer asks for (a brick) from the file, and no more.
     const InputOptions o = ReadInputOptions(a);
     if (o.useSlices || !o.spacing.empty() || !o.direction.empty() || !o.region.empty())
@@ -464,7 +469,7 @@ StreamInput(const Arguments & a, itk::SizeValueType memoryBudget)
       itk::ImageFileChecks::ReadHeader(in);
       auto reader = itk::ImageFileReader<RGBImage>::New();
       reader->SetFileName(in);
-      reader->SetImageIO(itk::ImageFileChecks::CreateReadIO(in));
+      reader->SetImageIO(itk::ImageFileChecks::CreateEightBitReadIO(in));
       reader->SetUseStreaming(true);
       streamed.image = reader->GetOutput();
       streamed.pipeline = { reader.GetPointer() };

@@ -51,6 +51,11 @@ ReadInput(const std::string & in, const InputOptions & o);
 RGBImage::Pointer
 ReadInputWithRegion(const Arguments & a);
 
+/** The in-plane sub-volume --region X,Y,W,H or center:WxH names in \a region (whole slices);
+ * a bad spec is a UsageError, a box outside the slices a Failure. */
+RGBImage::RegionType
+InPlaneRegion(const std::string & r, const RGBImage::RegionType & region);
+
 /** The sub-volume \a region of \a image (ITK's RegionOfInterestImageFilter). */
 RGBImage::Pointer
 Extract(const RGBImage * image, const RGBImage::RegionType & region);
@@ -82,7 +87,7 @@ struct StreamedInput
 
 /** For an input the tool can generate or read region by region (phantom:WxHxD, without --region
  * auto or --direction; a slice stack without --region auto, its decoded slices kept within half
- * of \a memoryBudget; an uncompressed MetaImage without --slices, --spacing, --direction or
+ * of \a memoryBudget; an uncompressed MetaImage or raw NRRD without --slices, --spacing, --direction or
  * --region, itk::ImageFileChecks::ReadsRegions): its pipeline, so that a consumer pulls only the
  * regions it needs; otherwise an empty one (read it with ReadInputWithRegion). */
 StreamedInput

@@ -6,6 +6,7 @@
 #include "colorvolCommands.h"
 #include "colorvolInput.h"
 #include "colorvolOutput.h"
+#include "colorvolRenderOptions.h"
 
 #include "itkColorVolumeRayCastImageFilter.h"
 #include "itkImageFileChecks.h"
@@ -24,62 +25,6 @@ namespace colorvol
 {
 namespace
 {
-// Float premultiplied RGBA: the file gets its format's convention from it exactly (WriteRendering).
-using Caster = itk::ColorVolumeRayCastImageFilter<RGBImage, FloatImage, itk::Image<itk::RGBAPixel<float>, 2>>;
-
-/** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows. */
-void
-SetCamera(const Arguments & a, Caster * caster)
-{
-  const std::string view = a.Get("--view", "left");
-  const std::map<std::string, Caster::ViewEnum> presets = {
-    { "left", Caster::ViewEnum::Left },         { "right", Caster::ViewEnum::Right },
-    { "anterior", Caster::ViewEnum::Anterior }, { "posterior", Caster::ViewEnum::Posterior },
-    { "superior", Caster::ViewEnum::Superior }, { "inferior", Caster::ViewEnum::Inferior },
-    { "top", Caster::ViewEnum::Superior },      { "side", Caster::ViewEnum::Left }
-  };
-  if (presets.count(view))
-  {
-    caster->SetView(presets.at(view));
-  }
-  else
-  {
-    const auto v = Numbers("--view", view, 3);
-    caster->SetViewDirection(itk::Vector<double, 3>(v.data()));
-    caster->SetViewUp(std::abs(v[2]) > 0.9 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-                        ? Caster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()))
-                        : Caster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, 0, 1 }.data())));
-  }
-  if (a.Has("--up"))
-  {
-    caster->SetViewUp(itk::Vector<double, 3>(Numbers("--up", a.Get("--up"), 3).data()));
-  }
-  const std::string size = a.Get("--size", "512");
-  const auto xpos = size.find('x');
-  const double w = Number("--size", xpos == std::string::npos ? size : size.substr(0, xpos));
-  const double h = xpos == std::string::npos ? w : Number("--size", size.substr(xpos + 1));
-  if (!(w >= 1 && h >= 1 && w <= 16384 && h <= 16384))
-  {
-    throw UsageError("--size expects N or WxH between 1 and 16384, got '" + size + "'");
-  }
-  CheckVoxelBudget(w * h, "the rendering (--size " + size + ")");
-  caster->SetOutputSize({ { itk::SizeValueType(w), itk::SizeValueType(h) } });
-  if (a.Has("--zoom"))
-  {
-    caster->SetZoom(Number("--zoom", a.Get("--zoom")));
-  }
-  if (a.Has("--perspective"))
-  {
-    caster->SetProjection(Caster::ProjectionEnum::Perspective);
-  }
-  if (a.Has("--sample-distance"))
-  {
-    caster->SetSampleDistance(Number("--sample-distance", a.Get("--sample-distance")));
-  }
-  caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
-  caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
-}
-
 /** A file that cannot stream (compressed, or a format read whole) must fit the budget whole: its
  * RGB and the opacity computed from it (4 bytes per voxel) at the least. */
 void
@@ -110,40 +55,15 @@ CheckWholeReadFits(const std::string & in, itk::SizeValueType budget)
   {
     std::ostringstream os;
     os.precision(3);
-    os << "'" << in << "' cannot be read region by region (only uncompressed MetaImage streams) and read whole "
+    os << "'" << in
+       << "' cannot be read region by region (only uncompressed MetaImage and raw NRRD stream) and read whole "
        << "its " << voxels * 1e-6 << " Mvoxel need " << bytes / double(1 << 30) << " GiB, more than --memory-budget "
-       << double(budget) / double(1 << 30) << " GiB; write it as uncompressed .mha to render it brick by brick";
+       << double(budget) / double(1 << 30)
+       << " GiB; write it as uncompressed .mha or .nrrd to render it brick by brick";
     throw Failure(os.str());
   }
 }
 
-/** --crop and --clip. */
-void
-SetCutAways(const Arguments & a, Caster * caster)
-{
-  if (a.Has("--crop"))
-  {
-    const auto c = Indices("--crop", a.Get("--crop"), 6);
-    itk::ImageRegion<3> crop;
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      const long lo = std::min(c[k], c[k + 3]), hi = std::max(c[k], c[k + 3]);
-      crop.SetIndex(k, lo);
-      crop.SetSize(k, static_cast<itk::SizeValueType>(hi - lo + 1));
-    }
-    caster->SetCropRegion(crop);
-  }
-  if (a.values.count("--clip"))
-  {
-    for (const auto & text : a.values.at("--clip"))
-    {
-      const auto c = Numbers("--clip", text, 6);
-      itk::Point<double, 3> p;
-      p[0] = c[0], p[1] = c[1], p[2] = c[2];
-      caster->AddClipPlane(p, itk::Vector<double, 3>(std::vector<double>{ c[3], c[4], c[5] }.data()));
-    }
-  }
-}
 } // namespace
 
 const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options]
@@ -164,7 +84,7 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
   --memory-budget SIZE     most memory for the voxel records and a stack's decoded slices (at
                            most half), e.g. 2G, 512M (default: a quarter of the machine's); a
                            larger volume renders brick by brick, reading or generating only the
-                           bricks rays reach (phantom:, slice stacks, uncompressed MetaImage)
+                           bricks rays reach (phantom:, slice stacks, uncompressed .mha, raw .nrrd)
   --brick-size N           bricks of N^3 voxels, a multiple of 8 (default: whole records when
                            they fit the budget, else 64)
   --quiet                  no progress bar
@@ -174,43 +94,13 @@ int
 Render(int argc, char * argv[])
 {
   Arguments a;
-  if (!ParseInputCommand(argc,
-                         argv,
-                         { "--tf",
-                           "--scale",
-                           "--exponent",
-                           "--view",
-                           "--up",
-                           "--size",
-                           "--zoom",
-                           "--sample-distance",
-                           "--shading",
-                           "--shadows",
-                           "--crop",
-                           "--clip",
-                           "--memory-budget",
-                           "--brick-size" },
-                         { "--perspective", "--quiet" },
-                         std::string(RenderHelp) + InputHelp,
-                         a))
+  if (!ParseInputCommand(argc, argv, RenderOptions, RenderFlags, std::string(RenderHelp) + InputHelp, a))
   {
     return 0;
   }
   const std::string out = OutputPath(a, a.positional[0]);
-  auto caster = Caster::New();
-  if (a.Has("--memory-budget"))
-  {
-    caster->SetMemoryBudget(ByteSize("--memory-budget", a.Get("--memory-budget")));
-  }
-  if (a.Has("--brick-size"))
-  {
-    const double n = Number("--brick-size", a.Get("--brick-size"));
-    if (!(n >= 8.0 && n <= 4096.0 && std::fmod(n, 8.0) == 0.0))
-    {
-      throw UsageError("--brick-size expects a multiple of 8 in 8..4096, got '" + a.Get("--brick-size") + "'");
-    }
-    caster->SetBrickSize(static_cast<unsigned int>(n));
-  }
+  auto caster = RenderCaster::New();
+  SetBricking(a, caster);
   // A generated input stays a pipeline: the caster pulls the regions it needs through the opacity
   // filter (whole, or brick by brick); a read one is in memory.
   std::unique_ptr<JobProgress> job;
@@ -220,7 +110,7 @@ Render(int argc, char * argv[])
                                         std::vector<JobProgress::Phase>{ { "reading", 1.0 }, { "rendering", 9.0 } });
   }
   const itk::SizeValueType budget =
-    caster->GetMemoryBudget() > 0 ? caster->GetMemoryBudget() : Caster::DefaultMemoryBudget();
+    caster->GetMemoryBudget() > 0 ? caster->GetMemoryBudget() : RenderCaster::DefaultMemoryBudget();
   const StreamedInput streamed = StreamInput(a, budget);
   caster->SetMemoryBudget(budget - streamed.sliceCacheBytes); // a stack's decoded slices share it
   RGBImage::Pointer image = streamed.image;

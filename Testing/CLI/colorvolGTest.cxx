@@ -14,6 +14,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -339,7 +341,7 @@ TEST(colorvol, OneProgressBarOverEveryPhase)
   EXPECT_EQ(r.err.find('['), std::string::npos) << r.err;
 }
 
-TEST(colorvol, AnUncompressedMetaImageIsReadBrickByBrick)
+TEST(colorvol, AnUncompressedMetaImageOrRawNrrdIsReadBrickByBrick)
 {
   // The phantom file rewritten uncompressed is streamed into the bricked caster (each brick read
   // from the file as its rays reach it): the same PNG as the whole render of the compressed file;
@@ -362,10 +364,25 @@ TEST(colorvol, AnUncompressedMetaImageIsReadBrickByBrick)
   // 100 KB budget (the uncompressed one renders within it).
   ExpectFailure("render '" + in + "' -o cli_raw_refused.png --memory-budget 100K --quiet",
                 1,
-                "cannot be read region by region (only uncompressed MetaImage streams)",
+                "cannot be read region by region (only uncompressed MetaImage and raw NRRD stream)",
                 "cli_raw_refused.png");
   r = RunColorvol("render cli_raw_phantom.mha -o cli_raw_small.png --memory-budget 100K --brick-size 8" + options);
   EXPECT_EQ(r.code, 0) << r.err;
+  // Raw NRRD, attached (.nrrd) and detached (.nhdr + .raw), streams the same way
+  // (StreamingNrrdImageIO): within the 100 KB budget, the same PNG as the small MetaImage render;
+  // a gzip-compressed NRRD is refused like the compressed MetaImage.
+  for (const std::string name : { "cli_raw_phantom.nrrd", "cli_raw_phantom.nhdr" })
+  {
+    ColorVolumeTest::WriteImage(image.GetPointer(), Out(name), false);
+    r = RunColorvol("render " + name + " -o cli_raw_nrrd.png --memory-budget 100K --brick-size 8" + options);
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_EQ(RunColorvol("compare cli_raw_small.png cli_raw_nrrd.png").code, 0) << name;
+  }
+  ColorVolumeTest::WriteImage(image.GetPointer(), Out("cli_gzip_phantom.nrrd"), true);
+  ExpectFailure("render cli_gzip_phantom.nrrd -o cli_raw_refused.png --memory-budget 100K --quiet",
+                1,
+                "cannot be read region by region",
+                "cli_raw_refused.png");
 }
 
 namespace
@@ -518,6 +535,39 @@ TEST(colorvol, APNGDeclaringMorePixelsThanItCanHoldFailsBeforeAllocating)
   }
 }
 
+/** L* of the 8-bit sRGB color \a rgb, from the CIE formulas (D65). */
+double
+LStar(const unsigned char rgb[3])
+{
+  const auto linear = [](double c) {
+    c /= 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  const double Y = 0.2126729 * linear(rgb[0]) + 0.7151522 * linear(rgb[1]) + 0.0721750 * linear(rgb[2]);
+  return Y > 216.0 / 24389.0 ? 116.0 * std::cbrt(Y) - 16.0 : Y * 24389.0 / 27.0;
+}
+
+/** Renders \a in (a uniform volume of the 8-bit color \a rgb, 1 mm voxels, at least 33 voxels
+ * along x) from the left at 33 x 33, --tf L --scale 0.02, no shading, and expects the centre pixel
+ * to be Beer-Lambert's: alpha 1 - (1 - a)^32 (a = 0.02 L* / 100, 32 mm between the first and
+ * last voxel centres), straight color \a rgb, as OpenImageIO reads the PNG back. */
+void
+ExpectUniformRendering(const std::string & in, const unsigned char rgb[3], const std::string & what)
+{
+  const std::string out = "cli_uniform_" + std::to_string(std::hash<std::string>()(in) % 100000) + ".png";
+  const Result r = RunColorvol("render '" + in + "' -o " + out +
+                               " --tf L --scale 0.02 --shading off --background none --quiet --view left --size 33");
+  ASSERT_EQ(r.code, 0) << what << ": " << r.err;
+  const auto px = ReadWithOpenImageIO(Out(out), 16, 16, true);
+  ASSERT_EQ(px.size(), 4u) << what;
+  const double A = 1.0 - std::pow(1.0 - 0.02 * LStar(rgb) / 100.0, 32.0);
+  EXPECT_NEAR(px[3], A, 1.0 / 255.0 + 1e-6) << what;
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_NEAR(px[k], A > 0 ? rgb[k] / 255.0 : 0.0, 1.0 / 255.0 + 1e-6) << what << ", channel " << k;
+  }
+}
+
 TEST(colorvol, HardGeometriesEndToEnd)
 {
   // Uniform volumes of color (200, 120, 80), --tf L --scale s, no shading, 1 mm voxels, read back
@@ -527,13 +577,8 @@ TEST(colorvol, HardGeometriesEndToEnd)
   // 0). Cases: a slab one voxel thick along each axis seen face on (no length: transparent) and
   // edge on (33 mm), a 1 x 1 x 33 column along its axis, a 1 x 1 rendering, alpha exactly 1 in
   // every voxel (A = 1 exactly), and a camera exactly along the cube's diagonal (32 sqrt(3) mm).
-  const auto linear = [](double c) {
-    c /= 255.0;
-    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-  };
-  const double Y = 0.2126729 * linear(200) + 0.7151522 * linear(120) + 0.0721750 * linear(80);
-  const double Lstar = 116.0 * std::cbrt(Y) - 16.0;
   const unsigned char rgb[3] = { 200, 120, 80 };
+  const double Lstar = LStar(rgb);
   const auto volume = [&](const std::string & name, itk::Size<3> size) {
     const auto image = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
       size, [&](const itk::Index<3> &) { return itk::RGBPixel<unsigned char>(rgb); });
@@ -582,6 +627,185 @@ TEST(colorvol, HardGeometriesEndToEnd)
     if (c.scale > 1.0)
     {
       EXPECT_EQ(px[3], 1.0f) << what << ": alpha 1 in every voxel composites to exactly 1";
+    }
+  }
+}
+
+TEST(colorvol, SixteenBitAndFloatInputsAtTheirExtremes)
+{
+  // 16-bit and float RGB volumes (MetaImage, a multi-page TIFF, a stack of linear-light OpenEXR
+  // slices), each uniform, rendered as ExpectUniformRendering does: each must render as the 8-bit
+  // color the rule gives, computed here from the values: 16-bit v -> round(v / 257); float v ->
+  // round(255 clamp(v, 0, 1)) with NaN and -inf 0, +inf 255; OpenEXR (linear light) encoded with
+  // the sRGB curve first. Negative control: ITK's cast (the low byte, or 0 and 1 for floats) would
+  // give a color that is not the expected one.
+  using RGB16 = itk::RGBPixel<unsigned short>;
+  using RGBF = itk::RGBPixel<float>;
+  const itk::Size<3> size{ { 33, 9, 9 } };
+  const auto round16 = [](unsigned int v) { return static_cast<unsigned char>(std::lround(v / 257.0)); };
+  const auto roundf = [](double v) {
+    return static_cast<unsigned char>(std::isnan(v) ? 0 : std::lround(255.0 * std::min(1.0, std::max(0.0, v))));
+  };
+  const auto srgb = [](double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055; };
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case16
+  {
+    unsigned short v[3];
+  };
+  int n = 0;
+  for (const Case16 & c :
+       { Case16{ { 65535, 32768, 0 } }, Case16{ { 0, 32767, 65535 } }, Case16{ { 51400, 30840, 20560 } } })
+  {
+    const unsigned char expected[3] = { round16(c.v[0]), round16(c.v[1]), round16(c.v[2]) };
+    if (n < 2) // the third case is multiples of 257, whose low byte is the 8-bit value
+    {
+      EXPECT_NE(static_cast<unsigned char>(c.v[1]), expected[1]) << "the cast would differ";
+    }
+    const RGB16 p(c.v);
+    const auto image = ColorVolumeTest::MakeImage<RGB16, 3>(size, [&](const itk::Index<3> &) { return p; });
+    const std::string mha = Out("cli_16bit_" + std::to_string(n) + ".mha");
+    ColorVolumeTest::WriteImage(image.GetPointer(), mha, false);
+    ExpectUniformRendering(mha, expected, "16-bit MetaImage " + std::to_string(n));
+    // The same volume as a multi-page 16-bit TIFF, written by OpenImageIO's own writer.
+    const std::string tif = Out("cli_16bit_" + std::to_string(n) + ".tif");
+    {
+      auto o = OIIO::ImageOutput::create(tif);
+      ASSERT_TRUE(o);
+      OIIO::ImageSpec spec(33, 9, 3, OIIO::TypeDesc::UINT16);
+      std::vector<OIIO::ImageSpec> specs(9, spec);
+      std::vector<unsigned short> page(33 * 9 * 3);
+      for (size_t i = 0; i < page.size(); ++i)
+      {
+        page[i] = c.v[i % 3];
+      }
+      ASSERT_TRUE(o->open(tif, 9, specs.data())) << o->geterror();
+      for (int z = 0; z < 9; ++z)
+      {
+        ASSERT_TRUE(z == 0 || o->open(tif, spec, OIIO::ImageOutput::AppendSubimage)) << o->geterror();
+        ASSERT_TRUE(o->write_image(OIIO::TypeDesc::UINT16, page.data())) << o->geterror();
+      }
+      ASSERT_TRUE(o->close());
+    }
+    ExpectUniformRendering(tif, expected, "16-bit multi-page TIFF " + std::to_string(n));
+    ++n;
+  }
+  struct CaseF
+  {
+    double v[3];
+  };
+  for (const CaseF & c : { CaseF{ { 2.0, 0.5, -inf } }, CaseF{ { nan, inf, 0.25 } }, CaseF{ { 1.0, -1.0, 0.75 } } })
+  {
+    const unsigned char expected[3] = { roundf(c.v[0]), roundf(c.v[1]), roundf(c.v[2]) };
+    const RGBF p(std::array<float, 3>{ { float(c.v[0]), float(c.v[1]), float(c.v[2]) } }.data());
+    const auto image = ColorVolumeTest::MakeImage<RGBF, 3>(size, [&](const itk::Index<3> &) { return p; });
+    const std::string mha = Out("cli_float_" + std::to_string(n) + ".mha");
+    ColorVolumeTest::WriteImage(image.GetPointer(), mha);
+    ExpectUniformRendering(mha, expected, "float MetaImage " + std::to_string(n));
+    // A stack of OpenEXR slices: linear light, so the values are sRGB-encoded before rounding.
+    const std::string dir = Out("cli_exr_" + std::to_string(n));
+    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+    for (int z = 0; z < 9; ++z)
+    {
+      auto o = OIIO::ImageOutput::create("x.exr");
+      ASSERT_TRUE(o);
+      std::vector<float> pixels(33 * 9 * 3);
+      for (size_t i = 0; i < pixels.size(); ++i)
+      {
+        pixels[i] = float(c.v[i % 3]);
+      }
+      const std::string file = dir + "/s" + std::to_string(z) + ".exr";
+      ASSERT_TRUE(o->open(file, OIIO::ImageSpec(33, 9, 3, OIIO::TypeDesc::FLOAT)) &&
+                  o->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) && o->close())
+        << o->geterror();
+    }
+    const unsigned char encoded[3] = { roundf(std::isnan(c.v[0]) ? nan : srgb(std::max(0.0, std::min(1.0, c.v[0])))),
+                                       roundf(std::isnan(c.v[1]) ? nan : srgb(std::max(0.0, std::min(1.0, c.v[1])))),
+                                       roundf(std::isnan(c.v[2]) ? nan : srgb(std::max(0.0, std::min(1.0, c.v[2])))) };
+    ExpectUniformRendering(dir, encoded, "linear OpenEXR stack " + std::to_string(n));
+    ++n;
+  }
+}
+
+TEST(colorvol, NonFiniteFloatVoxelsAreReadAsZeroAndSaidSo)
+{
+  // A float volume of (200, 120, 80) / 255 with three voxels holding a NaN, a +inf and a -inf
+  // component: the tool says how many components were not finite, the rendering and the opacity
+  // file hold only finite values in [0, 1], and the read-as-0 (or 255) voxels, edges in the color,
+  // do get opacity (the voxels were read, not dropped).
+  using RGBF = itk::RGBPixel<float>;
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto image = ColorVolumeTest::MakeImage<RGBF, 3>(itk::Size<3>{ { 17, 9, 9 } }, [&](const itk::Index<3> & i) {
+    float v[3] = { 200 / 255.0f, 120 / 255.0f, 80 / 255.0f };
+    if (i[1] == 4 && i[2] == 4 && i[0] >= 6 && i[0] <= 8)
+    {
+      v[i[0] - 6] = float(i[0] == 6 ? std::numeric_limits<double>::quiet_NaN() : i[0] == 7 ? inf : -inf);
+    }
+    return RGBF(v);
+  });
+  ColorVolumeTest::WriteImage(image.GetPointer(), Out("cli_nonfinite.mha"));
+  Result r = RunColorvol("render cli_nonfinite.mha -o cli_nonfinite.png --tf luv-dot18 --size 33 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("holds 3 NaN or infinite components"), std::string::npos) << r.err;
+  for (int y = 0; y < 33; ++y)
+  {
+    for (int x = 0; x < 33; ++x)
+    {
+      for (float c : ReadWithOpenImageIO(Out("cli_nonfinite.png"), x, y, true))
+      {
+        ASSERT_TRUE(std::isfinite(c) && c >= 0.0f && c <= 1.0f) << x << "," << y;
+      }
+    }
+  }
+  r = RunColorvol("opacity cli_nonfinite.mha -o cli_nonfinite_opacity.mha --tf luv-dot18 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  using FloatVolume = itk::Image<float, 3>;
+  const auto opacity = ColorVolumeTest::ReadImage<FloatVolume>(Out("cli_nonfinite_opacity.mha"));
+  itk::ImageRegionConstIterator<FloatVolume> it(opacity, opacity->GetBufferedRegion());
+  float largest = 0.0f;
+  for (; !it.IsAtEnd(); ++it)
+  {
+    ASSERT_TRUE(std::isfinite(it.Get())) << it.GetIndex();
+    largest = std::max(largest, it.Get());
+  }
+  EXPECT_GT(largest, 0.0f) << "the edges of the read-as-0 voxels have opacity";
+}
+
+TEST(colorvol, AlphaZeroExceptOneVoxel)
+{
+  // A white volume (suppressed by --background white: opacity exactly 0) with one voxel of color
+  // (200, 120, 80) at its centre, --tf L, rendered from the left at one pixel per voxel: pixel and
+  // sample positions fall on voxel centres, so exactly one sample of one ray meets a non-zero
+  // opacity, the voxel's own a = 0.02 L* / 100 at its full weight: that pixel has alpha a and the
+  // voxel's straight color (its neighbours carry no opacity, so none of their white), and every
+  // other pixel is exactly (0, 0, 0, 0).
+  const unsigned char rgb[3] = { 200, 120, 80 };
+  const auto image = ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>(
+    itk::Size<3>{ { 33, 33, 33 } }, [&](const itk::Index<3> & i) {
+      return i[0] == 16 && i[1] == 16 && i[2] == 16 ? itk::RGBPixel<unsigned char>(rgb)
+                                                    : itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255));
+    });
+  ColorVolumeTest::WriteImage(image.GetPointer(), Out("cli_one_voxel.mha"));
+  const Result r = RunColorvol("render cli_one_voxel.mha -o cli_one_voxel.png --tf L --scale 0.02 --shading off "
+                               "--background white --quiet --view left --size 33");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double a = 0.02 * LStar(rgb) / 100.0;
+  for (int y = 0; y < 33; ++y)
+  {
+    for (int x = 0; x < 33; ++x)
+    {
+      const auto px = ReadWithOpenImageIO(Out("cli_one_voxel.png"), x, y, true);
+      ASSERT_EQ(px.size(), 4u);
+      if (x == 16 && y == 16)
+      {
+        EXPECT_NEAR(px[3], a, 1.0 / 255.0 + 1e-6);
+        for (int k = 0; k < 3; ++k)
+        {
+          EXPECT_NEAR(px[k], rgb[k] / 255.0, 1.0 / 255.0 + 1e-6) << "channel " << k;
+        }
+        continue;
+      }
+      EXPECT_EQ(px, std::vector<float>(4, 0.0f)) << x << "," << y;
     }
   }
 }

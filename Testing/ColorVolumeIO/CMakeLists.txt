@@ -1,6 +1,8 @@
 # The IO family: OpenImageIO inside ITK, the file checks, the slice-stack reader, atomic writes.
 colorvol_add_gtest(ColorVolumeIOGTest
   itkOpenImageIOImageIOGTest.cxx
+  itkEightBitImageIOGTest.cxx
+  itkStreamingNrrdImageIOGTest.cxx
   itkImageFileChecksGTest.cxx
   itkSliceStackFileNamesGTest.cxx
   itkSliceStackImageReaderGTest.cxx

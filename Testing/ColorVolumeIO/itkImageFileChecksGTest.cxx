@@ -121,11 +121,11 @@ TEST(QuietStandardError, ScopesOfSeveralThreadsLeaveStandardErrorWhereItWas)
   }
 }
 
-TEST(ImageFileChecks, ReadsRegionsOfUncompressedMetaImagesOnly)
+TEST(ImageFileChecks, ReadsRegionsOfUncompressedMetaImagesAndRawNrrdsOnly)
 {
-  // An uncompressed .mha and .mhd can be read region by region; the same compressed, a PNG and a
-  // NRRD cannot (they are read whole). Then a region read through ITK's streaming reader holds the
-  // same voxels as the whole file, and only that region is buffered.
+  // An uncompressed .mha and .mhd, and a raw .nrrd (StreamingNrrdImageIO), can be read region by
+  // region; the same compressed cannot (they are read whole). Then a region read through ITK's streaming reader holds
+  // the same voxels as the whole file, and only that region is buffered.
   using Image3 = itk::Image<itk::RGBPixel<unsigned char>, 3>;
   const auto image =
     ColorVolumeTest::MakeImage<itk::RGBPixel<unsigned char>, 3>({ { 19, 13, 7 } }, [](const itk::Index<3> & i) {
@@ -140,10 +140,12 @@ TEST(ImageFileChecks, ReadsRegionsOfUncompressedMetaImagesOnly)
   ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_raw.mhd", false);
   ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_zip.mha", true);
   ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_raw.nrrd", false);
+  ColorVolumeTest::WriteImage(image.GetPointer(), dir + "regions_zip.nrrd", true);
   EXPECT_TRUE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.mha"));
   EXPECT_TRUE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.mhd"));
   EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "regions_zip.mha"));
-  EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.nrrd"));
+  EXPECT_TRUE(itk::ImageFileChecks::ReadsRegions(dir + "regions_raw.nrrd"));
+  EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "regions_zip.nrrd"));
   EXPECT_FALSE(itk::ImageFileChecks::ReadsRegions(dir + "no_such_file.mha"));
   auto reader = itk::ImageFileReader<Image3>::New();
   reader->SetFileName(dir + "regions_raw.mha");

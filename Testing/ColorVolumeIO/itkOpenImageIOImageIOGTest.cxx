@@ -203,13 +203,15 @@ TEST(OpenImageIOImageIO, BadFilesThrowNamingTheFile)
   EXPECT_FALSE(io->CanReadFile(corrupt.c_str()));
   io->SetFileName(corrupt);
   COLORVOL_EXPECT_ITK_EXCEPTION(io->ReadImageInformation(), "oiio_corrupt.png");
-  // A volume cannot be written as a 2-D image.
+  // A volume cannot be written to a format of one image (PNG); it can to one of pages (EXR).
   auto volume = itk::Image<float, 3>::New();
   volume->SetRegions(itk::Size<3>{ { 2, 2, 2 } });
-  volume->Allocate();
+  volume->Allocate(true);
   auto writer = itk::ImageFileWriter<itk::Image<float, 3>>::New();
   writer->SetInput(volume);
-  writer->SetFileName(ColorVolumeTest::OutputDir() + "/oiio_volume.exr");
+  writer->SetFileName(ColorVolumeTest::OutputDir() + "/oiio_volume.png");
   writer->SetImageIO(itk::OpenImageIOImageIO::New());
-  EXPECT_THROW(writer->Update(), itk::ExceptionObject);
+  COLORVOL_EXPECT_ITK_EXCEPTION(writer->Update(), "cannot write a volume of 2 slices", "holds one image");
+  writer->SetFileName(ColorVolumeTest::OutputDir() + "/oiio_volume.exr");
+  EXPECT_NO_THROW(writer->Update());
 }

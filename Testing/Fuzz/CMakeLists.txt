@@ -1,4 +1,4 @@
-# Fuzzing (issue 6): three fuzz targets, built two ways.
+# Fuzzing: four fuzz targets, built two ways.
 #  - COLORVOL_BUILD_FUZZERS=ON (clang; scripts/run-fuzzers.sh): libFuzzer programs
 #    <target> with AddressSanitizer and UndefinedBehaviorSanitizer.
 #  - otherwise (the test suite): ColorVolumeFuzzReplay runs each target once on its seeds and on
@@ -6,11 +6,15 @@
 
 # The command-line tool as a function (ColorvolMain, from the tool's command library) and the
 # fuzzers' shared set-up.
+if(NOT TARGET colorvol_commands)
+  message(FATAL_ERROR "the fuzz targets run the tool's commands: configure with COLORVOL_BUILD_EXAMPLES=ON")
+endif()
 add_library(ColorVolumeFuzzSupport STATIC ColorVolumeFuzzInitialize.cxx)
 target_include_directories(ColorVolumeFuzzSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ColorVolumeFuzzSupport PUBLIC colorvol_commands)
 
-set(COLORVOL_FUZZ_TARGETS colorvolArgumentsFuzzer colorvolSliceStackFuzzer itkOpenImageIOImageIOFuzzer)
+set(COLORVOL_FUZZ_TARGETS colorvolArgumentsFuzzer colorvolOptionsFuzzer colorvolSliceStackFuzzer
+  itkOpenImageIOImageIOFuzzer)
 if(COLORVOL_BUILD_FUZZERS)
   foreach(target ${COLORVOL_FUZZ_TARGETS})
     add_executable(${target} ${target}.cxx)

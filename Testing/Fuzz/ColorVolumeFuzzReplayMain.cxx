@@ -4,7 +4,7 @@
  *    ColorVolumeFuzzReplay TARGET PATH...
  *  runs TARGET once on every file named, or inside a folder named. CTest replays the seeds and
  *  every input that once crashed (Testing/Data/Fuzz/TARGET/). The targets are compiled here with
- *  their libFuzzer entry points renamed, so that one program holds all three.
+ *  their libFuzzer entry points renamed, so that one program holds them all.
  *
  *=========================================================================*/
 #include <algorithm>
@@ -24,6 +24,7 @@
   extern "C" int name##Initialize(int * argc, char *** argv);                                                          \
   extern "C" int name##TestOneInput(const uint8_t * data, size_t size);
 COLORVOL_DECLARE_TARGET(colorvolArgumentsFuzzer)
+COLORVOL_DECLARE_TARGET(colorvolOptionsFuzzer)
 COLORVOL_DECLARE_TARGET(colorvolSliceStackFuzzer)
 COLORVOL_DECLARE_TARGET(itkOpenImageIOImageIOFuzzer)
 
@@ -41,6 +42,7 @@ struct Target
 #    name, name##Initialize, name##TestOneInput                                                                        \
   }
 const Target targets[] = { COLORVOL_TARGET(colorvolArgumentsFuzzer),
+                           COLORVOL_TARGET(colorvolOptionsFuzzer),
                            COLORVOL_TARGET(colorvolSliceStackFuzzer),
                            COLORVOL_TARGET(itkOpenImageIOImageIOFuzzer) };
 } // namespace
@@ -55,9 +57,11 @@ main(int argc, char * argv[])
   }
   if (!target)
   {
-    std::fprintf(stderr,
-                 "usage: %s colorvolArgumentsFuzzer|colorvolSliceStackFuzzer|itkOpenImageIOImageIOFuzzer PATH...\n",
-                 argv[0]);
+    std::fprintf(
+      stderr,
+      "usage: %s colorvolArgumentsFuzzer|colorvolOptionsFuzzer|colorvolSliceStackFuzzer|itkOpenImageIOImageIOFuzzer "
+      "PATH...\n",
+      argv[0]);
     return 2;
   }
   std::vector<std::string> files;

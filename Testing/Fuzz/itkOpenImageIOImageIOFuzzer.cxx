@@ -2,8 +2,9 @@
  *
  *  Fuzz target: itk::OpenImageIOImageIO. The first byte picks the file name's extension (which
  *  picks OpenImageIO's plugin: PNG, JPEG, TIFF, OpenEXR, BMP, Targa, PNM, HDR); the rest is the
- *  file. Every readable image is read (up to 64 MB of pixels), written back through the IO to the
- *  same format and read again, which must give the same size. Bad files must throw
+ *  file. Every readable image (a multi-page TIFF or EXR as a volume) is read (up to 64 MB of
+ *  pixels), written back through the IO to the same format and read again, which must give the
+ *  same size. Bad files must throw
  *  itk::ExceptionObject, never crash.
  *
  *=========================================================================*/
@@ -25,7 +26,7 @@ ReadAll(const std::string & path, itk::OpenImageIOImageIO * io, std::vector<char
   {
     io->ReadImageInformation();
     const itk::SizeValueType bytes = io->GetImageSizeInBytes();
-    if (bytes == 0 || bytes > (64u << 20) || io->GetNumberOfDimensions() != 2)
+    if (bytes == 0 || bytes > (64u << 20) || io->GetNumberOfDimensions() < 2 || io->GetNumberOfDimensions() > 3)
     {
       return false;
     }
@@ -68,8 +69,9 @@ LLVMFuzzerTestOneInput(const uint8_t * data, size_t size)
   const std::string copy = ColorVolumeFuzz::ScratchFolder() + "/copy" + ext;
   auto writer = itk::OpenImageIOImageIO::New();
   writer->SetFileName(copy);
-  writer->SetNumberOfDimensions(2);
-  for (unsigned int k = 0; k < 2; ++k)
+  const unsigned int dimensions = io->GetNumberOfDimensions();
+  writer->SetNumberOfDimensions(dimensions);
+  for (unsigned int k = 0; k < dimensions; ++k)
   {
     writer->SetDimensions(k, io->GetDimensions(k));
     writer->SetSpacing(k, io->GetSpacing(k));
@@ -89,8 +91,11 @@ LLVMFuzzerTestOneInput(const uint8_t * data, size_t size)
   auto again = itk::OpenImageIOImageIO::New();
   std::vector<char> back;
   ColorVolumeFuzz::Require(ReadAll(copy, again, back), "the image written back reads again");
-  ColorVolumeFuzz::Require(again->GetDimensions(0) == io->GetDimensions(0) &&
-                             again->GetDimensions(1) == io->GetDimensions(1),
-                           "the image written back has the same size");
+  ColorVolumeFuzz::Require(again->GetNumberOfDimensions() == dimensions, "the image written back has its pages");
+  for (unsigned int k = 0; k < dimensions; ++k)
+  {
+    ColorVolumeFuzz::Require(again->GetDimensions(k) == io->GetDimensions(k),
+                             "the image written back has the same size");
+  }
   return 0;
 }

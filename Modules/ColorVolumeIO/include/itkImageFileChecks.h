@@ -9,14 +9,18 @@
 
 #include "itkImageIOBase.h"
 #include "itkImageIOFactory.h"
+#include "itkNumericTraits.h"
 #include "itkObjectFactoryBase.h"
+#include "itkEightBitImageIO.h"
 #include "itkOpenImageIOImageIO.h"
 #include "itkQuietStandardError.h"
+#include "itkStreamingNrrdImageIO.h"
 
 #include <algorithm>
 #include <cstdint>
 #include <cctype>
 #include <cstdlib>
+#include <type_traits>
 #include <cstring>
 #include <fstream>
 #include <vector>
@@ -43,9 +47,8 @@ namespace itk
  * - CreateReadIO / PreferOpenImageIOForPNGAndJPEG: ITK 5.2's PNG reader aborts the process on a
  *   corrupt file (libpng's error without a recovery point), its JPEG IO crashes in jpeg_destroy on
  *   one (already while the factory probes the file) and its TIFF IO overflows a heap buffer
- *   copying a corrupt file's tags; so PNG, JPEG and single-page TIFF are read through
- *   OpenImageIO, which reports such files. Multi-page TIFF volumes, which OpenImageIO reads only
- *   page by page, stay with ITK's TIFF IO.
+ *   copying a corrupt file's tags; so PNG, JPEG and TIFF (multi-page TIFF volumes too, as
+ *   OpenImageIOImageIO's pages) are read through OpenImageIO, which reports such files.
  *
  * \ingroup ColorVolumeIO
  */
@@ -68,8 +71,8 @@ public:
     }
   }
 
-  /** The IO that reads \a path, chosen by content (ITK's factory; a single-page TIFF through
-   * OpenImageIO), or null when no IO recognises it. */
+  /** The IO that reads \a path, chosen by content (ITK's factory; TIFF through OpenImageIO), or
+   * null when no IO recognises it. */
   static ImageIOBase::Pointer
   CreateReadIO(const std::string & path)
   {
@@ -77,19 +80,38 @@ public:
     ImageIOBase::Pointer io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
     if (io && std::strcmp(io->GetNameOfClass(), "TIFFImageIO") == 0)
     {
-      auto in = OIIO::ImageInput::open(path);
-      if (!in)
-      {
-        Fail("cannot read '" + path + "': " + OIIO::geterror());
-      }
-      const bool pages = in->seek_subimage(1, 0);
-      in->close();
-      if (!pages)
-      {
-        return OpenImageIOImageIO::New().GetPointer();
-      }
+      return OpenImageIOImageIO::New().GetPointer();
+    }
+    if (io && std::strcmp(io->GetNameOfClass(), "NrrdImageIO") == 0)
+    {
+      return StreamingNrrdImageIO::New().GetPointer(); // NrrdImageIO, streaming raw data
     }
     return io;
+  }
+
+  /** CreateReadIO's IO behind an EightBitImageIO, for an 8-bit output: components scaled from
+   * the file's range (16-bit, float), not cast. */
+  static ImageIOBase::Pointer
+  CreateEightBitReadIO(const std::string & path)
+  {
+    ImageIOBase::Pointer inner = CreateReadIO(path);
+    if (!inner)
+    {
+      return nullptr;
+    }
+    auto io = EightBitImageIO::New();
+    io->SetInnerIO(inner);
+    return io.GetPointer();
+  }
+
+  /** The IO an image of \a TImage reads \a path with: CreateEightBitReadIO for 8-bit unsigned
+   * components, else CreateReadIO. */
+  template <typename TImage>
+  static ImageIOBase::Pointer
+  CreateReadIOFor(const std::string & path)
+  {
+    using Component = typename NumericTraits<typename TImage::PixelType>::ValueType;
+    return std::is_same<Component, unsigned char>::value ? CreateEightBitReadIO(path) : CreateReadIO(path);
   }
 
   /** The header of one image file, every check above passed. */
@@ -104,7 +126,13 @@ public:
     {
       Fail("cannot read '" + path + "': permission denied");
     }
-    auto io = CreateReadIO(path);
+    return ReadHeader(path, CreateReadIO(path));
+  }
+
+  /** ReadHeader through the given \a io (null: the format is not recognised). */
+  static ImageIOBase::Pointer
+  ReadHeader(const std::string & path, ImageIOBase::Pointer io)
+  {
     if (!io)
     {
       Fail("cannot read '" + path + "': not an image format ITK or OpenImageIO recognises");
@@ -140,11 +168,18 @@ public:
 
   /** Whether ITK's reader can read any region of \a path without the rest: an uncompressed
    * MetaImage (.mha/.mhd) whose pixels lie in one file (LOCAL or one named data file), which
-   * MetaImageIO reads row by row. A compressed one must be inflated from its start, and the other
-   * formats are read whole. */
+   * MetaImageIO reads row by row, or a raw NRRD (.nrrd/.nhdr) in one file, which
+   * StreamingNrrdImageIO reads so. A compressed one must be inflated from its start, and the
+   * other formats are read whole. */
   static bool
   ReadsRegions(const std::string & path)
   {
+    const auto dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    if (ext == ".nrrd" || ext == ".nhdr")
+    {
+      return StreamingNrrdImageIO::IsStreamable(path);
+    }
     const std::vector<std::pair<std::string, std::string>> fields = MetaImageHeader(path);
     bool compressed = false;
     for (const auto & field : fields)

@@ -8,6 +8,7 @@
 #define itkOpenImageIOImageIO_h
 
 #include "itkImageIOBase.h"
+#include "itkMetaDataObject.h"
 #include "itkObjectFactoryBase.h"
 #include "itkVersion.h"
 
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace itk
 {
@@ -38,8 +40,14 @@ namespace itk
  * round-trips bit-identically. (By default OpenImageIO premultiplies PNG colors by alpha on read and
  * divides them by alpha on write.)
  *
- * Only the first subimage is read; 3-D and multi-page stacks are read with ImageSeriesReader. An
+ * Volumes: a file of several pages (subimages: a multi-page TIFF, a multi-part OpenEXR) of one
+ * size, channel count and format is read as a 3-D image, page k as slice z = k (spacing 1 along
+ * z); pages that differ throw, naming the page. A 3-D image is written as such pages where the
+ * format holds several (TIFF, OpenEXR). Volume images (a `depth` above 1) are refused. An
  * unreadable or corrupt file throws an ExceptionObject naming the file and OpenImageIO's reason.
+ *
+ * Color space: OpenImageIO's "oiio:ColorSpace" (OpenEXR's "Linear", PNG's "sRGB") is kept in the
+ * metadata dictionary under that name.
  *
  * Register it for every reader and writer with OpenImageIOImageIOFactory::RegisterOneFactory().
  * \ingroup ColorVolumeIO
@@ -60,7 +68,7 @@ public:
   bool
   SupportsDimension(unsigned long dimension) override
   {
-    return dimension == 2;
+    return dimension == 2 || dimension == 3;
   }
 
   bool
@@ -85,8 +93,9 @@ public:
   ReadImageInformation() override
   {
     auto in = OpenInput();
-    const OIIO::ImageSpec & spec = in->spec();
-    this->SetNumberOfDimensions(2);
+    const OIIO::ImageSpec spec = in->spec();
+    const unsigned int pages = CountPages(*in, spec);
+    this->SetNumberOfDimensions(pages > 1 ? 3 : 2);
     this->SetDimensions(0, static_cast<unsigned int>(spec.width));
     this->SetDimensions(1, static_cast<unsigned int>(spec.height));
     double spacing[2] = { 1.0, 1.0 };
@@ -97,12 +106,23 @@ public:
       this->SetSpacing(k, spacing[k]);
       this->SetOrigin(k, origin[k]);
     }
+    if (pages > 1)
+    {
+      this->SetDimensions(2, pages);
+      this->SetSpacing(2, 1.0);
+      this->SetOrigin(2, 0.0);
+    }
     this->SetNumberOfComponents(static_cast<unsigned int>(spec.nchannels));
     this->SetPixelType(spec.nchannels == 1   ? IOPixelEnum::SCALAR
                        : spec.nchannels == 3 ? IOPixelEnum::RGB
                        : spec.nchannels == 4 ? IOPixelEnum::RGBA
                                              : IOPixelEnum::VECTOR);
     this->SetComponentType(ComponentFromOIIO(spec.format));
+    const std::string colorSpace = spec.get_string_attribute("oiio:ColorSpace");
+    if (!colorSpace.empty())
+    {
+      EncapsulateMetaData<std::string>(this->GetMetaDataDictionary(), "oiio:ColorSpace", colorSpace);
+    }
     in->close();
   }
 
@@ -110,11 +130,22 @@ public:
   Read(void * buffer) override
   {
     auto in = OpenInput();
-    const auto & spec = in->spec();
-    if (!in->read_image(0, 0, 0, spec.nchannels, ComponentToOIIO(this->GetComponentType()), buffer))
+    const OIIO::ImageSpec spec = in->spec();
+    const unsigned int pages = this->GetNumberOfDimensions() > 2 ? this->GetDimensions(2) : 1;
+    const OIIO::TypeDesc type = ComponentToOIIO(this->GetComponentType());
+    const size_t pageBytes = size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) * type.size();
+    for (unsigned int page = 0; page < pages; ++page)
     {
-      const std::string why = in->geterror();
-      itkExceptionMacro(<< "cannot read the pixels of " << this->GetFileName() << ": " << why);
+      if (page > 0)
+      {
+        SeekPage(*in, spec, page);
+      }
+      if (!in->read_image(int(page), 0, 0, spec.nchannels, type, static_cast<char *>(buffer) + page * pageBytes))
+      {
+        const std::string why = in->geterror();
+        itkExceptionMacro(<< "cannot read the pixels of " << this->GetFileName()
+                          << (pages > 1 ? " page " + std::to_string(page) : std::string()) << ": " << why);
+      }
     }
     in->close();
   }
@@ -138,15 +169,22 @@ public:
   void
   Write(const void * buffer) override
   {
-    if (this->GetNumberOfDimensions() != 2)
+    const unsigned int dimensions = this->GetNumberOfDimensions();
+    const unsigned int pages = dimensions == 3 ? this->GetDimensions(2) : 1;
+    if (dimensions != 2 && dimensions != 3)
     {
-      itkExceptionMacro(<< "OpenImageIO writes 2-D images; " << this->GetFileName() << " has "
-                        << this->GetNumberOfDimensions() << " dimensions");
+      itkExceptionMacro(<< "OpenImageIO writes 2-D images and 3-D ones as pages; " << this->GetFileName() << " has "
+                        << dimensions << " dimensions");
     }
     auto out = OIIO::ImageOutput::create(this->GetFileName());
     if (!out)
     {
       itkExceptionMacro(<< "no OpenImageIO writer for " << this->GetFileName() << ": " << OIIO::geterror());
+    }
+    if (pages > 1 && !out->supports("multiimage"))
+    {
+      itkExceptionMacro(<< "cannot write a volume of " << pages << " slices to " << this->GetFileName() << ": its "
+                        << out->format_name() << " format holds one image");
     }
     const OIIO::TypeDesc type = ComponentToOIIO(this->GetComponentType());
     OIIO::ImageSpec spec(static_cast<int>(this->GetDimensions(0)),
@@ -169,7 +207,16 @@ public:
     {
       spec.attribute("compression", "zip");
     }
-    if (!out->open(this->GetFileName(), spec) || !out->write_image(type, buffer) || !out->close())
+    const std::vector<OIIO::ImageSpec> specs(pages, spec);
+    const size_t pageBytes = size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) * type.size();
+    bool ok =
+      pages > 1 ? out->open(this->GetFileName(), int(pages), specs.data()) : out->open(this->GetFileName(), spec);
+    for (unsigned int page = 0; ok && page < pages; ++page)
+    {
+      ok = (page == 0 || out->open(this->GetFileName(), spec, OIIO::ImageOutput::AppendSubimage)) &&
+           out->write_image(type, static_cast<const char *>(buffer) + page * pageBytes);
+    }
+    if (!ok || !out->close())
     {
       const std::string why = out->geterror();
       itkExceptionMacro(<< "cannot write " << this->GetFileName() << ": " << why);
@@ -204,6 +251,44 @@ private:
       itkExceptionMacro(<< this->GetFileName() << " is a volume image; read it with ImageSeriesReader");
     }
     return in;
+  }
+
+  /** The number of pages of \a in (1 for an image of one), each checked against the first. */
+  unsigned int
+  CountPages(OIIO::ImageInput & in, const OIIO::ImageSpec & first) const
+  {
+    unsigned int pages = 1;
+    while (in.seek_subimage(int(pages), 0))
+    {
+      CheckPage(in.spec(), first, pages);
+      ++pages;
+    }
+    in.geterror(); // seeking past the last page sets an error
+    return pages;
+  }
+
+  void
+  SeekPage(OIIO::ImageInput & in, const OIIO::ImageSpec & first, unsigned int page) const
+  {
+    if (!in.seek_subimage(int(page), 0))
+    {
+      const std::string why = in.geterror();
+      itkExceptionMacro(<< "cannot read page " << page << " of " << this->GetFileName() << ": " << why);
+    }
+    CheckPage(in.spec(), first, page);
+  }
+
+  void
+  CheckPage(const OIIO::ImageSpec & spec, const OIIO::ImageSpec & first, unsigned int page) const
+  {
+    if (spec.width != first.width || spec.height != first.height || spec.nchannels != first.nchannels ||
+        ComponentFromOIIO(spec.format) != ComponentFromOIIO(first.format) || spec.depth > 1)
+    {
+      itkExceptionMacro(<< this->GetFileName() << " page " << page << " is " << spec.width << "x" << spec.height
+                        << " with " << spec.nchannels << " " << spec.format << " channels, page 0 is " << first.width
+                        << "x" << first.height << " with " << first.nchannels << " " << first.format
+                        << " channels: the pages of a volume are one size and format");
+    }
   }
 
   static void

@@ -105,6 +105,51 @@ public:
     return files;
   }
 
+  /** The pattern with its one integer conversion (flags and width allowed) as an unsigned long's,
+   * which NumericSeriesFileNames passes; throws when it has none, several or another kind. */
+  std::string
+  SeriesFormat() const
+  {
+    std::string format;
+    int conversions = 0;
+    for (size_t i = 0; i < m_Pattern.size(); ++i)
+    {
+      format += m_Pattern[i];
+      if (m_Pattern[i] != '%')
+      {
+        continue;
+      }
+      if (i + 1 < m_Pattern.size() && m_Pattern[i + 1] == '%')
+      {
+        format += m_Pattern[++i];
+        continue;
+      }
+      size_t j = i + 1;
+      while (j < m_Pattern.size() && std::string("0-+ #").find(m_Pattern[j]) != std::string::npos)
+      {
+        format += m_Pattern[j++];
+      }
+      while (j < m_Pattern.size() && std::isdigit(static_cast<unsigned char>(m_Pattern[j])) && j - i < 6)
+      {
+        format += m_Pattern[j++];
+      }
+      if (j >= m_Pattern.size() || std::string("diu").find(m_Pattern[j]) == std::string::npos)
+      {
+        itkExceptionMacro(<< "the slice pattern '" << m_Pattern
+                          << "' is not a printf pattern with one integer conversion such as %04d");
+      }
+      format += "lu";
+      ++conversions;
+      i = j;
+    }
+    if (conversions != 1)
+    {
+      itkExceptionMacro(<< "the slice pattern '" << m_Pattern << "' has " << conversions
+                        << " integer conversions; it needs one, such as %04d");
+    }
+    return format;
+  }
+
   /** Whether \a path names a stack (a folder, a glob or a printf pattern) rather than one file. */
   static bool
   IsStack(const std::string & path)
@@ -214,51 +259,6 @@ private:
     }
     ::globfree(&g);
     return files;
-  }
-
-  /** The pattern with its one integer conversion (flags and width allowed) as an unsigned long's,
-   * which NumericSeriesFileNames passes; throws when it has none, several or another kind. */
-  std::string
-  SeriesFormat() const
-  {
-    std::string format;
-    int conversions = 0;
-    for (size_t i = 0; i < m_Pattern.size(); ++i)
-    {
-      format += m_Pattern[i];
-      if (m_Pattern[i] != '%')
-      {
-        continue;
-      }
-      if (i + 1 < m_Pattern.size() && m_Pattern[i + 1] == '%')
-      {
-        format += m_Pattern[++i];
-        continue;
-      }
-      size_t j = i + 1;
-      while (j < m_Pattern.size() && std::string("0-+ #").find(m_Pattern[j]) != std::string::npos)
-      {
-        format += m_Pattern[j++];
-      }
-      while (j < m_Pattern.size() && std::isdigit(static_cast<unsigned char>(m_Pattern[j])) && j - i < 6)
-      {
-        format += m_Pattern[j++];
-      }
-      if (j >= m_Pattern.size() || std::string("diu").find(m_Pattern[j]) == std::string::npos)
-      {
-        itkExceptionMacro(<< "the slice pattern '" << m_Pattern
-                          << "' is not a printf pattern with one integer conversion such as %04d");
-      }
-      format += "lu";
-      ++conversions;
-      i = j;
-    }
-    if (conversions != 1)
-    {
-      itkExceptionMacro(<< "the slice pattern '" << m_Pattern << "' has " << conversions
-                        << " integer conversions; it needs one, such as %04d");
-    }
-    return format;
   }
 
   std::vector<std::string>

@@ -34,7 +34,8 @@ namespace itk
  * slice would silently shift everything after it); the whole stack must fit the voxel budget
  * (ImageFileChecks::CheckVoxelBudget). Each failure throws at Update() an ExceptionObject whose
  * description names the slice and what differs. The slices are read with the IO
- * ImageFileChecks::CreateReadIO picks for the first.
+ * ImageFileChecks::CreateReadIOFor picks for the first (8-bit components scaled from 16-bit and
+ * float slices, not cast: EightBitImageIO).
  *
  * Only the slices of the requested region are decoded, several at a time (one per work unit of
  * the reader's MultiThreader, each slice with its own IO), into the requested region's buffer:
@@ -283,7 +284,8 @@ SliceStackImageReader<TOutputImage>::GenerateOutputInformation()
       m_CachedFiles = files;
     }
   }
-  this->SetImageIO(ImageFileChecks::CreateReadIO(files[0])); // CheckSliceStack: every slice has its format
+  this->SetImageIO(
+    ImageFileChecks::CreateReadIOFor<TOutputImage>(files[0])); // CheckSliceStack: every slice has its format
   Superclass::GenerateOutputInformation();
   if (m_UseOutputSpacing)
   {
@@ -333,7 +335,7 @@ SliceStackImageReader<TOutputImage>::GenerateData()
         {
           auto reader = ReaderType::New();
           reader->SetFileName(file);
-          reader->SetImageIO(ImageFileChecks::CreateReadIO(file));
+          reader->SetImageIO(ImageFileChecks::CreateReadIOFor<TOutputImage>(file));
           RegionType whole = output->GetLargestPossibleRegion();
           whole.SetIndex(SliceAxis, 0);
           whole.SetSize(SliceAxis, 1);

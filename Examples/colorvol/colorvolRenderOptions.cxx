@@ -1,0 +1,116 @@
+/*=========================================================================
+ *
+ *  colorvol render's options onto the ray caster.
+ *
+ *=========================================================================*/
+#include "colorvolRenderOptions.h"
+
+#include <cmath>
+#include <map>
+
+namespace colorvol
+{
+const std::vector<std::string> RenderOptions = { "--tf",   "--scale", "--exponent",        "--view",      "--up",
+                                                 "--size", "--zoom",  "--sample-distance", "--shading",   "--shadows",
+                                                 "--crop", "--clip",  "--memory-budget",   "--brick-size" };
+const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
+
+/** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows. */
+void
+SetCamera(const Arguments & a, RenderCaster * caster)
+{
+  const std::string view = a.Get("--view", "left");
+  const std::map<std::string, RenderCaster::ViewEnum> presets = {
+    { "left", RenderCaster::ViewEnum::Left },         { "right", RenderCaster::ViewEnum::Right },
+    { "anterior", RenderCaster::ViewEnum::Anterior }, { "posterior", RenderCaster::ViewEnum::Posterior },
+    { "superior", RenderCaster::ViewEnum::Superior }, { "inferior", RenderCaster::ViewEnum::Inferior },
+    { "top", RenderCaster::ViewEnum::Superior },      { "side", RenderCaster::ViewEnum::Left }
+  };
+  if (presets.count(view))
+  {
+    caster->SetView(presets.at(view));
+  }
+  else
+  {
+    const auto v = Numbers("--view", view, 3);
+    caster->SetViewDirection(itk::Vector<double, 3>(v.data()));
+    caster->SetViewUp(std::abs(v[2]) > 0.9 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                        ? RenderCaster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()))
+                        : RenderCaster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, 0, 1 }.data())));
+  }
+  if (a.Has("--up"))
+  {
+    caster->SetViewUp(itk::Vector<double, 3>(Numbers("--up", a.Get("--up"), 3).data()));
+  }
+  const std::string size = a.Get("--size", "512");
+  const auto xpos = size.find('x');
+  const double w = Number("--size", xpos == std::string::npos ? size : size.substr(0, xpos));
+  const double h = xpos == std::string::npos ? w : Number("--size", size.substr(xpos + 1));
+  if (!(w >= 1 && h >= 1 && w <= 16384 && h <= 16384))
+  {
+    throw UsageError("--size expects N or WxH between 1 and 16384, got '" + size + "'");
+  }
+  CheckVoxelBudget(w * h, "the rendering (--size " + size + ")");
+  caster->SetOutputSize({ { itk::SizeValueType(w), itk::SizeValueType(h) } });
+  if (a.Has("--zoom"))
+  {
+    caster->SetZoom(Number("--zoom", a.Get("--zoom")));
+  }
+  if (a.Has("--perspective"))
+  {
+    caster->SetProjection(RenderCaster::ProjectionEnum::Perspective);
+  }
+  if (a.Has("--sample-distance"))
+  {
+    caster->SetSampleDistance(Number("--sample-distance", a.Get("--sample-distance")));
+  }
+  caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
+  caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
+}
+
+/** --crop and --clip. */
+void
+SetCutAways(const Arguments & a, RenderCaster * caster)
+{
+  if (a.Has("--crop"))
+  {
+    const auto c = Indices("--crop", a.Get("--crop"), 6);
+    itk::ImageRegion<3> crop;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const long lo = std::min(c[k], c[k + 3]), hi = std::max(c[k], c[k + 3]);
+      crop.SetIndex(k, lo);
+      crop.SetSize(k, static_cast<itk::SizeValueType>(hi - lo + 1));
+    }
+    caster->SetCropRegion(crop);
+  }
+  if (a.values.count("--clip"))
+  {
+    for (const auto & text : a.values.at("--clip"))
+    {
+      const auto c = Numbers("--clip", text, 6);
+      itk::Point<double, 3> p;
+      p[0] = c[0], p[1] = c[1], p[2] = c[2];
+      caster->AddClipPlane(p, itk::Vector<double, 3>(std::vector<double>{ c[3], c[4], c[5] }.data()));
+    }
+  }
+}
+
+void
+SetBricking(const Arguments & a, RenderCaster * caster)
+{
+  if (a.Has("--memory-budget"))
+  {
+    caster->SetMemoryBudget(ByteSize("--memory-budget", a.Get("--memory-budget")));
+  }
+  if (a.Has("--brick-size"))
+  {
+    const double n = Number("--brick-size", a.Get("--brick-size"));
+    if (!(n >= 8.0 && n <= 4096.0 && std::fmod(n, 8.0) == 0.0))
+    {
+      throw UsageError("--brick-size expects a multiple of 8 in 8..4096, got '" + a.Get("--brick-size") + "'");
+    }
+    caster->SetBrickSize(static_cast<unsigned int>(n));
+  }
+}
+} // namespace colorvol
