@@ -391,7 +391,26 @@ namespace
  * with its defaults (unassociated files come back premultiplied), or with \a straight the
  * values as stored ("oiio:UnassociatedAlpha"). */
 std::vector<float>
+ReadAllWithOpenImageIO(const std::string & path, bool straight = false, int * width = nullptr);
+
+std::vector<float>
 ReadWithOpenImageIO(const std::string & path, int x, int y, bool straight = false)
+{
+  int width = 0;
+  const std::vector<float> pixels = ReadAllWithOpenImageIO(path, straight, &width);
+  const size_t at = (size_t(y) * size_t(width) + size_t(x)) * 4;
+  if (pixels.size() < at + 4)
+  {
+    ADD_FAILURE() << path << " has no pixel " << x << "," << y;
+    return {};
+  }
+  return std::vector<float>(pixels.begin() + long(at), pixels.begin() + long(at) + 4);
+}
+
+/** Every pixel of the RGBA file \a path as OpenImageIO reads it (see ReadWithOpenImageIO), row by
+ * row; \a width receives its width. */
+std::vector<float>
+ReadAllWithOpenImageIO(const std::string & path, bool straight, int * width)
 {
   OIIO::ImageSpec config;
   if (straight)
@@ -408,8 +427,15 @@ ReadWithOpenImageIO(const std::string & path, int x, int y, bool straight = fals
   std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
   EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) << in->geterror();
   EXPECT_EQ(spec.nchannels, 4) << path;
-  const size_t at = (size_t(y) * size_t(spec.width) + size_t(x)) * size_t(spec.nchannels);
-  return std::vector<float>(pixels.begin() + long(at), pixels.begin() + long(at) + 4);
+  if (spec.nchannels != 4)
+  {
+    return {};
+  }
+  if (width)
+  {
+    *width = spec.width;
+  }
+  return pixels;
 }
 } // namespace
 
@@ -747,15 +773,11 @@ TEST(colorvol, NonFiniteFloatVoxelsAreReadAsZeroAndSaidSo)
   Result r = RunColorvol("render cli_nonfinite.mha -o cli_nonfinite.png --tf luv-dot18 --size 33 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("holds 3 NaN or infinite components"), std::string::npos) << r.err;
-  for (int y = 0; y < 33; ++y)
+  const std::vector<float> rendering = ReadAllWithOpenImageIO(Out("cli_nonfinite.png"), true);
+  ASSERT_EQ(rendering.size(), 33u * 33u * 4u);
+  for (size_t i = 0; i < rendering.size(); ++i)
   {
-    for (int x = 0; x < 33; ++x)
-    {
-      for (float c : ReadWithOpenImageIO(Out("cli_nonfinite.png"), x, y, true))
-      {
-        ASSERT_TRUE(std::isfinite(c) && c >= 0.0f && c <= 1.0f) << x << "," << y;
-      }
-    }
+    ASSERT_TRUE(std::isfinite(rendering[i]) && rendering[i] >= 0.0f && rendering[i] <= 1.0f) << "value " << i;
   }
   r = RunColorvol("opacity cli_nonfinite.mha -o cli_nonfinite_opacity.mha --tf luv-dot18 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -790,12 +812,13 @@ TEST(colorvol, AlphaZeroExceptOneVoxel)
                                "--background white --quiet --view left --size 33");
   ASSERT_EQ(r.code, 0) << r.err;
   const double a = 0.02 * LStar(rgb) / 100.0;
+  const std::vector<float> rendering = ReadAllWithOpenImageIO(Out("cli_one_voxel.png"), true);
+  ASSERT_EQ(rendering.size(), 33u * 33u * 4u);
   for (int y = 0; y < 33; ++y)
   {
     for (int x = 0; x < 33; ++x)
     {
-      const auto px = ReadWithOpenImageIO(Out("cli_one_voxel.png"), x, y, true);
-      ASSERT_EQ(px.size(), 4u);
+      const std::vector<float> px(rendering.begin() + (y * 33 + x) * 4, rendering.begin() + (y * 33 + x) * 4 + 4);
       if (x == 16 && y == 16)
       {
         EXPECT_NEAR(px[3], a, 1.0 / 255.0 + 1e-6);
@@ -1030,6 +1053,11 @@ BadInputs()
       "render cli_nodata.mhd -o cli_bad.png",
       1,
       "data file 'cli_missing.raw' does not exist" },
+    { "FormatStringInDataFilePattern", // found by colorvolOptionsFuzzer: MetaIO formats it, glibc aborts on %n
+      [] { WriteText("cli_pattern.mhd", MetaHeader("4 4 2", "cli_slice%n%03d.raw 1 2 1")); },
+      "render cli_pattern.mhd -o cli_bad.png",
+      1,
+      "ElementDataFile pattern 'cli_slice%n%03d.raw' is not a printf pattern with one integer conversion" },
     { "NegativeSizeInHeader",
       [] { WriteText("cli_negative.mha", MetaHeader("-4 4 4", "LOCAL") + std::string(192, 'x')); },
       "render cli_negative.mha -o cli_bad.png",

@@ -163,3 +163,22 @@ TEST(ImageFileChecks, ReadsRegionsOfUncompressedMetaImagesAndRawNrrdsOnly)
   }
   EXPECT_EQ(differ, 0u);
 }
+
+TEST(ImageFileChecks, AMetaImageFileSeriesPatternHasOneIntegerConversion)
+{
+  // MetaIO formats an ElementDataFile series pattern with an int: %n (glibc aborts), %s or two
+  // conversions are refused before it reads; one integer conversion passes the check.
+  EXPECT_TRUE(itk::ImageFileChecks::IsOneIntegerConversion("slice%03d.raw"));
+  EXPECT_TRUE(itk::ImageFileChecks::IsOneIntegerConversion("100%%_%d.raw"));
+  EXPECT_TRUE(itk::ImageFileChecks::IsOneIntegerConversion("s%-2i"));
+  for (const char * bad : { "slice%n.raw", "%s.raw", "%d_%d.raw", "no conversion.raw", "%999d.raw", "%.4d", "%" })
+  {
+    EXPECT_FALSE(itk::ImageFileChecks::IsOneIntegerConversion(bad)) << bad;
+  }
+  const std::string path = ColorVolumeTest::OutputFile("checks_pattern.mhd");
+  WriteText(path,
+            "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+            "ElementDataFile = checks_%n%d.raw 1 2 1\n");
+  COLORVOL_EXPECT_ITK_EXCEPTION(
+    itk::ImageFileChecks::ReadHeader(path), "checks_pattern.mhd", "pattern 'checks_%n%d.raw' is not a printf pattern");
+}

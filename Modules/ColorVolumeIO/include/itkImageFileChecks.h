@@ -193,6 +193,43 @@ public:
     return false;
   }
 
+  /** Whether \a pattern has exactly one conversion, an integer one (d, i, u; flags 0-+ # and a
+   * width of at most 2 digits allowed), and otherwise only %% for a percent sign. */
+  static bool
+  IsOneIntegerConversion(const std::string & pattern)
+  {
+    int conversions = 0;
+    for (size_t i = 0; i < pattern.size(); ++i)
+    {
+      if (pattern[i] != '%')
+      {
+        continue;
+      }
+      if (i + 1 < pattern.size() && pattern[i + 1] == '%')
+      {
+        ++i;
+        continue;
+      }
+      size_t j = i + 1;
+      while (j < pattern.size() && std::string("0-+ #").find(pattern[j]) != std::string::npos)
+      {
+        ++j;
+      }
+      const size_t digits = j;
+      while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && j - digits < 2)
+      {
+        ++j;
+      }
+      if (j >= pattern.size() || std::string("diu").find(pattern[j]) == std::string::npos)
+      {
+        return false;
+      }
+      ++conversions;
+      i = j;
+    }
+    return conversions == 1;
+  }
+
   static bool
   IsTrue(const std::string & value)
   {
@@ -384,6 +421,18 @@ ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOB
     compressedSize = key == "CompressedDataSize" ? std::atoll(value.c_str()) : compressedSize;
     compressed = key == "CompressedData" ? IsTrue(value) : compressed;
     dataFile = key == "ElementDataFile" ? value : dataFile;
+  }
+  if (dataFile.find('%') != std::string::npos && dataFile != "LIST")
+  {
+    // MetaIO formats a file-series pattern ("name%03d.raw 1 10 1") with an int: a
+    // pattern with anything but one integer conversion (%n, %s, several) is a format-string attack
+    // (glibc aborts on %n), so it is refused before MetaIO sees it.
+    const std::string pattern = dataFile.substr(0, dataFile.find_first_of(" \t"));
+    if (!IsOneIntegerConversion(pattern))
+    {
+      Fail("cannot read '" + path + "': its ElementDataFile pattern '" + pattern +
+           "' is not a printf pattern with one integer conversion such as %03d");
+    }
   }
   if (dataFile.empty() || (compressed && compressedSize < 0))
   {

@@ -10,6 +10,7 @@
 #include "itkImageAlgorithm.h"
 #include "itkImageFileChecks.h"
 #include "itkImageFileReader.h"
+#include "itkMetaImageIO.h"
 #include "itkImageSeriesReader.h"
 #include "itkSliceStackFileNames.h"
 
@@ -319,6 +320,12 @@ SliceStackImageReader<TOutputImage>::GenerateData()
   std::mutex failureMutex;
   std::string failure;
   const bool cache = m_SliceCacheBytes > 0;
+  // ITK 5.2 makes its global singletons on first use without a lock (SingletonIndex's map), so two
+  // slices' readers making one at once corrupt the map (seen: DataObject's release flag, a crash
+  // one run in a few dozen): make those the readers touch here, on one thread, first.
+  (void)DataObject::GetGlobalReleaseDataFlag();
+  (void)Object::GetGlobalWarningDisplay();
+  (void)MetaImageIO::GetDefaultDoublePrecision();
   this->GetMultiThreader()->ParallelizeArray(
     0,
     requested.GetSize(SliceAxis),
