@@ -120,7 +120,7 @@ struct Settings
   bool shading{ true };
   bool shadows{ false };
   unsigned int size{ 0 }; // output size; 0: the scene's
-  bool oblique{ false };  // the view tilted off the scene's axis
+  std::string view;       // "" (along the scene's axis), "oblique", "perspective" or "inside"
 };
 
 FloatCaster::Pointer
@@ -130,15 +130,32 @@ MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
   caster->SetColorImage(scene.rgb);
   caster->SetOpacityImage(scene.opacity);
   caster->SetView(scene.top ? FloatCaster::ViewEnum::Superior : FloatCaster::ViewEnum::Left);
-  if (s.oblique)
+  if (!s.view.empty())
   {
     // Tilted off the index axes (about 22 degrees): every ray crosses voxel planes of all three
-    // axes, so the caster samples at the middles of its segments (no sub-sampled segments).
+    // axes (the end-sampled march). Perspective: the same direction, a 30 degree view angle from
+    // outside; inside: the eye a quarter of the volume's diagonal from its centre, 70 degrees.
     itk::Vector<double, 3> view = caster->GetViewDirection();
     view[0] += 0.3;
     view[1] += 0.2;
     view.Normalize();
     caster->SetViewDirection(view);
+    if (s.view != "oblique")
+    {
+      caster->SetProjection(FloatCaster::ProjectionEnum::Perspective);
+    }
+    if (s.view == "inside")
+    {
+      const auto & size = scene.rgb->GetLargestPossibleRegion().GetSize();
+      const auto & spacing = scene.rgb->GetSpacing();
+      double diagonal = 0.0;
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        diagonal += std::pow(double(size[a]) * spacing[a], 2);
+      }
+      caster->SetViewAngle(70.0);
+      caster->SetCameraDistance(0.25 * std::sqrt(diagonal));
+    }
   }
   const unsigned int size = s.size ? s.size : scene.size;
   caster->SetOutputSize({ { size, size } });
@@ -196,11 +213,11 @@ Reference(const std::string & sceneName,
           bool shading,
           bool shadows,
           unsigned int size,
-          bool oblique)
+          const std::string & view)
 {
   static std::map<std::string, FloatRender::Pointer> cache;
   const std::string key = sceneName + (shading ? "+shading" : "") + (shadows ? "+shadows" : "") +
-                          (size ? "+" + std::to_string(size) : "") + (oblique ? "+oblique" : "");
+                          (size ? "+" + std::to_string(size) : "") + (view.empty() ? "" : "+" + view);
   auto & image = cache[key];
   if (!image)
   {
@@ -212,7 +229,7 @@ Reference(const std::string & sceneName,
     fine.ert = 1.0;
     fine.shading = shading;
     fine.shadows = shadows;
-    fine.oblique = oblique;
+    fine.view = view;
     auto caster = MakeCaster(scene, fine, 2);
     caster->Update();
     image = caster->GetOutput();
@@ -229,10 +246,12 @@ SetErrorCounters(benchmark::State & state, const FloatRender * image, const Floa
   const auto * a = image->GetBufferPointer();
   const auto * b = reference->GetBufferPointer();
   double sum[4] = {}, worst[4] = {};
+  size_t nonFinite = 0;
   for (size_t i = 0; i < n; ++i)
   {
     for (unsigned int c = 0; c < 4; ++c)
     {
+      nonFinite += !std::isfinite(a[i][c]);
       const double d = double(a[i][c]) - double(b[i][c]);
       sum[c] += d * d;
       worst[c] = std::max(worst[c], std::abs(d));
@@ -247,6 +266,10 @@ SetErrorCounters(benchmark::State & state, const FloatRender * image, const Floa
     state.counters[std::string("max_") + names[c]] = worst[c];
     rmseMax = std::max(rmseMax, rmse);
     maxMax = std::max(maxMax, worst[c]);
+  }
+  if (nonFinite > 0)
+  {
+    state.SkipWithError("the rendering holds NaN or infinite values");
   }
   state.counters["rmse"] = rmseMax; // the worst channel
   state.counters["max_error"] = maxMax;
@@ -272,7 +295,7 @@ BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
   }
   const Scene & scene = sceneName == "vhp-head" ? HeadScene() : PhantomScene();
   const FloatRender * reference =
-    Reference(sceneName, scene, settings.shading, settings.shadows, settings.size, settings.oblique);
+    Reference(sceneName, scene, settings.shading, settings.shadows, settings.size, settings.view);
   auto caster = MakeCaster(scene, settings, threads);
   // The first update also builds the caster's voxel records (kept while the inputs do not change,
   // so that a new camera, lighting or sampling only re-renders): reported apart.
@@ -429,7 +452,7 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   auto image = FloatRender::New();
   image->SetRegions(FloatRender::SizeType{ { scene.size, scene.size } });
   image->Allocate();
-  const FloatRender * reference = Reference("phantom512x512x64", scene, shading, false, 0, false);
+  const FloatRender * reference = Reference("phantom512x512x64", scene, shading, false, 0, "");
   for (unsigned int j = 0; j < scene.size; ++j)
   {
     for (unsigned int i = 0; i < scene.size; ++i)
@@ -499,12 +522,15 @@ main(int argc, char ** argv)
       s.skipping = false;
       Register(scene, Label(s), s, false);
     }
-    for (const bool shading : { true, false })
+    for (const char * view : { "oblique", "perspective", "inside" })
     {
-      Settings s = base;
-      s.shading = shading;
-      s.oblique = true;
-      Register(scene, Label(s) + "/view:oblique", s, false);
+      for (const bool shading : { true, false })
+      {
+        Settings s = base;
+        s.shading = shading;
+        s.view = view;
+        Register(scene, Label(s) + "/view:" + view, s, false);
+      }
     }
     if (scene == "vhp-head")
     {

@@ -1057,7 +1057,12 @@ BadInputs()
       [] { WriteText("cli_pattern.mhd", MetaHeader("4 4 2", "cli_slice%n%03d.raw 1 2 1")); },
       "render cli_pattern.mhd -o cli_bad.png",
       1,
-      "ElementDataFile pattern 'cli_slice%n%03d.raw' is not a printf pattern with one integer conversion" },
+      "ElementDataFile 'cli_slice%n%03d.raw 1 2 1' is not a printf pattern with one integer conversion" },
+    { "OverlongWordInDataFilePattern", // found by colorvolOptionsFuzzer: MetaIO copies words into 80 bytes
+      [] { WriteText("cli_long.mhd", MetaHeader("4 4 2", std::string(90, 'w') + "%03d.raw 1 2 1")); },
+      "render cli_long.mhd -o cli_bad.png",
+      1,
+      "is not a file-series pattern MetaIO reads: words of 1 to 79 characters" },
     { "NegativeSizeInHeader",
       [] { WriteText("cli_negative.mha", MetaHeader("-4 4 4", "LOCAL") + std::string(192, 'x')); },
       "render cli_negative.mha -o cli_bad.png",

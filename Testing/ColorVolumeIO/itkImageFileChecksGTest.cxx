@@ -179,6 +179,73 @@ TEST(ImageFileChecks, AMetaImageFileSeriesPatternHasOneIntegerConversion)
   WriteText(path,
             "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
             "ElementDataFile = checks_%n%d.raw 1 2 1\n");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path),
+                                "checks_pattern.mhd",
+                                "ElementDataFile 'checks_%n%d.raw 1 2 1' is not a printf pattern");
+}
+
+TEST(ImageFileChecks, AMetaImageHeaderLineMetaIOWouldOverflowIsRefused)
+{
+  // MetaIO 5.2 copies a header key into 255 bytes with strcpy (glibc's fortify aborts): such a
+  // header is refused before MetaIO reads it; a key of 254 characters is not refused for its size.
+  const std::string path = ColorVolumeTest::OutputFile("checks_key.mha");
+  const auto header = [](const std::string & extra) {
+    return "ObjectType = Image\nNDims = 3\n" + extra +
+           "DimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, 'x');
+  };
+  WriteText(path, header(std::string(255, 'K') + " = 1\n"));
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path),
+                                "checks_key.mha",
+                                "header line 3 has a key of 256 characters, more than MetaIO reads safely (254)");
+  WriteText(path, header("Comment = " + std::string(1000, 'c') + "\n"));
   COLORVOL_EXPECT_ITK_EXCEPTION(
-    itk::ImageFileChecks::ReadHeader(path), "checks_pattern.mhd", "pattern 'checks_%n%d.raw' is not a printf pattern");
+    itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "header line 3 has 1010 characters");
+  WriteText(path, header(std::string(250, 'K') + "\n"));
+  EXPECT_NO_THROW(itk::ImageFileChecks::CheckMetaImageHeaderLines(path));
+}
+
+TEST(ImageFileChecks, AMetaImageFileSeriesIsOneMetaIOReadsSafely)
+{
+  // MetaIO 5.2 copies each word of a series pattern into 80 bytes unchecked and miscounts words
+  // at doubled or trailing spaces (heap overflows: colorvolOptionsFuzzer found the first), loops
+  // from min to max by step, and reads one slice per file into the image: every such pattern is
+  // refused before it reads, naming the reason (min and max alone make MetaIO step by
+  // (max - min) / slices, which always names a file too many); the usual forms pass (they fail
+  // later, on the missing files, which is not this check's business).
+  const std::string path = ColorVolumeTest::OutputFile("checks_series.mhd");
+  const auto check = [&](const std::string & series) {
+    WriteText(path,
+              "ObjectType = Image\nNDims = 3\nDimSize = 2 2 4\nElementType = MET_UCHAR\nElementDataFile = " + series +
+                "\n");
+    itk::ImageFileChecks::CheckMetaImageComplete(path, nullptr);
+  };
+  for (const std::string good : { "s%03d.raw", "s%03d.raw 5", "s%03d.raw 1 4 1", "s%d.raw 2 8 2", "s%d.raw 1 4 1 2" })
+  {
+    EXPECT_NO_THROW(check(good)) << good;
+  }
+  const std::vector<std::pair<std::string, std::string>> bad = {
+    { std::string(80, 'x') + "%d.raw 1 4 1", "words of 1 to 79 characters, one space apart" },
+    { "s%d.raw  1 4 1", "words of 1 to 79 characters" },
+    { "s%d.raw 1 4 1 ", "words of 1 to 79 characters" },
+    { "s%d.raw 1 3", "steps by 0 from 1 to 3, which MetaIO never finishes" },
+    { "s%d.raw 1 13", "names 5 files where the image is read from 4" }, // MetaIO's step: 12 / 4
+    { "s%d.raw 1 4 0", "steps by 0 from 1 to 4" },
+    { "s%d.raw 1 5 1", "names 5 files where the image is read from 4" },
+    { "s%d.raw 4 1 1", "names 0 files" },
+    { "s%d.raw 1 x 1", "has 'x' where MetaIO reads an integer" },
+    { "s%d.raw 1 4 1 2 7", "has more than min, max, step and the file dimension" },
+    { "s%d.raw 1 8 1 1", "names 8 files where the image is read from 4" },
+  };
+  for (const auto & [series, reason] : bad)
+  {
+    try
+    {
+      check(series);
+      ADD_FAILURE() << "no exception for '" << series << "'";
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      EXPECT_NE(std::string(e.GetDescription()).find(reason), std::string::npos) << e.GetDescription();
+    }
+  }
 }

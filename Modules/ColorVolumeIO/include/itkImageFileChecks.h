@@ -138,6 +138,7 @@ public:
       Fail("cannot read '" + path + "': not an image format ITK or OpenImageIO recognises");
     }
     io->SetFileName(path);
+    CheckMetaImageHeaderLines(path);
     try
     {
       const QuietStandardError quiet; // libpng and libtiff print their own diagnostics
@@ -237,9 +238,10 @@ public:
   }
 
   /** The key = value lines of the MetaImage header \a path (.mha/.mhd; empty for other files), up
-   * to ElementDataFile, the last; \a headerBytes, when given, receives the header's length. */
+   * to ElementDataFile, the last; \a headerBytes, when given, receives the header's length, and
+   * \a rawDataFile ElementDataFile's value as MetaIO reads it (trailing blanks kept). */
   static std::vector<std::pair<std::string, std::string>>
-  MetaImageHeader(const std::string & path, long long * headerBytes = nullptr)
+  MetaImageHeader(const std::string & path, long long * headerBytes = nullptr, std::string * rawDataFile = nullptr)
   {
     std::vector<std::pair<std::string, std::string>> fields;
     const auto dot = path.find_last_of('.');
@@ -262,6 +264,10 @@ public:
       std::string key = line.substr(0, eq), value = line.substr(eq + 1);
       key.erase(key.find_last_not_of(" \t\r") + 1);
       value.erase(0, value.find_first_not_of(" \t"));
+      if (key == "ElementDataFile" && rawDataFile)
+      {
+        *rawDataFile = value.substr(0, value.find_last_not_of('\r') + 1);
+      }
       value.erase(value.find_last_not_of(" \t\r") + 1);
       fields.emplace_back(key, value);
       if (key == "ElementDataFile")
@@ -276,10 +282,52 @@ public:
     return fields;
   }
 
+  /** Throws when a header line of the MetaImage \a path (.mha/.mhd; other files pass), up to
+   * ElementDataFile, is one MetaIO 5.2 overflows a fixed buffer on: it copies each key into 255
+   * bytes unchecked (strcpy; colorvolOptionsFuzzer found it), so a key of 255 characters or more,
+   * or a line of over 1000, is refused before MetaIO reads the header. */
+  static void
+  CheckMetaImageHeaderLines(const std::string & path)
+  {
+    const auto dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    if (ext != ".mha" && ext != ".mhd")
+    {
+      return;
+    }
+    std::ifstream header(path, std::ios::binary);
+    std::string line;
+    for (int number = 1; std::getline(header, line) && number <= 10000; ++number)
+    {
+      const size_t eq = line.find('=');
+      const size_t key = eq == std::string::npos ? line.size() : eq;
+      if (key >= 255 || line.size() > 1000)
+      {
+        Fail("cannot read '" + path + "': its header line " + std::to_string(number) + " has " +
+             (key >= 255 ? "a key of " + std::to_string(key) : std::to_string(line.size())) +
+             " characters, more than MetaIO reads safely (" + (key >= 255 ? "254" : "1000") + ")");
+      }
+      if (line.compare(0, 15, "ElementDataFile") == 0)
+      {
+        break;
+      }
+    }
+  }
+
   /** Throws when the MetaImage \a path (.mha/.mhd; other files pass) has a DimSize that is not a
-   * list of sizes >= 1, a missing data file, or less pixel data than \a io's header says. */
+   * list of sizes >= 1, a file-series ElementDataFile that MetaIO cannot read safely
+   * (CheckSeriesPattern), a missing data file, or less pixel data than \a io's header says. */
   static void
   CheckMetaImageComplete(const std::string & path, const ImageIOBase * io);
+
+  /** Throws unless the file-series ElementDataFile \a raw of \a path ("name%03d.raw [min max step
+   * [file dimension]]", as MetaIO reads it) is one MetaIO 5.2 reads safely: it formats the pattern
+   * with an int (anything but one integer conversion is a format-string attack), copies each
+   * space-separated word into 80 bytes unchecked and miscounts words at doubled or trailing
+   * spaces (heap overflows), and loops from min to max by step (0: forever) reading a slice of
+   * \a dims into the image per file (more files than slices: an overflow). */
+  static void
+  CheckSeriesPattern(const std::string & path, const std::string & raw, const std::vector<long long> & dims);
 
   /** An exception's description as one line: without ITK's "ITK ERROR: " prefix and the object's
    * address, newlines folded. */
@@ -397,12 +445,70 @@ private:
 };
 
 inline void
+ImageFileChecks::CheckSeriesPattern(const std::string & path,
+                                    const std::string & raw,
+                                    const std::vector<long long> & dims)
+{
+  const std::string where = "cannot read '" + path + "': its ElementDataFile '" + raw + "' ";
+  std::vector<std::string> words;
+  for (size_t from = 0;;)
+  {
+    const size_t space = raw.find(' ', from);
+    words.push_back(raw.substr(from, space == std::string::npos ? std::string::npos : space - from));
+    if (words.back().empty() || words.back().size() >= 80)
+    {
+      Fail(where + "is not a file-series pattern MetaIO reads: words of 1 to 79 characters, one space apart");
+    }
+    if (space == std::string::npos)
+    {
+      break;
+    }
+    from = space + 1;
+  }
+  if (!IsOneIntegerConversion(words[0]))
+  {
+    Fail(where + "is not a printf pattern with one integer conversion such as %03d");
+  }
+  // MetaIO's reading of the rest: files min ... max by step, each one slice of the last dimension
+  // (or less, by a file dimension: one slice per file bounds what every version reads).
+  const long long last = dims.empty() ? 0 : dims.back();
+  long long n[4] = { 0, 0, 0, 0 };
+  if (words.size() > 5)
+  {
+    Fail(where + "has more than min, max, step and the file dimension after its pattern");
+  }
+  for (size_t k = 1; k < words.size(); ++k)
+  {
+    const std::string & w = words[k];
+    const size_t sign = w[0] == '-' ? 1 : 0;
+    if (w.size() == sign || w.size() > sign + 9 || w.find_first_not_of("0123456789", sign) != std::string::npos)
+    {
+      Fail(where + "has '" + w + "' where MetaIO reads an integer of at most 9 digits");
+    }
+    n[k - 1] = std::atoll(w.c_str());
+  }
+  const long long min = words.size() >= 2 ? n[0] : 1;
+  const long long max = words.size() >= 3 ? n[1] : min + last - 1;
+  const long long step = words.size() >= 4 ? n[2] : (words.size() == 3 && last > 0 ? (max - min) / last : 1);
+  const long long files = last;
+  const long long count = step > 0 && max >= min ? (max - min) / step + 1 : (max < min ? 0 : -1);
+  if (count < 1 || count > files)
+  {
+    Fail(where + (count < 0 ? "steps by " + std::to_string(step) + " from " + std::to_string(min) + " to " +
+                                std::to_string(max) + ", which MetaIO never finishes"
+                            : "names " + std::to_string(count) + " files where the image is read from " +
+                                std::to_string(files)));
+  }
+}
+
+inline void
 ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOBase * io)
 {
-  std::string dataFile;
+  std::string dataFile, rawDataFile;
   bool compressed = false;
   long long compressedSize = -1, headerBytes = 0;
-  for (const auto & field : MetaImageHeader(path, &headerBytes))
+  std::vector<long long> dims;
+  for (const auto & field : MetaImageHeader(path, &headerBytes, &rawDataFile))
   {
     const std::string & key = field.first;
     const std::string & value = field.second;
@@ -416,6 +522,7 @@ ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOB
         {
           Fail("cannot read '" + path + "': DimSize '" + value + "' is not a list of sizes >= 1");
         }
+        dims.push_back(std::atoll(t.c_str()));
       }
     }
     compressedSize = key == "CompressedDataSize" ? std::atoll(value.c_str()) : compressedSize;
@@ -424,15 +531,7 @@ ImageFileChecks::CheckMetaImageComplete(const std::string & path, const ImageIOB
   }
   if (dataFile.find('%') != std::string::npos && dataFile != "LIST")
   {
-    // MetaIO formats a file-series pattern ("name%03d.raw 1 10 1") with an int: a
-    // pattern with anything but one integer conversion (%n, %s, several) is a format-string attack
-    // (glibc aborts on %n), so it is refused before MetaIO sees it.
-    const std::string pattern = dataFile.substr(0, dataFile.find_first_of(" \t"));
-    if (!IsOneIntegerConversion(pattern))
-    {
-      Fail("cannot read '" + path + "': its ElementDataFile pattern '" + pattern +
-           "' is not a printf pattern with one integer conversion such as %03d");
-    }
+    CheckSeriesPattern(path, rawDataFile, dims);
   }
   if (dataFile.empty() || (compressed && compressedSize < 0))
   {
