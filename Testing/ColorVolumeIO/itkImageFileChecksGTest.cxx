@@ -188,20 +188,50 @@ TEST(ImageFileChecks, AMetaImageHeaderLineMetaIOWouldOverflowIsRefused)
 {
   // MetaIO 5.2 copies a header key into 255 bytes with strcpy (glibc's fortify aborts): such a
   // header is refused before MetaIO reads it; a key of 254 characters is not refused for its size.
+  // Its keys are what it reads up to '=' or ':' after skipping white space, and a key that ends
+  // without either makes it read on to the next separator, so that lines later the next key is
+  // one a check by lines never saw (colorvolOptionsFuzzer's input): such a line is refused too.
   const std::string path = ColorVolumeTest::OutputFile("checks_key.mha");
   const auto header = [](const std::string & extra) {
     return "ObjectType = Image\nNDims = 3\n" + extra +
            "DimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, 'x');
   };
+  const std::string longKey = std::string(272, 'K') + " = 1\n";
   WriteText(path, header(std::string(255, 'K') + " = 1\n"));
   COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path),
                                 "checks_key.mha",
-                                "header line 3 has a key of 256 characters, more than MetaIO reads safely (254)");
+                                "header line 3 has a key of 255 characters, more than MetaIO reads safely (254)");
+  WriteText(path, header("  \t" + std::string(255, 'K') + ": 1\n"));
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "a key of 255 characters");
   WriteText(path, header("Comment = " + std::string(1000, 'c') + "\n"));
   COLORVOL_EXPECT_ITK_EXCEPTION(
-    itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "header line 3 has 1010 characters");
-  WriteText(path, header(std::string(250, 'K') + "\n"));
+    itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "header line 3 has more than 1000 characters");
+  // The fuzzer's input: MetaIO takes "Modality" to the '=' of the next line, the next key is long.
+  WriteText(path, header("Modality\nElementDataFile = LOCAL\n" + longKey));
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path),
+                                "checks_key.mha",
+                                "header line 3 has a key without '=' (MetaIO would read the lines after it");
+  WriteText(path, header("Modality\r= MET_MOD_OTHER\n"));
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "a key without '='");
+  // What MetaIO stops at is a key ElementDataFile, after white space, not a line that starts so.
+  WriteText(path, header("ElementDataFileX = 1\n" + longKey));
+  COLORVOL_EXPECT_ITK_EXCEPTION(
+    itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "header line 4 has a key of 272");
+  // Good headers pass: a key of 254 characters, blank lines, CR LF line ends, ':' for '='.
+  WriteText(path, header(std::string(254, 'K') + " = 1\n\n   \nModality : MET_MOD_OTHER\r\n"));
   EXPECT_NO_THROW(itk::ImageFileChecks::CheckMetaImageHeaderLines(path));
+  EXPECT_NO_THROW(itk::ImageFileChecks::ReadHeader(path));
+  // Nothing after the data file's line is a key (the pixels follow), however long.
+  WriteText(path, header("") + longKey);
+  EXPECT_NO_THROW(itk::ImageFileChecks::CheckMetaImageHeaderLines(path));
+  // ':' separates ElementDataFile from its value too: the series checks see that value.
+  const std::string series = ColorVolumeTest::OutputFile("checks_key.mhd");
+  WriteText(series,
+            "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+            "  ElementDataFile : checks_%n%d.raw 1 2 1\n");
+  COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(series),
+                                "checks_key.mhd",
+                                "ElementDataFile 'checks_%n%d.raw 1 2 1' is not a printf pattern");
 }
 
 TEST(ImageFileChecks, AMetaImageFileSeriesIsOneMetaIOReadsSafely)

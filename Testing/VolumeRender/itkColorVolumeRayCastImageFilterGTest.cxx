@@ -303,13 +303,14 @@ RenderRMSE(const OutImage * a, const OutImage * b)
 
 TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineReference)
 {
-  // Voxel-scale texture (opacity and color from a hash of the index) in a ball: the normals, hence
-  // the lit term, change from voxel to voxel, which one sample per voxel at the segments' middles
-  // does not resolve. Along an index axis with shading (no shadows or specular) the caster
-  // composites each segment as four samples, their records interpolated between the segment's
-  // ends (exact there: the trilinear interpolant is linear along an axis-parallel ray inside a
-  // cell). Against the 1/16-voxel reference that is several times closer than the same render
-  // through the general path (taken here by a specular coefficient too small to add light).
+  // Voxel-scale texture (opacity and color from a hash of the index) in a ball: the opacity, the
+  // color and the normals, hence the lit term, change from voxel to voxel, which one sample per
+  // voxel at the segments' middles does not resolve. Along an index axis (no shadows or specular,
+  // shaded or not) the caster composites each segment as eight samples, their records
+  // interpolated between the segment's ends (exact there: the trilinear interpolant is linear
+  // along an axis-parallel ray inside a cell). Against the 1/16-voxel reference that is several
+  // times closer than the same render through the general path (taken here by a specular
+  // coefficient too small to add light, or without shading by a view 1e-7 off the axis).
   const auto hash = [](const itk::Index<3> & i) {
     uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
     h ^= h >> 13;
@@ -328,15 +329,19 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
     View view;
     double step;
     bool clip;
+    bool shading;
   };
-  for (const Case & k : { Case{ View::Superior, 1.0, false },
-                          Case{ View::Left, 1.0, false },
-                          Case{ View::Anterior, 1.0, true },
-                          Case{ View::Inferior, 0.5, false } })
+  for (const Case & k : { Case{ View::Superior, 1.0, false, true },
+                          Case{ View::Left, 1.0, false, true },
+                          Case{ View::Anterior, 1.0, true, true },
+                          Case{ View::Inferior, 0.5, false, true },
+                          Case{ View::Superior, 1.0, false, false },
+                          Case{ View::Anterior, 1.0, true, false },
+                          Case{ View::Inferior, 0.5, false, false } })
   {
     auto caster = MakeCaster(p, 40);
     caster->SetView(k.view);
-    caster->ShadingOn();
+    caster->SetShading(k.shading);
     caster->SetLightDirection(V(0.4, -0.5, 0.6));
     if (k.clip)
     {
@@ -350,21 +355,35 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
     caster->Update();
     auto subSampled = ColorVolumeTest::DeepCopy(caster->GetOutput());
     const double subSampledError = RenderRMSE(subSampled.GetPointer(), fine.GetPointer());
-    caster->SetSpecularCoefficient(1e-30);
+    if (k.shading)
+    {
+      caster->SetSpecularCoefficient(1e-30);
+    }
+    else
+    {
+      Vec off = caster->GetViewDirection();
+      off[off[0] == 0.0 ? 0 : 1] += 1e-7;
+      off.Normalize();
+      caster->SetViewDirection(off);
+    }
     caster->SetSampleDistance(1.0 / 16);
     caster->Update();
     auto fineGeneral = ColorVolumeTest::DeepCopy(caster->GetOutput());
     caster->SetSampleDistance(k.step);
     caster->Update();
     const double generalError = RenderRMSE(caster->GetOutput(), fineGeneral.GetPointer());
-    // The two references are the same model: they agree to far less than either error.
-    std::cout << "view " << k.view << " step " << k.step << ": RMSE " << subSampledError << " sub-sampled, "
-              << generalError << " general\n";
-    EXPECT_LT(RenderRMSE(fine.GetPointer(), fineGeneral.GetPointer()), 0.25 * subSampledError)
+    caster->SetView(k.view);
+    // The two references are the same model: they agree to far less than the general error (the
+    // sub-sampled one is near the fine references' own).
+    std::cout << "view " << k.view << " step " << k.step << (k.shading ? " shaded" : " unshaded") << ": RMSE "
+              << subSampledError << " sub-sampled, " << generalError << " general\n";
+    EXPECT_LT(RenderRMSE(fine.GetPointer(), fineGeneral.GetPointer()), 0.25 * generalError)
       << "view " << k.view << " step " << k.step;
-    EXPECT_LT(subSampledError, 0.25 * generalError) << "view " << k.view << " step " << k.step;
-    EXPECT_LT(subSampledError, 1e-3 * k.step * k.step) << "view " << k.view << " step " << k.step;
-    EXPECT_GT(generalError, 2e-3 * k.step * k.step) << "view " << k.view << " step " << k.step; // a hard case
+    EXPECT_LT(subSampledError, 0.1 * generalError) << "view " << k.view << " step " << k.step;
+    // A hard case for the general path (the lit term's changes make it harder with shading).
+    const double scale = (k.shading ? 1e-3 : 1e-4) * k.step * k.step;
+    EXPECT_LT(subSampledError, scale) << "view " << k.view << " step " << k.step;
+    EXPECT_GT(generalError, 2.0 * scale) << "view " << k.view << " step " << k.step;
     EXPECT_GT(Center(subSampled.GetPointer())[3], 0.8f);
 
     // The same bits with and without empty-space skipping, on every instruction set, for any

@@ -237,40 +237,72 @@ public:
     return value == "True" || value == "true" || value == "1";
   }
 
-  /** The key = value lines of the MetaImage header \a path (.mha/.mhd; empty for other files), up
-   * to ElementDataFile, the last; \a headerBytes, when given, receives the header's length, and
-   * \a rawDataFile ElementDataFile's value as MetaIO reads it (trailing blanks kept). */
-  static std::vector<std::pair<std::string, std::string>>
-  MetaImageHeader(const std::string & path, long long * headerBytes = nullptr, std::string * rawDataFile = nullptr)
+  /** One line of a MetaImage header as MetaIO 5.2's MET_Read reads it: leading white space
+   * skipped, the key up to the first '=' or ':' (or the line's end) with trailing blanks cut,
+   * the value after the separators and blanks. */
+  struct MetaImageLine
   {
-    std::vector<std::pair<std::string, std::string>> fields;
+    int number = 0;         // 1-based
+    size_t length = 0;      // characters, without the newline
+    bool separated = false; // the key ends at '=' or ':', not at '\r' or the line's end
+    std::string key;
+    std::string value; // trailing '\r' cut, trailing blanks kept
+  };
+
+  /** The non-blank lines of the MetaImage header \a path (.mha/.mhd; empty for other files) up to
+   * the one whose key is ElementDataFile (where MetaIO stops; the pixels may follow); \a
+   * headerBytes, when given, receives the header's length up to and with that line. */
+  static std::vector<MetaImageLine>
+  MetaImageLines(const std::string & path, long long * headerBytes = nullptr)
+  {
+    std::vector<MetaImageLine> lines;
     const auto dot = path.find_last_of('.');
     const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
     if (ext != ".mha" && ext != ".mhd")
     {
-      return fields;
+      return lines;
     }
     std::ifstream header(path, std::ios::binary);
-    std::string line;
     long long bytes = 0;
-    while (std::getline(header, line))
+    for (int number = 1; header; ++number)
     {
-      bytes += static_cast<long long>(line.size()) + 1;
-      const auto eq = line.find('=');
-      if (eq == std::string::npos)
+      // One line, read no further than 1001 characters: a longer one is refused, and a file
+      // that is no header at all must not be read whole.
+      std::string text;
+      int c = 0;
+      while ((c = header.get()) != std::char_traits<char>::eof() && c != '\n' && text.size() <= 1000)
       {
-        continue;
+        text.push_back(static_cast<char>(c));
       }
-      std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-      key.erase(key.find_last_not_of(" \t\r") + 1);
-      value.erase(0, value.find_first_not_of(" \t"));
-      if (key == "ElementDataFile" && rawDataFile)
+      if (c == std::char_traits<char>::eof() && text.empty())
       {
-        *rawDataFile = value.substr(0, value.find_last_not_of('\r') + 1);
+        break;
       }
-      value.erase(value.find_last_not_of(" \t\r") + 1);
-      fields.emplace_back(key, value);
-      if (key == "ElementDataFile")
+      bytes += static_cast<long long>(text.size()) + 1;
+      size_t start = 0;
+      while (start < text.size() && std::isspace(static_cast<unsigned char>(text[start])))
+      {
+        ++start;
+      }
+      if (start == text.size())
+      {
+        continue; // MetaIO skips white space, newlines included, before a key
+      }
+      MetaImageLine line;
+      line.number = number;
+      line.length = text.size();
+      const size_t end = std::min(text.find_first_of("=:\r", start), text.size());
+      line.separated = end < text.size() && text[end] != '\r';
+      line.key = text.substr(start, end - start);
+      line.key.erase(line.key.find_last_not_of(" \t") + 1);
+      if (line.separated)
+      {
+        const size_t value = std::min(text.find_first_not_of("=: \t", end), text.size());
+        line.value = text.substr(value);
+        line.value.erase(line.value.find_last_not_of('\r') + 1);
+      }
+      lines.push_back(line);
+      if (line.key == "ElementDataFile" || line.length > 1000)
       {
         break;
       }
@@ -279,37 +311,58 @@ public:
     {
       *headerBytes = bytes;
     }
+    return lines;
+  }
+
+  /** The key = value lines of the MetaImage header \a path (.mha/.mhd; empty for other files), up
+   * to ElementDataFile, the last (MetaImageLines, value's trailing blanks cut); \a headerBytes,
+   * when given, receives the header's length, and \a rawDataFile ElementDataFile's value as MetaIO
+   * reads it (trailing blanks kept). */
+  static std::vector<std::pair<std::string, std::string>>
+  MetaImageHeader(const std::string & path, long long * headerBytes = nullptr, std::string * rawDataFile = nullptr)
+  {
+    std::vector<std::pair<std::string, std::string>> fields;
+    for (const MetaImageLine & line : MetaImageLines(path, headerBytes))
+    {
+      if (!line.separated)
+      {
+        continue;
+      }
+      if (line.key == "ElementDataFile" && rawDataFile)
+      {
+        *rawDataFile = line.value;
+      }
+      std::string value = line.value;
+      value.erase(value.find_last_not_of(" \t") + 1);
+      fields.emplace_back(line.key, value);
+    }
     return fields;
   }
 
   /** Throws when a header line of the MetaImage \a path (.mha/.mhd; other files pass), up to
-   * ElementDataFile, is one MetaIO 5.2 overflows a fixed buffer on: it copies each key into 255
-   * bytes unchecked (strcpy; colorvolOptionsFuzzer found it), so a key of 255 characters or more,
-   * or a line of over 1000, is refused before MetaIO reads the header. */
+   * ElementDataFile, is one MetaIO 5.2 mishandles: it copies each key into 255 bytes unchecked
+   * (strcpy; colorvolOptionsFuzzer found it), so a key of 255 characters or more is refused, and
+   * so is a line of over 1000 (MetaIO reads 500) and a line whose key ends without '=' or ':' (MetaIO
+   * then reads on to the next separator, lines later, so that the lines between, an
+   * ElementDataFile among them, are no keys to it and the next key is one this check never saw). */
   static void
   CheckMetaImageHeaderLines(const std::string & path)
   {
-    const auto dot = path.find_last_of('.');
-    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-    if (ext != ".mha" && ext != ".mhd")
+    for (const MetaImageLine & line : MetaImageLines(path))
     {
-      return;
-    }
-    std::ifstream header(path, std::ios::binary);
-    std::string line;
-    for (int number = 1; std::getline(header, line) && number <= 10000; ++number)
-    {
-      const size_t eq = line.find('=');
-      const size_t key = eq == std::string::npos ? line.size() : eq;
-      if (key >= 255 || line.size() > 1000)
+      const std::string where = "cannot read '" + path + "': its header line " + std::to_string(line.number);
+      if (line.key.size() >= 255)
       {
-        Fail("cannot read '" + path + "': its header line " + std::to_string(number) + " has " +
-             (key >= 255 ? "a key of " + std::to_string(key) : std::to_string(line.size())) +
-             " characters, more than MetaIO reads safely (" + (key >= 255 ? "254" : "1000") + ")");
+        Fail(where + " has a key of " + std::to_string(line.key.size()) +
+             " characters, more than MetaIO reads safely (254)");
       }
-      if (line.compare(0, 15, "ElementDataFile") == 0)
+      if (line.length > 1000)
       {
-        break;
+        Fail(where + " has more than 1000 characters, more than MetaIO reads safely");
+      }
+      if (!line.separated)
+      {
+        Fail(where + " has a key without '=' (MetaIO would read the lines after it as its value)");
       }
     }
   }

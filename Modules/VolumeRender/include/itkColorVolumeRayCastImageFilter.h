@@ -65,20 +65,20 @@ namespace itk
  * travels). ShadowsOn attenuates the light by the opacity between the sample and the light. With
  * shading off the result is plain emission-absorption.
  *
- * Sub-sampled segments: the lit term changes from voxel to voxel where the normals do (textured
- * tissue), which one sample per segment at its middle does not resolve. With shading and
- * neither shadows nor specular, a ray parallel to an index axis (the
- * anatomical views of an unrotated volume, orthographic; within 1e-9) with a whole number of
- * segments per voxel along it has its sample grid moved (by less than a step) so that the
- * segments' ends lie on voxel planes: each segment then lies in one cell, where the trilinear
- * interpolant is linear along the ray, so the records at its two ends give them anywhere between
- * exactly. Each segment is composited as SubSamples (4) samples at the middles of its quarters,
- * their opacity corrected for a quarter of the segment, lit and composited as above: the result
- * of four times the samples for the cost of one interpolation per segment, and one sample per
- * voxel reads each voxel plane's four records once (docs/performance.md has the errors against a
- * 1/16-voxel reference, and the times). Other rays (oblique, perspective, shadows, specular)
- * sample the middles of their segments. Segments clipped by the volume or a clip plane are
- * sub-sampled between their clipped ends.
+ * Sub-sampled segments: color, opacity and the lit term change from voxel to voxel in textured
+ * tissue, and emission-absorption is not linear in them, which one sample per segment at its
+ * middle does not resolve. Without shadows or specular light (shaded or not), a ray parallel to
+ * an index axis (the anatomical views of an unrotated volume, orthographic; within 1e-9) with a
+ * whole number of segments per voxel along it has its sample grid moved (by less than a step) so
+ * that the segments' ends lie on voxel planes: each segment then lies in one cell, where the
+ * trilinear interpolant is linear along the ray, so the records at its two ends give them
+ * anywhere between exactly. Each segment is composited as SubSamples (8) samples at the middles
+ * of its eighths, their opacity corrected for an eighth of the segment, lit and composited as
+ * above: the result of eight times the samples for the cost of one interpolation per segment, and
+ * one sample per voxel reads each voxel plane's four records once (docs/performance.md has the
+ * errors against a 1/16-voxel reference, and the times). Other rays (oblique, perspective,
+ * shadows, specular) sample the middles of their segments. Segments clipped by the volume or a
+ * clip plane are sub-sampled between their clipped ends.
  *
  * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
  * lies inside is rendered, as if the outside had opacity 0), up to 6 clip planes (each keeps

@@ -19,19 +19,23 @@ namespace itk
 {
 namespace RayCastDetail
 {
-/** The axis-parallel sub-sampled march. The lit term changes from voxel to voxel where the
- * normals do (textured tissue), which one sample per segment at its middle does not resolve.
- * With shading and neither shadows nor specular light, a ray parallel to an index axis (within
- * 1e-9) with a whole number of segments per voxel along it has its sample grid moved by less than
- * a step so that the segments' ends lie on voxel planes (AlignToVoxelPlanes): each segment then
- * lies in one cell, where the trilinear interpolant is linear along the ray, so the records at its
- * two ends (the end of one segment is the start of the next) give them anywhere between exactly.
- * Each segment is composited as SubSamples samples at the middles of its parts
- * (CompositeSubSamples): the result of SubSamples times the samples for the cost of one
- * interpolation per segment. A voxel plane's records are the bilinear interpolation of four
- * records, whose weights are fixed for the ray (FaceRay). Segments clipped by the volume or a
- * clip plane are sub-sampled between their clipped ends. */
-constexpr unsigned int SubSamples = 4;
+/** The axis-parallel sub-sampled march. Color, opacity and (with shading) the lit term change
+ * from voxel to voxel in textured tissue, and emission-absorption is not linear in them, which
+ * one sample per segment at its middle does not resolve. Without shadows or specular light, a ray
+ * parallel to an index axis (within 1e-9) with a whole number of segments per voxel along it has
+ * its sample grid moved by less than a step so that the segments' ends lie on voxel planes
+ * (AlignToVoxelPlanes): each segment then lies in one cell, where the trilinear interpolant is
+ * linear along the ray, so the records at its two ends (the end of one segment is the start of
+ * the next) give them anywhere between exactly. Each segment is composited as SubSamples samples
+ * at the middles of its parts (CompositeSubSamples, two sets of four lanes): the result of
+ * SubSamples times the samples for the cost of one interpolation per segment. A voxel plane's
+ * records are the bilinear interpolation of four records, whose weights are fixed for the ray
+ * (FaceRay); either kind of record (eight halves with shading, four floats without) is 16 bytes.
+ * Segments clipped by the volume or a clip plane are sub-sampled between their clipped ends. */
+constexpr unsigned int SubSamples = 8;
+
+/** Bytes per voxel record, of either kind. */
+constexpr size_t RecordBytes = 16;
 
 /** A ray parallel to index axis \a axis: its cell and fractions along the other two axes are
  * fixed, hence the four records of each voxel plane it crosses (\a base + plane * planeStride +
@@ -41,22 +45,22 @@ struct FaceRay
 {
   // No default member initialisers: MakeFaceRay sets what each use reads (a face ray is made for
   // every aligned ray, and zeroing all of it compiles to 512-bit stores on the AVX-512 level).
-  bool column;           // the ray's column lies in the padded grid
-  const uint16_t * base; // plane planeLo's records of the column in the records' window, or null
+  bool column;       // the ray's column lies in the padded grid
+  const char * base; // plane planeLo's records of the column in the records' window, or null
   long planeLo;
-  size_t planeStride;
-  size_t offsets[4];
+  size_t planeStride; // bytes
+  size_t offsets[4];  // bytes
   float weights[4];
   double origin;
   double slope;
   double planes;
   int axis;
-  int minor[2];            // the other two axes
-  long cell[2];            // the ray's cell along them
-  const uint16_t * across; // base of the ray one tile to the right (prefetch), or null
+  int minor[2];        // the other two axes
+  long cell[2];        // the ray's cell along them
+  const char * across; // base of the ray one tile to the right (prefetch), or null
 };
 
-/** Whether \a ray (shaded, without shadows or specular light) is parallel to an index axis with a
+/** Whether \a ray (without shadows or specular light) is parallel to an index axis with a
  * whole number of segments per voxel along it; then its origin is moved along it onto a voxel
  * plane of that axis, \a sliceAxis is the axis and \a segmentsPerVoxel the number. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
@@ -99,11 +103,12 @@ MakeFaceRay(const RayCastScene & scene, const RayCastRay & ray, const MarchConst
   face.origin = ray.o[sliceAxis] - mc.lo[sliceAxis];
   face.slope = ray.d[sliceAxis];
   face.planes = mc.cellLimit[sliceAxis];
-  const size_t R = records.GetRecordSize();
   const long * window = records.GetWindow();
   const long * lo = records.GetCellLo();
   const long * hi = records.GetCellHi();
-  const size_t stride[3] = { R, size_t(window[0]) * R, size_t(window[0]) * size_t(window[1]) * R };
+  const size_t stride[3] = { RecordBytes,
+                             size_t(window[0]) * RecordBytes,
+                             size_t(window[0]) * size_t(window[1]) * RecordBytes };
   const int a1 = sliceAxis == 0 ? 1 : 0, a2 = sliceAxis == 2 ? 1 : 2;
   const double middle = 0.5 * (std::max(ray.r0, ray.t0) + std::min(ray.r1, ray.t1));
   const double q1 = ray.o[a1] + middle * ray.d[a1] - mc.lo[a1], q2 = ray.o[a2] + middle * ray.d[a2] - mc.lo[a2];
@@ -133,36 +138,54 @@ MakeFaceRay(const RayCastScene & scene, const RayCastRay & ray, const MarchConst
   {
     return face;
   }
-  face.base = records.GetHalves() + size_t(c1 - lo[a1]) * stride[a1] + size_t(c2 - lo[a2]) * stride[a2];
+  const char * records0 = records.GetRecordSize() == 8 ? reinterpret_cast<const char *>(records.GetHalves())
+                                                       : reinterpret_cast<const char *>(records.GetPremultiplied());
+  face.base = records0 + size_t(c1 - lo[a1]) * stride[a1] + size_t(c2 - lo[a2]) * stride[a2];
   const double n1 = q1 + scene.tileAcross[a1] - double(lo[a1]), n2 = q2 + scene.tileAcross[a2] - double(lo[a2]);
   if (n1 >= 0.0 && n1 < double(window[a1] - 1) && n2 >= 0.0 && n2 < double(window[a2] - 1))
   {
-    face.across = records.GetHalves() + size_t(n1) * stride[a1] + size_t(n2) * stride[a2];
+    face.across = records0 + size_t(n1) * stride[a1] + size_t(n2) * stride[a2];
   }
   return face;
 }
 
-/** The records of \a face's ray on voxel plane \a plane: the plane's four records weighted. */
-template <bool VF16C>
+/** The records of \a face's ray on voxel plane \a plane: the plane's four records weighted (with
+ * shading eight channels, the last folded into alpha; without, four, the rest 0). */
+template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 FacePlane(const FaceRay & face, long plane, float out[8])
 {
-  const uint16_t * p = face.base + size_t(plane - face.planeLo) * face.planeStride;
-  Float8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-  for (int c = 0; c < 4; ++c)
+  const char * p = face.base + size_t(plane - face.planeLo) * face.planeStride;
+  if constexpr (VShading)
   {
-    Float8 v;
-    HalvesToFloats<VF16C>(p + face.offsets[c], v);
-    acc += face.weights[c] * v;
+    Float8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+    for (int c = 0; c < 4; ++c)
+    {
+      Float8 v;
+      HalvesToFloats<VF16C>(reinterpret_cast<const uint16_t *>(p + face.offsets[c]), v);
+      acc += face.weights[c] * v;
+    }
+    acc[0] += acc[7];
+    std::memcpy(out, &acc, sizeof(acc));
   }
-  acc[0] += acc[7];
-  std::memcpy(out, &acc, sizeof(acc));
+  else
+  {
+    Float4 acc = { 0.0f, 0.0f, 0.0f, 0.0f };
+    for (int c = 0; c < 4; ++c)
+    {
+      Float4 v;
+      std::memcpy(&v, p + face.offsets[c], sizeof(v));
+      acc += face.weights[c] * v;
+    }
+    std::memcpy(out, &acc, sizeof(acc));
+    std::fill(out + 4, out + 8, 0.0f);
+  }
 }
 
-/** The half-float records at ray parameter \a t of the ray o + t d (padded coordinates o - lo),
- * or their bilinear interpolation in the voxel plane of \a axis where the point lies on one (to
- * 1e-6 voxel); 0 beyond the padded records. */
-template <bool VF16C>
+/** The records at ray parameter \a t of the ray o + t d (padded coordinates o - lo), or their
+ * bilinear interpolation in the voxel plane of \a axis where the point lies on one (to 1e-6
+ * voxel); 0 beyond the padded records. Channels as FacePlane's. */
+template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 SampleAt(const RayCastVoxelRecords & records,
          const RayCastRay & ray,
@@ -189,9 +212,10 @@ SampleAt(const RayCastVoxelRecords & records,
   const double plane = std::round(q);
   if (std::abs(q - plane) <= 1e-6 && plane < mc.cellLimit[axis])
   {
-    const size_t R = records.GetRecordSize();
     const long * window = records.GetWindow();
-    const size_t stride[3] = { R, size_t(window[0]) * R, size_t(window[0]) * size_t(window[1]) * R };
+    const size_t stride[3] = { RecordBytes,
+                               size_t(window[0]) * RecordBytes,
+                               size_t(window[0]) * size_t(window[1]) * RecordBytes };
     const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
     cell[axis] = static_cast<long>(plane);
     const int minor[2] = { a1, a2 };
@@ -201,31 +225,40 @@ SampleAt(const RayCastVoxelRecords & records,
       // brick's own, at a weight of that order)
       cell[a] = std::min(std::max(cell[a], records.GetCellLo()[a]), records.GetCellHi()[a] - 1);
     }
-    const size_t first = records.Offset(cell);
     const float g1 = 1.0f - f[a1], g2 = 1.0f - f[a2];
-    const float w[4] = { g1 * g2, f[a1] * g2, g1 * f[a2], f[a1] * f[a2] };
-    const size_t offsets[4] = { 0, stride[a1], stride[a2], stride[a1] + stride[a2] };
-    const uint16_t * base = records.GetHalves() + first;
-    Float8 acc = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-    for (int c = 0; c < 4; ++c)
-    {
-      Float8 v;
-      HalvesToFloats<VF16C>(base + offsets[c], v);
-      acc += w[c] * v;
-    }
-    acc[0] += acc[7];
-    std::memcpy(out, &acc, sizeof(acc));
+    FaceRay face;
+    face.weights[0] = g1 * g2;
+    face.weights[1] = f[a1] * g2;
+    face.weights[2] = g1 * f[a2];
+    face.weights[3] = f[a1] * f[a2];
+    face.offsets[0] = 0;
+    face.offsets[1] = stride[a1];
+    face.offsets[2] = stride[a2];
+    face.offsets[3] = stride[a1] + stride[a2];
+    face.planeLo = 0;
+    face.planeStride = 0;
+    face.base = VShading ? reinterpret_cast<const char *>(records.GetHalves() + records.Offset(cell))
+                         : reinterpret_cast<const char *>(records.GetPremultiplied() + records.Offset(cell));
+    FacePlane<VShading, VF16C>(face, 0, out);
     return;
   }
   for (int a = 0; a < 3; ++a)
   {
     cell[a] = std::min(std::max(cell[a], records.GetCellLo()[a]), records.GetCellHi()[a] - 1);
   }
-  records.InterpolateCell<8, VF16C>(cell, f, out);
+  if constexpr (VShading)
+  {
+    records.InterpolateCell<8, VF16C>(cell, f, out);
+  }
+  else
+  {
+    records.InterpolateCell<4>(cell, f, out);
+    std::fill(out + 4, out + 8, 0.0f);
+  }
 }
 
 /** SampleAt for a face ray: on a voxel plane, the plane's four records of \a face (to 1e-6 voxel). */
-template <bool VF16C>
+template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 FaceSample(const RayCastVoxelRecords & records,
            const FaceRay & face,
@@ -238,11 +271,11 @@ FaceSample(const RayCastVoxelRecords & records,
   const double plane = std::round(q);
   if (face.base && std::abs(q - plane) <= 1e-6 && plane >= 0.0 && plane < face.planes)
   {
-    FacePlane<VF16C>(face, static_cast<long>(plane), out);
+    FacePlane<VShading, VF16C>(face, static_cast<long>(plane), out);
   }
   else
   {
-    SampleAt<VF16C>(records, ray, mc, face.axis, t, out);
+    SampleAt<VShading, VF16C>(records, ray, mc, face.axis, t, out);
   }
 }
 
@@ -255,28 +288,33 @@ struct SubSampleParts
   double overUnit;
 };
 
-/** Composites one segment of a sub-sampled ray: SubSamples samples at the middles of equal parts
- * of the segment, their records interpolated linearly between the records at its ends \a s0 and
- * \a s1, lit (RayCastLighting::Lit4) and composited. True when the ray reached the termination
- * threshold (it is then completed with the color of its last part with material). */
+/** Composites four of a segment's parts, front to back, whose middles lie at \a u of the way
+ * from the records \a s0 to \a s1 (every record channel is s0 + (s1 - s0) u between them): their
+ * records interpolated, lit (RayCastLighting::Lit4, with shading) and composited. True when the
+ * ray reached the termination threshold (it is then completed with the color of its last part
+ * with material). */
+template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
-CompositeSubSamples(const float s0[8],
-                    const float s1[8],
-                    const SubSampleParts & parts,
-                    const RayCastLighting & lighting,
-                    const MarchConstants & mc,
-                    RayAccumulation & ray)
+CompositeFourParts(const float s0[8],
+                   const float s1[8],
+                   const Float4 u,
+                   const SubSampleParts & parts,
+                   const RayCastLighting & lighting,
+                   const MarchConstants & mc,
+                   RayAccumulation & ray)
 {
-  static_assert(SubSamples == 4, "four lanes");
   const float threshold = mc.terminate ? mc.threshold : 2.0f;
   const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
-  // The parts' middles; lane j is part j, front to back. Between the ends every record channel is
-  // s0 + (s1 - s0) u.
-  const Float4 u = { 0.125f, 0.375f, 0.625f, 0.875f };
   const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
   const Float4 alphaRecord = at(0);
-  const Float4 lit = lighting.Lit4(at(4), at(5), at(6));
-  Float4 alpha = alphaRecord * (1.0f / HalfScale);
+  Float4 lit = ones;
+  if constexpr (VShading)
+  {
+    lit = lighting.Lit4(at(4), at(5), at(6));
+  }
+  // Of the records' alpha: half floats times HalfScale with shading, float without.
+  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
+  Float4 alpha = alphaRecord * alphaUnit;
   const auto clamped = alpha >= 1.0f;
   alpha = clamped ? ones : alpha;
   // a: each part's opacity; ratio = a / alpha (record units), which takes the alpha-weighted color
@@ -289,19 +327,12 @@ CompositeSubSamples(const float s0[8],
     // = s), without cancellation. So a / alpha is one division, and alpha's cancels.
     Float4 root = Sqrt4(1.0f - alpha);
     Float4 product = 1.0f + root;
-    if (parts.power == -2)
+    for (int n = parts.power + 1; n < 0; ++n)
     {
-      product *= 1.0f + Sqrt4(root); // one sample per voxel
+      root = Sqrt4(root);
+      product *= 1.0f + root;
     }
-    else
-    {
-      for (int n = parts.power + 1; n < 0; ++n)
-      {
-        root = Sqrt4(root);
-        product *= 1.0f + root;
-      }
-    }
-    const Float4 divisor = clamped ? alphaRecord : HalfScale * product; // clamped: a = 1
+    const Float4 divisor = clamped ? alphaRecord : (1.0f / alphaUnit) * product; // clamped: a = 1
     ratio = alphaRecord > 0.0f ? ones / divisor : Float4{};
     a = alphaRecord * ratio;
   }
@@ -337,7 +368,9 @@ CompositeSubSamples(const float s0[8],
     {
       --last;
     }
-    const float rest = (1.0f - ray.A) * mc.colorScale * ratio[last] * lit[last] / a[last];
+    // The rest of the ray in the last part's color: its alpha-weighted color over its alpha (not
+    // over its opacity, which may round to 0 where alpha does not).
+    const float rest = (1.0f - ray.A) * mc.colorScale * lit[last] / alphaRecord[last];
     for (int c = 0; c < 3; ++c)
     {
       ray.C[c] += rest * (s0[1 + c] + (s1[1 + c] - s0[1 + c]) * u[last]);
@@ -346,6 +379,24 @@ CompositeSubSamples(const float s0[8],
     return true;
   }
   return false;
+}
+
+/** Composites one segment of a sub-sampled ray between the records \a s0 and \a s1 at its ends:
+ * SubSamples samples at the middles of equal parts of the segment, four at a time
+ * (CompositeFourParts). True when the ray reached the termination threshold. */
+template <bool VShading>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+CompositeSubSamples(const float s0[8],
+                    const float s1[8],
+                    const SubSampleParts & parts,
+                    const RayCastLighting & lighting,
+                    const MarchConstants & mc,
+                    RayAccumulation & ray)
+{
+  static_assert(SubSamples == 8, "two sets of four lanes");
+  constexpr float h = 1.0f / (2 * SubSamples);
+  return CompositeFourParts<VShading>(s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, parts, lighting, mc, ray) ||
+         CompositeFourParts<VShading>(s0, s1, Float4{ 9 * h, 11 * h, 13 * h, 15 * h }, parts, lighting, mc, ray);
 }
 
 /** The empty-space blocks of a face ray's column (fixed along the other two axes). */
@@ -404,7 +455,7 @@ struct FaceBlocks
  * and (k mod m + 1) / m of the way (for m = 1 the planes). It marches from \a state and stops at
  * the first segment whose cell the scene's records do not serve (true), or at the end of the ray
  * (false, \a state done); see GeneralMarch. */
-template <bool VF16C>
+template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 SubSampledMarch(const RayCastScene & scene,
                 const RayCastRay & ray,
@@ -415,7 +466,8 @@ SubSampledMarch(const RayCastScene & scene,
                 RayMarchState & state)
 {
   const RaySegments segments(ray, mc.step);
-  const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 2, mc.stepOverUnit / SubSamples };
+  static_assert(SubSamples == 8, "parts of 2^-3 segments");
+  const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 3, mc.stepOverUnit / SubSamples };
   const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
   RayAccumulation acc = state.acc;
   // The records at the start of the next segment (the end of the last one), at ray parameter
@@ -426,7 +478,7 @@ SubSampledMarch(const RayCastScene & scene,
   double startAt = std::numeric_limits<double>::quiet_NaN();
   const long sigma = face.slope > 0.0 ? 1 : -1;
   const long plane0 = std::lround(face.origin);
-  const size_t planeBytes = face.planeStride * sizeof(uint16_t), rowBytes = face.offsets[2] * sizeof(uint16_t);
+  const size_t planeBytes = face.planeStride, rowBytes = face.offsets[2];
   const long from = std::max(segments.first, state.next);
   FaceBlocks blocks(scene, face, from);
   alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
@@ -464,13 +516,13 @@ SubSampledMarch(const RayCastScene & scene,
       }
       if (!(startAt == sA))
       {
-        FaceSample<VF16C>(*scene.records, face, ray, mc, sA, start);
+        FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sA, start);
       }
-      FaceSample<VF16C>(*scene.records, face, ray, mc, sB, end);
+      FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sB, end);
       startAt = sB;
       const SubSampleParts clippedParts{ false, 0, (sB - sA) / (SubSamples * scene.sampling.unitDistance) };
-      const bool stopped =
-        (start[0] > 0.0f || end[0] > 0.0f) && CompositeSubSamples(start, end, clippedParts, lighting, mc, acc);
+      const bool stopped = (start[0] > 0.0f || end[0] > 0.0f) &&
+                           CompositeSubSamples<VShading>(start, end, clippedParts, lighting, mc, acc);
       std::swap(start, end);
       if (stopped)
       {
@@ -487,7 +539,7 @@ SubSampledMarch(const RayCastScene & scene,
     }
     if (mc.prefetch && fetchAcross && face.across)
     {
-      const char * at = reinterpret_cast<const char *>(face.across) + size_t(pB) * planeBytes;
+      const char * at = face.across + size_t(pB) * planeBytes;
       __builtin_prefetch(at);
       __builtin_prefetch(at + rowBytes);
     }
@@ -497,9 +549,9 @@ SubSampledMarch(const RayCastScene & scene,
       // The segment's ends are its cell's planes (the start, usually, the last segment's end).
       if (!(startAt == sA))
       {
-        FacePlane<VF16C>(face, pA, start);
+        FacePlane<VShading, VF16C>(face, pA, start);
       }
-      FacePlane<VF16C>(face, pB, end);
+      FacePlane<VShading, VF16C>(face, pB, end);
     }
     else
     {
@@ -512,9 +564,9 @@ SubSampledMarch(const RayCastScene & scene,
         }
         else
         {
-          FacePlane<VF16C>(face, pA, nearPlane);
+          FacePlane<VShading, VF16C>(face, pA, nearPlane);
         }
-        FacePlane<VF16C>(face, pB, farPlane);
+        FacePlane<VShading, VF16C>(face, pB, farPlane);
         planesOf = cellK;
       }
       const float u0 = float(part) / float(m), u1 = float(part + 1) / float(m);
@@ -533,7 +585,7 @@ SubSampledMarch(const RayCastScene & scene,
       std::swap(start, end);
       continue; // alpha >= 0 is linear between the ends: 0 all along
     }
-    const bool stopped = CompositeSubSamples(start, end, wholeParts, lighting, mc, acc);
+    const bool stopped = CompositeSubSamples<VShading>(start, end, wholeParts, lighting, mc, acc);
     std::swap(start, end);
     if (stopped)
     {
