@@ -217,6 +217,15 @@ TEST(ImageFileChecks, AMetaImageHeaderLineMetaIOWouldOverflowIsRefused)
   WriteText(path, header("ElementDataFileX = 1\n" + longKey));
   COLORVOL_EXPECT_ITK_EXCEPTION(
     itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", "header line 4 has a key of 272");
+  // NDims beyond int: MetaIO's cast is undefined and its array reads loop for ever.
+  for (const char * dims : { "22222222222222222222223", "0", "17", "-3", "nan", "x" })
+  {
+    WriteText(path,
+              "ObjectType = Image\nNDims = " + std::string(dims) +
+                "\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, 'x'));
+    const std::string expected = "header line 2: NDims '" + std::string(dims) + "' is not a number of dimensions";
+    COLORVOL_EXPECT_ITK_EXCEPTION(itk::ImageFileChecks::ReadHeader(path), "checks_key.mha", expected.c_str());
+  }
   // Good headers pass: a key of 254 characters, blank lines, CR LF line ends, ':' for '='.
   WriteText(path, header(std::string(254, 'K') + " = 1\n\n   \nModality : MET_MOD_OTHER\r\n"));
   EXPECT_NO_THROW(itk::ImageFileChecks::CheckMetaImageHeaderLines(path));

@@ -100,6 +100,22 @@ Scenes()
                       c->SetView(View::Left);
                       c->SetSampleDistance(0.5);
                     } });
+  // (spacing 1, 1.25, 1.5: two voxels of y per segment, eight of x, four of z)
+  scenes.push_back({ "two voxels per segment", [](Caster * c) {
+                      c->SetView(View::Anterior);
+                      c->SetSampleDistance(2.5);
+                    } });
+  scenes.push_back({ "eight voxels per segment", [](Caster * c) {
+                      c->SetView(View::Left);
+                      c->SetSampleDistance(8.0);
+                    } });
+  scenes.push_back({ "four voxels per segment, clipped", [](Caster * c) {
+                      c->SetView(View::Inferior);
+                      c->SetSampleDistance(6.0);
+                      itk::Point<double, 3> point;
+                      point[0] = 20.0, point[1] = 17.0, point[2] = 13.3;
+                      c->AddClipPlane(point, V(0.0, 0.0, -1.0));
+                    } });
   scenes.push_back({ "oblique", [](Caster * c) { c->SetViewDirection(V(0.35, 0.8, -0.45)); } });
   scenes.push_back({ "oblique through brick corners", [](Caster * c) { c->SetViewDirection(V(1, 1, 1)); } });
   scenes.push_back({ "perspective outside", [](Caster * c) {

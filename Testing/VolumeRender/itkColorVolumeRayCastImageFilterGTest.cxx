@@ -337,7 +337,11 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
                           Case{ View::Inferior, 0.5, false, true },
                           Case{ View::Superior, 1.0, false, false },
                           Case{ View::Anterior, 1.0, true, false },
-                          Case{ View::Inferior, 0.5, false, false } })
+                          Case{ View::Inferior, 0.5, false, false },
+                          Case{ View::Superior, 2.0, false, true },
+                          Case{ View::Left, 4.0, true, true },
+                          Case{ View::Anterior, 2.0, false, false },
+                          Case{ View::Inferior, 8.0, true, false } })
   {
     auto caster = MakeCaster(p, 40);
     caster->SetView(k.view);

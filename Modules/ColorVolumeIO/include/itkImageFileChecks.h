@@ -342,9 +342,10 @@ public:
   /** Throws when a header line of the MetaImage \a path (.mha/.mhd; other files pass), up to
    * ElementDataFile, is one MetaIO 5.2 mishandles: it copies each key into 255 bytes unchecked
    * (strcpy; colorvolOptionsFuzzer found it), so a key of 255 characters or more is refused, and
-   * so is a line of over 1000 (MetaIO reads 500) and a line whose key ends without '=' or ':' (MetaIO
+   * so is a line of over 1000 (MetaIO reads 500), a line whose key ends without '=' or ':' (MetaIO
    * then reads on to the next separator, lines later, so that the lines between, an
-   * ElementDataFile among them, are no keys to it and the next key is one this check never saw). */
+   * ElementDataFile among them, are no keys to it and the next key is one this check never saw)
+   * and an NDims that is not a number from 1 to 16. */
   static void
   CheckMetaImageHeaderLines(const std::string & path)
   {
@@ -363,6 +364,20 @@ public:
       if (!line.separated)
       {
         Fail(where + " has a key without '=' (MetaIO would read the lines after it as its value)");
+      }
+      if (line.key == "NDims")
+      {
+        // MetaIO reads it as a double and casts it to int for the length of every array that
+        // depends on it (DimSize, ElementSpacing, the matrices): beyond int the cast is undefined
+        // and the read loops for ever (colorvolOptionsFuzzer's input).
+        const double dims = std::strtod(line.value.c_str(), nullptr);
+        if (!(dims >= 1.0 && dims < 17.0))
+        {
+          std::string shown = line.value.substr(0, 40);
+          std::replace_if(
+            shown.begin(), shown.end(), [](char c) { return !std::isprint(static_cast<unsigned char>(c)); }, '?');
+          Fail(where + ": NDims '" + shown + "' is not a number of dimensions from 1 to 16");
+        }
       }
     }
   }

@@ -69,13 +69,14 @@ namespace itk
  * tissue, and emission-absorption is not linear in them, which one sample per segment at its
  * middle does not resolve. Without shadows or specular light (shaded or not), a ray parallel to
  * an index axis (the anatomical views of an unrotated volume, orthographic; within 1e-9) with a
- * whole number of segments per voxel along it has its sample grid moved (by less than a step) so
- * that the segments' ends lie on voxel planes: each segment then lies in one cell, where the
- * trilinear interpolant is linear along the ray, so the records at its two ends give them
- * anywhere between exactly. Each segment is composited as SubSamples (8) samples at the middles
- * of its eighths, their opacity corrected for an eighth of the segment, lit and composited as
- * above: the result of eight times the samples for the cost of one interpolation per segment, and
- * one sample per voxel reads each voxel plane's four records once (docs/performance.md has the
+ * whole number of segments per voxel along it, or 2, 4 or 8 voxels per segment, has its sample
+ * grid moved (by less than a step) so that the segments' ends lie on voxel planes: each segment
+ * (or each cell of a longer one) then lies in one cell, where the trilinear interpolant is linear
+ * along the ray, so the records at its two ends give them anywhere between exactly. Each segment
+ * is composited as SubSamples (8) samples at the middles of its eighths, their opacity corrected
+ * for an eighth of the segment, lit and composited as above: the result of eight times the
+ * samples for the cost of one interpolation per segment or cell, and one sample per voxel reads
+ * each voxel plane's four records once (docs/performance.md has the
  * errors against a 1/16-voxel reference, and the times). Other rays (oblique, perspective,
  * shadows, specular) sample the middles of their segments. Segments clipped by the volume or a
  * clip plane are sub-sampled between their clipped ends.

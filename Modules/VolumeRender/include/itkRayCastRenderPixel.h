@@ -18,8 +18,8 @@ namespace RayCastDetail
  * of the scene's records' window (\a state says where, and a march resumed there continues it
  * exactly), false when it is done (\a state.acc is then its premultiplied RGBA before the
  * background: 0 where the ray misses the volume). Rays without shadows or specular light that
- * run parallel to an index axis with a whole number of segments per voxel take the sub-sampled
- * march, all others the general march. With \a fetchAcross the ray also prefetches
+ * run parallel to an index axis with a whole number of segments per voxel, or of 2, 4 or 8 voxels
+ * per segment, take the sub-sampled march, all others the general march. With \a fetchAcross the ray also prefetches
  * the records that the ray one tile to the right will read. VF16C: the caller is compiled for AVX2
  * or AVX-512 (F16C). */
 template <bool VShading, bool VF16C>
@@ -33,15 +33,16 @@ MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & s
     return false;
   }
   int sliceAxis = 0;
-  long segmentsPerVoxel = 0;
+  long segmentsPerVoxel = 0, voxelsPerSegment = 0;
   if ((!VShading || (!scene.lighting.shadows && !scene.lighting.specularOn)) &&
-      AlignToVoxelPlanes(ray, scene.sampling.step, sliceAxis, segmentsPerVoxel))
+      AlignToVoxelPlanes(ray, scene.sampling.step, sliceAxis, segmentsPerVoxel, voxelsPerSegment))
   {
     const MarchConstants constants(scene, ray);
     const FaceRay face = MakeFaceRay(scene, ray, constants, sliceAxis);
     if (face.column)
     {
-      return SubSampledMarch<VShading, VF16C>(scene, ray, constants, face, segmentsPerVoxel, fetchAcross, state);
+      return SubSampledMarch<VShading, VF16C>(
+        scene, ray, constants, face, segmentsPerVoxel, voxelsPerSegment, fetchAcross, state);
     }
     // The ray's column lies outside the padded records: the general march finds no sample either.
   }

@@ -22,9 +22,10 @@ namespace RayCastDetail
 /** The axis-parallel sub-sampled march. Color, opacity and (with shading) the lit term change
  * from voxel to voxel in textured tissue, and emission-absorption is not linear in them, which
  * one sample per segment at its middle does not resolve. Without shadows or specular light, a ray
- * parallel to an index axis (within 1e-9) with a whole number of segments per voxel along it has
- * its sample grid moved by less than a step so that the segments' ends lie on voxel planes
- * (AlignToVoxelPlanes): each segment then lies in one cell, where the trilinear interpolant is
+ * parallel to an index axis (within 1e-9) with a whole number of segments per voxel along it, or
+ * 2, 4 or 8 voxels per segment, has its sample grid moved by less than a step so that the
+ * segments' ends lie on voxel planes (AlignToVoxelPlanes): each segment (or each cell of a longer
+ * one, which holds 4, 2 or 1 of its parts) then lies in one cell, where the trilinear interpolant is
  * linear along the ray, so the records at its two ends (the end of one segment is the start of
  * the next) give them anywhere between exactly. Each segment is composited as SubSamples samples
  * at the middles of its parts (CompositeSubSamples, two sets of four lanes): the result of
@@ -61,10 +62,11 @@ struct FaceRay
 };
 
 /** Whether \a ray (without shadows or specular light) is parallel to an index axis with a
- * whole number of segments per voxel along it; then its origin is moved along it onto a voxel
- * plane of that axis, \a sliceAxis is the axis and \a segmentsPerVoxel the number. */
+ * whole number of segments per voxel along it, or of 2, 4 or 8 voxels per segment; then its origin
+ * is moved along it onto a voxel plane of that axis, \a sliceAxis is the axis, \a
+ * segmentsPerVoxel and \a voxelsPerSegment the numbers (one of them 1). */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
-AlignToVoxelPlanes(RayCastRay & ray, double step, int & sliceAxis, long & segmentsPerVoxel)
+AlignToVoxelPlanes(RayCastRay & ray, double step, int & sliceAxis, long & segmentsPerVoxel, long & voxelsPerSegment)
 {
   int & major = sliceAxis;
   for (int a = 1; a < 3; ++a)
@@ -79,12 +81,24 @@ AlignToVoxelPlanes(RayCastRay & ray, double step, int & sliceAxis, long & segmen
   }
   const double perVoxel = 1.0 / (along * step); // segments per voxel along the ray
   const double whole = std::round(perVoxel);
-  if (!(axial && whole >= 1.0 && std::abs(perVoxel - whole) <= 1e-9 * perVoxel))
+  const double perSegment = along * step; // voxels per segment
+  const double voxels = std::round(perSegment);
+  if (axial && whole >= 1.0 && std::abs(perVoxel - whole) <= 1e-9 * perVoxel)
+  {
+    segmentsPerVoxel = static_cast<long>(whole);
+    voxelsPerSegment = 1;
+  }
+  else if (axial && (voxels == 2.0 || voxels == 4.0 || voxels == 8.0) &&
+           std::abs(perSegment - voxels) <= 1e-9 * perSegment)
+  {
+    segmentsPerVoxel = 1;
+    voxelsPerSegment = static_cast<long>(voxels);
+  }
+  else
   {
     return false;
   }
   ray.Shift((std::round(ray.o[major]) - ray.o[major]) / ray.d[major]);
-  segmentsPerVoxel = static_cast<long>(whole);
   return true;
 }
 
@@ -290,14 +304,15 @@ struct SubSampleParts
 
 /** Composites four of a segment's parts, front to back, whose middles lie at \a u of the way
  * from the records \a s0 to \a s1 (every record channel is s0 + (s1 - s0) u between them): their
- * records interpolated, lit (RayCastLighting::Lit4, with shading) and composited. True when the
- * ray reached the termination threshold (it is then completed with the color of its last part
- * with material). */
+ * records interpolated, lit (RayCastLighting::Lit4, with shading) and composited; a lane whose
+ * \a live is 0 is no part (it adds nothing). True when the ray reached the termination threshold
+ * (it is then completed with the color of its last part with material). */
 template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 CompositeFourParts(const float s0[8],
                    const float s1[8],
                    const Float4 u,
+                   const Float4 live,
                    const SubSampleParts & parts,
                    const RayCastLighting & lighting,
                    const MarchConstants & mc,
@@ -306,7 +321,7 @@ CompositeFourParts(const float s0[8],
   const float threshold = mc.terminate ? mc.threshold : 2.0f;
   const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
   const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
-  const Float4 alphaRecord = at(0);
+  const Float4 alphaRecord = at(0) * live;
   Float4 lit = ones;
   if constexpr (VShading)
   {
@@ -395,8 +410,38 @@ CompositeSubSamples(const float s0[8],
 {
   static_assert(SubSamples == 8, "two sets of four lanes");
   constexpr float h = 1.0f / (2 * SubSamples);
-  return CompositeFourParts<VShading>(s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, parts, lighting, mc, ray) ||
-         CompositeFourParts<VShading>(s0, s1, Float4{ 9 * h, 11 * h, 13 * h, 15 * h }, parts, lighting, mc, ray);
+  const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
+  return CompositeFourParts<VShading>(s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, ones, parts, lighting, mc, ray) ||
+         CompositeFourParts<VShading>(s0, s1, Float4{ 9 * h, 11 * h, 13 * h, 15 * h }, ones, parts, lighting, mc, ray);
+}
+
+/** Composites one cell of a segment of \a n (2, 4 or 8) cells between the records \a s0 and \a
+ * s1 on its planes: the SubSamples / n parts of the segment's SubSamples that lie in it, at their
+ * middles (CompositeFourParts). True when the ray reached the termination threshold. */
+template <bool VShading>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+CompositeCellParts(const float s0[8],
+                   const float s1[8],
+                   long n,
+                   const SubSampleParts & parts,
+                   const RayCastLighting & lighting,
+                   const MarchConstants & mc,
+                   RayAccumulation & ray)
+{
+  static_assert(SubSamples == 8, "4, 2 or 1 parts per cell");
+  if (n == 2)
+  {
+    constexpr float h = 1.0f / 8;
+    return CompositeFourParts<VShading>(
+      s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, Float4{ 1.0f, 1.0f, 1.0f, 1.0f }, parts, lighting, mc, ray);
+  }
+  if (n == 4)
+  {
+    return CompositeFourParts<VShading>(
+      s0, s1, Float4{ 0.25f, 0.75f, 0.0f, 0.0f }, Float4{ 1.0f, 1.0f, 0.0f, 0.0f }, parts, lighting, mc, ray);
+  }
+  return CompositeFourParts<VShading>(
+    s0, s1, Float4{ 0.5f, 0.0f, 0.0f, 0.0f }, Float4{ 1.0f, 0.0f, 0.0f, 0.0f }, parts, lighting, mc, ray);
 }
 
 /** The empty-space blocks of a face ray's column (fixed along the other two axes). */
@@ -449,12 +494,14 @@ struct FaceBlocks
   }
 };
 
-/** The sub-sampled march of an aligned ray with \a m segments per voxel and a face (see
- * SubSamples above). Segment k lies in the cell between planes plane0 + sigma floor(k / m) and
- * the next, whose four records each are all a whole segment reads; its ends are at (k mod m) / m
- * and (k mod m + 1) / m of the way (for m = 1 the planes). It marches from \a state and stops at
- * the first segment whose cell the scene's records do not serve (true), or at the end of the ray
- * (false, \a state done); see GeneralMarch. */
+/** The sub-sampled march of an aligned ray with \a m segments per voxel or \a n voxels per
+ * segment and a face (see SubSamples above). It marches by pieces q: with n = 1 the segments,
+ * segment q lying in the cell between planes plane0 + sigma floor(q / m) and the next, whose four
+ * records each are all a whole segment reads, its ends at (q mod m) / m and (q mod m + 1) / m of
+ * the way (for m = 1 the planes); with n > 1 the cells, piece q the cell between planes plane0 +
+ * sigma q and the next, which holds SubSamples / n of segment floor(q / n)'s parts. It marches
+ * from \a state and stops at the first piece whose cell the scene's records do not serve (true),
+ * or at the end of the ray (false, \a state done); see GeneralMarch. */
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 SubSampledMarch(const RayCastScene & scene,
@@ -462,6 +509,7 @@ SubSampledMarch(const RayCastScene & scene,
                 const MarchConstants & mc,
                 const FaceRay & face,
                 long m,
+                long n,
                 bool fetchAcross,
                 RayMarchState & state)
 {
@@ -479,7 +527,10 @@ SubSampledMarch(const RayCastScene & scene,
   const long sigma = face.slope > 0.0 ? 1 : -1;
   const long plane0 = std::lround(face.origin);
   const size_t planeBytes = face.planeStride, rowBytes = face.offsets[2];
-  const long from = std::max(segments.first, state.next);
+  // Pieces: the segments (n = 1) or the cells (n > 1), of length pieceStep.
+  const double pieceStep = n == 1 ? mc.step : mc.step / double(n);
+  const long from = std::max(segments.first * n, state.next);
+  const long lastPiece = segments.last * n + n - 1;
   FaceBlocks blocks(scene, face, from);
   alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
   float * nearPlane = planes[0];
@@ -490,7 +541,7 @@ SubSampledMarch(const RayCastScene & scene,
   const long cellLo = scene.records->GetCellLo()[axis], cellHi = scene.records->GetCellHi()[axis];
   const long lastCell = long(mc.cellLimit[axis]) - 1;
   bool paused = false;
-  for (long k = from; k <= segments.last; ++k)
+  for (long k = from; k <= lastPiece; ++k)
   {
     {
       const long cellOfK = plane0 + sigma * (k >= 0 ? k / m : -((m - 1 - k) / m)) - (sigma > 0 ? 0 : 1);
@@ -505,11 +556,12 @@ SubSampledMarch(const RayCastScene & scene,
         break;
       }
     }
-    if (!segments.IsWhole(k))
+    // (the piece's segment; floor division)
+    if (!segments.IsWhole(n == 1 ? k : (k >= 0 ? k / n : -((n - 1 - k) / n))))
     {
-      // A segment clipped to D (or beyond it): its ends wherever they are.
-      const double sA = std::max(double(k) * mc.step, ray.t0);
-      const double sB = std::min(double(k + 1) * mc.step, ray.t1);
+      // A piece of a segment clipped to D (or beyond it): its ends wherever they are.
+      const double sA = std::max(double(k) * pieceStep, ray.t0);
+      const double sB = std::min(double(k + 1) * pieceStep, ray.t1);
       if (!(sB > sA))
       {
         continue;
@@ -530,7 +582,7 @@ SubSampledMarch(const RayCastScene & scene,
       }
       continue;
     }
-    // (whole segments have k >= 0; no division for m = 1, the usual case)
+    // (whole pieces have k >= 0; no division for m = 1, the usual case)
     const long cellK = m == 1 ? k : k / m, part = m == 1 ? 0 : k % m;
     const long pA = plane0 + sigma * cellK, pB = pA + sigma;
     if (blocks.Skip(scene, face, m, sigma, plane0, pA, pB, k))
@@ -543,7 +595,7 @@ SubSampledMarch(const RayCastScene & scene,
       __builtin_prefetch(at);
       __builtin_prefetch(at + rowBytes);
     }
-    const double sA = double(k) * mc.step;
+    const double sA = double(k) * pieceStep;
     if (__builtin_expect(m == 1, 1))
     {
       // The segment's ends are its cell's planes (the start, usually, the last segment's end).
@@ -579,13 +631,14 @@ SubSampledMarch(const RayCastScene & scene,
         end[c] = part + 1 == m ? farPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u1;
       }
     }
-    startAt = sA + mc.step;
+    startAt = sA + pieceStep;
     if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
     {
       std::swap(start, end);
       continue; // alpha >= 0 is linear between the ends: 0 all along
     }
-    const bool stopped = CompositeSubSamples<VShading>(start, end, wholeParts, lighting, mc, acc);
+    const bool stopped = n == 1 ? CompositeSubSamples<VShading>(start, end, wholeParts, lighting, mc, acc)
+                                : CompositeCellParts<VShading>(start, end, n, wholeParts, lighting, mc, acc);
     std::swap(start, end);
     if (stopped)
     {
