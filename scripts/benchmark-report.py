@@ -311,6 +311,19 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
                             f.write('%g %g "%g spv"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), r.get("samples_per_voxel")))
                     series.append("'%s' using 1:2 with linespoints title '%s, shading %s', '' using 1:2:3 with labels "
                                   "offset 1,0.5 font ',7' notitle" % (dat, scene, "on" if shade else "off"))
+        # Every other view at one sample per voxel: a point each, named by its view.
+        for scene in ("phantom512x512x64", "vhp-head"):
+            for shade in (1, 0):
+                rows = find(rc, r"^RayCast/%s/spv:1/ert:0.99/skip:1/shade:%d/shadows:0/view:[a-z]+/threads:1/" % (scene, shade))
+                if rows:
+                    dat = os.path.join(folder, "raycast_%s_shade%d_views.dat" % (scene, shade))
+                    with open(dat, "w") as f:
+                        for r in rows:
+                            view = re.search(r"/view:([a-z]+)/", r["name"]).group(1)
+                            f.write('%g %g "%s"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), view))
+                    series.append("'%s' using 1:2 with points pt %d ps 1.2 title '%s, shading %s, other views (1 spv)', "
+                                  "'' using 1:2:3 with labels offset 1,-0.5 font ',7' notitle"
+                                  % (dat, 5 if shade else 4, scene, "on" if shade else "off"))
         vtk = find(rc, r"^VTKFixedPointRayCast/.*threads:1/")
         extra = ""
         for v in vtk:
@@ -329,7 +342,7 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
             plots.append(("raycast_speed_error.svg", """
 set logscale xy; set xlabel 'image RMSE x 255, worst channel, against 1/16-voxel reference (log)'
 set ylabel 'ms/frame, 1 thread (log)'; set grid; set key top right font ',8'
-set title 'Ray caster: speed against error (sample distance sweep; VTK: points where scored, dashed where not)'
+set title 'Ray caster: speed against error (lines: sample distance along an axis; points: other views at 1 spv; VTK: points where scored, dashed where not)' font ',9'
 %s
 plot %s
 """ % (extra, ", ".join(series))))
