@@ -595,9 +595,12 @@ SubSampledMarch(const RayCastScene & scene,
       }
       FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sB, end);
       startAt = sB;
-      const SubSampleParts clippedParts{ false, 0, (sB - sA) / (SubSamples * scene.sampling.unitDistance) };
+      // (a cell of a longer segment holds SubSamples / n of its parts)
+      const double partsHere = double(SubSamples / n);
+      const SubSampleParts clippedParts{ false, 0, (sB - sA) / (partsHere * scene.sampling.unitDistance) };
       const bool stopped = (start[0] > 0.0f || end[0] > 0.0f) &&
-                           CompositeSubSamples<VShading>(start, end, clippedParts, lighting, mc, acc);
+                           (n == 1 ? CompositeSubSamples<VShading>(start, end, clippedParts, lighting, mc, acc)
+                                   : CompositeCellParts<VShading>(start, end, n, clippedParts, lighting, mc, acc));
       std::swap(start, end);
       if (stopped)
       {
