@@ -96,19 +96,17 @@ Scenes()
   {
     scenes.push_back({ "view " + std::to_string(int(view)), [view](Caster * c) { c->SetView(view); } });
   }
-  scenes.push_back({ "two segments per voxel", [](Caster * c) {
-                      c->SetView(View::Left);
-                      c->SetSampleDistance(0.5);
-                    } });
-  // (spacing 1, 1.25, 1.5: two voxels of y per segment, eight of x, four of z)
-  scenes.push_back({ "two voxels per segment", [](Caster * c) {
-                      c->SetView(View::Anterior);
-                      c->SetSampleDistance(2.5);
-                    } });
-  scenes.push_back({ "eight voxels per segment", [](Caster * c) {
-                      c->SetView(View::Left);
-                      c->SetSampleDistance(8.0);
-                    } });
+  // Along an axis at other sample distances (spacing 1, 1.25, 1.5): two segments per voxel of x;
+  // two voxels of y, eight of x per segment.
+  const auto along = [&scenes](const char * name, View view, double distance) {
+    scenes.push_back({ name, [view, distance](Caster * c) {
+                        c->SetView(view);
+                        c->SetSampleDistance(distance);
+                      } });
+  };
+  along("two segments per voxel", View::Left, 0.5);
+  along("two voxels per segment", View::Anterior, 2.5);
+  along("eight voxels per segment", View::Left, 8.0);
   scenes.push_back({ "four voxels per segment, clipped", [](Caster * c) {
                       c->SetView(View::Inferior);
                       c->SetSampleDistance(6.0);

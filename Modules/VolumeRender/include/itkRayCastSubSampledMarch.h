@@ -8,6 +8,7 @@
 #define itkRayCastSubSampledMarch_h
 
 #include "itkRayCastRay.h"
+#include "itkRayCastSubSampleCompositing.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,9 +33,8 @@ namespace RayCastDetail
  * SubSamples times the samples for the cost of one interpolation per segment. A voxel plane's
  * records are the bilinear interpolation of four records, whose weights are fixed for the ray
  * (FaceRay); either kind of record (eight halves with shading, four floats without) is 16 bytes.
- * Segments clipped by the volume or a clip plane are sub-sampled between their clipped ends. */
-constexpr unsigned int SubSamples = 8;
-
+ * Segments clipped by the volume or a clip plane are sub-sampled between their clipped ends. The
+ * compositing of the parts is in itkRayCastSubSampleCompositing.h. */
 /** Bytes per voxel record, of either kind. */
 constexpr size_t RecordBytes = 16;
 
@@ -291,180 +291,6 @@ FaceSample(const RayCastVoxelRecords & records,
   {
     SampleAt<VShading, VF16C>(records, ray, mc, face.axis, t, out);
   }
-}
-
-/** The length of each of a segment's SubSamples parts, in opacity unit distances (2^power when
- * powerOfTwo). */
-struct SubSampleParts
-{
-  bool powerOfTwo;
-  int power;
-  double overUnit;
-};
-
-/** Four of a segment's parts whose middles lie at \a u of the way from the records \a s0 to \a s1
- * (every record channel is s0 + (s1 - s0) u between them), a lane whose \a live is 0 no part:
- * their alpha (record units), lit term (RayCastLighting::Lit4, with shading; else 1), opacity a
- * and ratio = a / alpha, which takes the alpha-weighted color to the part's color times its
- * opacity (0 where alpha is 0: such a part adds nothing). Independent of the ray so far, so that
- * the square-root chains of a segment's parts overlap. */
-struct FourParts
-{
-  Float4 u, alphaRecord, lit, a, ratio;
-};
-
-template <bool VShading>
-ITK_COLORVOLUME_ALWAYS_INLINE FourParts
-MakeFourParts(const float s0[8],
-              const float s1[8],
-              const Float4 u,
-              const Float4 live,
-              const SubSampleParts & parts,
-              const RayCastLighting & lighting)
-{
-  const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
-  const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
-  FourParts p;
-  p.u = u;
-  p.alphaRecord = at(0) * live;
-  p.lit = ones;
-  if constexpr (VShading)
-  {
-    p.lit = lighting.Lit4(at(4), at(5), at(6));
-  }
-  // Of the records' alpha: half floats times HalfScale with shading, float without.
-  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
-  Float4 alpha = p.alphaRecord * alphaUnit;
-  const auto clamped = alpha >= 1.0f;
-  alpha = clamped ? ones : alpha;
-  if (parts.powerOfTwo && parts.power < 0)
-  {
-    // 1 - (1 - b)^(2^-n) = b / ((1 + s_1) ... (1 + s_n)), s_1 = sqrt(1 - b), s_i+1 = sqrt(s_i):
-    // CorrectOpacityPowerOfTwo's n square-root steps, whose divisions telescope (1 - b / (1 + s)
-    // = s), without cancellation. So a / alpha is one division, and alpha's cancels.
-    Float4 root = Sqrt4(1.0f - alpha);
-    Float4 product = 1.0f + root;
-    if (parts.power == -3) // one sample per voxel: eighths
-    {
-      root = Sqrt4(root);
-      product *= 1.0f + root;
-      product *= 1.0f + Sqrt4(root);
-    }
-    else
-    {
-      for (int n = parts.power + 1; n < 0; ++n)
-      {
-        root = Sqrt4(root);
-        product *= 1.0f + root;
-      }
-    }
-    const Float4 divisor = clamped ? p.alphaRecord : (1.0f / alphaUnit) * product; // clamped: a = 1
-    p.ratio = p.alphaRecord > 0.0f ? ones / divisor : Float4{};
-    p.a = p.alphaRecord * p.ratio;
-  }
-  else
-  {
-    for (int j = 0; j < 4; ++j)
-    {
-      p.a[j] = parts.powerOfTwo ? CorrectOpacityPowerOfTwo(alpha[j], parts.power)
-                                : static_cast<float>(CorrectOpacity(double(alpha[j]), parts.overUnit));
-      p.ratio[j] = p.alphaRecord[j] > 0.0f ? p.a[j] / p.alphaRecord[j] : 0.0f;
-    }
-  }
-  return p;
-}
-
-/** Composites the four parts \a p (MakeFourParts of \a s0, \a s1) front to back. True when the
- * ray reached the termination threshold (it is then completed with the color of its last part
- * with material). */
-ITK_COLORVOLUME_ALWAYS_INLINE bool
-CompositeFourParts(const float s0[8],
-                   const float s1[8],
-                   const FourParts & p,
-                   const MarchConstants & mc,
-                   RayAccumulation & ray)
-{
-  const float threshold = mc.terminate ? mc.threshold : 2.0f;
-  // Transmittance through the parts in front of each part (exclusive products), and all four.
-  const Float4 keep = 1.0f - p.a;
-  const float t1 = keep[0], t2 = t1 * keep[1], t3 = t2 * keep[2], t4 = t3 * keep[3];
-  const float front = 1.0f - ray.A;
-  // Part j adds front T_j ratio_j lit_j colorScale (alpha-weighted color at u_j): with the color
-  // linear in u, the sum is the start's color times the weights' sum plus the color's change times
-  // their first moment (two sums instead of three channels of four parts).
-  const Float4 weight = (front * mc.colorScale) * (Float4{ 1.0f, t1, t2, t3 } * (p.ratio * p.lit));
-  const Float4 moment = weight * p.u;
-  const float sum0 = (weight[0] + weight[1]) + (weight[2] + weight[3]);
-  const float sum1 = (moment[0] + moment[1]) + (moment[2] + moment[3]);
-  for (int c = 0; c < 3; ++c)
-  {
-    ray.C[c] += s0[1 + c] * sum0 + (s1[1 + c] - s0[1 + c]) * sum1;
-  }
-  ray.A += front * (1.0f - t4);
-  if (ray.A >= threshold)
-  {
-    int last = 3;
-    while (last > 0 && !(p.alphaRecord[last] > 0.0f))
-    {
-      --last;
-    }
-    // The rest of the ray in the last part's color: its alpha-weighted color over its alpha (not
-    // over its opacity, which may round to 0 where alpha does not).
-    const float rest = (1.0f - ray.A) * mc.colorScale * p.lit[last] / p.alphaRecord[last];
-    for (int c = 0; c < 3; ++c)
-    {
-      ray.C[c] += rest * (s0[1 + c] + (s1[1 + c] - s0[1 + c]) * p.u[last]);
-    }
-    ray.A = 1.0f;
-    return true;
-  }
-  return false;
-}
-
-/** Composites one segment of a sub-sampled ray between the records \a s0 and \a s1 at its ends:
- * SubSamples samples at the middles of equal parts of the segment, four at a time
- * (CompositeFourParts). True when the ray reached the termination threshold. */
-template <bool VShading>
-ITK_COLORVOLUME_ALWAYS_INLINE bool
-CompositeSubSamples(const float s0[8],
-                    const float s1[8],
-                    const SubSampleParts & parts,
-                    const RayCastLighting & lighting,
-                    const MarchConstants & mc,
-                    RayAccumulation & ray)
-{
-  static_assert(SubSamples == 8, "two sets of four lanes");
-  constexpr float h = 1.0f / (2 * SubSamples);
-  const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
-  const FourParts front = MakeFourParts<VShading>(s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, ones, parts, lighting);
-  const FourParts back =
-    MakeFourParts<VShading>(s0, s1, Float4{ 9 * h, 11 * h, 13 * h, 15 * h }, ones, parts, lighting);
-  return CompositeFourParts(s0, s1, front, mc, ray) || CompositeFourParts(s0, s1, back, mc, ray);
-}
-
-/** Composites one cell of a segment of \a n (2, 4 or 8) cells between the records \a s0 and \a
- * s1 on its planes: the SubSamples / n parts of the segment's SubSamples that lie in it, at their
- * middles (MakeFourParts, CompositeFourParts). True when the ray reached the termination threshold. */
-template <bool VShading>
-ITK_COLORVOLUME_ALWAYS_INLINE bool
-CompositeCellParts(const float s0[8],
-                   const float s1[8],
-                   long n,
-                   const SubSampleParts & parts,
-                   const RayCastLighting & lighting,
-                   const MarchConstants & mc,
-                   RayAccumulation & ray)
-{
-  static_assert(SubSamples == 8, "4, 2 or 1 parts per cell");
-  constexpr float h = 1.0f / 8;
-  const FourParts p =
-    n == 2 ? MakeFourParts<VShading>(
-               s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, Float4{ 1.0f, 1.0f, 1.0f, 1.0f }, parts, lighting)
-    : n == 4 ? MakeFourParts<VShading>(
-                 s0, s1, Float4{ 0.25f, 0.75f, 0.0f, 0.0f }, Float4{ 1.0f, 1.0f, 0.0f, 0.0f }, parts, lighting)
-             : MakeFourParts<VShading>(
-                 s0, s1, Float4{ 0.5f, 0.0f, 0.0f, 0.0f }, Float4{ 1.0f, 0.0f, 0.0f, 0.0f }, parts, lighting);
-  return CompositeFourParts(s0, s1, p, mc, ray);
 }
 
 /** The empty-space blocks of a face ray's column (fixed along the other two axes). */
