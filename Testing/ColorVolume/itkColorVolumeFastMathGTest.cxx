@@ -1,10 +1,12 @@
 /*=========================================================================
  *
- *  Tests of the fast cube roots and power (itkColorVolumeFastMath.h): cube roots under one ulp
- *  over their ranges, the power within 1e-13.
+ *  Tests of the fast cube roots and powers (itkColorVolumeFastMath.h, itkColorVolumePowerCurve.h):
+ *  cube roots under one ulp over their ranges, the power within 1e-13, the curve table within one
+ *  ulp.
  *
  *=========================================================================*/
 #include "itkColorVolumeMath.h"
+#include "itkColorVolumePowerCurve.h"
 #include "itkLuvToRGBImageFilter.h"
 #include "itkRGBToLuvImageFilter.h"
 
@@ -182,4 +184,69 @@ TEST(ColorVolumeMath, FastPowWithin1e13OfThePowerAndAsFloatThePowersFloat)
   EXPECT_EQ(0x1p-1022, M::FastPow(1e-300, 5.0));
   EXPECT_EQ(0.0f, static_cast<float>(M::FastPow(1e-300, 5.0)));
   EXPECT_EQ(0x1p1023, M::FastPow(1e300, 5.0));
+}
+
+namespace
+{
+/** The largest error of \a table over the floats of [Lower, Upper), every \a stride-th, in ulps of
+ * the float nearest to the double power, and the fraction of values that are that float. */
+std::pair<double, double>
+PowerCurveError(const itk::ColorVolumeMath::PowerCurveTable & table, double gamma, double offset, uint32_t stride)
+{
+  using Table = itk::ColorVolumeMath::PowerCurveTable;
+  uint32_t bits, end;
+  const float lower = Table::Lower, upper = Table::Upper;
+  std::memcpy(&bits, &lower, sizeof(bits));
+  std::memcpy(&end, &upper, sizeof(end));
+  double worst = 0.0;
+  size_t nearest = 0, count = 0;
+  for (; bits < end; bits += stride)
+  {
+    float v;
+    std::memcpy(&v, &bits, sizeof(v));
+    const double exact = std::pow((double(v) + offset) / (1.0 + offset), gamma);
+    const float rounded = static_cast<float>(exact);
+    const double ulp = exact < double(rounded) ? double(rounded) - double(std::nextafter(rounded, 0.0f))
+                                               : double(std::nextafter(rounded, 1e30f)) - double(rounded);
+    const float value = table.Evaluate(v);
+    worst = std::max(worst, std::abs(double(value) - exact) / ulp);
+    nearest += value == rounded;
+    ++count;
+  }
+  return { worst, double(nearest) / double(count) };
+}
+} // namespace
+
+TEST(ColorVolumeMath, PowerCurveTableWithinOneUlpOverItsRange)
+{
+  using Table = itk::ColorVolumeMath::PowerCurveTable;
+  // The sRGB curve's power segment over every third float of [2^-5, 8) (22 million), gamma
+  // curves over every 61st, each against the double power.
+  const Table srgb(2.4, 0.055);
+  ASSERT_TRUE(srgb.IsAccurate());
+  const auto s = PowerCurveError(srgb, 2.4, 0.055, 3);
+  std::cout << "sRGB curve: max " << s.first << " ulp, " << 100.0 * s.second << " % the nearest float" << std::endl;
+  EXPECT_LT(s.first, 0.8);
+  EXPECT_GT(s.second, 0.9);
+  for (double gamma : { 0.05, 1.0 / 2.2, 1.0, 1.8, 2.2, 3.3, 4.5 })
+  {
+    const Table table(gamma, 0.0);
+    ASSERT_TRUE(table.IsAccurate()) << gamma;
+    const auto g = PowerCurveError(table, gamma, 0.0, 61);
+    EXPECT_LT(g.first, 1.0) << "gamma " << gamma;
+  }
+  // Where the remainder is too large the table says so; and nonsense parameters.
+  for (double gamma : { 4.6, 7.0, 12.0, 0.0, -1.0, std::nan("") })
+  {
+    EXPECT_FALSE(Table(gamma, 0.0).IsAccurate()) << gamma;
+  }
+  EXPECT_FALSE(Table(2.4, -0.5).IsAccurate());
+  // Negative controls: a table of a gamma one part in a million off, and a gamma beyond the
+  // accurate range used anyway, are each more than one ulp off somewhere.
+  EXPECT_GT(PowerCurveError(Table(2.4 * (1.0 + 1e-6), 0.055), 2.4, 0.055, 61).first, 1.0);
+  EXPECT_GT(PowerCurveError(Table(9.0 + 0.5, 0.0), 9.5, 0.0, 61).first, 1.0);
+  // Exact where f is: the curve at 1 is 1 (white).
+  EXPECT_EQ(1.0f, srgb.Evaluate(1.0f));
+  EXPECT_EQ(1.0f, Table(2.2, 0.0).Evaluate(1.0f));
+  EXPECT_EQ(4.0f, Table(2.0, 0.0).Evaluate(2.0f));
 }

@@ -11,12 +11,14 @@
 #include "ColorVolumeTestHelpers.h"
 #include "LuvTestHelpers.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 using namespace LuvTest;
 
@@ -536,4 +538,71 @@ TEST(RGBToLuvImageFilter, ReExecutionGivesFreshValuesAndLeavesAKeptOutputAlone)
   EXPECT_NE(kept->GetBufferPointer(), filter->GetOutput()->GetBufferPointer());
   EXPECT_TRUE(ColorVolumeTest::BitIdentical(srgb.GetPointer(), filter->GetOutput()));
   EXPECT_TRUE(ColorVolumeTest::BitIdentical(ntsc.GetPointer(), kept.GetPointer()));
+}
+
+TEST(RGBToLuvImageFilter, FloatInputCurveTableAndFallbackAgreeAcrossLevels)
+{
+  // Float RGB to float L*u*v* takes the transfer curve's power from a table where it covers the
+  // value (2^-5 to 8) and from FastPow elsewhere (HDR above 8; a gamma curve's values below
+  // 2^-5; gamma 5, beyond the table). Every level and the one-pixel operator give the same bits,
+  // and the values are the double path's to float accuracy (as the benchmark's dE*uv, 5.5e-5).
+  namespace M = itk::ColorVolumeMath;
+  std::mt19937 random(20261218);
+  std::uniform_real_distribution<float> unit(-0.1f, 1.1f), hdr(-20.0f, 40.0f), dark(0.0f, 0.04f);
+  std::vector<RGBF> in(4099);
+  for (size_t i = 0; i < in.size(); ++i)
+  {
+    auto & dist = (i % 5 == 3) ? hdr : ((i % 5 == 4) ? dark : unit);
+    in[i] = RGBF(std::array<float, 3>{ dist(random), dist(random), dist(random) }.data());
+  }
+  in[7] = RGBF(std::array<float, 3>{ 8.0f, 7.999999f, 0x1p-5f }.data());
+  in[11] = RGBF(std::array<float, 3>{ 1.0f, 0.04045f, std::nextafter(0.04045f, 1.0f) }.data());
+  for (const itk::ColorProfile & profile :
+       { itk::ColorProfile::SRGB(), itk::ColorProfile::NTSC1953(), itk::ColorProfile::NTSC1953(5.0) })
+  {
+    itk::Functor::RGBToLuv<RGBF, LuvF> functor;
+    functor.SetProfile(profile);
+    itk::Functor::RGBToLuv<RGBD, LuvD> reference;
+    reference.SetProfile(profile);
+    std::vector<LuvF> best(in.size());
+    functor.Convert(in.data(), best.data(), in.size());
+    for (auto level : { M::InstructionSet::Baseline, M::InstructionSet::AVX2, M::InstructionSet::AVX512 })
+    {
+      M::SetInstructionSetLimit(level);
+      std::vector<LuvF> out(in.size());
+      functor.Convert(in.data(), out.data(), in.size());
+      EXPECT_EQ(0, std::memcmp(out.data(), best.data(), out.size() * sizeof(LuvF)))
+        << profile.GetName() << " at level " << M::InstructionSetName(level);
+    }
+    M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+    double worstDeltaE = 0.0, worstL = 0.0;
+    for (size_t i = 0; i < in.size(); ++i)
+    {
+      const LuvF one = functor(in[i]);
+      ASSERT_EQ(0, std::memcmp(&one, &best[i], sizeof(LuvF))) << profile.GetName() << " " << in[i];
+      const double d[3] = { in[i][0], in[i][1], in[i][2] };
+      const LuvD exact = reference(RGBD(d));
+      // L* for colors without negative components (Y then has no cancellation), HDR included;
+      // dE*uv for in-gamut colors (out of gamut, float's u* v* lose digits to cancellations in
+      // d and Y on any path).
+      const bool positive = std::min({ d[0], d[1], d[2] }) >= 0.0;
+      if (positive)
+      {
+        worstL = std::max(worstL, std::abs(double(best[i][0]) - exact[0]) / std::max(1.0, std::abs(exact[0])));
+      }
+      const bool inGamut = positive && std::max({ d[0], d[1], d[2] }) <= 1.0;
+      if (inGamut)
+      {
+        double sum = 0.0;
+        for (int k = 0; k < 3; ++k)
+        {
+          sum += (double(best[i][k]) - exact[k]) * (double(best[i][k]) - exact[k]);
+        }
+        worstDeltaE = std::max(worstDeltaE, std::sqrt(sum));
+      }
+    }
+    std::cout << profile.GetName() << ": max dE*uv in gamut " << worstDeltaE << ", L* relative " << worstL << std::endl;
+    EXPECT_LT(worstDeltaE, 1e-4) << profile.GetName();
+    EXPECT_LT(worstL, 5e-7) << profile.GetName();
+  }
 }

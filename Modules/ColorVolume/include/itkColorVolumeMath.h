@@ -11,6 +11,7 @@
  * header per concern.
  * - itkColorVolumeDispatch.h: instruction-set levels and the runtime dispatch of kernels;
  * - itkColorVolumeFastMath.h: the CIE constants and the fast cube roots;
+ * - itkColorVolumePowerCurve.h: a transfer curve's power for float input, in float lanes;
  * - itkColorVolumeAllocators.h: line- and huge-page-aligned blocks, containers and allocators;
  * - itkColorVolumeOutputBufferRecycler.h: output buffers reused across updates;
  * - itkColorVolumeStreamingStores.h: writing outputs larger than the caches;
@@ -20,6 +21,7 @@
 #include "itkColorVolumeFastMath.h"
 #include "itkColorVolumeImageFilter.h"
 #include "itkColorVolumeOutputBufferRecycler.h"
+#include "itkColorVolumePowerCurve.h"
 #include "itkColorVolumeStreamingStores.h"
 
 #endif

@@ -10,6 +10,7 @@
 #include "itkColorProfile.h"
 #include "itkColorVolumeDispatch.h"
 #include "itkColorVolumeFastMath.h"
+#include "itkColorVolumePowerCurve.h"
 #include "itkPixelTraits.h"
 #include "itkRGBToLuvAVX512Kernels.h"
 
@@ -50,6 +51,10 @@ namespace Functor
  *
  * Numerical policy:
  * - Integer input is normalised by its type's maximum (255, 65535) through a table.
+ * - Float input with float output takes the sRGB or gamma curve's power from a
+ *   ColorVolumeMath::PowerCurveTable (within one ulp, in float lanes) where the table covers the
+ *   value (magnitudes from 2^-5 to 8, gamma up to 4.5), else ColorVolumeMath::FastPow (half an
+ *   ulp, in double lanes); double output always takes FastPow.
  * - Float input is used as given, without clamping: below 0 the transfer curve's linear segment
  *   is extended (ColorProfileEnums::Transfer). Only magnitudes beyond +-2^20, far outside any
  *   image and where intermediate results would overflow, saturate at +-2^20; NaN components are
@@ -103,6 +108,20 @@ public:
       m_NV[c] = static_cast<RealType>(13.0 * (9.0 * m(1, c) - vn * dc));
     }
     m_Bounded = false;
+    m_PowerCurve.reset();
+    if constexpr (HasFloatCurveTable)
+    {
+      const bool srgb = profile.GetTransfer() == ColorProfileEnums::Transfer::SRGB;
+      if (srgb || profile.GetTransfer() == ColorProfileEnums::Transfer::Gamma)
+      {
+        auto curve =
+          std::make_shared<ColorVolumeMath::PowerCurveTable>(srgb ? 2.4 : profile.GetGamma(), srgb ? 0.055 : 0.0);
+        if (curve->IsAccurate())
+        {
+          m_PowerCurve = curve;
+        }
+      }
+    }
     if constexpr (InputIsInteger)
     {
       constexpr size_t maxValue = std::numeric_limits<InputComponentType>::max();
@@ -209,6 +228,13 @@ public:
     }
     else
     {
+      if constexpr (HasFloatCurveTable)
+      {
+        if (m_PowerCurve)
+        {
+          return this->LinearizeCurveOne(c);
+        }
+      }
       const double v = static_cast<double>(c);
       switch (m_Profile.GetTransfer())
       {
@@ -249,6 +275,159 @@ public:
     {
       return v;
     }
+  }
+
+  /** Whether float input to float output linearizes through a ColorVolumeMath::PowerCurveTable
+   * (for the sRGB and gamma curves whose table IsAccurate). */
+  static constexpr bool HasFloatCurveTable =
+    std::is_same<InputComponentType, float>::value && std::is_same<RealType, float>::value;
+
+  /** 1 / 12.92, the slope of the sRGB curve's linear segment, as a float (a product with it is
+   * within 0.75 ulp of the quotient). */
+  static constexpr float SRGBLinearSlope = static_cast<float>(1.0 / 12.92);
+
+  /** The sRGB curve's power segment starts above 0.04045: at the least float whose double is. */
+  static float
+  SRGBPowerThreshold()
+  {
+    static const float threshold = [] {
+      float t = 0.04045f;
+      while (!(static_cast<double>(t) > 0.04045))
+      {
+        t = std::nextafter(t, 1.0f);
+      }
+      return t;
+    }();
+    return threshold;
+  }
+
+  /** LinearizeFloat for float input and output through the curve's table, where the table covers
+   * the value (its magnitude in [2^-5, 8), every sRGB power value of in-gamut input), the sRGB
+   * curve's linear segment as a product with SRGBLinearSlope: within one ulp of
+   * ColorProfile::ToLinear (PowerCurveTable) instead of FastPow's half ulp, at a fraction of the
+   * cost (float lanes, no division). \a fallback is set where the table does not cover a value that needs the power;
+   * LinearizeCurveLine then takes LinearizeFloat's value there. */
+  template <ColorProfileEnums::Transfer VTransfer>
+  static ITK_COLORVOLUME_ALWAYS_INLINE float
+  LinearizeByTable(const ColorVolumeMath::PowerCurveTable & curve, float v, float threshold, bool & fallback)
+  {
+    constexpr float saturation = static_cast<float>(InputSaturation);
+    v = (v == v) ? v : 0.0f;
+    v = std::min(std::max(v, -saturation), saturation);
+    if constexpr (VTransfer == ColorProfileEnums::Transfer::SRGB)
+    {
+      const bool power = v >= threshold;
+      const float r = curve.Evaluate(v);
+      fallback = fallback || (power && !(v < ColorVolumeMath::PowerCurveTable::Upper));
+      return power ? r : v * SRGBLinearSlope;
+    }
+    else
+    {
+      const float a = std::fabs(v);
+      const float r = curve.Evaluate(a);
+      fallback =
+        fallback ||
+        (a > 0.0f && !(a >= ColorVolumeMath::PowerCurveTable::Lower && a < ColorVolumeMath::PowerCurveTable::Upper));
+      return a > 0.0f ? (v > 0.0f ? r : -r) : 0.0f;
+    }
+  }
+
+  /** LinearizeByTable over \a count floats (interleaved components), \a in to \a out; on the
+   * AVX-512 level 16 at a time in LinearizeCurveAVX512 (the same bits). Values the table does not
+   * cover are then recomputed by LinearizeFloat. */
+  template <ColorProfileEnums::Transfer VTransfer>
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  LinearizeCurveLine(const float * __restrict in, float * __restrict out, size_t count) const
+  {
+    const ColorVolumeMath::PowerCurveTable & curve = *m_PowerCurve;
+    const float threshold = SRGBPowerThreshold();
+    size_t start = 0;
+    bool fallback = false;
+#if ITK_COLORVOLUME_DISPATCH
+    if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+    {
+      start = RGBToLuvKernels::LinearizeCurveAVX512<VTransfer == ColorProfileEnums::Transfer::SRGB>(
+        curve, in, out, count, threshold, SRGBLinearSlope, static_cast<float>(InputSaturation), fallback);
+    }
+#endif
+    for (size_t i = start; i < count; ++i)
+    {
+      out[i] = LinearizeByTable<VTransfer>(curve, in[i], threshold, fallback);
+    }
+    if (fallback)
+    {
+      for (size_t i = 0; i < count; ++i)
+      {
+        bool here = false;
+        LinearizeByTable<VTransfer>(curve, in[i], threshold, here);
+        if (here)
+        {
+          out[i] = static_cast<float>(LinearizeFloat<VTransfer>(static_cast<double>(in[i]), curve.GetGamma()));
+        }
+      }
+    }
+  }
+
+  /** LinearizeCurveLine for a block of \a m pixels into planar \a r, \a g, \a b, if the input,
+   * output and profile have a curve table (else false, and nothing is written). */
+  ITK_COLORVOLUME_ALWAYS_INLINE bool
+  LinearizeCurveBlock(const TInput * __restrict p,
+                      RealType * __restrict r,
+                      RealType * __restrict g,
+                      RealType * __restrict b,
+                      size_t m) const
+  {
+    if constexpr (HasFloatCurveTable)
+    {
+      static_assert(sizeof(TInput) == 3 * sizeof(float), "float input pixels must be 3 packed components");
+      if (!m_PowerCurve)
+      {
+        return false;
+      }
+      constexpr size_t Block = 256;
+      alignas(64) float linear[3 * Block];
+      const auto * flat = reinterpret_cast<const float *>(p);
+      for (size_t start = 0; start < m; start += Block)
+      {
+        const size_t k = std::min(Block, m - start);
+        if (m_Profile.GetTransfer() == ColorProfileEnums::Transfer::SRGB)
+        {
+          LinearizeCurveLine<ColorProfileEnums::Transfer::SRGB>(flat + 3 * start, linear, 3 * k);
+        }
+        else
+        {
+          LinearizeCurveLine<ColorProfileEnums::Transfer::Gamma>(flat + 3 * start, linear, 3 * k);
+        }
+        for (size_t i = 0; i < k; ++i)
+        {
+          r[start + i] = linear[3 * i];
+          g[start + i] = linear[3 * i + 1];
+          b[start + i] = linear[3 * i + 2];
+        }
+      }
+      return true;
+    }
+    else
+    {
+      (void)p, (void)r, (void)g, (void)b, (void)m;
+      return false;
+    }
+  }
+
+  /** LinearizeCurveLine of one component. */
+  ITK_COLORVOLUME_ALWAYS_INLINE float
+  LinearizeCurveOne(float c) const
+  {
+    float linear;
+    if (m_Profile.GetTransfer() == ColorProfileEnums::Transfer::SRGB)
+    {
+      LinearizeCurveLine<ColorProfileEnums::Transfer::SRGB>(&c, &linear, 1);
+    }
+    else
+    {
+      LinearizeCurveLine<ColorProfileEnums::Transfer::Gamma>(&c, &linear, 1);
+    }
+    return linear;
   }
 
   /** Linearize for a run of \a n float pixels into planar \a r, \a g, \a b. */
@@ -392,7 +571,7 @@ public:
           b[i] = table[p[i][2]];
         }
       }
-      else
+      else if (!this->LinearizeCurveBlock(p, r, g, b, m))
       {
         switch (m_Profile.GetTransfer())
         {
@@ -538,6 +717,7 @@ private:
   bool m_StreamingStores = false;
   std::shared_ptr<const std::vector<RealType>> m_Table;
   std::shared_ptr<const RGBToLuvKernels::EightBitTable> m_TableHalves;
+  std::shared_ptr<const ColorVolumeMath::PowerCurveTable> m_PowerCurve;
 };
 } // end namespace Functor
 } // end namespace itk
