@@ -15,6 +15,7 @@
 #include "itkGradientDotOpacityFilter.h"
 #include "itkImage.h"
 #include "itkOpacityTransferImageFilter.h"
+#include "itkPhotographicOpacityImageFilter.h"
 #include "itkPhotographicPhantomImageSource.h"
 #include "itkRGBToLuvImageFilter.h"
 #include "itkVectorGradientMagnitudeImageFilter.h"
@@ -22,6 +23,7 @@
 #include <iostream>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -83,6 +85,75 @@ MakeOpacity()
   return out;
 }
 
+RGBImage::Pointer
+MakeRGB()
+{
+  auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  phantom->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
+  phantom->Update();
+  RGBImage::Pointer out = phantom->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+const RGBImage *
+RGB()
+{
+  static const auto image = MakeRGB();
+  return image.GetPointer();
+}
+
+std::map<itk::ProcessObject *, std::vector<itk::ProcessObject::Pointer>> &
+Upstream()
+{
+  static std::map<itk::ProcessObject *, std::vector<itk::ProcessObject::Pointer>> upstream;
+  return upstream;
+}
+
+/** eq. 18 opacity from 8-bit RGB by the separate filters in sequence (L*u*v*, gradient, dot
+ * products, eq. 13): the last one, whose update runs them all. */
+itk::ProcessObject::Pointer
+MakeSeparateEq18()
+{
+  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
+  luv->SetInput(RGB());
+  auto gradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
+  gradient->SetInput(luv->GetOutput());
+  auto dot = itk::GradientDotOpacityFilter<GradientImage, OpacityImage>::New();
+  dot->SetInput(gradient->GetOutput());
+  dot->SetMode(itk::GradientDotOpacityFilterEnums::Mode::WeightedAlignment);
+  auto transfer = itk::OpacityTransferImageFilter<OpacityImage>::New();
+  transfer->SetInput(dot->GetOutput());
+  transfer->SetScale(
+    itk::PhotographicTransferFunction::DefaultScale(itk::PhotographicTransferFunction::TransferFunctionEnum::LuvDot18));
+  Upstream()[transfer.GetPointer()] = { luv.GetPointer(), gradient.GetPointer(), dot.GetPointer() };
+  return transfer.GetPointer();
+}
+
+/** A measured filter's internal chain: thread counts are set on each and the first one is the
+ * one modified, so that every stage runs in each update. */
+void
+UseThreadsOnChain(itk::ProcessObject * filter, unsigned int threads)
+{
+  UseThreads(filter, threads);
+  for (const auto & f : Upstream()[filter])
+  {
+    UseThreads(f, threads);
+  }
+}
+
+void
+ModifyChain(itk::ProcessObject * filter)
+{
+  auto & chain = Upstream()[filter];
+  (chain.empty() ? filter : chain.front().GetPointer())->Modified();
+  if (filter->GetNameOfClass() == std::string("PhotographicOpacityImageFilter"))
+  {
+    // Its internal stages keep their outputs: a new input runs them all.
+    const_cast<RGBImage *>(RGB())->Modified();
+  }
+}
+
 /** Each measured filter, built on its input: the name is used by --peak-memory too. */
 itk::ProcessObject::Pointer
 MakeFilter(const std::string & name)
@@ -117,6 +188,17 @@ MakeFilter(const std::string & name)
     f->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
     return f.GetPointer();
   }
+  if (name == "PhotographicOpacity_LuvDot18")
+  {
+    auto f = itk::PhotographicOpacityImageFilter<RGBImage, OpacityImage>::New();
+    f->SetInput(RGB());
+    f->SetTransferFunction(itk::PhotographicTransferFunction::TransferFunctionEnum::LuvDot18);
+    return f.GetPointer();
+  }
+  if (name == "SeparateFilters_LuvDot18")
+  {
+    return MakeSeparateEq18();
+  }
   if (name == "OpacityTransfer")
   {
     static const auto opacity = MakeOpacity();
@@ -149,6 +231,10 @@ BytesPerVoxel(const std::string & name)
   {
     return 3 + 1; // writes RGB and the label
   }
+  if (name.find("LuvDot18") != std::string::npos)
+  {
+    return 3 + 4; // reads RGB, writes the opacity
+  }
   return 4 + 4;
 }
 
@@ -157,12 +243,12 @@ BM_Filter(benchmark::State & state, const std::string & name)
 {
   const unsigned int threads = static_cast<unsigned int>(state.range(0));
   auto filter = MakeFilter(name);
-  UseThreads(filter, threads);
+  UseThreadsOnChain(filter, threads);
   filter->UpdateOutputInformation(); // the inputs exist: the first update's peak is the filter's
   const double peak = PeakMemoryOf([&] { filter->Update(); });
   for (auto _ : state)
   {
-    filter->Modified();
+    ModifyChain(filter);
     filter->Update();
   }
   SetThroughputCounters(state, Voxels, BytesPerVoxel(name), threads);
@@ -176,18 +262,18 @@ void
 BM_SpeedUp(benchmark::State & state, const std::string & name)
 {
   auto one = MakeFilter(name), two = MakeFilter(name);
-  UseThreads(one, 1);
-  UseThreads(two, 2);
+  UseThreadsOnChain(one, 1);
+  UseThreadsOnChain(two, 2);
   one->Update();
   two->Update();
   double oneSeconds = 0.0, twoSeconds = 0.0;
   for (auto _ : state)
   {
     const auto t0 = std::chrono::steady_clock::now();
-    one->Modified();
+    ModifyChain(one);
     one->Update();
     const auto t1 = std::chrono::steady_clock::now();
-    two->Modified();
+    ModifyChain(two);
     two->Update();
     const auto t2 = std::chrono::steady_clock::now();
     oneSeconds += std::chrono::duration<double>(t1 - t0).count();
@@ -208,7 +294,9 @@ main(int argc, char ** argv)
                              "GradientDot_WeightedAngularDifference",
                              "GradientDot_WeightedAlignment",
                              "OpacityTransfer",
-                             "PhotographicPhantom" })
+                             "PhotographicPhantom",
+                             "PhotographicOpacity_LuvDot18",
+                             "SeparateFilters_LuvDot18" })
   {
     benchmark::RegisterBenchmark(name, BM_Filter, std::string(name))
       ->ArgName("threads")
@@ -217,7 +305,7 @@ main(int argc, char ** argv)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   }
-  for (const char * name : { "ColorDistanceGradient", "GradientDot_WeightedAlignment" })
+  for (const char * name : { "ColorDistanceGradient", "GradientDot_WeightedAlignment", "PhotographicOpacity_LuvDot18" })
   {
     benchmark::RegisterBenchmark((std::string("SpeedUp/") + name).c_str(), BM_SpeedUp, std::string(name))
       ->UseRealTime()
