@@ -18,6 +18,7 @@
 #include "itkPhotographicOpacityImageFilter.h"
 #include "itkPhotographicPhantomImageSource.h"
 #include "itkRGBToLuvImageFilter.h"
+#include "itkStreamingImageFilter.h"
 #include "itkVectorGradientMagnitudeImageFilter.h"
 
 #include <iostream>
@@ -199,6 +200,17 @@ MakeFilter(const std::string & name)
   {
     return MakeSeparateEq18();
   }
+  if (name.rfind("StreamedFilters_LuvDot18/", 0) == 0)
+  {
+    auto last = MakeSeparateEq18();
+    auto stream = itk::StreamingImageFilter<OpacityImage, OpacityImage>::New();
+    stream->SetInput(static_cast<itk::ImageSource<OpacityImage> *>(last.GetPointer())->GetOutput());
+    stream->SetNumberOfStreamDivisions(std::stoi(name.substr(25)));
+    auto chain = Upstream()[last.GetPointer()];
+    chain.push_back(last);
+    Upstream()[stream.GetPointer()] = chain;
+    return stream.GetPointer();
+  }
   if (name == "OpacityTransfer")
   {
     static const auto opacity = MakeOpacity();
@@ -296,7 +308,10 @@ main(int argc, char ** argv)
                              "OpacityTransfer",
                              "PhotographicPhantom",
                              "PhotographicOpacity_LuvDot18",
-                             "SeparateFilters_LuvDot18" })
+                             "SeparateFilters_LuvDot18",
+                             "StreamedFilters_LuvDot18/4",
+                             "StreamedFilters_LuvDot18/16",
+                             "StreamedFilters_LuvDot18/64" })
   {
     benchmark::RegisterBenchmark(name, BM_Filter, std::string(name))
       ->ArgName("threads")

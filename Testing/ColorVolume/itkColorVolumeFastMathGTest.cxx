@@ -7,6 +7,7 @@
  *=========================================================================*/
 #include "itkColorVolumeMath.h"
 #include "itkColorVolumePowerCurve.h"
+#include "itkPhotographicPhantomKernels.h"
 #include "itkLuvToRGBImageFilter.h"
 #include "itkRGBToLuvImageFilter.h"
 
@@ -249,4 +250,35 @@ TEST(ColorVolumeMath, PowerCurveTableWithinOneUlpOverItsRange)
   EXPECT_EQ(1.0f, srgb.Evaluate(1.0f));
   EXPECT_EQ(1.0f, Table(2.2, 0.0).Evaluate(1.0f));
   EXPECT_EQ(4.0f, Table(2.0, 0.0).Evaluate(2.0f));
+}
+
+TEST(ColorVolumeMath, PhantomSinTwoPiWithin1e15OfTheSine)
+{
+  // The phantom's fibre sine against std::sin in long double, over arguments up to 2^20 periods
+  // and the folding points (quarters and halves), and a negative control: a period 1e-12 off.
+  std::mt19937_64 random(20261218);
+  std::uniform_real_distribution<double> small(-3.0, 3.0), large(-1048576.0, 1048576.0);
+  double worst = 0.0, worstOff = 0.0;
+  const auto check = [&](double y) {
+    // sin(2 pi y) = sin(2 pi r) for r = y minus its nearest integer (exact in double): the
+    // reference's argument then stays small enough for long double's own rounding.
+    const long double r = static_cast<long double>(y - std::nearbyint(y));
+    const long double exact = std::sin(2.0L * 3.141592653589793238462643383279502884L * r);
+    worst = std::max(worst, double(std::abs(itk::PhantomDetail::SinTwoPi(y) - exact)));
+    worstOff = std::max(worstOff, double(std::abs(itk::PhantomDetail::SinTwoPi(y * (1.0 + 1e-12)) - exact)));
+  };
+  for (int i = 0; i < 1000000; ++i)
+  {
+    check(i % 2 ? small(random) : large(random));
+  }
+  for (double y : { 0.0, 0.25, -0.25, 0.5, -0.5, 0.75, 1.0, 1e6 + 0.25, std::nextafter(0.25, 1.0) })
+  {
+    check(y);
+  }
+  std::cout << "SinTwoPi: max absolute error " << worst << std::endl;
+  EXPECT_LT(worst, 1e-15);
+  EXPECT_GT(worstOff, 1e-12);
+  EXPECT_EQ(0.0, itk::PhantomDetail::SinTwoPi(0.0));
+  EXPECT_NEAR(1.0, itk::PhantomDetail::SinTwoPi(0.25), 2.3e-16);
+  EXPECT_NEAR(-1.0, itk::PhantomDetail::SinTwoPi(-0.25), 2.3e-16);
 }

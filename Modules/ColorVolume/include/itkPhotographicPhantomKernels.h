@@ -54,12 +54,39 @@ Noise(IndexValueType x, uint32_t hashYZ, unsigned int c, double amplitude)
   return amplitude * (UnitQuotient(double(hc)) * 2.0 - 1.0);
 }
 
+/** sin(2 pi y) for finite y with |y| < 2^50, as plain branch-free code that vectorises (std::sin
+ * is a call per value): r = y minus its nearest integer, in [-1/2, 1/2] (exactly), folded into
+ * [-1/4, 1/4] by sin(2 pi r) = sin(2 pi (+-1/2 - r)) (exactly), then the Taylor series of sin x
+ * at x = 2 pi r in [-pi/2, pi/2] to x^19 (the first term left out is below 3e-16). Absolute error
+ * below 1e-15 (tested against std::sin). */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+SinTwoPi(double y)
+{
+  constexpr double round = 0x1.8p52; // y + 1.5 * 2^52 rounds y to an integer
+  const double n = (y + round) - round;
+  double r = y - n;
+  r = r > 0.25 ? 0.5 - r : (r < -0.25 ? -0.5 - r : r);
+  const double x = r * (2.0 * itk::Math::pi);
+  const double z = x * x;
+  // (-1)^k / (2k + 1)!, k = 9 ... 1
+  double p = -8.22063524662433e-18;
+  p = std::fma(p, z, 2.8114572543455206e-15);
+  p = std::fma(p, z, -7.647163731819816e-13);
+  p = std::fma(p, z, 1.6059043836821613e-10);
+  p = std::fma(p, z, -2.505210838544172e-08);
+  p = std::fma(p, z, 2.7557319223985893e-06);
+  p = std::fma(p, z, -1.984126984126984e-04);
+  p = std::fma(p, z, 8.333333333333333e-03);
+  p = std::fma(p, z, -1.6666666666666666e-01);
+  return std::fma(x * z, p, x);
+}
+
 /** The fibre texture of a muscle voxel at (p0, p1): a sine across the fibres, whose normal in the
  * axial plane is \a normal, with the given period. */
 ITK_COLORVOLUME_ALWAYS_INLINE double
 FibreTexture(double p0, double p1, const double * normal, double period)
 {
-  return 1.0 + 0.15 * std::sin(2.0 * itk::Math::pi * (p0 * normal[0] + p1 * normal[1]) / period);
+  return 1.0 + 0.15 * SinTwoPi((p0 * normal[0] + p1 * normal[1]) / period);
 }
 
 /** One channel of one voxel from its textured color and noise: clamped to [0, 255], rounded to
