@@ -5,9 +5,15 @@
  *
  *=========================================================================*/
 #include "itkBackgroundSuppressionImageFilter.h"
+#include "itkCommand.h"
 #include "itkPhotographicOpacityImageFilter.h"
+#include "itkRegionOfInterestImageFilter.h"
 
 #include "PhotographicTestPipeline.h"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
 
 namespace
 {
@@ -130,4 +136,97 @@ TEST(PhotographicOpacityImageFilter, BadParametersThrowAtUpdate)
   filter->SetBackgroundTolerance(12.0);
   filter->Update();
   EXPECT_EQ(filter->GetOutput()->GetLargestPossibleRegion().GetSize(), (itk::Size<3>{ { 40, 36, 12 } }));
+}
+
+TEST(PhotographicOpacityImageFilter, SlabBySlabIsTheWholeRegionBitForBit)
+{
+  // A region whose intermediates exceed MaximumIntermediateBytes is computed in slabs along the
+  // last axis (here 40 slices: five slabs of 8), each with the halo its stencils need: the same
+  // opacity and gradient as in one piece, for every transfer function, with and without the
+  // background suppression, on 1 and 2 threads; progress ends at 1 and never starts over.
+  auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  source->SetSize({ { 40, 36, 40 } });
+  source->Update();
+  const RGBImage::Pointer phantom = source->GetOutput();
+  const unsigned char blue[3] = { 40, 80, 185 };
+  for (const TF tf : itk::PhotographicTransferFunction::All())
+  {
+    for (const bool suppress : { false, true })
+    {
+      const bool gradient = itk::PhotographicTransferFunction::UsesGradient(tf);
+      const auto run = [&](itk::SizeValueType maximumBytes, unsigned int threads, unsigned int * slabs) {
+        auto filter = Opacity::New();
+        filter->SetInput(phantom);
+        filter->SetTransferFunction(tf);
+        filter->SetExponent(1.3);
+        filter->SetSuppressBackground(suppress);
+        filter->SetBackgroundRGB(itk::RGBPixel<unsigned char>(blue));
+        filter->SetProduceGradient(gradient);
+        filter->SetMaximumIntermediateBytes(maximumBytes);
+        filter->SetNumberOfWorkUnits(threads);
+        std::vector<float> progress;
+        auto observer = itk::CStyleCommand::New();
+        observer->SetClientData(&progress);
+        observer->SetCallback([](itk::Object * o, const itk::EventObject &, void * data) {
+          static_cast<std::vector<float> *>(data)->push_back(static_cast<itk::ProcessObject *>(o)->GetProgress());
+        });
+        filter->AddObserver(itk::ProgressEvent(), observer);
+        filter->Update();
+        *slabs = filter->GetNumberOfSlabs(filter->GetOutput()->GetRequestedRegion());
+        EXPECT_FALSE(progress.empty());
+        EXPECT_FLOAT_EQ(progress.empty() ? 0.0f : progress.back(), 1.0f);
+        // Each slab's run adds its share: the bar never starts over (ITK's accumulator steps back
+        // by up to 0.4 as worker threads report out of order, in one piece too).
+        float drop = 0.0f;
+        for (size_t i = 1; i < progress.size(); ++i)
+        {
+          drop = std::max(drop, progress[i - 1] - progress[i]);
+        }
+        EXPECT_LT(drop, 0.5f) << tf << " slabs " << *slabs << " threads " << threads << " suppress " << suppress;
+        // Nor is it done half way through its reports (each slab taking the whole weight would be).
+        EXPECT_LT(progress.empty() ? 0.0f : progress[progress.size() / 2], 0.9f) << tf << " slabs " << *slabs;
+        return std::make_pair(FloatImage::Pointer(filter->GetOutput()),
+                              gradient ? Opacity::GradientImageType::Pointer(filter->GetGradientOutput())
+                                       : Opacity::GradientImageType::Pointer());
+      };
+      unsigned int slabs = 0;
+      const auto whole = run(0, 2, &slabs);
+      EXPECT_EQ(slabs, 1u);
+      for (unsigned int threads : { 1u, 2u })
+      {
+        const auto pieces = run(1, threads, &slabs);
+        EXPECT_EQ(slabs, 5u);
+        EXPECT_TRUE(ColorVolumeTest::BitIdentical(pieces.first.GetPointer(), whole.first.GetPointer()))
+          << tf << " suppress " << suppress << " threads " << threads;
+        if (gradient)
+        {
+          EXPECT_TRUE(ColorVolumeTest::BitIdentical(pieces.second.GetPointer(), whole.second.GetPointer())) << tf;
+        }
+      }
+    }
+  }
+  // Negative control: a slab computed without its halo (the filter on one slab as its own image)
+  // differs from the whole's at the slab's face.
+  auto slab = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New();
+  slab->SetInput(phantom);
+  RGBImage::RegionType first = phantom->GetLargestPossibleRegion();
+  first.SetSize(2, 8);
+  slab->SetRegionOfInterest(first);
+  auto alone = Opacity::New();
+  alone->SetInput(slab->GetOutput());
+  alone->SetTransferFunction(TF::LuvDot18);
+  alone->Update();
+  auto full = Opacity::New();
+  full->SetInput(phantom);
+  full->SetTransferFunction(TF::LuvDot18);
+  full->Update();
+  size_t differ = 0;
+  for (itk::IndexValueType y = 0; y < 36; ++y)
+  {
+    for (itk::IndexValueType x = 0; x < 40; ++x)
+    {
+      differ += alone->GetOutput()->GetPixel({ { x, y, 7 } }) != full->GetOutput()->GetPixel({ { x, y, 7 } });
+    }
+  }
+  EXPECT_GT(differ, 100u);
 }

@@ -29,6 +29,12 @@ namespace itk
  * gradient the feature was computed from, over the output's requested region; the component
  * functions have no gradient (Update() then throws).
  *
+ * The mini-pipeline's images (L*u*v*, gradient, feature: about 32 bytes per voxel) are held for
+ * at most MaximumIntermediateBytes (default 256 MiB): a larger requested region is computed slab
+ * by slab along the last axis (slabs of at least 8 slices), each slab with the halo its stencils
+ * need, into the output, so that an update of a whole large volume never holds full-size
+ * intermediates. The values are the same for any slab count, thread count and stream division.
+ *
  * \ingroup ColorVolume
  */
 template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
@@ -69,6 +75,15 @@ public:
   itkGetConstMacro(ProduceGradient, bool);
   itkBooleanMacro(ProduceGradient);
 
+  /** The bytes of intermediate images an update holds at most before it computes slab by slab
+   * (0: always in one piece). */
+  itkSetMacro(MaximumIntermediateBytes, SizeValueType);
+  itkGetConstMacro(MaximumIntermediateBytes, SizeValueType);
+
+  /** The number of slabs an update of \a region takes (1: one piece). */
+  unsigned int
+  GetNumberOfSlabs(const typename TOutputImage::RegionType & region) const;
+
   GradientImageType *
   GetGradientOutput()
   {
@@ -94,10 +109,16 @@ protected:
    * sharing \a weight of it) and returns the filter whose output is the feature. */
   ImageSource<TOutputImage> *
   ConnectFeature(ProgressAccumulator * progress, float weight);
-  /** Runs \a last, the mini-pipeline's last filter, into this filter's output, then copies the
-   * gradient into the second output when ProduceGradient is on. */
+  /** Runs \a last, the mini-pipeline's last filter, into this filter's output (in \a slabs
+   * slabs along the last axis), and copies the gradient into the second output when
+   * ProduceGradient is on. Filters registered with the progress accumulator take 1 / slabs of
+   * their weight (each slab's run adds it again). */
   void
-  RunIntoOutput(ImageSource<TOutputImage> * last);
+  RunIntoOutput(ImageSource<TOutputImage> * last, unsigned int slabs = 1);
+  /** RunIntoOutput in \a slabs > 1 slabs. */
+  void
+  RunSlabsIntoOutput(ImageSource<TOutputImage> * last, unsigned int slabs);
+  using OutputRegionType = typename TOutputImage::RegionType;
   /** The L*u*v* filter of the mini-pipeline (after ConnectFeature). */
   typename PipelineType::LuvFilterType *
   GetLuvFilter() const
@@ -109,6 +130,7 @@ private:
   TransferFunctionEnum m_TransferFunction{ TransferFunctionEnum::LuvGradient };
   ColorProfile m_Profile{ ColorProfile::SRGB() };
   bool m_ProduceGradient{ false };
+  SizeValueType m_MaximumIntermediateBytes{ SizeValueType(256) << 20 };
   PipelineType m_Pipeline;
 };
 

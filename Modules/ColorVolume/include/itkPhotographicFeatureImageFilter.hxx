@@ -8,6 +8,7 @@
 #define itkPhotographicFeatureImageFilter_hxx
 
 #include "itkImageAlgorithm.h"
+#include "itkImageRegionSplitterSlowDimension.h"
 #include "itkPhotographicFeatureImageFilter.h"
 
 namespace itk
@@ -76,9 +77,32 @@ PhotographicFeatureImageFilter<TInputImage, TOutputImage>::ConnectFeature(Progre
 }
 
 template <typename TInputImage, typename TOutputImage>
-void
-PhotographicFeatureImageFilter<TInputImage, TOutputImage>::RunIntoOutput(ImageSource<TOutputImage> * last)
+unsigned int
+PhotographicFeatureImageFilter<TInputImage, TOutputImage>::GetNumberOfSlabs(
+  const typename TOutputImage::RegionType & region) const
 {
+  constexpr double BytesPerVoxel = 32.0; // L*u*v* 12, gradient 12 (3-D), feature and opacity 4 each
+  constexpr SizeValueType MinimumSlices = 8;
+  const double bytes = double(region.GetNumberOfPixels()) * BytesPerVoxel;
+  if (m_MaximumIntermediateBytes == 0 || bytes <= double(m_MaximumIntermediateBytes))
+  {
+    return 1;
+  }
+  const SizeValueType slices = region.GetSize(ImageDimension - 1);
+  const double wanted = std::ceil(bytes / double(m_MaximumIntermediateBytes));
+  return static_cast<unsigned int>(std::max<double>(1.0, std::min(wanted, double(slices / MinimumSlices))));
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+PhotographicFeatureImageFilter<TInputImage, TOutputImage>::RunIntoOutput(ImageSource<TOutputImage> * last,
+                                                                         unsigned int slabs)
+{
+  if (slabs > 1)
+  {
+    this->RunSlabsIntoOutput(last, slabs);
+    return;
+  }
   // The last filter writes into this filter's output: it must run even when its own inputs and
   // parameters did not change (this filter may run for a parameter it does not see).
   last->GraftOutput(this->GetOutput());
@@ -97,11 +121,51 @@ PhotographicFeatureImageFilter<TInputImage, TOutputImage>::RunIntoOutput(ImageSo
 
 template <typename TInputImage, typename TOutputImage>
 void
+PhotographicFeatureImageFilter<TInputImage, TOutputImage>::RunSlabsIntoOutput(ImageSource<TOutputImage> * last,
+                                                                              unsigned int slabs)
+{
+  // Slab by slab along the last axis (ITK's StreamingImageFilter's way): each slab's request
+  // runs the mini-pipeline over that slab and the halo its stencils need, into the stages' own
+  // slab-sized buffers, and is copied into the output.
+  TOutputImage * output = this->GetOutput();
+  const OutputRegionType region = output->GetRequestedRegion();
+  output->SetBufferedRegion(region);
+  output->Allocate();
+  GradientImageType * gradientOutput = m_ProduceGradient ? this->GetGradientOutput() : nullptr;
+  if (gradientOutput)
+  {
+    gradientOutput->SetBufferedRegion(region);
+    gradientOutput->Allocate();
+  }
+  auto splitter = ImageRegionSplitterSlowDimension::New();
+  const unsigned int pieces = splitter->GetNumberOfSplits(region, slabs);
+  TOutputImage * piece = last->GetOutput();
+  last->Modified(); // run even when only a parameter of this filter changed
+  piece->UpdateOutputInformation();
+  for (unsigned int i = 0; i < pieces; ++i)
+  {
+    OutputRegionType slab = region;
+    splitter->GetSplit(i, pieces, slab);
+    piece->SetRequestedRegion(slab);
+    piece->PropagateRequestedRegion();
+    piece->UpdateOutputData();
+    ImageAlgorithm::Copy(piece, output, slab, slab);
+    if (gradientOutput)
+    {
+      ImageAlgorithm::Copy(m_Pipeline.GetGradientSource()->GetOutput(), gradientOutput, slab, slab);
+    }
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
 PhotographicFeatureImageFilter<TInputImage, TOutputImage>::GenerateData()
 {
   auto progress = ProgressAccumulator::New();
   progress->SetMiniPipelineFilter(this);
-  this->RunIntoOutput(this->ConnectFeature(progress, 1.0f));
+  const unsigned int slabs = this->GetNumberOfSlabs(this->GetOutput()->GetRequestedRegion());
+  this->RunIntoOutput(this->ConnectFeature(progress, 1.0f / float(slabs)), slabs);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -112,6 +176,7 @@ PhotographicFeatureImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostrea
   os << indent << "TransferFunction: " << m_TransferFunction << std::endl;
   os << indent << "Profile: " << m_Profile << std::endl;
   os << indent << "ProduceGradient: " << (m_ProduceGradient ? "On" : "Off") << std::endl;
+  os << indent << "MaximumIntermediateBytes: " << m_MaximumIntermediateBytes << std::endl;
 }
 } // end namespace itk
 

@@ -43,14 +43,18 @@ PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateData()
   auto progress = ProgressAccumulator::New();
   progress->SetMiniPipelineFilter(this);
   const ThreadIdType workUnits = this->GetNumberOfWorkUnits();
-  m_Transfer->SetInput(this->ConnectFeature(progress, 0.8f)->GetOutput());
+  // Slab by slab for a large region (Superclass::GetNumberOfSlabs): each slab's run adds the
+  // filters' weights again.
+  const unsigned int slabs = this->GetNumberOfSlabs(this->GetOutput()->GetRequestedRegion());
+  const float share = 1.0f / float(slabs);
+  m_Transfer->SetInput(this->ConnectFeature(progress, 0.8f * share)->GetOutput());
   m_Transfer->SetScale(this->GetScale());
   m_Transfer->SetExponent(m_Exponent);
   m_Transfer->SetNumberOfWorkUnits(workUnits);
   if (!m_SuppressBackground)
   {
-    progress->RegisterInternalFilter(m_Transfer, 0.2f);
-    this->RunIntoOutput(m_Transfer);
+    progress->RegisterInternalFilter(m_Transfer, 0.2f * share);
+    this->RunIntoOutput(m_Transfer, slabs);
     return;
   }
   // The L*u*v* is requested by both the suppression (the output's region) and, for L*u*v*
@@ -61,9 +65,9 @@ PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateData()
   m_Suppression->SetBackgroundColor(m_BackgroundColor);
   m_Suppression->SetTolerance(m_BackgroundTolerance);
   m_Suppression->SetNumberOfWorkUnits(workUnits);
-  progress->RegisterInternalFilter(m_Transfer, 0.1f);
-  progress->RegisterInternalFilter(m_Suppression, 0.1f);
-  this->RunIntoOutput(m_Suppression);
+  progress->RegisterInternalFilter(m_Transfer, 0.1f * share);
+  progress->RegisterInternalFilter(m_Suppression, 0.1f * share);
+  this->RunIntoOutput(m_Suppression, slabs);
 }
 
 template <typename TInputImage, typename TOutputImage>
