@@ -309,9 +309,7 @@ main(int argc, char ** argv)
                              "PhotographicPhantom",
                              "PhotographicOpacity_LuvDot18",
                              "SeparateFilters_LuvDot18",
-                             "StreamedFilters_LuvDot18/4",
-                             "StreamedFilters_LuvDot18/16",
-                             "StreamedFilters_LuvDot18/64" })
+                             "StreamedFilters_LuvDot18/16" })
   {
     benchmark::RegisterBenchmark(name, BM_Filter, std::string(name))
       ->ArgName("threads")
