@@ -37,13 +37,36 @@ using OpacityImage = itk::Image<float, Dimension>;
 constexpr unsigned int SizeX = 256, SizeY = 256, SizeZ = 128;
 constexpr double Voxels = double(SizeX) * SizeY * SizeZ;
 
-LuvImage::Pointer
-MakeLuv()
+RGBImage::Pointer
+MakeRGB()
 {
   auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
   phantom->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
+  phantom->Update();
+  RGBImage::Pointer out = phantom->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
+const RGBImage *
+RGB()
+{
+  static const auto image = MakeRGB();
+  return image.GetPointer();
+}
+
+std::map<itk::ProcessObject *, std::vector<itk::ProcessObject::Pointer>> &
+Upstream()
+{
+  static std::map<itk::ProcessObject *, std::vector<itk::ProcessObject::Pointer>> upstream;
+  return upstream;
+}
+
+LuvImage::Pointer
+MakeLuv()
+{
   auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
-  luv->SetInput(phantom->GetOutput());
+  luv->SetInput(RGB());
   luv->Update();
   LuvImage::Pointer out = luv->GetOutput();
   out->DisconnectPipeline();
@@ -84,31 +107,6 @@ MakeOpacity()
   OpacityImage::Pointer out = dot->GetOutput();
   out->DisconnectPipeline();
   return out;
-}
-
-RGBImage::Pointer
-MakeRGB()
-{
-  auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
-  phantom->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
-  phantom->Update();
-  RGBImage::Pointer out = phantom->GetOutput();
-  out->DisconnectPipeline();
-  return out;
-}
-
-const RGBImage *
-RGB()
-{
-  static const auto image = MakeRGB();
-  return image.GetPointer();
-}
-
-std::map<itk::ProcessObject *, std::vector<itk::ProcessObject::Pointer>> &
-Upstream()
-{
-  static std::map<itk::ProcessObject *, std::vector<itk::ProcessObject::Pointer>> upstream;
-  return upstream;
 }
 
 /** eq. 18 opacity from 8-bit RGB by the separate filters in sequence (L*u*v*, gradient, dot

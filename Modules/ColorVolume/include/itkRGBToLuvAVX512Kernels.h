@@ -8,7 +8,6 @@
 #define itkRGBToLuvAVX512Kernels_h
 
 #include "itkColorVolumeFastMath.h"
-#include "itkColorVolumePowerCurve.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -23,61 +22,6 @@ namespace itk
  */
 namespace RGBToLuvKernels
 {
-#if ITK_COLORVOLUME_DISPATCH
-/** Functor::RGBToLuv::LinearizeByTable on 16 floats at a time (the sRGB curve if \a VSRGB, else
- * a gamma curve with its odd extension): the same operations in the same order, hence the same
- * bits. Returns how many of \a count it did (a multiple of 16; the caller does the rest) and sets
- * \a fallback where a value needs the power outside the table's range. */
-template <bool VSRGB>
-ITK_COLORVOLUME_TARGET_AVX512 size_t
-LinearizeCurveAVX512(const ColorVolumeMath::PowerCurveTable & curve,
-                     const float * in,
-                     float * out,
-                     size_t count,
-                     float threshold,
-                     float slope,
-                     float saturation,
-                     bool & fallback)
-{
-  using Table = ColorVolumeMath::PowerCurveTable;
-  Table::Registers table;
-  curve.Load(table);
-  const __m512 high = _mm512_set1_ps(saturation), low = _mm512_set1_ps(-saturation);
-  const __m512 upper = _mm512_set1_ps(Table::Upper), lower = _mm512_set1_ps(Table::Lower);
-  const __m512 start = _mm512_set1_ps(threshold), zero = _mm512_setzero_ps();
-  const __m512 sign = _mm512_set1_ps(-0.0f);
-  const __m512 linear = _mm512_set1_ps(slope);
-  __mmask16 uncovered = 0;
-  size_t i = 0;
-  for (; i + 16 <= count; i += 16)
-  {
-    __m512 v = _mm512_loadu_ps(in + i);
-    v = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(v, v, _CMP_ORD_Q), v);
-    v = _mm512_min_ps(_mm512_max_ps(v, low), high);
-    __m512 result;
-    if constexpr (VSRGB)
-    {
-      const __mmask16 power = _mm512_cmp_ps_mask(v, start, _CMP_GE_OQ);
-      const __m512 r = Table::EvaluateAVX512(table, v);
-      uncovered |= power & static_cast<__mmask16>(~_mm512_cmp_ps_mask(v, upper, _CMP_LT_OQ));
-      result = _mm512_mask_blend_ps(power, _mm512_mul_ps(v, linear), r);
-    }
-    else
-    {
-      const __m512 a = _mm512_andnot_ps(sign, v);
-      const __m512 r = Table::EvaluateAVX512(table, a);
-      const __mmask16 positive = _mm512_cmp_ps_mask(a, zero, _CMP_GT_OQ);
-      const __mmask16 covered = _mm512_cmp_ps_mask(a, lower, _CMP_GE_OQ) & _mm512_cmp_ps_mask(a, upper, _CMP_LT_OQ);
-      uncovered |= positive & static_cast<__mmask16>(~covered);
-      result = _mm512_maskz_mov_ps(positive, _mm512_xor_ps(r, _mm512_and_ps(v, sign)));
-    }
-    _mm512_storeu_ps(out + i, result);
-  }
-  fallback = fallback || uncovered != 0;
-  return i;
-}
-#endif
-
 /** The rows of the functor that map linear RGB to t = Y/Yn, d = X + 15Y + 3Z and 13 nu, 13 nv. */
 struct LuvRows
 {

@@ -10,7 +10,7 @@
 #include "itkColorProfile.h"
 #include "itkColorVolumeDispatch.h"
 #include "itkColorVolumeFastMath.h"
-#include "itkColorVolumePowerCurve.h"
+#include "itkRGBToLuvFloatCurve.h"
 #include "itkPixelTraits.h"
 #include "itkRGBToLuvAVX512Kernels.h"
 
@@ -282,90 +282,17 @@ public:
   static constexpr bool HasFloatCurveTable =
     std::is_same<InputComponentType, float>::value && std::is_same<RealType, float>::value;
 
-  /** 1 / 12.92, the slope of the sRGB curve's linear segment, as a float (a product with it is
-   * within 0.75 ulp of the quotient). */
-  static constexpr float SRGBLinearSlope = static_cast<float>(1.0 / 12.92);
-
-  /** The sRGB curve's power segment starts above 0.04045: at the least float whose double is. */
-  static float
-  SRGBPowerThreshold()
-  {
-    static const float threshold = [] {
-      float t = 0.04045f;
-      while (!(static_cast<double>(t) > 0.04045))
-      {
-        t = std::nextafter(t, 1.0f);
-      }
-      return t;
-    }();
-    return threshold;
-  }
-
-  /** LinearizeFloat for float input and output through the curve's table, where the table covers
-   * the value (its magnitude in [2^-5, 8), every sRGB power value of in-gamut input), the sRGB
-   * curve's linear segment as a product with SRGBLinearSlope: within one ulp of
-   * ColorProfile::ToLinear (PowerCurveTable) instead of FastPow's half ulp, at a fraction of the
-   * cost (float lanes, no division). \a fallback is set where the table does not cover a value that needs the power;
-   * LinearizeCurveLine then takes LinearizeFloat's value there. */
-  template <ColorProfileEnums::Transfer VTransfer>
-  static ITK_COLORVOLUME_ALWAYS_INLINE float
-  LinearizeByTable(const ColorVolumeMath::PowerCurveTable & curve, float v, float threshold, bool & fallback)
-  {
-    constexpr float saturation = static_cast<float>(InputSaturation);
-    v = (v == v) ? v : 0.0f;
-    v = std::min(std::max(v, -saturation), saturation);
-    if constexpr (VTransfer == ColorProfileEnums::Transfer::SRGB)
-    {
-      const bool power = v >= threshold;
-      const float r = curve.Evaluate(v);
-      fallback = fallback || (power && !(v < ColorVolumeMath::PowerCurveTable::Upper));
-      return power ? r : v * SRGBLinearSlope;
-    }
-    else
-    {
-      const float a = std::fabs(v);
-      const float r = curve.Evaluate(a);
-      fallback =
-        fallback ||
-        (a > 0.0f && !(a >= ColorVolumeMath::PowerCurveTable::Lower && a < ColorVolumeMath::PowerCurveTable::Upper));
-      return a > 0.0f ? (v > 0.0f ? r : -r) : 0.0f;
-    }
-  }
-
-  /** LinearizeByTable over \a count floats (interleaved components), \a in to \a out; on the
-   * AVX-512 level 16 at a time in LinearizeCurveAVX512 (the same bits). Values the table does not
-   * cover are then recomputed by LinearizeFloat. */
+  /** LinearizeFloat for float input and output, by the profile's curve table where it covers
+   * the value (RGBToLuvKernels::LinearizeCurveLine: within one ulp), else by LinearizeFloat. */
   template <ColorProfileEnums::Transfer VTransfer>
   ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearizeCurveLine(const float * __restrict in, float * __restrict out, size_t count) const
   {
     const ColorVolumeMath::PowerCurveTable & curve = *m_PowerCurve;
-    const float threshold = SRGBPowerThreshold();
-    size_t start = 0;
-    bool fallback = false;
-#if ITK_COLORVOLUME_DISPATCH
-    if (ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
-    {
-      start = RGBToLuvKernels::LinearizeCurveAVX512<VTransfer == ColorProfileEnums::Transfer::SRGB>(
-        curve, in, out, count, threshold, SRGBLinearSlope, static_cast<float>(InputSaturation), fallback);
-    }
-#endif
-    for (size_t i = start; i < count; ++i)
-    {
-      out[i] = LinearizeByTable<VTransfer>(curve, in[i], threshold, fallback);
-    }
-    if (fallback)
-    {
-      for (size_t i = 0; i < count; ++i)
-      {
-        bool here = false;
-        LinearizeByTable<VTransfer>(curve, in[i], threshold, here);
-        if (here)
-        {
-          out[i] = static_cast<float>(LinearizeFloat<VTransfer>(static_cast<double>(in[i]), curve.GetGamma()));
-        }
-      }
-    }
+    RGBToLuvKernels::LinearizeCurveLine<VTransfer == ColorProfileEnums::Transfer::SRGB>(
+      curve, in, out, count, static_cast<float>(InputSaturation), [&curve](float v) {
+        return static_cast<float>(LinearizeFloat<VTransfer>(static_cast<double>(v), curve.GetGamma()));
+      });
   }
 
   /** LinearizeCurveLine for a block of \a m pixels into planar \a r, \a g, \a b, if the input,
