@@ -4,6 +4,7 @@ and ImageFileWriter read and write every format OpenImageIO handles (JPEG, PNG i
 
 itk_module(ColorVolumeIO
   DEPENDS
+    ColorVolume
     ITKCommon
     ITKIOImageBase
   TEST_DEPENDS

@@ -311,8 +311,17 @@ JPEGStack()
   return folder;
 }
 
-/** The stack read as `colorvol render STACK --spacing 0.33,0.33,1` reads it: streamed, half the
- * budget for its decoded slices. */
+/** The bytes of decoded slices `colorvol render` keeps for the stack within \a budget: half the
+ * budget at most, no more than the stack's slices occupy. */
+itk::SizeValueType
+StackCacheBytes(itk::SizeValueType budget)
+{
+  const itk::SizeValueType slice = itk::ColorVolumeDetail::AllocatedBytes(size_t(2048) * 1216 * 3);
+  return std::min<itk::SizeValueType>(budget / 2, 64 * slice);
+}
+
+/** The stack read as `colorvol render STACK --spacing 0.33,0.33,1 --memory-budget B` reads it:
+ * streamed, its decoded slices kept within StackCacheBytes(B) (the caster gets the rest). */
 itk::SliceStackImageReader<RGBImage>::Pointer
 StackReader(itk::SizeValueType budget)
 {
@@ -323,7 +332,7 @@ StackReader(itk::SizeValueType budget)
   spacing[1] = 0.33;
   spacing[2] = 1.0;
   reader->SetOutputSpacing(spacing);
-  reader->SetSliceCacheBytes(budget / 2);
+  reader->SetSliceCacheBytes(StackCacheBytes(budget));
   return reader;
 }
 
@@ -332,7 +341,7 @@ void
 BM_StackFirstFrame(benchmark::State & state)
 {
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(2);
-  const itk::SizeValueType budget = itk::SizeValueType(2) << 30;
+  const itk::SizeValueType budget = itk::SizeValueType(state.range(0)) << 20; // --memory-budget, MiB
   JPEGStack();
   double peakRSS = 0;
   Caster::Pointer last;
@@ -343,7 +352,8 @@ BM_StackFirstFrame(benchmark::State & state)
     ResetPeakRSS();
     auto reader = StackReader(budget);
     reader->UpdateOutputInformation();
-    RenderPipeline r = MakeRenderPipeline(reader->GetOutput(), Caster::ViewEnum::Superior, 512, budget / 2);
+    RenderPipeline r =
+      MakeRenderPipeline(reader->GetOutput(), Caster::ViewEnum::Superior, 512, budget - StackCacheBytes(budget));
     r.caster->SetBrickSize(64);
     r.caster->Update();
     peakRSS = std::max(peakRSS, HighWaterRSSBytes());
@@ -360,10 +370,11 @@ void
 BM_StackLaterFrames(benchmark::State & state)
 {
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(2);
-  const itk::SizeValueType budget = itk::SizeValueType(2) << 30;
+  const itk::SizeValueType budget = itk::SizeValueType(state.range(0)) << 20; // --memory-budget, MiB
   auto reader = StackReader(budget);
   reader->UpdateOutputInformation();
-  RenderPipeline r = MakeRenderPipeline(reader->GetOutput(), Caster::ViewEnum::Superior, 512, budget / 2);
+  RenderPipeline r =
+    MakeRenderPipeline(reader->GetOutput(), Caster::ViewEnum::Superior, 512, budget - StackCacheBytes(budget));
   r.caster->SetBrickSize(64);
   r.caster->Update();
   const itk::SizeValueType firstBuilds = r.caster->GetNumberOfBrickBuilds();
@@ -429,7 +440,23 @@ BENCHMARK(BM_BrickedRender)
   ->UseRealTime()
   ->Unit(benchmark::kSecond);
 
-BENCHMARK(BM_StackFirstFrame)->Iterations(1)->Repetitions(3)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_StackLaterFrames)->Iterations(10)->Repetitions(3)->UseRealTime()->Unit(benchmark::kMillisecond);
+// Budgets of 2 GiB (a slab's worth of records: later frames rebuild what was evicted) and 4 GiB
+// (every brick's shaded records, 16 bytes per voxel, stay: later frames build none).
+BENCHMARK(BM_StackFirstFrame)
+  ->ArgName("budget_MiB")
+  ->Arg(2048)
+  ->Arg(4096)
+  ->Iterations(1)
+  ->Repetitions(3)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StackLaterFrames)
+  ->ArgName("budget_MiB")
+  ->Arg(2048)
+  ->Arg(4096)
+  ->Iterations(10)
+  ->Repetitions(3)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -195,7 +195,8 @@ TEST(SliceStackImageReader, BricksOfAStackDecodeEachSliceOnceWhileTheSlicesFitTh
   series->SetFileNames(files);
   series->Update();
   const RGBImage3 * whole = series->GetOutput();
-  const itk::SizeValueType sliceBytes = 37 * 23 * 3;
+  // A slice as the cache counts it: the 64-byte lines its aligned buffer occupies.
+  const itk::SizeValueType sliceBytes = itk::ColorVolumeDetail::AllocatedBytes(37 * 23 * 3);
   struct Case
   {
     itk::SizeValueType cacheBytes;

@@ -360,6 +360,46 @@ TEST(ColorVolumeRayCastBricks, OnlyTheBricksRaysReachArePulledThroughThePipeline
   }
 }
 
+TEST(ColorVolumeRayCastBricks, ANewViewOfAPipelineReusesItsBricksAnUpstreamChangeRebuildsThem)
+{
+  // Two filters between the opacity image and the caster: each brick pulled re-runs both, and
+  // modifies the first one's output (the second's input), which must not count as a change.
+  using Recorder = RegionRecorder<AlphaImage>;
+  const Phantom p = TexturedPhantom();
+  auto first = Recorder::New();
+  first->SetInput(p.alpha);
+  auto second = Recorder::New();
+  second->SetInput(first->GetOutput());
+  auto caster = MakeCaster(p, 40);
+  caster->SetOpacityImage(second->GetOutput());
+  caster->SetBrickSize(16);
+  caster->SetMemoryBudget(64u << 20);
+  caster->SetViewDirection(V(0.4, 0.9, -0.3));
+  Render(caster);
+  const itk::SizeValueType built = caster->GetNumberOfBrickBuilds();
+  const size_t pulls = second->regions.size();
+  ASSERT_GT(built, 0u);
+  caster->SetViewDirection(V(-0.4, 0.9, 0.3));
+  const OutImage::Pointer turned = Render(caster);
+  EXPECT_EQ(caster->GetNumberOfBrickBuilds(), 0u) << "a new camera rebuilt bricks of an unchanged pipeline";
+  EXPECT_EQ(second->regions.size(), pulls) << "a new camera pulled the pipeline again";
+  // The bricks kept give the image of bricks built afresh.
+  auto fresh = MakeCaster(p, 40);
+  fresh->SetOpacityImage(p.alpha);
+  fresh->SetBrickSize(16);
+  fresh->SetViewDirection(V(-0.4, 0.9, 0.3));
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(turned.GetPointer(), Render(fresh).GetPointer()));
+  // A change upstream rebuilds: a filter's parameters, and a user's image two filters up.
+  first->Modified();
+  Render(caster);
+  EXPECT_EQ(caster->GetNumberOfBrickBuilds(), built);
+  p.alpha->SetPixel({ { 22, 5, 14 } }, 0.9f);
+  p.alpha->Modified();
+  const OutImage::Pointer changed = Render(caster);
+  EXPECT_EQ(caster->GetNumberOfBrickBuilds(), built);
+  EXPECT_FALSE(ColorVolumeTest::BitIdentical(turned.GetPointer(), changed.GetPointer()));
+}
+
 TEST(ColorVolumeRayCastBricks, VisibilityOrderMeetsEveryRaysBricksFrontToBack)
 {
   // Bricks of 8 over a 37 x 21 x 30 region; rays in random directions from eyes inside and

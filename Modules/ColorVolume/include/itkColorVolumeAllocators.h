@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <type_traits>
 #include <utility>
 #include <vector>
 #if defined(__linux__)
@@ -111,10 +112,17 @@ protected:
     {
       std::uninitialized_value_construct_n(data, count); // POD types initialised to 0
     }
-    else
+    else if constexpr (!(std::is_trivially_copyable<TElement>::value &&
+                         std::is_trivially_destructible<TElement>::value))
     {
       std::uninitialized_default_construct_n(data, count);
     }
+    // else: no constructor runs. The pixel types whose default constructor only zero-fills
+    // (RGBPixel, RGBAPixel: Fill(0)) are trivially copyable and destructible, so the block holds
+    // them without construction (implicit object creation), and Allocate(false) promises no
+    // values. Running it would write every byte once more, through 4 KB page faults on a first
+    // touch, which for the decoded slices and bricks of a stack cost more than decoding them.
+
     m_Owned.emplace_back(data, count);
     return data;
   }

@@ -140,7 +140,14 @@ public:
       {
         SeekPage(*in, spec, page);
       }
-      if (!in->read_image(int(page), 0, 0, spec.nchannels, type, static_cast<char *>(buffer) + page * pageBytes))
+      // A scanline file in the buffer's own format is decoded straight into it: OpenImageIO 2.4's
+      // read_image and read_scanlines convert through a temporary of up to 64 MiB per call, mapped
+      // and faulted in afresh for every slice of a stack (half the time of a JPEG slice's read).
+      char * into = static_cast<char *>(buffer) + page * pageBytes;
+      const OIIO::ImageSpec & now = in->spec();
+      const bool native = now.tile_width == 0 && now.depth <= 1 && now.format == type && now.channelformats.empty();
+      if (!(native ? in->read_native_scanlines(int(page), 0, now.y, now.y + now.height, 0, into)
+                   : in->read_image(int(page), 0, 0, now.nchannels, type, into)))
       {
         const std::string why = in->geterror();
         itkExceptionMacro(<< "cannot read the pixels of " << this->GetFileName()

@@ -7,6 +7,7 @@
 #ifndef itkSliceStackImageReader_h
 #define itkSliceStackImageReader_h
 
+#include "itkColorVolumeOutputBufferRecycler.h"
 #include "itkImageAlgorithm.h"
 #include "itkImageFileChecks.h"
 #include "itkImageFileReader.h"
@@ -110,7 +111,8 @@ public:
     this->Modified();
   }
 
-  /** The most bytes of decoded slices kept between requests (0, default: none kept). Changing it
+  /** The most bytes of decoded slices kept between requests (0, default: none kept), counted as the
+   * memory their buffers occupy (whole 2 MiB pages for a slice of 2 MiB or more). Changing it
    * empties the cache. */
   void
   SetSliceCacheBytes(SizeValueType bytes)
@@ -198,6 +200,7 @@ private:
   std::map<std::string, typename CacheList::iterator> m_CacheIndex;
   SizeValueType m_CachedBytes{ 0 };
   std::vector<std::string> m_CachedFiles; // the stack the cache was filled from
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputRecycler;
   std::atomic<SizeValueType> m_SliceDecodes{ 0 };
   SpacingType m_OutputSpacing{};
   bool m_UseOutputSpacing{ false };
@@ -312,8 +315,7 @@ SliceStackImageReader<TOutputImage>::GenerateData()
   }
   TOutputImage * output = this->GetOutput();
   const RegionType requested = output->GetRequestedRegion();
-  output->SetBufferedRegion(requested);
-  output->Allocate();
+  m_OutputRecycler.Allocate(output); // a brick after a brick reuses the buffer: no page faults
   const std::vector<std::string> & files = this->GetFileNames();
   const auto count = static_cast<IndexValueType>(files.size());
   const typename TOutputImage::SizeType sliceSize = output->GetLargestPossibleRegion().GetSize();
@@ -341,6 +343,11 @@ SliceStackImageReader<TOutputImage>::GenerateData()
         if (!decoded)
         {
           auto reader = ReaderType::New();
+          // Line- or huge-page-aligned and not constructed pixel by pixel (ImportImageContainer's
+          // new[] runs RGBPixel's zero fill, a second pass over the slice): the reader keeps it.
+          reader->GetOutput()->SetPixelContainer(
+            ColorVolumeDetail::AlignedImportImageContainer<typename TOutputImage::PixelContainer::ElementIdentifier,
+                                                           typename TOutputImage::PixelType>::New());
           reader->SetFileName(file);
           reader->SetImageIO(ImageFileChecks::CreateReadIOFor<TOutputImage>(file));
           RegionType whole = output->GetLargestPossibleRegion();
@@ -402,8 +409,8 @@ template <typename TOutputImage>
 void
 SliceStackImageReader<TOutputImage>::Keep(const std::string & file, TOutputImage * image)
 {
-  const SizeValueType bytes =
-    SizeValueType(image->GetBufferedRegion().GetNumberOfPixels()) * sizeof(typename TOutputImage::PixelType);
+  const SizeValueType bytes = ColorVolumeDetail::AllocatedBytes(size_t(image->GetBufferedRegion().GetNumberOfPixels()) *
+                                                                sizeof(typename TOutputImage::PixelType));
   const std::lock_guard<std::mutex> lock(m_CacheMutex);
   if (bytes > m_SliceCacheBytes || m_CacheIndex.count(file))
   {

@@ -11,10 +11,10 @@
 #include "itkImageRegion.h"
 #include "itkIndex.h"
 #include "itkMultiThreaderBase.h"
+#include "itkProcessObject.h"
 #include "itkRayCastEmptySpaceMap.h"
 #include "itkRayCastHalfFloat.h"
 
-#include <algorithm>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -168,10 +168,39 @@ public:
     }
   };
 
+  /** The latest modification upstream of \a data that changes what it holds: of every process
+   * object above it, and of every data object there that no process object makes (a user's
+   * image). A data object a source makes is modified each time the source runs, for every region
+   * pulled from it, and the pipeline time of what is made from it follows (ProcessObject counts
+   * its inputs' own times): neither counts, or a bricked render, which pulls a region per brick,
+   * would find every brick changed at the next frame. */
+  static ModifiedTimeType
+  UpstreamTime(const DataObject * data, unsigned int depth = 0)
+  {
+    const SmartPointer<ProcessObject> source = data->GetSource();
+    if (!source)
+    {
+      return data->GetMTime();
+    }
+    ModifiedTimeType time = source->GetMTime();
+    if (depth > 64) // a pipeline this deep (or a loop): its pipeline time, as before
+    {
+      return std::max(time, data->GetPipelineMTime());
+    }
+    for (const auto & input : source->GetInputs())
+    {
+      if (input)
+      {
+        time = std::max(time, UpstreamTime(input, depth + 1));
+      }
+    }
+    return time;
+  }
+
   /** The key of the records of \a region of \a color and \a opacity, with (8 channels) or without
-   * (4) shading: an input made by a pipeline is named by its source and its pipeline time (its
-   * buffer changes with every region pulled from it), any other by its buffer and modification
-   * time. */
+   * (4) shading: an input made by a pipeline is named by its source and the time of the last change
+   * upstream (UpstreamTime; its buffer changes with every region pulled from it), any other by its
+   * buffer and modification time. */
   template <typename TColorImage, typename TOpacityImage>
   static Key
   MakeKey(const TColorImage * color, const TOpacityImage * opacity, const ImageRegion<3> & region, bool shading)
@@ -180,7 +209,7 @@ public:
     const auto identify = [](const DataObject * image, const void * buffer, ModifiedTimeType & time, const void *& id) {
       if (image->GetSource())
       {
-        time = std::max(image->GetPipelineMTime(), image->GetSource()->GetMTime());
+        time = UpstreamTime(image);
         id = image->GetSource();
       }
       else
