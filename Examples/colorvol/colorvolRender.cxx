@@ -86,7 +86,7 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
                            larger volume renders brick by brick, reading or generating only the
                            bricks rays reach (phantom:, slice stacks, uncompressed .mha, raw .nrrd)
   --brick-size N           bricks of N^3 voxels, a multiple of 8 (default: whole records when
-                           they fit the budget, else 64)
+                           they fit the budget and 512 MiB, about 33 Mvoxel, else 64)
   --quiet                  no progress bar
 )";
 

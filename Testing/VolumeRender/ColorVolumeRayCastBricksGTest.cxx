@@ -7,6 +7,7 @@
  *=========================================================================*/
 #include "itkColorVolumeRayCastImageFilter.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkImageSource.h"
 #include "itkImageToImageFilter.h"
 #include "itkRayCastBrickCache.h"
 
@@ -50,6 +51,36 @@ protected:
     {
       out.Set(in.Get());
     }
+  }
+};
+
+/** A source of a constant image of any size that makes only the requested region (as a reader of
+ * a large file would): volumes too large to hold whole in a test. */
+template <typename TImage>
+class ConstantSource : public itk::ImageSource<TImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ConstantSource);
+  using Self = ConstantSource;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(ConstantSource, ImageSource);
+
+  typename TImage::SizeType size{};
+  typename TImage::PixelType value{};
+
+protected:
+  ConstantSource() = default;
+  void
+  GenerateOutputInformation() override
+  {
+    this->GetOutput()->SetLargestPossibleRegion(typename TImage::RegionType(size));
+  }
+  void
+  GenerateData() override
+  {
+    this->AllocateOutputs();
+    this->GetOutput()->FillBuffer(value);
   }
 };
 
@@ -398,6 +429,37 @@ TEST(ColorVolumeRayCastBricks, ANewViewOfAPipelineReusesItsBricksAnUpstreamChang
   const OutImage::Pointer changed = Render(caster);
   EXPECT_EQ(caster->GetNumberOfBrickBuilds(), built);
   EXPECT_FALSE(ColorVolumeTest::BitIdentical(turned.GetPointer(), changed.GetPointer()));
+}
+
+TEST(ColorVolumeRayCastBricks, RecordsBeyondTheWholeRecordsLimitAreBrickedByDefault)
+{
+  // 400 x 330 x 260 voxels: their records (16 bytes each, 549 MB with the padding) would exceed
+  // WholeRecordsLimit though the budget holds them. Transparent everywhere: every brick is empty
+  // and holds no records of its own.
+  auto color = ConstantSource<ColorImage>::New();
+  auto alpha = ConstantSource<AlphaImage>::New();
+  color->size = alpha->size = { { 400, 330, 260 } };
+  color->value = Color(0.5f, 0.4f, 0.3f);
+  alpha->value = 0.0f;
+  auto caster = Caster::New();
+  caster->SetColorImage(color->GetOutput());
+  caster->SetOpacityImage(alpha->GetOutput());
+  caster->SetOutputSize({ { 16, 16 } });
+  caster->SetMemoryBudget(itk::SizeValueType(4) << 30);
+  caster->Update();
+  EXPECT_EQ(caster->GetBrickSizeUsed(), 64u);
+  EXPECT_LT(caster->GetPeakRecordBytes(), Caster::WholeRecordsLimit / 64);
+  for (itk::ImageRegionConstIterator<OutImage> it(caster->GetOutput(), caster->GetOutput()->GetBufferedRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    ASSERT_EQ(it.Get()[3], 0.0f);
+  }
+  // Below the limit (a crop of the volume) the records are whole, as before.
+  itk::ImageRegion<3> crop({ { 100, 100, 100 } }, { { 200, 150, 100 } });
+  caster->SetCropRegion(crop);
+  caster->Update();
+  EXPECT_EQ(caster->GetBrickSizeUsed(), 0u);
 }
 
 TEST(ColorVolumeRayCastBricks, VisibilityOrderMeetsEveryRaysBricksFrontToBack)

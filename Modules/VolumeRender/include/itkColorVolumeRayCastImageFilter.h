@@ -92,21 +92,19 @@ namespace itk
  * for any number of threads, and no input produces NaN.
  *
  * Any size, on demand (MemoryBudget, BrickSize): the voxel records (16 bytes per voxel) are held
- * whole when they fit in MemoryBudget (default: a quarter of the machine's physical memory) and
- * BrickSize is 0; otherwise the render region is cut into bricks of BrickSize^3 voxels (default 64,
- * a multiple of 8) and the filter pulls each brick's color and opacity through the pipeline (the
- * inputs' requested regions: the brick, and one voxel more of opacity) only when a ray reaches it:
- * never for bricks outside the crop region, cut away by the clip planes, behind what stopped the
- * rays, or (beyond their opacity) whose opacity is all 0. The bricks are visited front to back
- * (RayCastBrickCache::VisibilityOrder); each ray marches the samples a brick serves, keeps its
- * premultiplied color and opacity, and continues in the next brick it enters: front-to-back over
- * compositing of the bricks' parts, with the very operations of a march through the whole records,
- * so the image is bit-identical to the one-pass rendering for any budget, brick size and thread
- * count. Built bricks are kept in a cache of at most MemoryBudget bytes (least recently used
- * evicted), so a new camera reuses them; Update() throws when the budget cannot hold one brick.
- * Shadow rays cross the volume toward the light: with ShadowsOn the records are held whole, and a
- * budget below them throws. Float color's scale (its largest component) is found first, brick by
- * brick. GetPeakRecordBytes() and GetNumberOfBrickBuilds() tell what a render held and built.
+ * whole when they fit in MemoryBudget (default: a quarter of the machine's physical memory) and in
+ * WholeRecordsLimit (512 MiB) and BrickSize is 0; otherwise the render region is cut into bricks of BrickSize^3 voxels
+ * (default 64, a multiple of 8) and the filter pulls each brick's color and opacity through the pipeline (the inputs'
+ * requested regions: the brick, and one voxel more of opacity) only when a ray reaches it: never for bricks outside the
+ * crop region, cut away by the clip planes, behind what stopped the rays, or (beyond their opacity) whose opacity is
+ * all 0. The bricks are visited front to back (RayCastBrickCache::VisibilityOrder); each ray marches the samples a
+ * brick serves, keeps its premultiplied color and opacity, and continues in the next brick it enters: front-to-back
+ * over compositing of the bricks' parts, with the very operations of a march through the whole records, so the image is
+ * bit-identical to the one-pass rendering for any budget, brick size and thread count. Built bricks are kept in a cache
+ * of at most MemoryBudget bytes (least recently used evicted), so a new camera reuses them; Update() throws when the
+ * budget cannot hold one brick. Shadow rays cross the volume toward the light: with ShadowsOn the records are held
+ * whole, and a budget below them throws. Float color's scale (its largest component) is found first, brick by brick.
+ * GetPeakRecordBytes() and GetNumberOfBrickBuilds() tell what a render held and built.
  *
  * Precision: the voxels are first quantised to 16 bits (alpha in 1/65535, so an opacity below
  * 2^-17 reads as 0; 8-bit color exactly as c * 257, float color in 1/65535 of its largest finite
@@ -349,9 +347,14 @@ public:
   itkSetMacro(MemoryBudget, SizeValueType);
   itkGetConstMacro(MemoryBudget, SizeValueType);
   /** The bricks' edge in voxels, a multiple of 8 (0, default: the records whole when they fit in
-   * the budget, else 64). */
+   * the budget and in WholeRecordsLimit, else 64). */
   itkSetMacro(BrickSize, unsigned int);
   itkGetConstMacro(BrickSize, unsigned int);
+  /** With BrickSize 0, records of more than this (512 MiB, about 33 Mvoxel) are built in bricks
+   * even when the budget would hold them whole: bricks skip the empty ones and fault in less fresh
+   * memory, which makes a large volume's first frame faster (2048 x 1216 x 64 JPEG slices: 3.1 s
+   * against 6-10 s whole; 1024 x 768 x 48: 1.3 s against 1.8-2.6 s), at the same image. */
+  static constexpr SizeValueType WholeRecordsLimit = SizeValueType(512) << 20;
   /** A quarter of the machine's physical memory (1 GiB when it cannot be found). */
   static SizeValueType
   DefaultMemoryBudget();

@@ -391,7 +391,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ChooseB
   const long last[3] = { padded[0] - 1, padded[1] - 1, padded[2] - 1 };
   const SizeValueType whole = RayCastDetail::RayCastVoxelRecords::WindowBytes(zero, last);
   const auto megabytes = [](SizeValueType bytes) { return double(bytes) / double(1 << 20); };
-  if (m_Shadows || (m_BrickSize == 0 && whole <= budget))
+  if (m_Shadows || (m_BrickSize == 0 && whole <= std::min<SizeValueType>(budget, WholeRecordsLimit)))
   {
     if (whole > budget)
     {
