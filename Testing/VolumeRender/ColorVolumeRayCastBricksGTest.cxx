@@ -259,6 +259,30 @@ TEST(ColorVolumeRayCastBricks, ABudgetOfOneBrickHoldsOneAndBuildsEachBrickOnce)
   EXPECT_EQ(caster->GetNumberOfBrickBuilds(), 0u);
 }
 
+TEST(ColorVolumeRayCastBricks, ABudgetForHalfTheBricksRebuildsOnlyWhatItCannotHold)
+{
+  // 18 bricks of 16^3, the largest 109,760 bytes of records: a budget of 9 of them. Every frame
+  // visits the bricks once, front to back; evicting the least recently used would evict the very
+  // bricks the next frame needs first, and rebuild all 18 at every frame.
+  const Phantom p = TexturedPhantom();
+  auto caster = MakeCaster(p, 48);
+  caster->SetViewDirection(V(0.4, 0.9, -0.3));
+  caster->SetBrickSize(16);
+  caster->SetMemoryBudget(9 * ((19 * 19 * 19 * 16 + 63) / 64 * 64));
+  const OutImage::Pointer first = Render(caster);
+  const itk::SizeValueType built = caster->GetNumberOfBrickBuilds();
+  ASSERT_EQ(caster->GetNumberOfBricks(), 18u);
+  ASSERT_GT(built, 12u); // the view reaches most bricks
+  for (int frame = 0; frame < 3; ++frame)
+  {
+    const OutImage::Pointer again = Render(caster);
+    EXPECT_TRUE(ColorVolumeTest::BitIdentical(first.GetPointer(), again.GetPointer()));
+    EXPECT_LE(caster->GetNumberOfBrickBuilds(), built - 6) << "frame " << frame << " rebuilt what the budget held";
+    EXPECT_GT(caster->GetNumberOfBrickBuilds(), 0u) << "more bricks kept than the budget holds";
+    EXPECT_LE(caster->GetPeakRecordBytes(), caster->GetMemoryBudget());
+  }
+}
+
 TEST(ColorVolumeRayCastBricks, ABudgetBelowOneBrickOrBelowShadowRecordsIsAClearError)
 {
   const Phantom p = TexturedPhantom();

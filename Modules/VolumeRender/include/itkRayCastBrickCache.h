@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <list>
 #include <memory>
 #include <numeric>
@@ -241,8 +242,8 @@ public:
     return brick;
   }
 
-  /** Holds \a records as brick \a id (built by the caller, or empty: all zero), evicting the least
-   * recently used bricks while the records held exceed the budget (never the one inserted). */
+  /** Holds \a records as brick \a id (built by the caller, or empty: all zero), evicting bricks
+   * while the records held exceed the budget (never the one inserted; see Evict). */
   const RayCastVoxelRecords *
   Insert(long id, std::unique_ptr<RayCastVoxelRecords> records)
   {
@@ -307,14 +308,19 @@ private:
     std::list<long>::iterator recent;
   };
 
-  /** Evicts the least recently used bricks (keeping the \a keep most recent) while over budget. */
+  /** Evicts, while over budget, the most recently used bricks after the \a keep most recent (the
+   * brick in use). A render visits each brick once, front to back, so the brick it finished last
+   * is the one it needs no more and the next frame from a similar view needs last (the furthest
+   * next use); the least recently used would be the one the next frame needs first, so that with
+   * a budget below all the bricks every frame rebuilt every brick. */
   void
   Evict(size_t keep)
   {
     while (m_Bytes > m_Budget && m_Recent.size() > keep)
     {
-      const long id = m_Recent.back();
-      m_Recent.pop_back();
+      const auto victim = std::next(m_Recent.begin(), std::ptrdiff_t(keep));
+      const long id = *victim;
+      m_Recent.erase(victim);
       Entry & entry = m_Bricks[size_t(id)];
       m_Bytes -= entry.records->GetBytes();
       entry.records->ReleaseInto(m_Pool);
