@@ -7,7 +7,6 @@
 #include "colorvolInput.h"
 #include "colorvolOutput.h"
 
-#include "itkColorVolumeAllocators.h"
 #include "itkBorderColorCalculator.h"
 #include "itkForegroundRegionCalculator.h"
 #include "itkExtractImageFilter.h"
@@ -426,11 +425,7 @@ StreamStack(const std::string & in, const InputOptions & o, itk::SizeValueType c
     throw Failure(itk::ImageFileChecks::IsCheckFailure(e) ? d : "cannot read '" + in + "': " + d);
   }
   const RGBImage::RegionType whole = reader->GetOutput()->GetLargestPossibleRegion();
-  // Every slice as the cache counts it (the whole pages its buffer occupies), no more than that.
-  const itk::SizeValueType sliceBytes =
-    itk::ColorVolumeDetail::AllocatedBytes(size_t(whole.GetSize(0)) * whole.GetSize(1) * sizeof(RGBImage::PixelType));
-  streamed.sliceCacheBytes =
-    std::min<itk::SizeValueType>(cacheBytes, sliceBytes * itk::SizeValueType(whole.GetSize(2)));
+  streamed.sliceCacheBytes = std::min<itk::SizeValueType>(cacheBytes, Reader::CacheBytesOf(whole));
   reader->SetSliceCacheBytes(streamed.sliceCacheBytes);
   streamed.image = reader->GetOutput();
   streamed.pipeline = { reader.GetPointer() };

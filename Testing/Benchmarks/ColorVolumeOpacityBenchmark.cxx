@@ -37,15 +37,23 @@ using OpacityImage = itk::Image<float, Dimension>;
 constexpr unsigned int SizeX = 256, SizeY = 256, SizeZ = 128;
 constexpr double Voxels = double(SizeX) * SizeY * SizeZ;
 
+/** Runs \a filter and returns its output, detached from the pipeline (a benchmark's fixed input). */
+template <typename TFilter>
+typename TFilter::OutputImageType::Pointer
+DetachedOutput(TFilter * filter)
+{
+  filter->Update();
+  typename TFilter::OutputImageType::Pointer out = filter->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
 RGBImage::Pointer
 MakeRGB()
 {
   auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
   phantom->SetSize(RGBImage::SizeType{ { SizeX, SizeY, SizeZ } });
-  phantom->Update();
-  RGBImage::Pointer out = phantom->GetOutput();
-  out->DisconnectPipeline();
-  return out;
+  return DetachedOutput(phantom.GetPointer());
 }
 
 const RGBImage *
@@ -67,10 +75,7 @@ MakeLuv()
 {
   auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
   luv->SetInput(RGB());
-  luv->Update();
-  LuvImage::Pointer out = luv->GetOutput();
-  out->DisconnectPipeline();
-  return out;
+  return DetachedOutput(luv.GetPointer());
 }
 
 const LuvImage *
@@ -85,10 +90,7 @@ MakeGradient()
 {
   auto gradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
   gradient->SetInput(Luv());
-  gradient->Update();
-  GradientImage::Pointer out = gradient->GetOutput();
-  out->DisconnectPipeline();
-  return out;
+  return DetachedOutput(gradient.GetPointer());
 }
 
 const GradientImage *
@@ -103,10 +105,7 @@ MakeOpacity()
 {
   auto dot = itk::GradientDotOpacityFilter<GradientImage, OpacityImage>::New();
   dot->SetInput(Gradient());
-  dot->Update();
-  OpacityImage::Pointer out = dot->GetOutput();
-  out->DisconnectPipeline();
-  return out;
+  return DetachedOutput(dot.GetPointer());
 }
 
 /** eq. 18 opacity from 8-bit RGB by the separate filters in sequence (L*u*v*, gradient, dot

@@ -316,8 +316,8 @@ JPEGStack()
 itk::SizeValueType
 StackCacheBytes(itk::SizeValueType budget)
 {
-  const itk::SizeValueType slice = itk::ColorVolumeDetail::AllocatedBytes(size_t(2048) * 1216 * 3);
-  return std::min<itk::SizeValueType>(budget / 2, 64 * slice);
+  const RGBImage::RegionType stack(RGBImage::SizeType{ { 2048, 1216, 64 } });
+  return std::min<itk::SizeValueType>(budget / 2, itk::SliceStackImageReader<RGBImage>::CacheBytesOf(stack));
 }
 
 /** The stack read as `colorvol render STACK --spacing 0.33,0.33,1 --memory-budget B` reads it:

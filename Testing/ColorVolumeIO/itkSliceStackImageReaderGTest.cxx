@@ -197,6 +197,8 @@ TEST(SliceStackImageReader, BricksOfAStackDecodeEachSliceOnceWhileTheSlicesFitTh
   const RGBImage3 * whole = series->GetOutput();
   // A slice as the cache counts it: the 64-byte lines its aligned buffer occupies.
   const itk::SizeValueType sliceBytes = itk::ColorVolumeDetail::AllocatedBytes(37 * 23 * 3);
+  EXPECT_EQ(itk::SliceStackImageReader<RGBImage3>::CacheBytesOf(itk::ImageRegion<3>(itk::Size<3>{ { 37, 23, 9 } })),
+            9 * sliceBytes);
   struct Case
   {
     itk::SizeValueType cacheBytes;

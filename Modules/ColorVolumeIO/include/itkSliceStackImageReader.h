@@ -132,6 +132,20 @@ public:
   {
     return m_SliceDecodes.load();
   }
+  /** The bytes the cache counts for the decoded slices of \a region, whole slices of its size
+   * along the first axes (each the memory its buffer occupies: ColorVolumeDetail::AllocatedBytes):
+   * SetSliceCacheBytes(CacheBytesOf(whole)) keeps a whole stack. */
+  static SizeValueType
+  CacheBytesOf(const typename TOutputImage::RegionType & region)
+  {
+    constexpr unsigned int SliceAxis = TOutputImage::ImageDimension - 1;
+    size_t slice = sizeof(typename TOutputImage::PixelType);
+    for (unsigned int k = 0; k < SliceAxis; ++k)
+    {
+      slice *= size_t(region.GetSize(k));
+    }
+    return SizeValueType(ColorVolumeDetail::AllocatedBytes(slice)) * SizeValueType(region.GetSize(SliceAxis));
+  }
   /** The bytes of decoded slices the cache holds now. */
   SizeValueType
   GetSliceCacheBytesUsed() const
@@ -409,8 +423,7 @@ template <typename TOutputImage>
 void
 SliceStackImageReader<TOutputImage>::Keep(const std::string & file, TOutputImage * image)
 {
-  const SizeValueType bytes = ColorVolumeDetail::AllocatedBytes(size_t(image->GetBufferedRegion().GetNumberOfPixels()) *
-                                                                sizeof(typename TOutputImage::PixelType));
+  const SizeValueType bytes = CacheBytesOf(image->GetBufferedRegion());
   const std::lock_guard<std::mutex> lock(m_CacheMutex);
   if (bytes > m_SliceCacheBytes || m_CacheIndex.count(file))
   {

@@ -93,18 +93,21 @@ namespace itk
  *
  * Any size, on demand (MemoryBudget, BrickSize): the voxel records (16 bytes per voxel) are held
  * whole when they fit in MemoryBudget (default: a quarter of the machine's physical memory) and in
- * WholeRecordsLimit (512 MiB) and BrickSize is 0; otherwise the render region is cut into bricks of BrickSize^3 voxels
- * (default 64, a multiple of 8) and the filter pulls each brick's color and opacity through the pipeline (the inputs'
- * requested regions: the brick, and one voxel more of opacity) only when a ray reaches it: never for bricks outside the
- * crop region, cut away by the clip planes, behind what stopped the rays, or (beyond their opacity) whose opacity is
- * all 0. The bricks are visited front to back (RayCastBrickCache::VisibilityOrder); each ray marches the samples a
- * brick serves, keeps its premultiplied color and opacity, and continues in the next brick it enters: front-to-back
- * over compositing of the bricks' parts, with the very operations of a march through the whole records, so the image is
- * bit-identical to the one-pass rendering for any budget, brick size and thread count. Built bricks are kept in a cache
- * of at most MemoryBudget bytes (least recently used evicted), so a new camera reuses them; Update() throws when the
- * budget cannot hold one brick. Shadow rays cross the volume toward the light: with ShadowsOn the records are held
- * whole, and a budget below them throws. Float color's scale (its largest component) is found first, brick by brick.
- * GetPeakRecordBytes() and GetNumberOfBrickBuilds() tell what a render held and built.
+ * WholeRecordsLimit (512 MiB) and BrickSize is 0; otherwise the render region is cut into bricks
+ * of BrickSize^3 voxels (default 64, a multiple of 8) and the filter pulls each brick's color and
+ * opacity through the pipeline (the inputs' requested regions: the brick, and one voxel more of
+ * opacity) only when a ray reaches it: never for bricks outside the crop region, cut away by the
+ * clip planes, behind what stopped the rays, or (beyond their opacity) whose opacity is all 0. The
+ * bricks are visited front to back (RayCastBrickCache::VisibilityOrder); each ray marches the
+ * samples a brick serves, keeps its premultiplied color and opacity, and continues in the next
+ * brick it enters: front-to-back over compositing of the bricks' parts, with the very operations
+ * of a march through the whole records, so the image is bit-identical to the one-pass rendering
+ * for any budget, brick size and thread count. Built bricks are kept in a cache of at most
+ * MemoryBudget bytes (the brick a frame finished last evicted first), so a new camera reuses them;
+ * Update() throws when the budget cannot hold one brick. Shadow rays cross the volume toward the
+ * light: with ShadowsOn the records are held whole, and a budget below them throws. Float color's
+ * scale (its largest component) is found first, brick by brick. GetPeakRecordBytes() and
+ * GetNumberOfBrickBuilds() tell what a render held and built.
  *
  * Precision: the voxels are first quantised to 16 bits (alpha in 1/65535, so an opacity below
  * 2^-17 reads as 0; 8-bit color exactly as c * 257, float color in 1/65535 of its largest finite
