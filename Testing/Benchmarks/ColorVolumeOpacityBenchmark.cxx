@@ -20,6 +20,9 @@
 #include "itkRGBToLuvImageFilter.h"
 #include "itkStreamingImageFilter.h"
 #include "itkVectorGradientMagnitudeImageFilter.h"
+#include "itksys/SystemTools.hxx"
+
+#include "ColorVolumeHeadStack.h"
 
 #include <iostream>
 #include <map>
@@ -111,10 +114,10 @@ MakeOpacity()
 /** eq. 18 opacity from 8-bit RGB by the separate filters in sequence (L*u*v*, gradient, dot
  * products, eq. 13): the last one, whose update runs them all. */
 itk::ProcessObject::Pointer
-MakeSeparateEq18()
+MakeSeparateEq18(const RGBImage * rgb = RGB())
 {
   auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
-  luv->SetInput(RGB());
+  luv->SetInput(rgb);
   auto gradient = itk::ColorDistanceGradientFilter<LuvImage, GradientImage>::New();
   gradient->SetInput(luv->GetOutput());
   auto dot = itk::GradientDotOpacityFilter<GradientImage, OpacityImage>::New();
@@ -126,6 +129,43 @@ MakeSeparateEq18()
     itk::PhotographicTransferFunction::DefaultScale(itk::PhotographicTransferFunction::TransferFunctionEnum::LuvDot18));
   Upstream()[transfer.GetPointer()] = { luv.GetPointer(), gradient.GetPointer(), dot.GetPointer() };
   return transfer.GetPointer();
+}
+
+/** eq. 18 opacity from 8-bit RGB by PhotographicOpacityImageFilter (its one pass). */
+itk::ProcessObject::Pointer
+MakeFusedEq18(const RGBImage * rgb)
+{
+  auto f = itk::PhotographicOpacityImageFilter<RGBImage, OpacityImage>::New();
+  f->SetInput(rgb);
+  f->SetTransferFunction(itk::PhotographicTransferFunction::TransferFunctionEnum::LuvDot18);
+  return f.GetPointer();
+}
+
+/** The inputs of the fused-against-separate pairs: 0 the 256 x 256 x 128 phantom, 1 a phantom
+ * as wide and high as a Visible Human frame (2048 x 1216 x 16), 2 the real head stack (vhp-head,
+ * cropped to the head; null when the shared data is absent). */
+const RGBImage *
+PairInput(int which)
+{
+  if (which == 0)
+  {
+    return RGB();
+  }
+  if (which == 1)
+  {
+    static const auto wide = [] {
+      auto phantom = itk::PhotographicPhantomImageSource<RGBImage>::New();
+      phantom->SetSize(RGBImage::SizeType{ { 2048, 1216, 16 } });
+      return DetachedOutput(phantom.GetPointer());
+    }();
+    return wide.GetPointer();
+  }
+  static const auto head = [] {
+    const std::string folder = std::string(COLORVOL_SHARED_DATA_DIR) + "/vhp-head";
+    return itksys::SystemTools::FileExists(folder + "/1020.jpg") ? ColorVolumeTest::ReadHead(folder)
+                                                                 : RGBImage::Pointer();
+  }();
+  return head.GetPointer();
 }
 
 /** A measured filter's internal chain: thread counts are set on each and the first one is the
@@ -148,7 +188,7 @@ ModifyChain(itk::ProcessObject * filter)
   if (filter->GetNameOfClass() == std::string("PhotographicOpacityImageFilter"))
   {
     // Its internal stages keep their outputs: a new input runs them all.
-    const_cast<RGBImage *>(RGB())->Modified();
+    filter->GetInputs().front()->Modified();
   }
 }
 
@@ -188,10 +228,7 @@ MakeFilter(const std::string & name)
   }
   if (name == "PhotographicOpacity_LuvDot18")
   {
-    auto f = itk::PhotographicOpacityImageFilter<RGBImage, OpacityImage>::New();
-    f->SetInput(RGB());
-    f->SetTransferFunction(itk::PhotographicTransferFunction::TransferFunctionEnum::LuvDot18);
-    return f.GetPointer();
+    return MakeFusedEq18(RGB());
   }
   if (name == "SeparateFilters_LuvDot18")
   {
@@ -291,6 +328,44 @@ BM_SpeedUp(benchmark::State & state, const std::string & name)
   state.counters["speedup"] = twoSeconds > 0.0 ? oneSeconds / twoSeconds : 0.0;
 }
 
+/** The one-pass eq. 18 opacity against the separate filters in sequence on \a threads, update by
+ * update in turn: the ratio of their summed times (separate_over_fused, above 1 when the one pass
+ * is faster), paired so that a slow phase of this VM falls on both. */
+void
+BM_FusedOverSeparate(benchmark::State & state)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(1));
+  const RGBImage * rgb = PairInput(int(state.range(0)));
+  if (rgb == nullptr)
+  {
+    state.SkipWithError("vhp-head not found under COLORVOL_SHARED_DATA_DIR");
+    return;
+  }
+  auto fused = MakeFusedEq18(rgb), separate = MakeSeparateEq18(rgb);
+  UseThreadsOnChain(fused, threads);
+  UseThreadsOnChain(separate, threads);
+  fused->Update();
+  separate->Update();
+  double fusedSeconds = 0.0, separateSeconds = 0.0;
+  for (auto _ : state)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    ModifyChain(fused);
+    fused->Update();
+    const auto t1 = std::chrono::steady_clock::now();
+    ModifyChain(separate);
+    separate->Update();
+    const auto t2 = std::chrono::steady_clock::now();
+    fusedSeconds += std::chrono::duration<double>(t1 - t0).count();
+    separateSeconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["separate_over_fused"] = fusedSeconds > 0.0 ? separateSeconds / fusedSeconds : 0.0;
+  const double voxels = double(rgb->GetLargestPossibleRegion().GetNumberOfPixels());
+  state.counters["fused_Mvoxps"] = fusedSeconds > 0.0 ? voxels * double(state.iterations()) / fusedSeconds / 1e6 : 0.0;
+  state.counters["separate_Mvoxps"] =
+    separateSeconds > 0.0 ? voxels * double(state.iterations()) / separateSeconds / 1e6 : 0.0;
+}
+
 } // namespace
 
 int
@@ -321,6 +396,11 @@ main(int argc, char ** argv)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   }
+  benchmark::RegisterBenchmark("FusedOverSeparate/LuvDot18", BM_FusedOverSeparate)
+    ->ArgNames({ "input", "threads" })
+    ->ArgsProduct({ { 0, 1, 2 }, { 1, 2 } })
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
   RegisterBandwidthBenchmarks();
   return ColorVolumeBenchmark::RunBenchmarks(argc, argv);
 }

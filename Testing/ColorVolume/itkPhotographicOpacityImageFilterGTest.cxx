@@ -230,3 +230,70 @@ TEST(PhotographicOpacityImageFilter, SlabBySlabIsTheWholeRegionBitForBit)
   }
   EXPECT_GT(differ, 100u);
 }
+
+TEST(PhotographicOpacityImageFilter, OnePassBandsAreTheSeparateFiltersBitForBit)
+{
+  // The one-pass opacity walks tiles of at most 512 columns and bands of rows whose L*u*v* and
+  // unit-vector rings hold about 768 KiB: 2000 voxels wide, that is four tiles of 500 columns and
+  // bands of 16 rows, so 70 rows are five bands (the last a short one) and every tile's and
+  // band's apron is computed again by its neighbour. One and two work units cut along y (70 rows
+  // are at least 32 per unit), 13 along z. Every gradient transfer
+  // function, with and without suppression, exponent 1 and not, 1 and 2 threads and four stream
+  // pieces: the same bits as the separate filters, and as this filter with Fused off.
+  auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  source->SetSize({ { 2000, 70, 7 } });
+  source->Update();
+  const RGBImage::Pointer wide = source->GetOutput();
+  const unsigned char blue[3] = { 40, 80, 185 };
+  const itk::RGBPixel<unsigned char> medium(blue);
+  auto filter = Opacity::New();
+  filter->SetInput(wide);
+  EXPECT_TRUE(filter->GetFused());
+  for (const TF tf : itk::PhotographicTransferFunction::All())
+  {
+    if (!itk::PhotographicTransferFunction::UsesGradient(tf))
+    {
+      continue;
+    }
+    for (const bool suppress : { false, true })
+    {
+      const double exponent = suppress ? 1.0 : 0.7;
+      filter->SetTransferFunction(tf);
+      filter->SetExponent(exponent);
+      filter->SetSuppressBackground(suppress);
+      filter->SetBackgroundRGB(medium);
+      filter->SetBackgroundTolerance(15.0);
+      filter->FusedOn();
+      const auto ours = ColorVolumeTest::ExpectThreadAndStreamInvariance(filter.GetPointer(), 4);
+      const auto separate = SeparateOpacity(
+        wide, tf, itk::PhotographicTransferFunction::DefaultScale(tf), exponent, suppress, medium, 15.0);
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(ours.GetPointer(), separate.GetPointer()))
+        << tf << " suppress " << suppress;
+      filter->FusedOff();
+      filter->UpdateLargestPossibleRegion();
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(filter->GetOutput(), ours.GetPointer())) << tf;
+    }
+  }
+  // Negative control: the one pass over a crop of 20 rows given as its own image clamps its
+  // gradient at the crop's last row, where the whole image's bands read the next rows.
+  auto crop = itk::RegionOfInterestImageFilter<RGBImage, RGBImage>::New();
+  crop->SetInput(wide);
+  RGBImage::RegionType rows = wide->GetLargestPossibleRegion();
+  rows.SetSize(1, 20);
+  crop->SetRegionOfInterest(rows);
+  auto alone = Opacity::New();
+  alone->SetInput(crop->GetOutput());
+  alone->SetTransferFunction(TF::LuvDot18);
+  alone->Update();
+  filter->SetTransferFunction(TF::LuvDot18);
+  filter->SetExponent(1.0);
+  filter->SuppressBackgroundOff();
+  filter->FusedOn();
+  filter->UpdateLargestPossibleRegion();
+  size_t differ = 0;
+  for (itk::IndexValueType x = 0; x < 2000; ++x)
+  {
+    differ += alone->GetOutput()->GetPixel({ { x, 19, 3 } }) != filter->GetOutput()->GetPixel({ { x, 19, 3 } });
+  }
+  EXPECT_GT(differ, 500u);
+}

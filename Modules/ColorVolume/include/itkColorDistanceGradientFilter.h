@@ -118,7 +118,7 @@ protected:
 
 private:
   /** What every line of a work unit shares: the input, its buffered region's bounds and strides,
-   * the work unit's x range and its interior (both x neighbours buffered), weights and scales. */
+   * the work unit's x range, weights and scales. */
   struct LineContext
   {
     const InputImageType * input;
@@ -126,7 +126,7 @@ private:
     OffsetValueType strides[ImageDimension];
     IndexValueType firstIndex[ImageDimension];
     IndexValueType lastIndex[ImageDimension];
-    IndexValueType x0, x1, interiorX0, interiorX1;
+    IndexValueType x0, x1;
     RealType weights[NumberOfComponents];
     RealType scale[ImageDimension];
     bool avx512; // the AVX-512 line kernel applies and runs
@@ -143,18 +143,6 @@ private:
               IndexValueType xa,
               IndexValueType xb,
               OutputPixelType * out);
-
-  /** Voxels [from, to] of the line at \a in, one by one with their x neighbours clamped to the
-   * buffered region, written to out[x - xa]. */
-  static void
-  ComputeClampedVoxels(const LineContext & context,
-                       const InputPixelType * in,
-                       OffsetValueType * hiOffset,
-                       OffsetValueType * loOffset,
-                       IndexValueType from,
-                       IndexValueType to,
-                       IndexValueType xa,
-                       OutputPixelType * out);
 
   WeightsType m_ChannelWeights{ WeightsType::Filled(1.0) };
   bool m_UseImageSpacing{ false };

@@ -81,8 +81,6 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::MakeLineContext(const Ou
   }
   c.x0 = region.GetIndex(0);
   c.x1 = c.x0 + static_cast<IndexValueType>(region.GetSize(0)) - 1;
-  c.interiorX0 = std::max(c.x0, c.firstIndex[0] + 1);
-  c.interiorX1 = std::min(c.x1, c.lastIndex[0] - 1);
   c.avx512 = false;
 #if ITK_COLORVOLUME_DISPATCH
   c.avx512 = ColorVolumeDetail::
@@ -94,44 +92,14 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::MakeLineContext(const Ou
 
 template <typename TInputImage, typename TOutputImage>
 void
-ColorDistanceGradientFilter<TInputImage, TOutputImage>::ComputeClampedVoxels(const LineContext & c,
-                                                                             const InputPixelType * in,
-                                                                             OffsetValueType * hiOffset,
-                                                                             OffsetValueType * loOffset,
-                                                                             IndexValueType from,
-                                                                             IndexValueType to,
-                                                                             IndexValueType xa,
-                                                                             OutputPixelType * out)
-{
-  for (IndexValueType x = from; x <= to; ++x)
-  {
-    hiOffset[0] = x < c.lastIndex[0] ? 1 : 0;
-    loOffset[0] = x > c.firstIndex[0] ? -1 : 0;
-    const InputPixelType * p = in + (x - c.x0);
-    OutputPixelType value;
-    for (unsigned int k = 0; k < ImageDimension; ++k)
-    {
-      const RealType distance =
-        ColorVolumeDetail::ColorDistance<RealType, NumberOfComponents>(p[hiOffset[k]], p[loOffset[k]], c.weights);
-      value[k] = ColorVolumeDetail::ScaledDistance<RealType>(distance, c.scale[k]);
-    }
-    out[x - xa] = value;
-  }
-}
-
-template <typename TInputImage, typename TOutputImage>
-void
 ColorDistanceGradientFilter<TInputImage, TOutputImage>::ComputeLine(const LineContext & c,
                                                                     const OutputIndexType & index,
                                                                     IndexValueType xa,
                                                                     IndexValueType xb,
                                                                     OutputPixelType * out)
 {
-  // Neighbours outside the buffered region are clamped to it (zero-flux Neumann; the buffered
-  // region reaches the largest region wherever a voxel lies on the image boundary): along axes
-  // 1..N-1 the clamped neighbours are the same for the whole line, so every voxel but the line's
-  // two ends goes through the vectorised line kernel; the ends, clamped along axis 0, are computed
-  // one by one (the AVX-512 kernel for 3-component float pixels clamps them itself).
+  // Along axes 1..N-1 the clamped neighbours are the same for the whole line
+  // (ColorVolumeDetail::ColorDistanceGradientClampedLine clamps along axis 0).
   const InputPixelType * in = c.inBuffer + c.input->ComputeOffset(index);
   OffsetValueType hiOffset[ImageDimension], loOffset[ImageDimension];
   for (unsigned int k = 1; k < ImageDimension; ++k)
@@ -139,47 +107,18 @@ ColorDistanceGradientFilter<TInputImage, TOutputImage>::ComputeLine(const LineCo
     hiOffset[k] = index[k] < c.lastIndex[k] ? c.strides[k] : 0;
     loOffset[k] = index[k] > c.firstIndex[k] ? -c.strides[k] : 0;
   }
-#if ITK_COLORVOLUME_DISPATCH
-  if constexpr (ColorVolumeDetail::
-                  UseInterleavedGradientKernel<ImageDimension, NumberOfComponents, InputPixelType, OutputPixelType>)
-  {
-    if (c.avx512 && xb - xa + 1 >= 16)
-    {
-      hiOffset[0] = 1;
-      loOffset[0] = -1;
-      ColorVolumeDetail::ColorDistanceGradientLine3DFloat3AVX512Any(in + (xa - c.x0),
-                                                                    out,
-                                                                    size_t(xb - xa + 1),
-                                                                    static_cast<const OffsetValueType *>(hiOffset),
-                                                                    static_cast<const OffsetValueType *>(loOffset),
-                                                                    c.weights,
-                                                                    c.scale,
-                                                                    xa == c.firstIndex[0],
-                                                                    xb == c.lastIndex[0]);
-      return;
-    }
-  }
-#endif
-  const IndexValueType ia = std::max(xa, c.interiorX0);
-  const IndexValueType ib = std::min(xb, c.interiorX1);
-  if (ia > ib)
-  {
-    ComputeClampedVoxels(c, in, hiOffset, loOffset, xa, xb, xa, out);
-    return;
-  }
-  ComputeClampedVoxels(c, in, hiOffset, loOffset, xa, ia - 1, xa, out);
-  hiOffset[0] = 1;
-  loOffset[0] = -1;
-  ColorVolumeMath::Dispatch<
-    ColorVolumeDetail::ColorDistanceGradientLineKernel<RealType, ImageDimension, NumberOfComponents>>(
-    in + (ia - c.x0),
-    out + (ia - xa),
-    size_t(ib - ia + 1),
-    static_cast<const OffsetValueType *>(hiOffset),
-    static_cast<const OffsetValueType *>(loOffset),
+  ColorVolumeDetail::ColorDistanceGradientClampedLine<RealType, ImageDimension, NumberOfComponents>(
+    in + (xa - c.x0),
+    out,
+    xa,
+    xb,
+    c.firstIndex[0],
+    c.lastIndex[0],
+    hiOffset,
+    loOffset,
     static_cast<const RealType *>(c.weights),
-    static_cast<const RealType *>(c.scale));
-  ComputeClampedVoxels(c, in, hiOffset, loOffset, ib + 1, xb, xa, out);
+    static_cast<const RealType *>(c.scale),
+    c.avx512);
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -12,6 +12,7 @@
 #include "itkNumericTraits.h"
 #include "itkPixelTraits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -359,6 +360,88 @@ constexpr bool UseInterleavedGradientKernel =
   std::is_same<typename PixelTraits<TInputPixel>::ValueType, float>::value &&
     std::is_same<typename PixelTraits<TOutputPixel>::ValueType, float>::value &&
   sizeof(TInputPixel) == 12 && sizeof(TOutputPixel) == 12;
+
+/** Voxels [xa, xb] of one line of the gradient: \a in points at voxel xa, \a hi and \a lo hold
+ * the offsets of its neighbours along axes 1..N-1 (0 where a side is clamped; entry 0 is set
+ * here), \a firstX and \a lastX bound the buffered line. Neighbours outside the buffered region
+ * are clamped to it (zero-flux Neumann): every voxel but the line's clamped ends goes through the
+ * vectorised line kernel, the ends one by one (the AVX-512 kernel, \a avx512, for 3-component
+ * float pixels clamps them itself). ColorDistanceGradientFilter's lines and those of the fused
+ * photographic opacity (PhotographicDetail::FusedOpacity) are this one function. */
+template <typename TReal,
+          unsigned int VDimension,
+          unsigned int VComponents,
+          typename TInputPixel,
+          typename TOutputPixel>
+void
+ColorDistanceGradientClampedLine(const TInputPixel * in,
+                                 TOutputPixel * out,
+                                 IndexValueType xa,
+                                 IndexValueType xb,
+                                 IndexValueType firstX,
+                                 IndexValueType lastX,
+                                 OffsetValueType * hi,
+                                 OffsetValueType * lo,
+                                 const TReal * weights,
+                                 const TReal * scale,
+                                 bool avx512)
+{
+#if ITK_COLORVOLUME_DISPATCH
+  if constexpr (UseInterleavedGradientKernel<VDimension, VComponents, TInputPixel, TOutputPixel>)
+  {
+    if (avx512 && xb - xa + 1 >= 16)
+    {
+      hi[0] = 1;
+      lo[0] = -1;
+      ColorDistanceGradientLine3DFloat3AVX512Any(in,
+                                                 out,
+                                                 size_t(xb - xa + 1),
+                                                 static_cast<const OffsetValueType *>(hi),
+                                                 static_cast<const OffsetValueType *>(lo),
+                                                 weights,
+                                                 scale,
+                                                 xa == firstX,
+                                                 xb == lastX);
+      return;
+    }
+  }
+#endif
+  (void)avx512;
+  const auto clamped = [&](IndexValueType from, IndexValueType to) {
+    for (IndexValueType x = from; x <= to; ++x)
+    {
+      hi[0] = x < lastX ? 1 : 0;
+      lo[0] = x > firstX ? -1 : 0;
+      const TInputPixel * p = in + (x - xa);
+      TOutputPixel value;
+      for (unsigned int k = 0; k < VDimension; ++k)
+      {
+        value[k] = static_cast<typename TOutputPixel::ValueType>(
+          ScaledDistance<TReal>(ColorDistance<TReal, VComponents>(p[hi[k]], p[lo[k]], weights), scale[k]));
+      }
+      out[x - xa] = value;
+    }
+  };
+  const IndexValueType ia = std::max(xa, firstX + 1);
+  const IndexValueType ib = std::min(xb, lastX - 1);
+  if (ia > ib)
+  {
+    clamped(xa, xb);
+    return;
+  }
+  clamped(xa, ia - 1);
+  hi[0] = 1;
+  lo[0] = -1;
+  ColorVolumeMath::Dispatch<ColorDistanceGradientLineKernel<TReal, VDimension, VComponents>>(
+    in + (ia - xa),
+    out + (ia - xa),
+    size_t(ib - ia + 1),
+    static_cast<const OffsetValueType *>(hi),
+    static_cast<const OffsetValueType *>(lo),
+    weights,
+    scale);
+  clamped(ib + 1, xb);
+}
 } // namespace ColorVolumeDetail
 } // end namespace itk
 

@@ -9,7 +9,9 @@
 
 #include "itkBackgroundSuppressionImageFilter.h"
 #include "itkOpacityTransferImageFilter.h"
+#include "itkColorVolumeOutputBufferRecycler.h"
 #include "itkPhotographicFeatureImageFilter.h"
+#include "itkPhotographicFusedOpacity.h"
 
 namespace itk
 {
@@ -25,6 +27,12 @@ namespace itk
  * function's (PhotographicTransferFunction::DefaultScale) until SetScale is called;
  * SetScaleToDefault returns to it. TransferFunction, Profile, ProduceGradient and the gradient
  * output, streaming and threading are PhotographicFeatureImageFilter's.
+ *
+ * For the gradient functions of a 3-D image (and ProduceGradient off) the whole chain runs in one
+ * pass over bands of the output held in cache (PhotographicDetail::FusedOpacity), with no
+ * intermediate image: memory is the output's alone, and no stage's result goes through main
+ * memory. Fused off runs the separate filters' mini-pipeline instead (slab by slab beyond
+ * MaximumIntermediateBytes); both give the same bits.
  *
  * \ingroup ColorVolume
  */
@@ -82,6 +90,14 @@ public:
   itkSetMacro(Exponent, double);
   itkGetConstMacro(Exponent, double);
 
+  /** Whether the gradient transfer functions of a 3-D image are computed in one pass, with no
+   * intermediate image (PhotographicDetail::FusedOpacity; default on), or by the pipeline of
+   * the separate filters. The same bits either way: off is for comparisons. ProduceGradient
+   * always takes the pipeline. */
+  itkSetMacro(Fused, bool);
+  itkGetConstMacro(Fused, bool);
+  itkBooleanMacro(Fused);
+
   /** Whether voxels of the background color become transparent (default off). */
   itkSetMacro(SuppressBackground, bool);
   itkGetConstMacro(SuppressBackground, bool);
@@ -112,7 +128,13 @@ protected:
 private:
   double m_Scale{ 1.0 / 40.0 };
   bool m_UseDefaultScale{ true };
+  /** The one-pass opacity (PhotographicDetail::FusedOpacity) into the output's requested region. */
+  void
+  GenerateFusedData();
+
   double m_Exponent{ 1.0 };
+  bool m_Fused{ true };
+  ColorVolumeDetail::OutputBufferRecycler<TOutputImage> m_OutputBuffer;
   bool m_SuppressBackground{ false };
   LuvType m_BackgroundColor{ MakeWhite() };
   double m_BackgroundTolerance{ 12.0 };

@@ -40,6 +40,15 @@ template <typename TInputImage, typename TOutputImage>
 void
 PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateData()
 {
+  using FusedType = PhotographicDetail::FusedOpacity<TInputImage, TOutputImage>;
+  if constexpr (FusedType::SupportsImages)
+  {
+    if (m_Fused && !this->GetProduceGradient() && FusedType::Computes(this->GetTransferFunction()))
+    {
+      this->GenerateFusedData();
+      return;
+    }
+  }
   auto progress = ProgressAccumulator::New();
   progress->SetMiniPipelineFilter(this);
   const ThreadIdType workUnits = this->GetNumberOfWorkUnits();
@@ -72,12 +81,46 @@ PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateData()
 
 template <typename TInputImage, typename TOutputImage>
 void
+PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateFusedData()
+{
+  using FusedType = PhotographicDetail::FusedOpacity<TInputImage, TOutputImage>;
+  TOutputImage * output = this->GetOutput();
+  m_OutputBuffer.Allocate(output);
+  const typename TOutputImage::RegionType region = output->GetRequestedRegion();
+  const typename FusedType::Settings settings{
+    this->GetTransferFunction(), this->GetProfile(), this->GetScale(),     m_Exponent,
+    m_SuppressBackground,        m_BackgroundColor,  m_BackgroundTolerance
+  };
+  const FusedType fused(this->GetInput(), output, settings);
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  const auto work = [&](const typename TOutputImage::RegionType & piece) {
+    TotalProgressReporter progress(this, region.GetNumberOfPixels());
+    fused.Run(piece, progress);
+  };
+  // Work units cut along y (each walks its bands through every slice), not z: a cut along z
+  // would convert two more slices and take two more slices' gradients on each side of it.
+  if (region.GetSize(1) >= 32 * SizeValueType(this->GetNumberOfWorkUnits()))
+  {
+    threader->template ParallelizeImageRegionRestrictDirection<ImageDimension>(
+      ImageDimension - 1, region, work, nullptr);
+  }
+  else
+  {
+    threader->template ParallelizeImageRegion<ImageDimension>(region, work, nullptr);
+  }
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
 PhotographicOpacityImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "Scale: " << this->GetScale() << (m_UseDefaultScale ? " (the transfer function's default)" : "")
      << std::endl;
   os << indent << "Exponent: " << m_Exponent << std::endl;
+  os << indent << "Fused: " << (m_Fused ? "On" : "Off") << std::endl;
   os << indent << "SuppressBackground: " << (m_SuppressBackground ? "On" : "Off") << std::endl;
   os << indent << "BackgroundColor (L*u*v*): " << m_BackgroundColor << std::endl;
   os << indent << "BackgroundTolerance: " << m_BackgroundTolerance << std::endl;
