@@ -302,14 +302,80 @@ TEST(ColorVolumeRayCastBricks, ABudgetBelowOneBrickOrBelowShadowRecordsIsAClearE
   }
   caster->SetBrickSize(12);
   EXPECT_THROW(caster->Update(), itk::ExceptionObject); // not a multiple of 8
+  // Shadows in bricks hold the render region's alpha whole beside the bricks (4 bytes per padded
+  // record, 21 x 21 x 21 here): a budget for one brick alone is not enough, and says so.
   caster->SetBrickSize(16);
-  caster->SetMemoryBudget(64u << 20);
   caster->ShadowsOn();
   caster->SetLightDirection(V(1, 0.5, -1));
-  const OutImage::Pointer shadowed = Render(caster); // shadows: the records whole, within budget
-  EXPECT_EQ(caster->GetBrickSizeUsed(), 0u);
-  caster->SetMemoryBudget(100000);
-  EXPECT_THROW(caster->Update(), itk::ExceptionObject);
+  caster->SetMemoryBudget((19 * 19 * 19 * 16 + 63) / 64 * 64);
+  try
+  {
+    caster->Update();
+    ADD_FAILURE() << "a budget below the shadows' alpha and one brick rendered";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string what = e.GetDescription();
+    EXPECT_NE(what.find("with shadows the render region's alpha is held whole"), std::string::npos) << what;
+    EXPECT_NE(what.find("MemoryBudget"), std::string::npos) << what;
+  }
+}
+
+TEST(ColorVolumeRayCastBricks, ShadowsInBricksAreTheWholeRecordsShadowsBitForBit)
+{
+  // Shadow rays leave the brick their sample is in: in bricks they read the whole render region's
+  // alpha (RayCastShadowAlpha), gathered from every brick first, with the same bits as the whole
+  // records. Every scene of the bricks' test with shadows from two lights, bricks of 8 and 16
+  // voxels (the latter on a budget of the alpha and two bricks), 1 and 2 work units.
+  const Phantom p = TexturedPhantom();
+  auto caster = MakeCaster(p, 40);
+  caster->SetShading(true);
+  caster->ShadowsOn();
+  const auto padded = [&p] {
+    const auto size = p.color->GetLargestPossibleRegion().GetSize();
+    return size_t(size[0] + 5) * size_t(size[1] + 5) * size_t(size[2] + 5) * 4;
+  }();
+  size_t differFromUnshadowed = 0, scenes = 0;
+  for (const auto & light : { V(1, 0.5, -1), V(-0.2, -1, 0.4) })
+  {
+    caster->SetLightDirection(light);
+    for (const Scene & scene : Scenes())
+    {
+      Reset(caster);
+      scene.set(caster);
+      caster->SetBrickSize(0);
+      caster->SetMemoryBudget(0);
+      caster->SetNumberOfWorkUnits(2);
+      const OutImage::Pointer whole = Render(caster);
+      ASSERT_EQ(caster->GetBrickSizeUsed(), 0u);
+      for (const unsigned int brick : { 8u, 16u })
+      {
+        for (const unsigned int units : { 1u, 2u })
+        {
+          caster->SetBrickSize(brick);
+          caster->SetMemoryBudget(brick == 16 ? padded + 2 * ((19 * 19 * 19 * 16 + 63) / 64 * 64) : 0);
+          caster->SetNumberOfWorkUnits(units);
+          const OutImage::Pointer bricked = Render(caster);
+          ASSERT_EQ(caster->GetBrickSizeUsed(), brick);
+          EXPECT_TRUE(ColorVolumeTest::BitIdentical(whole.GetPointer(), bricked.GetPointer()))
+            << scene.name << ", bricks of " << brick << ", " << units << " work units";
+          if (brick == 16)
+          {
+            EXPECT_LE(caster->GetPeakRecordBytes(), caster->GetMemoryBudget()) << scene.name;
+          }
+        }
+      }
+      // Negative control: the shadows darken these scenes (so a bricked render that lost them,
+      // reading only its own brick's alpha or none, would be caught above).
+      caster->ShadowsOff();
+      caster->SetBrickSize(0);
+      caster->SetMemoryBudget(0);
+      differFromUnshadowed += ColorVolumeTest::BitIdentical(whole.GetPointer(), Render(caster).GetPointer()) ? 0 : 1;
+      caster->ShadowsOn();
+      ++scenes;
+    }
+  }
+  EXPECT_EQ(differFromUnshadowed, scenes);
 }
 
 TEST(ColorVolumeRayCastBricks, FloatColorScaleFoundBrickByBrick)

@@ -105,7 +105,9 @@ namespace itk
  * for any budget, brick size and thread count. Built bricks are kept in a cache of at most
  * MemoryBudget bytes (the brick a frame finished last evicted first), so a new camera reuses them;
  * Update() throws when the budget cannot hold one brick. Shadow rays cross the volume toward the
- * light: with ShadowsOn the records are held whole, and a budget below them throws. Float color's
+ * light: with ShadowsOn in bricks, every brick's alpha is first gathered into a grid of the whole
+ * render region (RayCastShadowAlpha, 4 bytes per voxel, part of the budget) that shadow rays read
+ * with the same bits as the whole records; a budget below it and one brick throws. Float color's
  * scale (its largest component) is found first, brick by brick. GetPeakRecordBytes() and
  * GetNumberOfBrickBuilds() tell what a render held and built.
  *
@@ -362,7 +364,8 @@ public:
   static SizeValueType
   DefaultMemoryBudget();
   /** The brick edge in voxels of the last update (0: the records whole), the number of bricks,
-   * the bricks built in it, and the most bytes of records held during it. */
+   * the bricks built in it, and the most bytes of records held during it (with shadows in bricks,
+   * the whole render region's alpha included). */
   itkGetConstMacro(BrickSizeUsed, unsigned int);
   SizeValueType
   GetNumberOfBricks() const
@@ -377,7 +380,7 @@ public:
   SizeValueType
   GetPeakRecordBytes() const
   {
-    return SizeValueType(m_Cache.GetPeakBytes());
+    return SizeValueType(m_Cache.GetPeakBytes() + m_ShadowAlpha.GetBytes());
   }
   /** Drops the records kept for later renders. */
   void
@@ -385,6 +388,7 @@ public:
   {
     m_Cache.Clear();
     m_Cache.GetPool().Clear();
+    m_ShadowAlpha.Release();
   }
 
 protected:
@@ -447,6 +451,9 @@ private:
   /** The render with the records in bricks, pulled through the pipeline as rays reach them. */
   void
   RenderBricks();
+  /** Throws ProcessAborted when the render was aborted. */
+  void
+  CheckAbort() const;
   /** Brick \a id's records, from the cache or built (its inputs pulled). */
   const RayCastDetail::RayCastVoxelRecords *
   AcquireBrick(long id, const RayCastDetail::RayCastVoxelRecords::Key & key, float colorScale);
@@ -540,6 +547,7 @@ private:
   RayCastDetail::RayCastScene m_Scene;
   unsigned int m_BrickSizeUsed{ 0 };
   RayCastDetail::RayCastBrickCache m_Cache;
+  RayCastDetail::RayCastShadowAlpha m_ShadowAlpha;
 
   static VectorType
   MakeVector(double x, double y, double z)

@@ -391,20 +391,23 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ChooseB
   const long last[3] = { padded[0] - 1, padded[1] - 1, padded[2] - 1 };
   const SizeValueType whole = RayCastDetail::RayCastVoxelRecords::WindowBytes(zero, last);
   const auto megabytes = [](SizeValueType bytes) { return double(bytes) / double(1 << 20); };
-  if (m_Shadows || (m_BrickSize == 0 && whole <= std::min<SizeValueType>(budget, WholeRecordsLimit)))
+  if (m_BrickSize == 0 && whole <= std::min<SizeValueType>(budget, WholeRecordsLimit))
   {
-    if (whole > budget)
-    {
-      itkExceptionMacro(<< "with shadows the voxel records are held whole (" << megabytes(whole)
-                        << " MiB for the render region " << m_RenderRegion.GetSize() << "), above the MemoryBudget of "
-                        << megabytes(budget) << " MiB: raise the budget, crop, or turn shadows off");
-    }
     m_BrickSizeUsed = 0;
     return;
   }
   m_BrickSizeUsed = m_BrickSize > 0 ? m_BrickSize : 64u;
   // The largest brick: S + 1 records along each axis, the first and last also the padding.
   const SizeValueType largest = RayCastDetail::RayCastBrickCache::LargestBrickBytes(padded, long(m_BrickSizeUsed));
+  // Shadow rays read every brick's alpha: it is held whole beside the bricks (RayCastShadowAlpha).
+  const SizeValueType shadow = m_Shadows && m_Shading ? RayCastDetail::RayCastShadowAlpha::Bytes(padded) : 0;
+  if (shadow > 0 && shadow + largest > budget)
+  {
+    itkExceptionMacro(<< "with shadows the render region's alpha is held whole (" << megabytes(shadow)
+                      << " MiB for the render region " << m_RenderRegion.GetSize() << ") beside one brick of "
+                      << m_BrickSizeUsed << "^3 voxels (" << megabytes(largest) << " MiB), above the MemoryBudget of "
+                      << megabytes(budget) << " MiB: raise the budget, crop, or turn shadows off");
+  }
   if (largest > budget)
   {
     itkExceptionMacro(<< "MemoryBudget of " << megabytes(budget) << " MiB cannot hold one brick of " << m_BrickSizeUsed
@@ -481,6 +484,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::BeforeT
   const SizeValueType budget = m_MemoryBudget > 0 ? m_MemoryBudget : DefaultMemoryBudget();
   m_Cache.Configure(layout, key, 0, budget, m_Scene.emptySpace);
   m_Cache.ResetStatistics();
+  m_ShadowAlpha.Release(); // shadow rays read the whole records
+  m_Scene.shadowAlpha = nullptr;
   const RayCastDetail::RayCastVoxelRecords * records = m_Cache.Find(0);
   if (!records || !records->Holds(key)) // else only the camera, lighting or sampling changed
   {

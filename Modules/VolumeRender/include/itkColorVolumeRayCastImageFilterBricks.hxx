@@ -123,6 +123,18 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Acquire
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::CheckAbort() const
+{
+  if (this->GetAbortGenerateData())
+  {
+    ProcessAborted aborted(__FILE__, __LINE__);
+    aborted.SetDescription("ColorVolumeRayCastImageFilter: render aborted");
+    throw aborted;
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 template <bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRays(const uint32_t * pixels,
@@ -195,7 +207,14 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
   const RayCastVoxelRecords layout = this->MakeLayout();
   const auto key = RayCastVoxelRecords::MakeKey(color, opacity, m_RenderRegion, m_Shading);
   const SizeValueType budget = m_MemoryBudget > 0 ? m_MemoryBudget : DefaultMemoryBudget();
-  m_Cache.Configure(layout, key, long(m_BrickSizeUsed), budget, m_Scene.emptySpace);
+  m_Scene.shadowAlpha = nullptr;
+  const bool shadows = m_Shadows && m_Shading;
+  const SizeValueType shadowBytes = shadows ? RayCastShadowAlpha::Bytes(layout.GetPadded()) : 0;
+  if (!shadows)
+  {
+    m_ShadowAlpha.Release();
+  }
+  m_Cache.Configure(layout, key, long(m_BrickSizeUsed), budget - shadowBytes, m_Scene.emptySpace);
   m_Cache.ResetStatistics();
   const float colorScale = this->ColorScaleByBricks();
 
@@ -244,6 +263,25 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
     }
   }
   const std::vector<long> order = m_Cache.VisibilityOrder(m_Scene.camera.perspective, eye, direction);
+  // Shadows: every brick's alpha first, whole, in the order the view rays then visit the bricks
+  // (the cache keeps the first ones it builds for them).
+  float progressDone = 0.0f;
+  if (shadows)
+  {
+    if (!m_ShadowAlpha.Holds(key))
+    {
+      m_ShadowAlpha.Reset(layout, m_Scene.lo, key);
+      for (size_t i = 0; i < order.size(); ++i)
+      {
+        this->CheckAbort();
+        m_ShadowAlpha.Add(*this->AcquireBrick(order[i], key, colorScale));
+        this->UpdateProgress(0.5f * float(i + 1) / float(order.size() + 1));
+      }
+      m_ShadowAlpha.Complete();
+      progressDone = 0.5f;
+    }
+    m_Scene.shadowAlpha = &m_ShadowAlpha;
+  }
   std::vector<size_t> rank(order.size());
   for (size_t i = 0; i < order.size(); ++i)
   {
@@ -260,12 +298,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
       {
         continue;
       }
-      if (this->GetAbortGenerateData())
-      {
-        ProcessAborted aborted(__FILE__, __LINE__);
-        aborted.SetDescription("ColorVolumeRayCastImageFilter: render aborted");
-        throw aborted;
-      }
+      this->CheckAbort();
       m_Scene.records = this->AcquireBrick(id, key, colorScale);
       std::vector<uint32_t> rays;
       rays.swap(queue);
@@ -282,10 +315,11 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
         again = again || rank[size_t(ray.second)] < i; // a ray back toward the eye (not in a valid order)
       }
       enqueue(paused);
-      this->UpdateProgress(float(i + 1) / float(order.size() + 1));
+      this->UpdateProgress(progressDone + (1.0f - progressDone) * float(i + 1) / float(order.size() + 1));
     }
   }
 
+  m_Scene.shadowAlpha = nullptr;
   OutputPixelType * buffer = output->GetBufferPointer();
   const SizeValueType width = region.GetSize(0);
   for (size_t p = 0; p < pixels; ++p)

@@ -12,6 +12,7 @@
 #include "itkRayCastEmptySpaceMap.h"
 #include "itkRayCastLighting.h"
 #include "itkRayCastOpacityCorrection.h"
+#include "itkRayCastShadowAlpha.h"
 #include "itkRayCastVoxelRecords.h"
 
 namespace itk
@@ -31,6 +32,8 @@ struct RayCastScene
   RayCastLighting lighting;
   RayCastClipPlanes clipPlanes;
   const RayCastVoxelRecords * records{ nullptr };
+  /** What shadow rays read when the records are a brick (null: the records, whole). */
+  const RayCastShadowAlpha * shadowAlpha{ nullptr };
   RayCastEmptySpaceMap emptySpace;
   bool shading{ true };
   bool emptySpaceSkipping{ true };

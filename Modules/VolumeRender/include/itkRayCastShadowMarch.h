@@ -14,7 +14,8 @@ namespace itk
 namespace RayCastDetail
 {
 /** The shadow march: the transmittance from continuous index \a p toward the light, stepping by
- * the sample distance through the records' alpha (what the clip planes cut away casts no shadow;
+ * the sample distance through the records' alpha, or in a render in bricks the whole render
+ * region's alpha beside them (the same bits; what the clip planes cut away casts no shadow;
  * the march ends where the transmittance falls below 1e-4, which counts as 0). */
 inline double
 ShadowTransmittance(const RayCastScene & scene, const double p[3])
@@ -40,7 +41,14 @@ ShadowTransmittance(const RayCastScene & scene, const double p[3])
       continue; // cut away: casts no shadow
     }
     float sample[1];
-    scene.records->Interpolate<1>(q, sample);
+    if (scene.shadowAlpha)
+    {
+      scene.shadowAlpha->Interpolate(q, sample);
+    }
+    else
+    {
+      scene.records->Interpolate<1>(q, sample);
+    }
     const double alpha = double(sample[0]) * (1.0 / double(HalfScale));
     if (alpha > 0.0)
     {
