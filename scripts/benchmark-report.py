@@ -162,7 +162,7 @@ def main():
     if op:
         md.append("## Opacity stages (256 x 256 x 128 phantom, float L\\*u\\*v\\*)\n")
         body = [[label(r), ms(r), r.get("Mvoxps"), r.get("bound_GBps"), r.get("bound_fraction"),
-                 r.get("peak_MB")] for r in op if not r["name"].startswith(("BM_Bandwidth", "SpeedUp/"))]
+                 r.get("peak_MB")] for r in op if not r["name"].startswith(("BM_Bandwidth", "SpeedUp/", "FusedOverSeparate/"))]
         md.append(table(["benchmark", "ms", "Mvoxel/s", "bound GB/s", "fraction of bound", "peak MB"], body))
         for t in (1, 2):
             g = one(op, r"^ColorDistanceGradient/threads:%d/" % t)
@@ -185,7 +185,26 @@ def main():
         if d:
             floors.append(("phantom source, 2 threads (issue 20)", ">= 200 Mvoxel/s", d.get("Mvoxps"),
                            d.get("Mvoxps", 0) >= 200))
-        for name in ("ColorDistanceGradient", "GradientDot_WeightedAlignment"):
+        # Issue 20: eq. 18 opacity in one pass, against the separate filters in the same run.
+        d = one(op, r"^PhotographicOpacity_LuvDot18/threads:1/")
+        if d:
+            floors.append(("eq. 18 opacity from 8-bit RGB, 1 thread (issue 20)", ">= 250 Mvoxel/s", d.get("Mvoxps"),
+                           d.get("Mvoxps", 0) >= 250))
+        pairs = [r for r in op if r["name"].startswith("FusedOverSeparate/")]
+        if pairs:
+            names = {0: "256x256x128 phantom", 1: "2048x1216x16 phantom", 2: "vhp-head stack"}
+            body = []
+            for r in pairs:
+                m = re.search(r"input:(\d+)/threads:(\d+)", r["name"])
+                if m and "separate_over_fused" in r:
+                    body.append([names.get(int(m.group(1)), m.group(1)), m.group(2), r.get("fused_Mvoxps"),
+                                 r.get("separate_Mvoxps"), r["separate_over_fused"]])
+                    floors.append(("eq. 18 one pass not slower than the separate filters, %s, %s thread(s)"
+                                   % (names.get(int(m.group(1)), m.group(1)), m.group(2)), ">= 1",
+                                   r["separate_over_fused"], r["separate_over_fused"] >= 1.0))
+            md.append("- eq. 18 opacity, one pass against the separate filters in sequence (paired, update by update):\n")
+            md.append(table(["input", "threads", "one pass Mvoxel/s", "separate Mvoxel/s", "separate / one pass"], body))
+        for name in ("ColorDistanceGradient", "GradientDot_WeightedAlignment", "PhotographicOpacity_LuvDot18"):
             a, b = one(op, r"^%s/threads:1/" % name), one(op, r"^%s/threads:2/" % name)
             paired = one(op, r"^SpeedUp/%s/" % name)
             if paired or (a and b):

@@ -73,6 +73,29 @@ Upstream()
   return upstream;
 }
 
+/** Forgets the chains of a benchmark's filters when it ends: a filter made later at the same
+ * address would otherwise find a chain not its own, modify that instead of itself, and never run. */
+struct ForgetChains
+{
+  std::vector<itk::ProcessObject *> filters;
+  ~ForgetChains()
+  {
+    for (auto * f : filters)
+    {
+      const auto found = Upstream().find(f);
+      if (found == Upstream().end())
+      {
+        continue;
+      }
+      for (const auto & inner : found->second) // a streamed chain names its last filter's too
+      {
+        Upstream().erase(inner.GetPointer());
+      }
+      Upstream().erase(found);
+    }
+  }
+};
+
 LuvImage::Pointer
 MakeLuv()
 {
@@ -289,6 +312,7 @@ BM_Filter(benchmark::State & state, const std::string & name)
 {
   const unsigned int threads = static_cast<unsigned int>(state.range(0));
   auto filter = MakeFilter(name);
+  const ForgetChains forget{ { filter.GetPointer() } };
   UseThreadsOnChain(filter, threads);
   filter->UpdateOutputInformation(); // the inputs exist: the first update's peak is the filter's
   const double peak = PeakMemoryOf([&] { filter->Update(); });
@@ -308,6 +332,7 @@ void
 BM_SpeedUp(benchmark::State & state, const std::string & name)
 {
   auto one = MakeFilter(name), two = MakeFilter(name);
+  const ForgetChains forget{ { one.GetPointer(), two.GetPointer() } };
   UseThreadsOnChain(one, 1);
   UseThreadsOnChain(two, 2);
   one->Update();
@@ -342,6 +367,7 @@ BM_FusedOverSeparate(benchmark::State & state)
     return;
   }
   auto fused = MakeFusedEq18(rgb), separate = MakeSeparateEq18(rgb);
+  const ForgetChains forget{ { fused.GetPointer(), separate.GetPointer() } };
   UseThreadsOnChain(fused, threads);
   UseThreadsOnChain(separate, threads);
   fused->Update();
