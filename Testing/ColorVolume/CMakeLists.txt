@@ -27,6 +27,7 @@ colorvol_add_gtest(ColorVolumePhotographicGTest
   itkPhotographicFeatureImageFilterGTest.cxx
   itkPhotographicOpacityImageFilterGTest.cxx
   itkBackgroundSuppressionImageFilterGTest.cxx
+  itkEmbeddingMediumCalculatorGTest.cxx
   itkBorderColorCalculatorGTest.cxx
   itkForegroundRegionCalculatorGTest.cxx
   itkLabelBoundaryImageFilterGTest.cxx

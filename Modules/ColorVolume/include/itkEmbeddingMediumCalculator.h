@@ -1,0 +1,885 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkEmbeddingMediumCalculator_h
+#define itkEmbeddingMediumCalculator_h
+
+#include "itkColorProfile.h"
+#include "itkEmbeddingMediumModel.h"
+#include "itkImageRegion.h"
+#include "itkMacro.h"
+#include "itkObject.h"
+#include "itkObjectFactory.h"
+#include "itkRGBToLuvFunctor.h"
+#include "itkVector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace itk
+{
+/** \class EmbeddingMediumCalculator
+ * \brief Finds the embedding medium of a photographic RGB image (a slice, or a stack: estimated
+ * once from up to MaximumSlices slices spread over it, so that every slice of a body is cut the
+ * same way) and describes it as an EmbeddingMediumModel: a few clusters in L*u*v* with their own
+ * spread, enough for a gel's lighter streaks and dark shadows.
+ *
+ * Each sampled slice is read as blocks (at least 4 x 4 pixels, at most 256 blocks along its longer
+ * side, so that the pixels' noise averages out): a block's mean color,
+ * and four of its pixels for the spread. A block is smooth when its mean is within SmoothDistance
+ * (6 dE*uv) of its neighbours' average along each axis (a step is not smooth, a gradual shadow is).
+ * Then:
+ * - The border: the smooth blocks of each slice's outer ring (3 % of its shorter side) are grouped
+ *   by the modes of their color histogram (8 dE*uv bins, each bin climbing to its highest
+ *   neighbour). When no mode holds 40 % of the ring, the data has no medium at its border (a crop
+ *   inside tissue): nothing is medium.
+ * - The frame: a dominant border color darker than L* 20 is the camera's unlit surround (the
+ *   holder's black frame), not a medium; the medium is then the dominant smooth color just inside
+ *   the frame (the blocks within three blocks of it), if one holds 30 % of them.
+ * - The medium's region: from the blocks of the medium's color (within 10 dE*uv), the smooth
+ *   blocks (a block is its neighbours' average) reached through neighbours within twice
+ *   SmoothDistance of each other, within 60 dE*uv of that color or of its chromaticity (its
+ *   shadows; not the specimen across its edge, whose blocks are not smooth, nor the frame), and the
+ *   blocks of thin structures inside it (streaks: three or four neighbours in it).
+ * - Its model: k-means of the region's sampled pixels (three clusters, merged when closer than
+ *   8 dE*uv, dropped below 3 % of the region), each cluster's mean and covariance from its pixels
+ *   (every spread at least MinimumSpread dE*uv per axis), its radius the distance that holds
+ *   Coverage of those pixels; fitted again after adding the blocks along the region whose four
+ *   pixels the first model holds within MaximumRadius (streaks and shadows that are not smooth).
+ * With a SampleRegion (an in-plane box, the tool's --background sample:X,Y,W,H) the model is fitted
+ * to the box's pixels on the sampled slices instead.
+ *
+ * An image made by a pipeline has only the sampled slices generated, one at a time. GetFinding()
+ * says in one line what was found. The result depends on the image alone (not on threads or
+ * streaming).
+ * \ingroup ColorVolume
+ */
+template <typename TImage>
+class ITK_TEMPLATE_EXPORT EmbeddingMediumCalculator : public Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(EmbeddingMediumCalculator);
+
+  using Self = EmbeddingMediumCalculator;
+  using Superclass = Object;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(EmbeddingMediumCalculator, Object);
+
+  using ImageType = TImage;
+  static constexpr unsigned int ImageDimension = TImage::ImageDimension;
+  using PixelType = typename TImage::PixelType;
+  using RegionType = typename TImage::RegionType;
+  using LuvType = Vector<float, 3>;
+  static_assert(ImageDimension == 2 || ImageDimension == 3, "slices or stacks");
+
+  itkSetConstObjectMacro(Image, ImageType);
+  itkSetMacro(Profile, ColorProfile);
+  itkSetMacro(MaximumSlices, unsigned int);
+  itkGetConstMacro(MaximumSlices, unsigned int);
+  itkSetMacro(SmoothDistance, double);
+  itkGetConstMacro(SmoothDistance, double);
+  /** The smallest standard deviation of a cluster along each axis (default 12 / 3.5 dE*uv: a
+   * uniform medium, such as a replaced white background, is then the 12 dE*uv sphere around it). */
+  itkSetMacro(MinimumSpread, double);
+  itkGetConstMacro(MinimumSpread, double);
+  /** The share of the medium's own sampled pixels the model's radius holds (default 0.99), and
+   * the largest radius in standard deviations (default 3.5). */
+  itkSetMacro(Coverage, double);
+  itkGetConstMacro(Coverage, double);
+  itkSetMacro(MaximumRadius, double);
+  itkGetConstMacro(MaximumRadius, double);
+
+  /** Fit the model to this in-plane box (on every sampled slice) instead of finding the medium. */
+  void
+  SetSampleRegion(const ImageRegion<2> & box)
+  {
+    m_SampleRegion = box;
+    m_UseSampleRegion = true;
+    this->Modified();
+  }
+  void
+  ClearSampleRegion()
+  {
+    m_UseSampleRegion = false;
+    this->Modified();
+  }
+
+  void
+  Compute()
+  {
+    if (m_Image && m_Image->GetSource())
+    {
+      const_cast<ImageType *>(m_Image.GetPointer())->UpdateOutputInformation();
+    }
+    if (!m_Image || m_Image->GetLargestPossibleRegion().GetNumberOfPixels() == 0)
+    {
+      itkExceptionMacro(<< "the image is missing or empty");
+    }
+    m_Luv.SetProfile(m_Profile);
+    m_Model = EmbeddingMediumModel{};
+    m_Slices.clear();
+    const RegionType largest = m_Image->GetLargestPossibleRegion();
+    if (m_UseSampleRegion)
+    {
+      this->FitSampleRegion(largest);
+      return;
+    }
+    this->ReadBlocks(largest);
+    this->FindMedium();
+  }
+
+  const EmbeddingMediumModel &
+  GetModel() const
+  {
+    return m_Model;
+  }
+  /** One line: the medium found (its clusters and the share of the sampled area), or why none. */
+  const std::string &
+  GetFinding() const
+  {
+    return m_Finding;
+  }
+
+protected:
+  EmbeddingMediumCalculator() = default;
+  ~EmbeddingMediumCalculator() override = default;
+
+private:
+  using Color = std::array<float, 3>;
+  static constexpr int PixelsPerBlock = 4;
+
+  /** A sampled slice as blocks: mean colors, four pixels each, and the per-block marks. */
+  struct Slice
+  {
+    long width{ 0 }, height{ 0 };
+    std::vector<Color> mean;
+    std::vector<std::array<Color, PixelsPerBlock>> pixels;
+    std::vector<uint8_t> smooth, frame, medium;
+  };
+
+  static double
+  Distance(const Color & a, const Color & b)
+  {
+    const double d0 = double(a[0]) - b[0], d1 = double(a[1]) - b[1], d2 = double(a[2]) - b[2];
+    return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+  }
+
+  std::vector<IndexValueType>
+  SampledSlices(const RegionType & largest) const
+  {
+    std::vector<IndexValueType> z;
+    if constexpr (ImageDimension == 2)
+    {
+      z.push_back(0);
+    }
+    else
+    {
+      const SizeValueType nz = largest.GetSize(2);
+      const SizeValueType n = std::max<SizeValueType>(1, std::min<SizeValueType>(nz, m_MaximumSlices));
+      for (SizeValueType i = 0; i < n; ++i)
+      {
+        z.push_back(largest.GetIndex(2) + IndexValueType((2 * i + 1) * nz / (2 * n)));
+      }
+    }
+    return z;
+  }
+
+  /** The slice region of \a z (generated when the image comes from a pipeline). */
+  RegionType
+  PullSlice(const RegionType & largest, IndexValueType z) const
+  {
+    RegionType slice = largest;
+    if constexpr (ImageDimension == 3)
+    {
+      slice.SetIndex(2, z);
+      slice.SetSize(2, 1);
+    }
+    if (m_Image->GetSource())
+    {
+      auto * image = const_cast<ImageType *>(m_Image.GetPointer());
+      image->SetRequestedRegion(slice);
+      image->Update();
+    }
+    return slice;
+  }
+
+  /** Row \a y of slice \a z in L*u*v*. */
+  void
+  ConvertRow(const RegionType & slice, IndexValueType y, std::vector<LuvType> & row) const
+  {
+    typename ImageType::IndexType index = slice.GetIndex();
+    index[1] = y;
+    row.resize(size_t(slice.GetSize(0)));
+    m_Luv.Convert(m_Image->GetBufferPointer() + m_Image->ComputeOffset(index), row.data(), row.size());
+  }
+
+  void
+  ReadBlocks(const RegionType & largest)
+  {
+    const long nx = long(largest.GetSize(0)), ny = long(largest.GetSize(1));
+    m_Block = std::max(4L, long(std::ceil(double(std::max(nx, ny)) / 256.0)));
+    std::vector<LuvType> row;
+    for (const IndexValueType z : this->SampledSlices(largest))
+    {
+      const RegionType slice = this->PullSlice(largest, z);
+      Slice s;
+      s.width = (nx + m_Block - 1) / m_Block;
+      s.height = (ny + m_Block - 1) / m_Block;
+      const size_t blocks = size_t(s.width * s.height);
+      std::vector<std::array<double, 3>> sum(blocks, { 0.0, 0.0, 0.0 });
+      std::vector<double> count(blocks, 0.0);
+      std::vector<uint8_t> filled(blocks, 0);
+      s.pixels.assign(blocks, {});
+      for (long y = 0; y < ny; ++y)
+      {
+        this->ConvertRow(slice, largest.GetIndex(1) + y, row);
+        const long by = y / m_Block, ry = y % m_Block;
+        for (long x = 0; x < nx; ++x)
+        {
+          const size_t b = size_t(by * s.width + x / m_Block);
+          const LuvType & c = row[size_t(x)];
+          if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+          {
+            continue;
+          }
+          for (int k = 0; k < 3; ++k)
+          {
+            sum[b][k] += c[k];
+          }
+          count[b] += 1.0;
+          // Four pixels of the block: (0, 0), (h, 0), (0, h) and (h, h) with h half its edge (all
+          // four the one pixel of a block of one); a slot the image's edge cuts off stays unfilled.
+          const long rx = x % m_Block, half = m_Block / 2;
+          for (int p = 0; p < PixelsPerBlock; ++p)
+          {
+            if (rx == (p & 1) * half && ry == (p >> 1) * half)
+            {
+              s.pixels[b][size_t(p)] = { c[0], c[1], c[2] };
+              filled[b] |= uint8_t(1u << p);
+            }
+          }
+        }
+      }
+      s.mean.resize(blocks);
+      for (size_t b = 0; b < blocks; ++b)
+      {
+        const double n = std::max(count[b], 1.0);
+        s.mean[b] = { float(sum[b][0] / n), float(sum[b][1] / n), float(sum[b][2] / n) };
+        for (int p = 0; p < PixelsPerBlock; ++p)
+        {
+          // A block the image's edge cuts (the slice's last) may miss a slot: its mean stands in.
+          if (!(filled[b] & (1u << p)))
+          {
+            s.pixels[b][size_t(p)] = s.mean[b];
+          }
+        }
+      }
+      s.smooth.assign(blocks, 0);
+      for (long by = 0; by < s.height; ++by)
+      {
+        for (long bx = 0; bx < s.width; ++bx)
+        {
+          const size_t b = size_t(by * s.width + bx);
+          // Smooth: the block's color is its neighbours' average along each axis (a step is not,
+          // a gradual shadow is), or its one neighbour's where the grid ends.
+          double worst = 0.0;
+          for (int axis = 0; axis < 2; ++axis)
+          {
+            const long dx = axis == 0 ? 1 : 0, dy = axis == 1 ? 1 : 0;
+            const bool lo = bx - dx >= 0 && by - dy >= 0, hi = bx + dx < s.width && by + dy < s.height;
+            if (!lo && !hi)
+            {
+              continue;
+            }
+            const Color & a = s.mean[size_t((by - (lo ? dy : -dy)) * s.width + (bx - (lo ? dx : -dx)))];
+            const Color & c = s.mean[size_t((by + (hi ? dy : -dy)) * s.width + (bx + (hi ? dx : -dx)))];
+            const Color expected =
+              lo && hi ? Color{ 0.5f * (a[0] + c[0]), 0.5f * (a[1] + c[1]), 0.5f * (a[2] + c[2]) } : (lo ? a : c);
+            worst = std::max(worst, Distance(s.mean[b], expected));
+          }
+          s.smooth[b] = worst < m_SmoothDistance ? 1 : 0;
+        }
+      }
+      s.frame.assign(blocks, 0);
+      s.medium.assign(blocks, 0);
+      m_Slices.push_back(std::move(s));
+    }
+  }
+
+  /** The modes of \a colors' histogram (bins of 8 dE*uv, each climbing to its fullest
+   * neighbour): the mean color and count of each, largest first. */
+  static std::vector<std::pair<Color, size_t>>
+  Modes(const std::vector<Color> & colors)
+  {
+    constexpr double Bin = 8.0;
+    using Key = std::array<int, 3>;
+    std::map<Key, std::pair<size_t, std::array<double, 3>>> bins;
+    const auto keyOf = [](const Color & c) {
+      return Key{ int(std::floor(c[0] / Bin)), int(std::floor(c[1] / Bin)), int(std::floor(c[2] / Bin)) };
+    };
+    for (const Color & c : colors)
+    {
+      auto & bin = bins[keyOf(c)];
+      ++bin.first;
+      for (int k = 0; k < 3; ++k)
+      {
+        bin.second[size_t(k)] += c[size_t(k)];
+      }
+    }
+    // Each bin's peak: climb to the fullest of its 26 neighbours while one is fuller.
+    std::map<Key, Key> peakOf;
+    const auto climb = [&bins](Key k) {
+      for (;;)
+      {
+        Key best = k;
+        size_t bestCount = bins.at(k).first;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = -1; b <= 1; ++b)
+            for (int c = -1; c <= 1; ++c)
+            {
+              const Key n{ k[0] + a, k[1] + b, k[2] + c };
+              const auto it = bins.find(n);
+              if (it != bins.end() && (it->second.first > bestCount || (it->second.first == bestCount && n < best)))
+              {
+                best = n;
+                bestCount = it->second.first;
+              }
+            }
+        if (best == k)
+        {
+          return k;
+        }
+        k = best;
+      }
+    };
+    std::map<Key, std::pair<size_t, std::array<double, 3>>> modes;
+    for (const auto & bin : bins)
+    {
+      auto & mode = modes[climb(bin.first)];
+      mode.first += bin.second.first;
+      for (int k = 0; k < 3; ++k)
+      {
+        mode.second[size_t(k)] += bin.second.second[size_t(k)];
+      }
+    }
+    std::vector<std::pair<Color, size_t>> out;
+    for (const auto & mode : modes)
+    {
+      const double n = double(mode.second.first);
+      out.push_back(
+        { Color{ float(mode.second.second[0] / n), float(mode.second.second[1] / n), float(mode.second.second[2] / n) },
+          mode.second.first });
+    }
+    std::sort(out.begin(), out.end(), [](const auto & a, const auto & b) {
+      return a.second != b.second ? a.second > b.second : a.first < b.first;
+    });
+    return out;
+  }
+
+  /** Floods \a mark from the blocks marked and those \a seed accepts through 4-neighbours \a step
+   * accepts. */
+  template <typename TSeed, typename TStep>
+  static void
+  Flood(const Slice & s, std::vector<uint8_t> & mark, TSeed seed, TStep step)
+  {
+    std::deque<long> queue;
+    for (long b = 0; b < long(s.mean.size()); ++b)
+    {
+      if (mark[size_t(b)] || seed(b))
+      {
+        mark[size_t(b)] = 1;
+        queue.push_back(b);
+      }
+    }
+    while (!queue.empty())
+    {
+      const long b = queue.front();
+      queue.pop_front();
+      const long bx = b % s.width, by = b / s.width;
+      const long nb[4][2] = { { bx - 1, by }, { bx + 1, by }, { bx, by - 1 }, { bx, by + 1 } };
+      for (const auto & q : nb)
+      {
+        if (q[0] < 0 || q[0] >= s.width || q[1] < 0 || q[1] >= s.height)
+        {
+          continue;
+        }
+        const long n = q[1] * s.width + q[0];
+        if (!mark[size_t(n)] && step(b, n))
+        {
+          mark[size_t(n)] = 1;
+          queue.push_back(n);
+        }
+      }
+    }
+  }
+
+  /** Whether \a c may be the medium of color \a seed: within ColorReach dE*uv of it, or (a
+   * shadow or a lighter streak: the same light, more or less of it) of its chromaticity,
+   * (u* / 13 L*, v* / 13 L*) within 0.03, where L* is at least 5. */
+  bool
+  Reaches(const Color & c, const Color & seed) const
+  {
+    if (Distance(c, seed) <= m_ColorReach)
+    {
+      return true;
+    }
+    if (c[0] < 5.0f || seed[0] < 5.0f)
+    {
+      return false;
+    }
+    const double du = double(c[1]) / (13.0 * c[0]) - double(seed[1]) / (13.0 * seed[0]);
+    const double dv = double(c[2]) / (13.0 * c[0]) - double(seed[2]) / (13.0 * seed[0]);
+    return du * du + dv * dv <= 0.03 * 0.03;
+  }
+
+  static bool
+  InRing(const Slice & s, long b)
+  {
+    const long r = std::max(1L, long(std::lround(0.03 * double(std::min(s.width, s.height)))));
+    const long bx = b % s.width, by = b / s.width;
+    return bx < r || by < r || bx >= s.width - r || by >= s.height - r;
+  }
+
+  void
+  FindMedium()
+  {
+    std::ostringstream why;
+    // The border's dominant smooth color.
+    std::vector<Color> ring;
+    size_t ringBlocks = 0;
+    for (const Slice & s : m_Slices)
+    {
+      for (long b = 0; b < long(s.mean.size()); ++b)
+      {
+        if (InRing(s, b))
+        {
+          ++ringBlocks;
+          if (s.smooth[size_t(b)])
+          {
+            ring.push_back(s.mean[size_t(b)]);
+          }
+        }
+      }
+    }
+    const auto ringModes = Modes(ring);
+    const double share =
+      ringModes.empty() ? 0.0 : double(ringModes[0].second) / double(std::max<size_t>(ringBlocks, 1));
+    if (share < 0.4)
+    {
+      why.precision(0);
+      why.setf(std::ios::fixed);
+      why << "no medium: no color fills the slices' borders (the largest smooth one holds " << 100.0 * share
+          << "% of them)";
+      m_Finding = why.str();
+      return;
+    }
+    Color seed = ringModes[0].first;
+    bool framed = false;
+    if (seed[0] < 20.0f)
+    {
+      // A dark surround is the frame: the medium lies just inside it.
+      const Color frame = seed;
+      std::vector<Color> band; // the smooth blocks within three blocks of the frame
+
+      for (Slice & s : m_Slices)
+      {
+        Flood(
+          s,
+          s.frame,
+          [&](long b) { return InRing(s, b) && Distance(s.mean[size_t(b)], frame) <= 15.0; },
+          [&](long, long n) { return Distance(s.mean[size_t(n)], frame) <= 15.0; });
+        std::vector<uint8_t> near(s.frame);
+        for (int i = 0; i < 3; ++i)
+        {
+          std::vector<uint8_t> grown(near);
+          for (long b = 0; b < long(near.size()); ++b)
+          {
+            const long bx = b % s.width, by = b / s.width;
+            grown[size_t(b)] = near[size_t(b)] || (bx > 0 && near[size_t(b - 1)]) ||
+                               (bx + 1 < s.width && near[size_t(b + 1)]) || (by > 0 && near[size_t(b - s.width)]) ||
+                               (by + 1 < s.height && near[size_t(b + s.width)]);
+          }
+          near.swap(grown);
+        }
+        for (long b = 0; b < long(near.size()); ++b)
+        {
+          if (near[size_t(b)] && !s.frame[size_t(b)] && s.smooth[size_t(b)])
+          {
+            band.push_back(s.mean[size_t(b)]);
+          }
+        }
+      }
+      // The largest smooth color apart from the frame that also lies along the frame (fat may
+      // be larger in a slice, but the specimen's tissue does not touch the frame).
+      std::vector<Color> rest;
+      for (const Slice & s : m_Slices)
+      {
+        for (size_t b = 0; b < s.mean.size(); ++b)
+        {
+          if (!s.frame[b] && s.smooth[b])
+          {
+            rest.push_back(s.mean[b]);
+          }
+        }
+      }
+      bool found = false;
+      for (const auto & mode : Modes(rest))
+      {
+        if (double(mode.second) < 0.1 * double(rest.size()))
+        {
+          break;
+        }
+        const size_t along = size_t(std::count_if(
+          band.begin(), band.end(), [&mode](const Color & c) { return Distance(c, mode.first) <= 10.0; }));
+        if (double(along) >= 0.05 * double(band.size()))
+        {
+          seed = mode.first;
+          found = true;
+          break;
+        }
+      }
+      if (!found)
+      {
+        why << "no medium: a dark frame (L* " << int(std::lround(frame[0])) << ") and no large smooth color along it";
+        m_Finding = why.str();
+        return;
+      }
+      framed = true;
+    }
+    // The medium's region, and its colors.
+    std::vector<Color> blocks;
+    std::vector<std::array<Color, PixelsPerBlock>> pixels;
+    size_t total = 0;
+    for (Slice & s : m_Slices)
+    {
+      // Flood and fill until nothing more is added (a fill opens the strips between streaks).
+      for (int round = 0; round < 8; ++round)
+      {
+        const size_t before = size_t(std::count(s.medium.begin(), s.medium.end(), uint8_t(1)));
+        Flood(
+          s,
+          s.medium,
+          [&](long b) {
+            return s.smooth[size_t(b)] && !s.frame[size_t(b)] && Distance(s.mean[size_t(b)], seed) <= 10.0;
+          },
+          [&](long b, long n) {
+            return s.smooth[size_t(n)] && !s.frame[size_t(n)] &&
+                   Distance(s.mean[size_t(n)], s.mean[size_t(b)]) < 2.0 * m_SmoothDistance &&
+                   this->Reaches(s.mean[size_t(n)], seed);
+          });
+        // Thin structures inside it (streaks a block wide, not smooth on either side): blocks with
+        // three or four of their neighbours in the region, twice.
+        for (int pass = 0; pass < 2; ++pass)
+        {
+          std::vector<uint8_t> grown(s.medium);
+          for (long b = 0; b < long(s.mean.size()); ++b)
+          {
+            const long bx = b % s.width, by = b / s.width;
+            if (s.medium[size_t(b)] || s.frame[size_t(b)] || bx == 0 || by == 0 || bx + 1 == s.width ||
+                by + 1 == s.height)
+            {
+              continue;
+            }
+            const int around = s.medium[size_t(b - 1)] + s.medium[size_t(b + 1)] + s.medium[size_t(b - s.width)] +
+                               s.medium[size_t(b + s.width)];
+            grown[size_t(b)] = around >= 3 && this->Reaches(s.mean[size_t(b)], seed) ? 1 : 0;
+          }
+          s.medium.swap(grown);
+        }
+        if (size_t(std::count(s.medium.begin(), s.medium.end(), uint8_t(1))) == before)
+        {
+          break;
+        }
+      }
+      total += s.mean.size();
+      for (size_t b = 0; b < s.mean.size(); ++b)
+      {
+        if (s.medium[b])
+        {
+          blocks.push_back(s.mean[b]);
+          pixels.push_back(s.pixels[b]);
+        }
+      }
+    }
+    const double area = double(blocks.size()) / double(std::max<size_t>(total, 1));
+    if (area < 0.02)
+    {
+      m_Finding = "no medium: the border's color covers under 2% of the slices";
+      return;
+    }
+    m_Model = this->FitClusters(pixels, seed);
+    // Once more with the blocks along the region whose four pixels the first model holds within
+    // MaximumRadius (streak and shadow blocks that are not smooth; a block across the specimen's
+    // edge has pixels of tissue, far from every cluster).
+    EmbeddingMediumModel wide = m_Model;
+    wide.radius = m_MaximumRadius;
+    const auto held = [&wide](const std::array<Color, PixelsPerBlock> & px) {
+      return std::all_of(px.begin(), px.end(), [&wide](const Color & p) {
+        const double l[3] = { p[0], p[1], p[2] };
+        return wide.Contains(l);
+      });
+    };
+    for (int round = 0; round < 4 && m_Model.Found(); ++round)
+    {
+      size_t added = 0;
+      for (Slice & s : m_Slices)
+      {
+        std::vector<uint8_t> grown(s.medium);
+        for (long b = 0; b < long(s.mean.size()); ++b)
+        {
+          const long bx = b % s.width, by = b / s.width;
+          const bool along = (bx > 0 && s.medium[size_t(b - 1)]) || (bx + 1 < s.width && s.medium[size_t(b + 1)]) ||
+                             (by > 0 && s.medium[size_t(b - s.width)]) ||
+                             (by + 1 < s.height && s.medium[size_t(b + s.width)]);
+          if (!s.medium[size_t(b)] && !s.frame[size_t(b)] && along && held(s.pixels[size_t(b)]))
+          {
+            grown[size_t(b)] = 1;
+            blocks.push_back(s.mean[size_t(b)]);
+            pixels.push_back(s.pixels[size_t(b)]);
+            ++added;
+          }
+        }
+        s.medium.swap(grown);
+      }
+      if (added == 0)
+      {
+        break;
+      }
+    }
+    m_Model = this->FitClusters(pixels, seed);
+    std::ostringstream found;
+    found << "medium " << m_Model.Describe() << ", " << int(std::lround(100.0 * area)) << "% of the sampled slices"
+          << (framed ? ", inside a dark frame" : "");
+    m_Finding = found.str();
+  }
+
+  /** k-means of the region's pixels (three clusters from the seed color and the 1st and 99th
+   * percentiles of L*), merged below 8 dE*uv apart and dropped below 3 %; each cluster's mean
+   * and covariance from its pixels. */
+  EmbeddingMediumModel
+  FitClusters(const std::vector<std::array<Color, PixelsPerBlock>> & pixels, const Color & seed) const
+  {
+    std::vector<Color> samples;
+    samples.reserve(pixels.size() * PixelsPerBlock);
+    for (const auto & block : pixels)
+    {
+      samples.insert(samples.end(), block.begin(), block.end());
+    }
+    std::vector<Color> centers{ seed };
+    if (!samples.empty())
+    {
+      std::vector<Color> byL(samples);
+      const auto lighter = [](const Color & a, const Color & b) { return a[0] < b[0]; };
+      const size_t lo = byL.size() / 100, hi = byL.size() - 1 - byL.size() / 100;
+      std::nth_element(byL.begin(), byL.begin() + std::ptrdiff_t(lo), byL.end(), lighter);
+      centers.push_back(byL[lo]);
+      std::nth_element(byL.begin(), byL.begin() + std::ptrdiff_t(hi), byL.end(), lighter);
+      centers.push_back(byL[hi]);
+    }
+    const auto nearest = [&centers](const Color & c) {
+      size_t best = 0;
+      for (size_t k = 1; k < centers.size(); ++k)
+      {
+        if (Distance(c, centers[k]) < Distance(c, centers[best]))
+        {
+          best = k;
+        }
+      }
+      return best;
+    };
+    for (int iteration = 0; iteration < 20; ++iteration)
+    {
+      std::vector<std::array<double, 4>> acc(centers.size(), { 0.0, 0.0, 0.0, 0.0 });
+      for (const Color & c : samples)
+      {
+        auto & a = acc[nearest(c)];
+        for (int k = 0; k < 3; ++k)
+        {
+          a[size_t(k)] += c[size_t(k)];
+        }
+        a[3] += 1.0;
+      }
+      std::vector<Color> next;
+      for (const auto & a : acc)
+      {
+        if (a[3] > 0.0)
+        {
+          next.push_back({ float(a[0] / a[3]), float(a[1] / a[3]), float(a[2] / a[3]) });
+        }
+      }
+      // Merge centers closer than 8 dE*uv (the later into the earlier).
+      std::vector<Color> merged;
+      for (const Color & c : next)
+      {
+        if (std::none_of(merged.begin(), merged.end(), [&](const Color & m) { return Distance(m, c) < 8.0; }))
+        {
+          merged.push_back(c);
+        }
+      }
+      const bool same = merged.size() == centers.size() &&
+                        std::equal(merged.begin(), merged.end(), centers.begin(), [](const Color & a, const Color & b) {
+                          return Distance(a, b) < 1e-3;
+                        });
+      centers = merged;
+      if (same)
+      {
+        break;
+      }
+    }
+    // The clusters' pixel statistics.
+    struct Moments
+    {
+      double n{ 0.0 };
+      double s[3]{};
+      double ss[3][3]{};
+    };
+    std::vector<Moments> moments(centers.size());
+    for (const Color & p : samples)
+    {
+      Moments & m = moments[nearest(p)];
+      m.n += 1.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        m.s[a] += p[size_t(a)];
+        for (int b = 0; b < 3; ++b)
+        {
+          m.ss[a][b] += double(p[size_t(a)]) * double(p[size_t(b)]);
+        }
+      }
+    }
+    EmbeddingMediumModel model;
+    model.radius = m_MaximumRadius;
+    double all = 0.0;
+    for (const Moments & m : moments)
+    {
+      all += m.n;
+    }
+    const double floor2 = m_MinimumSpread * m_MinimumSpread;
+    for (const Moments & m : moments)
+    {
+      if (m.n < 0.03 * all || m.n < 2.0)
+      {
+        continue;
+      }
+      EmbeddingMediumModel::Cluster c;
+      for (int a = 0; a < 3; ++a)
+      {
+        c.mean[a] = m.s[a] / m.n;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        for (int b = 0; b < 3; ++b)
+        {
+          c.covariance[a][b] = m.ss[a][b] / m.n - c.mean[a] * c.mean[b];
+        }
+        c.covariance[a][a] = std::max(c.covariance[a][a], 0.0) + floor2;
+      }
+      c.share = m.n / all;
+      if (EmbeddingMediumModel::Invert(c))
+      {
+        model.clusters.push_back(c);
+      }
+    }
+    // The radius: what holds Coverage of the medium's own pixels (at most MaximumRadius), so that
+    // the tolerance follows the medium's spread and not a fixed number of deviations.
+    std::vector<double> distances;
+    for (const auto & block : pixels)
+    {
+      for (const Color & p : block)
+      {
+        const double l[3] = { p[0], p[1], p[2] };
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto & c : model.clusters)
+        {
+          best = std::min(best, EmbeddingMediumModel::Distance2(c, l));
+        }
+        distances.push_back(std::sqrt(best));
+      }
+    }
+    if (!distances.empty() && model.Found())
+    {
+      const size_t k = std::min(distances.size() - 1, size_t(m_Coverage * double(distances.size())));
+      std::nth_element(distances.begin(), distances.begin() + std::ptrdiff_t(k), distances.end());
+      model.radius = std::min(m_MaximumRadius, std::max(1.0, distances[k]));
+    }
+    return model;
+  }
+
+  void
+  FitSampleRegion(const RegionType & largest)
+  {
+    ImageRegion<2> inPlane;
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      inPlane.SetIndex(k, largest.GetIndex(k));
+      inPlane.SetSize(k, largest.GetSize(k));
+    }
+    if (m_SampleRegion.GetNumberOfPixels() == 0 || !inPlane.IsInside(m_SampleRegion))
+    {
+      itkExceptionMacro(<< "SampleRegion " << m_SampleRegion.GetIndex() << " " << m_SampleRegion.GetSize()
+                        << " is empty or not inside the slices " << inPlane.GetIndex() << " " << inPlane.GetSize());
+    }
+    std::vector<Color> blocks;
+    std::vector<std::array<Color, PixelsPerBlock>> pixels;
+    std::vector<LuvType> row;
+    for (const IndexValueType z : this->SampledSlices(largest))
+    {
+      RegionType slice = this->PullSlice(largest, z);
+      for (SizeValueType y = 0; y < m_SampleRegion.GetSize(1); ++y)
+      {
+        this->ConvertRow(slice, m_SampleRegion.GetIndex(1) + IndexValueType(y), row);
+        for (SizeValueType x = 0; x < m_SampleRegion.GetSize(0); ++x)
+        {
+          const LuvType & c = row[size_t(m_SampleRegion.GetIndex(0) - largest.GetIndex(0)) + x];
+          if (std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))
+          {
+            const Color p{ c[0], c[1], c[2] };
+            blocks.push_back(p);
+            pixels.push_back({ p, p, p, p });
+          }
+        }
+      }
+    }
+    Color mean{ 0.0f, 0.0f, 0.0f };
+    for (const Color & b : blocks)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        mean[size_t(k)] += b[size_t(k)] / float(std::max<size_t>(blocks.size(), 1));
+      }
+    }
+    m_Model = this->FitClusters(pixels, mean);
+    m_Finding = "medium from the sample region: " + m_Model.Describe();
+  }
+
+  typename ImageType::ConstPointer m_Image;
+  ColorProfile m_Profile{ ColorProfile::SRGB() };
+  Functor::RGBToLuv<PixelType, LuvType> m_Luv;
+  unsigned int m_MaximumSlices{ 8 };
+  double m_SmoothDistance{ 6.0 };
+  double m_MinimumSpread{ 12.0 / 3.5 };
+  double m_Coverage{ 0.99 };
+  double m_MaximumRadius{ 3.5 };
+  double m_ColorReach{ 60.0 };
+  bool m_UseSampleRegion{ false };
+  ImageRegion<2> m_SampleRegion;
+  long m_Block{ 1 };
+  std::vector<Slice> m_Slices;
+  EmbeddingMediumModel m_Model;
+  std::string m_Finding;
+};
+} // end namespace itk
+
+#endif
