@@ -8,6 +8,7 @@
 #include "colorvolOutput.h"
 
 #include "itkBorderColorCalculator.h"
+#include "itkEmbeddingMediumCalculator.h"
 #include "itkForegroundRegionCalculator.h"
 #include "itkExtractImageFilter.h"
 #include "itkImageFileChecks.h"
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <sys/stat.h>
 
@@ -39,8 +41,13 @@ input options:
   --region X,Y,W,H         in-plane sub-volume; --region center:WxH for a centred one; --region
                            auto for the box around everything that is not --background
   --slices A-B             slice numbers A to B (stacks: the numbers in the file names; volumes: z)
-  --background COLOR       white, blue, none, auto (mean of the slices' borders) or R,G,B: voxels
-                           within --background-tolerance dE*uv (default 12) become transparent
+  --background COLOR       white, blue, none, auto (the default: mean of the slices' borders) or
+                           R,G,B: voxels within --background-tolerance dE*uv (default 12) become
+                           transparent; or medium (the embedding medium found in the data: gel
+                           with its streaks and shadows inside the frame, a few L*u*v* clusters
+                           with their own spread; nothing when there is none) or sample:X,Y,W,H
+                           (the medium fitted to that in-plane box); either says in one line what
+                           it found (unless --quiet)
 )";
 
 namespace
@@ -228,7 +235,15 @@ ReadVolume(const std::string & in, const InputOptions & o)
 }
 
 
-/** --background: the color and whether to suppress it. */
+/** Whether --background names a medium model (medium, sample:X,Y,W,H) rather than a color. */
+bool
+NamesMediumModel(const std::string & text)
+{
+  return text == "medium" || text.rfind("sample:", 0) == 0;
+}
+
+/** --background: the color and whether to suppress it (for a medium model, the border's color:
+ * --region auto's box). */
 itk::RGBPixel<unsigned char>
 BackgroundColor(const std::string & text, const RGBImage * image, bool & suppress)
 {
@@ -238,7 +253,7 @@ BackgroundColor(const std::string & text, const RGBImage * image, bool & suppres
     suppress = false;
     return itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255));
   }
-  if (text.empty() || text == "auto")
+  if (text.empty() || text == "auto" || NamesMediumModel(text))
   {
     auto border = itk::BorderColorCalculator<RGBImage>::New();
     border->SetImage(image);
@@ -560,7 +575,47 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image)
   {
     o.backgroundTolerance = Number("--background-tolerance", a.Get("--background-tolerance"));
   }
-  o.background = BackgroundColor(a.Get("--background", "auto"), image, o.suppressBackground);
+  const std::string background = a.Get("--background", "auto");
+  o.background = BackgroundColor(background, image, o.suppressBackground);
+  if (NamesMediumModel(background))
+  {
+    auto calculator = itk::EmbeddingMediumCalculator<RGBImage>::New();
+    calculator->SetImage(image);
+    if (background != "medium")
+    {
+      const auto v = Numbers("--background sample:", background.substr(7), 4);
+      if (!(v[0] >= 0 && v[1] >= 0 && v[2] >= 1 && v[3] >= 1))
+      {
+        throw UsageError("--background sample:X,Y,W,H expects X, Y >= 0 and W, H >= 1, got '" + background + "'");
+      }
+      itk::ImageRegion<2> box;
+      box.SetIndex({ { image->GetLargestPossibleRegion().GetIndex(0) + itk::IndexValueType(v[0]),
+                       image->GetLargestPossibleRegion().GetIndex(1) + itk::IndexValueType(v[1]) } });
+      box.SetSize({ { itk::SizeValueType(v[2]), itk::SizeValueType(v[3]) } });
+      const auto & largest = image->GetLargestPossibleRegion();
+      if (v[0] + v[2] > double(largest.GetSize(0)) || v[1] + v[3] > double(largest.GetSize(1)))
+      {
+        throw Failure("--background " + background.substr(0, 7) + " box " + background.substr(7) +
+                      " is not inside the slices (" + std::to_string(largest.GetSize(0)) + " x " +
+                      std::to_string(largest.GetSize(1)) + ")");
+      }
+      calculator->SetSampleRegion(box);
+    }
+    calculator->Compute();
+    o.mediumFinding = calculator->GetFinding();
+    if (calculator->GetModel().Found())
+    {
+      o.medium = std::make_shared<const itk::EmbeddingMediumModel>(calculator->GetModel());
+    }
+    else
+    {
+      o.suppressBackground = false; // no medium: nothing is suppressed
+    }
+    if (!a.Has("--quiet"))
+    {
+      std::cerr << "colorvol: --background " << background << ": " << o.mediumFinding << "\n";
+    }
+  }
   return o;
 }
 
@@ -575,6 +630,7 @@ MakeOpacityFilter(const RGBImage * image, const OpacitySettings & settings)
   filter->SetSuppressBackground(settings.suppressBackground);
   filter->SetBackgroundRGB(settings.background);
   filter->SetBackgroundTolerance(settings.backgroundTolerance);
+  filter->SetMediumModel(settings.medium);
   return filter;
 }
 

@@ -16,6 +16,7 @@
 #include "itkRGBPixel.h"
 #include "itkVector.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,10 @@ struct OpacitySettings
   bool suppressBackground{ true };
   itk::RGBPixel<unsigned char> background{ static_cast<unsigned char>(255) };
   double backgroundTolerance{ 12.0 }; // dE*uv
+  /** --background medium or sample:X,Y,W,H: the medium found (null: a color, or none found) and
+   * what was found, in one line. */
+  std::shared_ptr<const itk::EmbeddingMediumModel> medium;
+  std::string mediumFinding;
 };
 
 /** The opacity options of \a a (--background auto estimates the background from \a image). */

@@ -1471,3 +1471,51 @@ TEST(colorvol, FiguresWritesEveryFileItsIndexNames)
   }
   ExpectFailure("figures '" + in + "' -o cli_figures --slice 99", 1, "--slice 99 is outside the volume's 12 slices");
 }
+
+// --background medium finds the embedding medium and says so in one line: the real half-slice's
+// gel becomes transparent (a gel box by eye: every voxel 0; a fat box: none), the orbit crop has
+// no medium, so its opacity is --background none's bit for bit; sample:X,Y,W,H fits the box.
+TEST(colorvol, BackgroundMediumFindsTheGelOrSaysThereIsNone)
+{
+  COLORVOL_REQUIRE_DATA(gel, "vhf-gel/avf1432a_left.png");
+  const Result r = RunColorvol("opacity '" + gel + "' -o cli_gel_medium.mha --tf L --background medium");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("colorvol: --background medium: medium "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("inside a dark frame"), std::string::npos) << r.err;
+  const auto opacity = ColorVolumeTest::ReadImage<itk::Image<float, 3>>(Out("cli_gel_medium.mha"));
+  const auto zeros = [&opacity](long x0, long y0, long w, long h) {
+    size_t n = 0;
+    for (long y = y0; y < y0 + h; ++y)
+    {
+      for (long x = x0; x < x0 + w; ++x)
+      {
+        n += opacity->GetPixel({ { x, y, 0 } }) == 0.0f ? 1 : 0;
+      }
+    }
+    return double(n) / double(w * h);
+  };
+  EXPECT_GE(zeros(400, 700, 100, 100), 0.99); // bright gel
+  EXPECT_LE(zeros(600, 600, 60, 80), 0.01);   // fat
+  const Result quiet =
+    RunColorvol("opacity '" + gel + "' -o cli_gel_sample.mha --tf L --background sample:400,700,100,100 --quiet");
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("--background"), std::string::npos) << quiet.err;
+
+  COLORVOL_REQUIRE_DATA(orbit, "vhf-orbit/VHFColor.mhd");
+  const Result none = RunColorvol("opacity '" + orbit + "' -o cli_orbit_medium.mha --tf luv-dot18 --background medium");
+  ASSERT_EQ(none.code, 0) << none.err;
+  EXPECT_NE(none.err.find("--background medium: no medium"), std::string::npos) << none.err;
+  ASSERT_EQ(RunColorvol("opacity '" + orbit + "' -o cli_orbit_none.mha --tf luv-dot18 --background none").code, 0);
+  using Float3 = itk::Image<float, 3>;
+  EXPECT_TRUE(
+    ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_medium.mha")).GetPointer(),
+                                  ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_none.mha")).GetPointer()));
+  // Negative control: the old default (the border's mean) suppresses part of the orbit.
+  ASSERT_EQ(RunColorvol("opacity '" + orbit + "' -o cli_orbit_auto.mha --tf luv-dot18 --quiet").code, 0);
+  EXPECT_FALSE(
+    ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_auto.mha")).GetPointer(),
+                                  ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_none.mha")).GetPointer()));
+  ExpectFailure(
+    "opacity '" + gel + "' -o cli_gel_bad.mha --background sample:1000,700,100,100", 1, "not inside the slices");
+  ExpectFailure("opacity '" + gel + "' -o cli_gel_bad.mha --background sample:1,2,3", 2, "--background sample:");
+}

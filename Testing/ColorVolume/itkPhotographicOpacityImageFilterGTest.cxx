@@ -6,12 +6,14 @@
  *=========================================================================*/
 #include "itkBackgroundSuppressionImageFilter.h"
 #include "itkCommand.h"
+#include "itkEmbeddingMediumCalculator.h"
 #include "itkPhotographicOpacityImageFilter.h"
 #include "itkRegionOfInterestImageFilter.h"
 
 #include "PhotographicTestPipeline.h"
 
 #include <algorithm>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -296,4 +298,59 @@ TEST(PhotographicOpacityImageFilter, OnePassBandsAreTheSeparateFiltersBitForBit)
     differ += alone->GetOutput()->GetPixel({ { x, 19, 3 } }) != filter->GetOutput()->GetPixel({ { x, 19, 3 } });
   }
   EXPECT_GT(differ, 500u);
+}
+
+TEST(PhotographicOpacityImageFilter, AMediumModelSuppressesWhatItHoldsInOnePassAndInThePipeline)
+{
+  // The phantom's medium found by EmbeddingMediumCalculator: the opacity is 0 exactly where the
+  // model holds the voxel's L*u*v* (computed here voxel by voxel from the separate filters), in the
+  // one pass (L*u*v* and RGB gradients: the ring's L*u*v* and the line's) and the pipeline alike.
+  auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  source->SetSize({ { 300, 40, 6 } });
+  source->Update();
+  const RGBImage::Pointer phantom = source->GetOutput();
+  auto calculator = itk::EmbeddingMediumCalculator<RGBImage>::New();
+  calculator->SetImage(phantom);
+  calculator->Compute();
+  ASSERT_TRUE(calculator->GetModel().Found()) << calculator->GetFinding();
+  const auto model = std::make_shared<const itk::EmbeddingMediumModel>(calculator->GetModel());
+  auto luv = itk::RGBToLuvImageFilter<RGBImage, LuvImage>::New();
+  luv->SetInput(phantom);
+  luv->Update();
+  const unsigned char white[3] = { 255, 255, 255 };
+  for (const TF tf : { TF::LuvDot18, TF::RGBGradient, TF::LuvGradient })
+  {
+    auto expected = SeparateOpacity(phantom,
+                                    tf,
+                                    itk::PhotographicTransferFunction::DefaultScale(tf),
+                                    1.0,
+                                    false,
+                                    itk::RGBPixel<unsigned char>(white),
+                                    12.0);
+    size_t suppressed = 0;
+    for (size_t i = 0; i < expected->GetBufferedRegion().GetNumberOfPixels(); ++i)
+    {
+      const auto & c = luv->GetOutput()->GetBufferPointer()[i];
+      const double l[3] = { c[0], c[1], c[2] };
+      if (model->Contains(l) && expected->GetBufferPointer()[i] != 0.0f)
+      {
+        expected->GetBufferPointer()[i] = 0.0f;
+        ++suppressed;
+      }
+    }
+    EXPECT_GT(suppressed, 1000u) << tf; // negative control: the model changes the opacity
+    for (const bool fused : { true, false })
+    {
+      auto filter = Opacity::New();
+      filter->SetInput(phantom);
+      filter->SetTransferFunction(tf);
+      filter->SuppressBackgroundOn();
+      filter->SetBackgroundRGB(itk::RGBPixel<unsigned char>(white)); // the model replaces it
+      filter->SetMediumModel(model);
+      filter->SetFused(fused);
+      filter->Update();
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(filter->GetOutput(), expected.GetPointer()))
+        << tf << (fused ? " one pass" : " pipeline");
+    }
+  }
 }

@@ -10,6 +10,7 @@
 #include "itkBinaryFunctorImageFilter.h"
 #include "itkColorVolumeDispatch.h"
 #include "itkColorVolumeImageFilter.h"
+#include "itkEmbeddingMediumModel.h"
 #include "itkImageScanlineIterator.h"
 #include "itkTotalProgressReporter.h"
 #include "itkRGBPixel.h"
@@ -17,6 +18,7 @@
 #include "itkVector.h"
 
 #include <cmath>
+#include <memory>
 
 namespace itk
 {
@@ -24,7 +26,8 @@ namespace Functor
 {
 /** \class BackgroundSuppression
  * \brief An opacity, or 0 where the voxel's color lies within Tolerance (dE*uv, the Euclidean
- * L*u*v* distance) of the background color.
+ * L*u*v* distance) of the background color, or, with a medium model (SetMedium), where the model
+ * holds the color (EmbeddingMediumModel::Contains).
  * \ingroup ColorVolume
  */
 template <typename TLuvPixel, typename TOpacity>
@@ -36,7 +39,7 @@ public:
   bool
   operator==(const BackgroundSuppression & other) const
   {
-    return m_Background == other.m_Background && m_Tolerance == other.m_Tolerance;
+    return m_Background == other.m_Background && m_Tolerance == other.m_Tolerance && m_Medium == other.m_Medium;
   }
   bool
   operator!=(const BackgroundSuppression & other) const
@@ -66,6 +69,18 @@ public:
     return m_Tolerance;
   }
 
+  /** The medium as a model (null: the background color and Tolerance). */
+  void
+  SetMedium(std::shared_ptr<const EmbeddingMediumModel> medium)
+  {
+    m_Medium = std::move(medium);
+  }
+  const std::shared_ptr<const EmbeddingMediumModel> &
+  GetMedium() const
+  {
+    return m_Medium;
+  }
+
   /** An 8-bit sRGB color in L*u*v* (Functor::RGBToLuv). */
   static LuvType
   LuvOf(const RGBPixel<unsigned char> & rgb)
@@ -82,7 +97,15 @@ public:
   inline TOpacity
   operator()(const TLuvPixel & c, const TOpacity & alpha) const
   {
-    return Suppress(c, alpha, m_Background[0], m_Background[1], m_Background[2], m_Tolerance2);
+    return m_Medium ? SuppressMedium(c, alpha, *m_Medium)
+                    : Suppress(c, alpha, m_Background[0], m_Background[1], m_Background[2], m_Tolerance2);
+  }
+
+  static ITK_COLORVOLUME_ALWAYS_INLINE TOpacity
+  SuppressMedium(const TLuvPixel & c, const TOpacity & alpha, const EmbeddingMediumModel & medium)
+  {
+    const double luv[3] = { double(c[0]), double(c[1]), double(c[2]) };
+    return medium.Contains(luv) ? TOpacity(0) : alpha;
   }
 
   static ITK_COLORVOLUME_ALWAYS_INLINE TOpacity
@@ -98,6 +121,14 @@ public:
     static ITK_COLORVOLUME_ALWAYS_INLINE void
     Run(const TLuvPixel * c, const TOpacity * alpha, TOpacity * out, size_t n, const BackgroundSuppression * self)
     {
+      if (self->m_Medium)
+      {
+        for (size_t i = 0; i < n; ++i)
+        {
+          out[i] = SuppressMedium(c[i], alpha[i], *self->m_Medium);
+        }
+        return;
+      }
       const double L = self->m_Background[0], u = self->m_Background[1], v = self->m_Background[2];
       const double tolerance2 = self->m_Tolerance2;
       ITK_COLORVOLUME_INDEPENDENT_ITERATIONS
@@ -112,6 +143,7 @@ private:
   LuvType m_Background{ LuvType(100.0) };
   double m_Tolerance{ 12.0 };
   double m_Tolerance2{ 144.0 };
+  std::shared_ptr<const EmbeddingMediumModel> m_Medium;
 };
 } // end namespace Functor
 
@@ -179,6 +211,17 @@ public:
   SetBackgroundRGB(const RGBPixel<unsigned char> & rgb)
   {
     this->SetBackgroundColor(FunctorType::LuvOf(rgb));
+  }
+  /** The medium as a model (EmbeddingMediumCalculator), in place of the color and Tolerance;
+   * null returns to them. */
+  void
+  SetMediumModel(std::shared_ptr<const EmbeddingMediumModel> medium)
+  {
+    if (medium != this->GetFunctor().GetMedium())
+    {
+      this->GetFunctor().SetMedium(std::move(medium));
+      this->Modified();
+    }
   }
   void
   SetTolerance(double tolerance)

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
@@ -84,6 +85,7 @@ public:
     bool suppress;
     typename SuppressionFunctorType::LuvType background;
     double tolerance;
+    std::shared_ptr<const EmbeddingMediumModel> medium;
   };
 
   FusedOpacity(const TInputImage * input, TOutputImage * output, const Settings & settings)
@@ -106,6 +108,7 @@ public:
     m_Suppress = settings.suppress;
     m_Suppression.SetBackground(settings.background);
     m_Suppression.SetTolerance(settings.tolerance);
+    m_Suppression.SetMedium(settings.medium);
 #if ITK_COLORVOLUME_DISPATCH
     m_AVX512 = ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512;
 #endif

@@ -110,6 +110,23 @@ public:
   {
     this->SetBackgroundColor(SuppressionFilterType::FunctorType::LuvOf(rgb));
   }
+  /** The medium as a model (EmbeddingMediumCalculator: a few L*u*v* clusters with their own
+   * spread), in place of BackgroundColor and BackgroundTolerance when SuppressBackground is on;
+   * null (the default) returns to them. */
+  void
+  SetMediumModel(std::shared_ptr<const EmbeddingMediumModel> medium)
+  {
+    if (medium != m_MediumModel)
+    {
+      m_MediumModel = std::move(medium);
+      this->Modified();
+    }
+  }
+  const std::shared_ptr<const EmbeddingMediumModel> &
+  GetMediumModel() const
+  {
+    return m_MediumModel;
+  }
   /** dE*uv within which a color is background (default 12). */
   itkSetMacro(BackgroundTolerance, double);
   itkGetConstMacro(BackgroundTolerance, double);
@@ -138,6 +155,7 @@ private:
   bool m_SuppressBackground{ false };
   LuvType m_BackgroundColor{ MakeWhite() };
   double m_BackgroundTolerance{ 12.0 };
+  std::shared_ptr<const EmbeddingMediumModel> m_MediumModel;
   typename TransferFilterType::Pointer m_Transfer;
   typename SuppressionFilterType::Pointer m_Suppression;
 

@@ -73,6 +73,7 @@ PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateData()
   m_Suppression->SetOpacityImage(m_Transfer->GetOutput());
   m_Suppression->SetBackgroundColor(m_BackgroundColor);
   m_Suppression->SetTolerance(m_BackgroundTolerance);
+  m_Suppression->SetMediumModel(m_MediumModel);
   m_Suppression->SetNumberOfWorkUnits(workUnits);
   progress->RegisterInternalFilter(m_Transfer, 0.1f * share);
   progress->RegisterInternalFilter(m_Suppression, 0.1f * share);
@@ -88,8 +89,8 @@ PhotographicOpacityImageFilter<TInputImage, TOutputImage>::GenerateFusedData()
   m_OutputBuffer.Allocate(output);
   const typename TOutputImage::RegionType region = output->GetRequestedRegion();
   const typename FusedType::Settings settings{
-    this->GetTransferFunction(), this->GetProfile(), this->GetScale(),     m_Exponent,
-    m_SuppressBackground,        m_BackgroundColor,  m_BackgroundTolerance
+    this->GetTransferFunction(), this->GetProfile(), this->GetScale(),      m_Exponent,
+    m_SuppressBackground,        m_BackgroundColor,  m_BackgroundTolerance, m_MediumModel
   };
   const FusedType fused(this->GetInput(), output, settings);
   MultiThreaderBase * threader = this->GetMultiThreader();
@@ -124,6 +125,7 @@ PhotographicOpacityImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostrea
   os << indent << "SuppressBackground: " << (m_SuppressBackground ? "On" : "Off") << std::endl;
   os << indent << "BackgroundColor (L*u*v*): " << m_BackgroundColor << std::endl;
   os << indent << "BackgroundTolerance: " << m_BackgroundTolerance << std::endl;
+  os << indent << "MediumModel: " << (m_MediumModel ? m_MediumModel->Describe() : std::string("none")) << std::endl;
 }
 } // end namespace itk
 
