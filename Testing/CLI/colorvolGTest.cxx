@@ -18,6 +18,7 @@
 #include <limits>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -1518,4 +1519,56 @@ TEST(colorvol, BackgroundMediumFindsTheGelOrSaysThereIsNone)
   ExpectFailure(
     "opacity '" + gel + "' -o cli_gel_bad.mha --background sample:1000,700,100,100", 1, "not inside the slices");
   ExpectFailure("opacity '" + gel + "' -o cli_gel_bad.mha --background sample:1,2,3", 2, "--background sample:");
+}
+
+// A stack of one body is cut the same way: five copies of the real half-slice as a slice folder
+// find the one slice's medium (the same line), and every slice's opacity is the one slice's.
+TEST(colorvol, BackgroundMediumOfAStackIsTheSameForEverySlice)
+{
+  COLORVOL_REQUIRE_DATA(gel, "vhf-gel/avf1432a_left.png");
+  const std::string folder = Out("cli_gel_stack");
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  for (int i = 1; i <= 5; ++i)
+  {
+    std::filesystem::copy_file(gel, folder + "/gel00" + std::to_string(i) + ".png");
+  }
+  const Result one = RunColorvol("opacity '" + gel + "' -o cli_gel_one.mha --tf luv-grad --background medium");
+  const Result stack = RunColorvol("opacity '" + folder + "' -o cli_gel_stack.mha --tf luv-grad --background medium");
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(stack.code, 0) << stack.err;
+  const auto line = [](const std::string & err) {
+    const size_t at = err.find("colorvol: --background medium: ");
+    return at == std::string::npos ? std::string() : err.substr(at, err.find('\n', at) - at);
+  };
+  ASSERT_FALSE(line(one.err).empty()) << one.err;
+  EXPECT_EQ(line(stack.err), line(one.err));
+  using Float3 = itk::Image<float, 3>;
+  const auto a = ColorVolumeTest::ReadImage<Float3>(Out("cli_gel_one.mha"));
+  const auto b = ColorVolumeTest::ReadImage<Float3>(Out("cli_gel_stack.mha"));
+  ASSERT_EQ(b->GetLargestPossibleRegion().GetSize(2), 5u);
+  // The middle slice: the L*u*v* gradient magnitude has no z part in either (copies above and
+  // below, the one slice's neighbours clamped to itself), so only the medium could differ.
+  size_t differ = 0;
+  for (long y = 0; y < 1216; ++y)
+  {
+    for (long x = 0; x < 1024; ++x)
+    {
+      differ += a->GetPixel({ { x, y, 0 } }) != b->GetPixel({ { x, y, 2 } }) ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(differ, 0u);
+  // Negative control: the stack without suppression differs from it in the gel.
+  ASSERT_EQ(RunColorvol("opacity '" + folder + "' -o cli_gel_none.mha --tf luv-grad --background none --quiet").code,
+            0);
+  const auto c = ColorVolumeTest::ReadImage<Float3>(Out("cli_gel_none.mha"));
+  size_t unsuppressed = 0;
+  for (long y = 700; y < 800; ++y)
+  {
+    for (long x = 400; x < 500; ++x)
+    {
+      unsuppressed += c->GetPixel({ { x, y, 2 } }) != b->GetPixel({ { x, y, 2 } }) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(unsuppressed, 5000u);
 }
