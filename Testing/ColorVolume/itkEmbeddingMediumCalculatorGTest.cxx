@@ -291,6 +291,13 @@ TEST(EmbeddingMediumCalculator, RealHeadSliceWhiteBackground)
   ASSERT_TRUE(calculator->GetModel().Found()) << calculator->GetFinding();
   EXPECT_GT(calculator->GetModel().clusters[0].mean[0], 95.0) << calculator->GetFinding();
   EXPECT_GE(MediumFraction(slice.GetPointer(), calculator->GetModel(), Box(0, 0, 512, 10)), 0.99);
+  // A uniform medium keeps the single color's tolerance: the 12 dE*uv sphere around its mean.
+  const auto & white = calculator->GetModel();
+  ASSERT_EQ(white.clusters.size(), 1u) << calculator->GetFinding();
+  const auto & c = white.clusters[0].mean;
+  const double in[3] = { c[0] - 11.5, c[1], c[2] }, out[3] = { c[0] - 12.5, c[1], c[2] };
+  EXPECT_TRUE(white.Contains(in)) << calculator->GetFinding();
+  EXPECT_FALSE(white.Contains(out)) << calculator->GetFinding();
 }
 
 TEST(EmbeddingMediumModel, FromColorIsTheToleranceSphere)

@@ -53,10 +53,11 @@ namespace itk
  * - Its model: k-means of the region's sampled pixels (three clusters, merged when closer than
  *   8 dE*uv, dropped below 3 % of the region), each cluster's mean and covariance from its pixels
  *   (every spread at least MinimumSpread dE*uv per axis), its radius the distance that holds
- *   Coverage of those pixels; fitted again after adding the blocks along the region whose four
- *   pixels the first model holds within MaximumRadius (streaks and shadows that are not smooth).
- * With a SampleRegion (an in-plane box, the tool's --background sample:X,Y,W,H) the model is fitted
- * to the box's pixels on the sampled slices instead.
+ *   Coverage of those pixels (a uniform medium, with no spread beyond MinimumSpread, keeps
+ *   MaximumRadius: the 12 dE*uv sphere of a single color); fitted again after adding the blocks along the region whose
+ * four pixels the first model holds within MaximumRadius (streaks and shadows that are not smooth). With a SampleRegion
+ * (an in-plane box, the tool's --background sample:X,Y,W,H) the model is fitted to the box's pixels on the sampled
+ * slices instead.
  *
  * An image made by a pipeline has only the sampled slices generated, one at a time. GetFinding()
  * says in one line what was found. The result depends on the image alone (not on threads or
@@ -767,6 +768,7 @@ private:
       all += m.n;
     }
     const double floor2 = m_MinimumSpread * m_MinimumSpread;
+    bool uniform = true; // every cluster's own spread below the floor along every axis
     for (const Moments & m : moments)
     {
       if (m.n < 0.03 * all || m.n < 2.0)
@@ -784,6 +786,7 @@ private:
         {
           c.covariance[a][b] = m.ss[a][b] / m.n - c.mean[a] * c.mean[b];
         }
+        uniform = uniform && c.covariance[a][a] < floor2;
         c.covariance[a][a] = std::max(c.covariance[a][a], 0.0) + floor2;
       }
       c.share = m.n / all;
@@ -793,7 +796,9 @@ private:
       }
     }
     // The radius: what holds Coverage of the medium's own pixels (at most MaximumRadius), so that
-    // the tolerance follows the medium's spread and not a fixed number of deviations.
+    // the tolerance follows the medium's spread and not a fixed number of deviations. A uniform
+    // medium (a replaced background: no spread beyond the floor) keeps MaximumRadius, the sphere of
+    // MinimumSpread x MaximumRadius (12 dE*uv, the tolerance of a single color).
     std::vector<double> distances;
     for (const auto & block : pixels)
     {
@@ -808,7 +813,7 @@ private:
         distances.push_back(std::sqrt(best));
       }
     }
-    if (!distances.empty() && model.Found())
+    if (!distances.empty() && model.Found() && !uniform)
     {
       const size_t k = std::min(distances.size() - 1, size_t(m_Coverage * double(distances.size())));
       std::nth_element(distances.begin(), distances.begin() + std::ptrdiff_t(k), distances.end());
