@@ -611,12 +611,26 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image)
     {
       o.suppressBackground = false; // no medium: nothing is suppressed
     }
-    if (!a.Has("--quiet"))
-    {
-      std::cerr << "colorvol: --background " << background << ": " << o.mediumFinding << "\n";
-    }
+    o.mediumFinding = "colorvol: --background " + background + ": " + o.mediumFinding;
   }
   return o;
+}
+
+void
+ReportMedium(const Arguments & a, const OpacitySettings & settings)
+{
+  if (settings.mediumFinding.empty() || a.Has("--quiet"))
+  {
+    return;
+  }
+  if (JobProgress * job = JobProgress::Current())
+  {
+    job->Note(settings.mediumFinding);
+  }
+  else
+  {
+    std::cerr << settings.mediumFinding << "\n";
+  }
 }
 
 itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::Pointer

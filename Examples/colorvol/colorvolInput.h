@@ -71,7 +71,7 @@ struct OpacitySettings
   itk::RGBPixel<unsigned char> background{ static_cast<unsigned char>(255) };
   double backgroundTolerance{ 12.0 }; // dE*uv
   /** --background medium or sample:X,Y,W,H: the medium found (null: a color, or none found) and
-   * what was found, in one line. */
+   * the line that says what was found (ReportMedium). */
   std::shared_ptr<const itk::EmbeddingMediumModel> medium;
   std::string mediumFinding;
 };
@@ -79,6 +79,11 @@ struct OpacitySettings
 /** The opacity options of \a a (--background auto estimates the background from \a image). */
 OpacitySettings
 ReadOpacitySettings(const Arguments & a, const RGBImage * image);
+
+/** Says what --background medium or sample: found, in one line (unless --quiet): called once every
+ * option is checked, so that a failure stays the one line it is. */
+void
+ReportMedium(const Arguments & a, const OpacitySettings & settings);
 
 /** An input as a pipeline's output, not updated, and the filters that make it (an image holds
  * its source weakly: they live as long as this). */

@@ -56,6 +56,7 @@ Opacity(int argc, char * argv[])
   FloatImage::Pointer opacity;
   try
   {
+    ReportMedium(a, settings);
     opacity = ComputeOpacity(image, settings, a.Has("--gradient") ? &gradient : nullptr);
   }
   catch (const itk::ExceptionObject & e)

@@ -189,6 +189,18 @@ JobProgress::~JobProgress()
   }
 }
 
+void
+JobProgress::Note(const std::string & line)
+{
+  if (m_Open)
+  {
+    std::cerr << "\r" << std::string(m_Width, ' ') << "\r";
+    m_Open = false;
+    m_LastPercent = -1; // redrawn at the next report
+  }
+  std::cerr << line << "\n" << std::flush;
+}
+
 JobProgress *
 JobProgress::Current()
 {

@@ -105,6 +105,9 @@ public:
   /** The job is done: the bar shows 100%. */
   void
   Finish();
+  /** A line of its own (what the job found), above the bar, which the next report redraws. */
+  void
+  Note(const std::string & line);
 
 private:
   std::string m_Label;

@@ -157,6 +157,7 @@ Render(int argc, char * argv[])
         job->Observe(caster.GetPointer(), "rendering");
       }
     }
+    ReportMedium(a, settings);
     caster->Update();
   }
   catch (const itk::ExceptionObject & e)
