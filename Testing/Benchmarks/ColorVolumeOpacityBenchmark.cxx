@@ -325,6 +325,27 @@ BM_Filter(benchmark::State & state, const std::string & name)
   state.counters["peak_MB"] = peak / double(1 << 20);
 }
 
+/** Updates \a a and \a b in turn (each with its chain modified) once per iteration; the summed
+ * seconds of each. Paired so that a slow phase of this VM falls on both. */
+std::pair<double, double>
+PairedSeconds(benchmark::State & state, itk::ProcessObject * a, itk::ProcessObject * b)
+{
+  double aSeconds = 0.0, bSeconds = 0.0;
+  for (auto _ : state)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    ModifyChain(a);
+    a->Update();
+    const auto t1 = std::chrono::steady_clock::now();
+    ModifyChain(b);
+    b->Update();
+    const auto t2 = std::chrono::steady_clock::now();
+    aSeconds += std::chrono::duration<double>(t1 - t0).count();
+    bSeconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  return { aSeconds, bSeconds };
+}
+
 /** The 2-thread speed-up of \a name, frame by frame: the filter on one thread and a second one on
  * two threads update in turn, and the ratio of the two sums is reported (speedup). Two separate
  * benchmarks' medians can fall into different phases of this VM (20-30 % apart). */
@@ -337,19 +358,7 @@ BM_SpeedUp(benchmark::State & state, const std::string & name)
   UseThreadsOnChain(two, 2);
   one->Update();
   two->Update();
-  double oneSeconds = 0.0, twoSeconds = 0.0;
-  for (auto _ : state)
-  {
-    const auto t0 = std::chrono::steady_clock::now();
-    ModifyChain(one);
-    one->Update();
-    const auto t1 = std::chrono::steady_clock::now();
-    ModifyChain(two);
-    two->Update();
-    const auto t2 = std::chrono::steady_clock::now();
-    oneSeconds += std::chrono::duration<double>(t1 - t0).count();
-    twoSeconds += std::chrono::duration<double>(t2 - t1).count();
-  }
+  const auto [oneSeconds, twoSeconds] = PairedSeconds(state, one, two);
   state.counters["speedup"] = twoSeconds > 0.0 ? oneSeconds / twoSeconds : 0.0;
 }
 
@@ -372,19 +381,7 @@ BM_FusedOverSeparate(benchmark::State & state)
   UseThreadsOnChain(separate, threads);
   fused->Update();
   separate->Update();
-  double fusedSeconds = 0.0, separateSeconds = 0.0;
-  for (auto _ : state)
-  {
-    const auto t0 = std::chrono::steady_clock::now();
-    ModifyChain(fused);
-    fused->Update();
-    const auto t1 = std::chrono::steady_clock::now();
-    ModifyChain(separate);
-    separate->Update();
-    const auto t2 = std::chrono::steady_clock::now();
-    fusedSeconds += std::chrono::duration<double>(t1 - t0).count();
-    separateSeconds += std::chrono::duration<double>(t2 - t1).count();
-  }
+  const auto [fusedSeconds, separateSeconds] = PairedSeconds(state, fused, separate);
   state.counters["separate_over_fused"] = fusedSeconds > 0.0 ? separateSeconds / fusedSeconds : 0.0;
   const double voxels = double(rgb->GetLargestPossibleRegion().GetNumberOfPixels());
   state.counters["fused_Mvoxps"] = fusedSeconds > 0.0 ? voxels * double(state.iterations()) / fusedSeconds / 1e6 : 0.0;

@@ -21,17 +21,23 @@ namespace
 using Slice = itk::Image<itk::RGBPixel<unsigned char>, 2>;
 using Volume = itk::Image<itk::RGBPixel<unsigned char>, 3>;
 
-/** The fraction of \a region's pixels that \a model calls medium. */
-template <typename TImage>
+/** The fraction of \a region's pixels (those \a counts, default all) that \a model calls medium. */
+template <typename TImage, typename TCounts = bool (*)(const typename TImage::IndexType &)>
 double
-MediumFraction(const TImage * image,
-               const itk::EmbeddingMediumModel & model,
-               const typename TImage::RegionType & region)
+MediumFraction(
+  const TImage * image,
+  const itk::EmbeddingMediumModel & model,
+  const typename TImage::RegionType & region,
+  TCounts counts = [](const typename TImage::IndexType &) { return true; })
 {
   itk::Functor::RGBToLuv<typename TImage::PixelType, itk::Vector<float, 3>> luv;
   size_t n = 0, in = 0;
-  for (itk::ImageRegionConstIterator<TImage> it(image, region); !it.IsAtEnd(); ++it)
+  for (itk::ImageRegionConstIteratorWithIndex<TImage> it(image, region); !it.IsAtEnd(); ++it)
   {
+    if (!counts(it.GetIndex()))
+    {
+      continue;
+    }
     const auto p = it.Get();
     itk::Vector<float, 3> c;
     luv.Convert(&p, &c, 1);
@@ -39,7 +45,7 @@ MediumFraction(const TImage * image,
     ++n;
     in += model.Contains(l) ? 1 : 0;
   }
-  return n ? double(in) / double(n) : 0.0;
+  return n ? double(in) / double(n) : -1.0;
 }
 
 Slice::RegionType
@@ -122,22 +128,9 @@ ClassFraction(const Slice * image,
               const itk::EmbeddingMediumModel & model,
               unsigned char cls)
 {
-  itk::Functor::RGBToLuv<Slice::PixelType, itk::Vector<float, 3>> luv;
-  size_t n = 0, in = 0;
-  for (itk::ImageRegionConstIteratorWithIndex<Slice> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
-  {
-    if (classes->GetPixel(it.GetIndex()) != cls)
-    {
-      continue;
-    }
-    const auto p = it.Get();
-    itk::Vector<float, 3> c;
-    luv.Convert(&p, &c, 1);
-    const double l[3] = { c[0], c[1], c[2] };
-    ++n;
-    in += model.Contains(l) ? 1 : 0;
-  }
-  return n ? double(in) / double(n) : -1.0;
+  return MediumFraction(image, model, image->GetLargestPossibleRegion(), [&](const Slice::IndexType & index) {
+    return classes->GetPixel(index) == cls;
+  });
 }
 } // namespace
 

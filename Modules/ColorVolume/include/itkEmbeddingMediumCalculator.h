@@ -8,6 +8,7 @@
 #define itkEmbeddingMediumCalculator_h
 
 #include "itkColorProfile.h"
+#include "itkEmbeddingMediumBlocks.h"
 #include "itkEmbeddingMediumModel.h"
 #include "itkImageRegion.h"
 #include "itkMacro.h"
@@ -54,10 +55,11 @@ namespace itk
  *   8 dE*uv, dropped below 3 % of the region), each cluster's mean and covariance from its pixels
  *   (every spread at least MinimumSpread dE*uv per axis), its radius the distance that holds
  *   Coverage of those pixels (a uniform medium, with no spread beyond MinimumSpread, keeps
- *   MaximumRadius: the 12 dE*uv sphere of a single color); fitted again after adding the blocks along the region whose
- * four pixels the first model holds within MaximumRadius (streaks and shadows that are not smooth). With a SampleRegion
- * (an in-plane box, the tool's --background sample:X,Y,W,H) the model is fitted to the box's pixels on the sampled
- * slices instead.
+ *   MaximumRadius: the 12 dE*uv sphere of a single color); fitted again after adding the blocks
+ *   along the region whose four pixels the first model holds within MaximumRadius (streaks and
+ *   shadows that are not smooth).
+ * With a SampleRegion (an in-plane box, the tool's --background sample:X,Y,W,H) the model is fitted
+ * to the box's pixels on the sampled slices instead.
  *
  * An image made by a pipeline has only the sampled slices generated, one at a time. GetFinding()
  * says in one line what was found. The result depends on the image alone (not on threads or
@@ -158,24 +160,9 @@ protected:
   ~EmbeddingMediumCalculator() override = default;
 
 private:
-  using Color = std::array<float, 3>;
-  static constexpr int PixelsPerBlock = 4;
-
-  /** A sampled slice as blocks: mean colors, four pixels each, and the per-block marks. */
-  struct Slice
-  {
-    long width{ 0 }, height{ 0 };
-    std::vector<Color> mean;
-    std::vector<std::array<Color, PixelsPerBlock>> pixels;
-    std::vector<uint8_t> smooth, frame, medium;
-  };
-
-  static double
-  Distance(const Color & a, const Color & b)
-  {
-    const double d0 = double(a[0]) - b[0], d1 = double(a[1]) - b[1], d2 = double(a[2]) - b[2];
-    return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-  }
+  using Color = EmbeddingMediumDetail::Color;
+  using Slice = EmbeddingMediumDetail::BlockSlice;
+  static constexpr int PixelsPerBlock = EmbeddingMediumDetail::PixelsPerBlock;
 
   std::vector<IndexValueType>
   SampledSlices(const RegionType & largest) const
@@ -308,7 +295,7 @@ private:
             const Color & c = s.mean[size_t((by + (hi ? dy : -dy)) * s.width + (bx + (hi ? dx : -dx)))];
             const Color expected =
               lo && hi ? Color{ 0.5f * (a[0] + c[0]), 0.5f * (a[1] + c[1]), 0.5f * (a[2] + c[2]) } : (lo ? a : c);
-            worst = std::max(worst, Distance(s.mean[b], expected));
+            worst = std::max(worst, EmbeddingMediumDetail::Distance(s.mean[b], expected));
           }
           s.smooth[b] = worst < m_SmoothDistance ? 1 : 0;
         }
@@ -319,120 +306,13 @@ private:
     }
   }
 
-  /** The modes of \a colors' histogram (bins of 8 dE*uv, each climbing to its fullest
-   * neighbour): the mean color and count of each, largest first. */
-  static std::vector<std::pair<Color, size_t>>
-  Modes(const std::vector<Color> & colors)
-  {
-    constexpr double Bin = 8.0;
-    using Key = std::array<int, 3>;
-    std::map<Key, std::pair<size_t, std::array<double, 3>>> bins;
-    const auto keyOf = [](const Color & c) {
-      return Key{ int(std::floor(c[0] / Bin)), int(std::floor(c[1] / Bin)), int(std::floor(c[2] / Bin)) };
-    };
-    for (const Color & c : colors)
-    {
-      auto & bin = bins[keyOf(c)];
-      ++bin.first;
-      for (int k = 0; k < 3; ++k)
-      {
-        bin.second[size_t(k)] += c[size_t(k)];
-      }
-    }
-    // Each bin's peak: climb to the fullest of its 26 neighbours while one is fuller.
-    std::map<Key, Key> peakOf;
-    const auto climb = [&bins](Key k) {
-      for (;;)
-      {
-        Key best = k;
-        size_t bestCount = bins.at(k).first;
-        for (int a = -1; a <= 1; ++a)
-          for (int b = -1; b <= 1; ++b)
-            for (int c = -1; c <= 1; ++c)
-            {
-              const Key n{ k[0] + a, k[1] + b, k[2] + c };
-              const auto it = bins.find(n);
-              if (it != bins.end() && (it->second.first > bestCount || (it->second.first == bestCount && n < best)))
-              {
-                best = n;
-                bestCount = it->second.first;
-              }
-            }
-        if (best == k)
-        {
-          return k;
-        }
-        k = best;
-      }
-    };
-    std::map<Key, std::pair<size_t, std::array<double, 3>>> modes;
-    for (const auto & bin : bins)
-    {
-      auto & mode = modes[climb(bin.first)];
-      mode.first += bin.second.first;
-      for (int k = 0; k < 3; ++k)
-      {
-        mode.second[size_t(k)] += bin.second.second[size_t(k)];
-      }
-    }
-    std::vector<std::pair<Color, size_t>> out;
-    for (const auto & mode : modes)
-    {
-      const double n = double(mode.second.first);
-      out.push_back(
-        { Color{ float(mode.second.second[0] / n), float(mode.second.second[1] / n), float(mode.second.second[2] / n) },
-          mode.second.first });
-    }
-    std::sort(out.begin(), out.end(), [](const auto & a, const auto & b) {
-      return a.second != b.second ? a.second > b.second : a.first < b.first;
-    });
-    return out;
-  }
-
-  /** Floods \a mark from the blocks marked and those \a seed accepts through 4-neighbours \a step
-   * accepts. */
-  template <typename TSeed, typename TStep>
-  static void
-  Flood(const Slice & s, std::vector<uint8_t> & mark, TSeed seed, TStep step)
-  {
-    std::deque<long> queue;
-    for (long b = 0; b < long(s.mean.size()); ++b)
-    {
-      if (mark[size_t(b)] || seed(b))
-      {
-        mark[size_t(b)] = 1;
-        queue.push_back(b);
-      }
-    }
-    while (!queue.empty())
-    {
-      const long b = queue.front();
-      queue.pop_front();
-      const long bx = b % s.width, by = b / s.width;
-      const long nb[4][2] = { { bx - 1, by }, { bx + 1, by }, { bx, by - 1 }, { bx, by + 1 } };
-      for (const auto & q : nb)
-      {
-        if (q[0] < 0 || q[0] >= s.width || q[1] < 0 || q[1] >= s.height)
-        {
-          continue;
-        }
-        const long n = q[1] * s.width + q[0];
-        if (!mark[size_t(n)] && step(b, n))
-        {
-          mark[size_t(n)] = 1;
-          queue.push_back(n);
-        }
-      }
-    }
-  }
-
   /** Whether \a c may be the medium of color \a seed: within ColorReach dE*uv of it, or (a
    * shadow or a lighter streak: the same light, more or less of it) of its chromaticity,
    * (u* / 13 L*, v* / 13 L*) within 0.03, where L* is at least 5. */
   bool
   Reaches(const Color & c, const Color & seed) const
   {
-    if (Distance(c, seed) <= m_ColorReach)
+    if (EmbeddingMediumDetail::Distance(c, seed) <= m_ColorReach)
     {
       return true;
     }
@@ -445,16 +325,10 @@ private:
     return du * du + dv * dv <= 0.03 * 0.03;
   }
 
-  static bool
-  InRing(const Slice & s, long b)
-  {
-    const long r = std::max(1L, long(std::lround(0.03 * double(std::min(s.width, s.height)))));
-    const long bx = b % s.width, by = b / s.width;
-    return bx < r || by < r || bx >= s.width - r || by >= s.height - r;
-  }
-
-  void
-  FindMedium()
+  /** The medium's color: the border's dominant smooth color, or the largest smooth color along
+   * a dark frame; false (m_Finding says why) when there is none. Marks the frame's blocks. */
+  bool
+  FindSeed(Color & seed, bool & framed)
   {
     std::ostringstream why;
     // The border's dominant smooth color.
@@ -464,7 +338,7 @@ private:
     {
       for (long b = 0; b < long(s.mean.size()); ++b)
       {
-        if (InRing(s, b))
+        if (EmbeddingMediumDetail::InRing(s, b))
         {
           ++ringBlocks;
           if (s.smooth[size_t(b)])
@@ -474,7 +348,7 @@ private:
         }
       }
     }
-    const auto ringModes = Modes(ring);
+    const auto ringModes = EmbeddingMediumDetail::Modes(ring);
     const double share =
       ringModes.empty() ? 0.0 : double(ringModes[0].second) / double(std::max<size_t>(ringBlocks, 1));
     if (share < 0.4)
@@ -484,10 +358,10 @@ private:
       why << "no medium: no color fills the slices' borders (the largest smooth one holds " << 100.0 * share
           << "% of them)";
       m_Finding = why.str();
-      return;
+      return false;
     }
-    Color seed = ringModes[0].first;
-    bool framed = false;
+    seed = ringModes[0].first;
+    framed = false;
     if (seed[0] < 20.0f)
     {
       // A dark surround is the frame: the medium lies just inside it.
@@ -496,21 +370,21 @@ private:
 
       for (Slice & s : m_Slices)
       {
-        Flood(
+        EmbeddingMediumDetail::Flood(
           s,
           s.frame,
-          [&](long b) { return InRing(s, b) && Distance(s.mean[size_t(b)], frame) <= 15.0; },
-          [&](long, long n) { return Distance(s.mean[size_t(n)], frame) <= 15.0; });
+          [&](long b) {
+            return EmbeddingMediumDetail::InRing(s, b) &&
+                   EmbeddingMediumDetail::Distance(s.mean[size_t(b)], frame) <= 15.0;
+          },
+          [&](long, long n) { return EmbeddingMediumDetail::Distance(s.mean[size_t(n)], frame) <= 15.0; });
         std::vector<uint8_t> near(s.frame);
         for (int i = 0; i < 3; ++i)
         {
           std::vector<uint8_t> grown(near);
           for (long b = 0; b < long(near.size()); ++b)
           {
-            const long bx = b % s.width, by = b / s.width;
-            grown[size_t(b)] = near[size_t(b)] || (bx > 0 && near[size_t(b - 1)]) ||
-                               (bx + 1 < s.width && near[size_t(b + 1)]) || (by > 0 && near[size_t(b - s.width)]) ||
-                               (by + 1 < s.height && near[size_t(b + s.width)]);
+            grown[size_t(b)] = near[size_t(b)] || s.Touches(near, b);
           }
           near.swap(grown);
         }
@@ -536,14 +410,15 @@ private:
         }
       }
       bool found = false;
-      for (const auto & mode : Modes(rest))
+      for (const auto & mode : EmbeddingMediumDetail::Modes(rest))
       {
         if (double(mode.second) < 0.1 * double(rest.size()))
         {
           break;
         }
-        const size_t along = size_t(std::count_if(
-          band.begin(), band.end(), [&mode](const Color & c) { return Distance(c, mode.first) <= 10.0; }));
+        const size_t along = size_t(std::count_if(band.begin(), band.end(), [&mode](const Color & c) {
+          return EmbeddingMediumDetail::Distance(c, mode.first) <= 10.0;
+        }));
         if (double(along) >= 0.05 * double(band.size()))
         {
           seed = mode.first;
@@ -555,29 +430,36 @@ private:
       {
         why << "no medium: a dark frame (L* " << int(std::lround(frame[0])) << ") and no large smooth color along it";
         m_Finding = why.str();
-        return;
+        return false;
       }
       framed = true;
     }
-    // The medium's region, and its colors.
-    std::vector<Color> blocks;
-    std::vector<std::array<Color, PixelsPerBlock>> pixels;
-    size_t total = 0;
+    return true;
+  }
+
+  /** The medium's region from the blocks of \a seed's color: flooded through smooth blocks it
+   * reaches, and thin structures filled, until nothing more is added; its blocks' pixels into
+   * \a pixels. Returns the region's share of the sampled blocks. */
+  double
+  GrowRegion(const Color & seed, std::vector<std::array<Color, PixelsPerBlock>> & pixels)
+  {
+    size_t total = 0, region = 0;
     for (Slice & s : m_Slices)
     {
       // Flood and fill until nothing more is added (a fill opens the strips between streaks).
       for (int round = 0; round < 8; ++round)
       {
         const size_t before = size_t(std::count(s.medium.begin(), s.medium.end(), uint8_t(1)));
-        Flood(
+        EmbeddingMediumDetail::Flood(
           s,
           s.medium,
           [&](long b) {
-            return s.smooth[size_t(b)] && !s.frame[size_t(b)] && Distance(s.mean[size_t(b)], seed) <= 10.0;
+            return s.smooth[size_t(b)] && !s.frame[size_t(b)] &&
+                   EmbeddingMediumDetail::Distance(s.mean[size_t(b)], seed) <= 10.0;
           },
           [&](long b, long n) {
             return s.smooth[size_t(n)] && !s.frame[size_t(n)] &&
-                   Distance(s.mean[size_t(n)], s.mean[size_t(b)]) < 2.0 * m_SmoothDistance &&
+                   EmbeddingMediumDetail::Distance(s.mean[size_t(n)], s.mean[size_t(b)]) < 2.0 * m_SmoothDistance &&
                    this->Reaches(s.mean[size_t(n)], seed);
           });
         // Thin structures inside it (streaks a block wide, not smooth on either side): blocks with
@@ -609,21 +491,20 @@ private:
       {
         if (s.medium[b])
         {
-          blocks.push_back(s.mean[b]);
           pixels.push_back(s.pixels[b]);
+          ++region;
         }
       }
     }
-    const double area = double(blocks.size()) / double(std::max<size_t>(total, 1));
-    if (area < 0.02)
-    {
-      m_Finding = "no medium: the border's color covers under 2% of the slices";
-      return;
-    }
-    m_Model = this->FitClusters(pixels, seed);
-    // Once more with the blocks along the region whose four pixels the first model holds within
-    // MaximumRadius (streak and shadow blocks that are not smooth; a block across the specimen's
-    // edge has pixels of tissue, far from every cluster).
+    return double(region) / double(std::max<size_t>(total, 1));
+  }
+
+  /** Adds to the region (and \a pixels) the blocks along it whose four pixels the model holds
+   * within MaximumRadius (streak and shadow blocks that are not smooth; a block across the
+   * specimen's edge has pixels of tissue, far from every cluster), up to four times. */
+  void
+  AddHeldBlocks(std::vector<std::array<Color, PixelsPerBlock>> & pixels)
+  {
     EmbeddingMediumModel wide = m_Model;
     wide.radius = m_MaximumRadius;
     const auto held = [&wide](const std::array<Color, PixelsPerBlock> & px) {
@@ -640,14 +521,9 @@ private:
         std::vector<uint8_t> grown(s.medium);
         for (long b = 0; b < long(s.mean.size()); ++b)
         {
-          const long bx = b % s.width, by = b / s.width;
-          const bool along = (bx > 0 && s.medium[size_t(b - 1)]) || (bx + 1 < s.width && s.medium[size_t(b + 1)]) ||
-                             (by > 0 && s.medium[size_t(b - s.width)]) ||
-                             (by + 1 < s.height && s.medium[size_t(b + s.width)]);
-          if (!s.medium[size_t(b)] && !s.frame[size_t(b)] && along && held(s.pixels[size_t(b)]))
+          if (!s.medium[size_t(b)] && !s.frame[size_t(b)] && s.Touches(s.medium, b) && held(s.pixels[size_t(b)]))
           {
             grown[size_t(b)] = 1;
-            blocks.push_back(s.mean[size_t(b)]);
             pixels.push_back(s.pixels[size_t(b)]);
             ++added;
           }
@@ -659,167 +535,31 @@ private:
         break;
       }
     }
-    m_Model = this->FitClusters(pixels, seed);
+  }
+
+  void
+  FindMedium()
+  {
+    Color seed;
+    bool framed = false;
+    if (!this->FindSeed(seed, framed))
+    {
+      return;
+    }
+    std::vector<std::array<Color, PixelsPerBlock>> pixels;
+    const double area = this->GrowRegion(seed, pixels);
+    if (area < 0.02)
+    {
+      m_Finding = "no medium: the border's color covers under 2% of the slices";
+      return;
+    }
+    m_Model = EmbeddingMediumDetail::FitClusters(pixels, seed, m_MinimumSpread, m_Coverage, m_MaximumRadius);
+    this->AddHeldBlocks(pixels);
+    m_Model = EmbeddingMediumDetail::FitClusters(pixels, seed, m_MinimumSpread, m_Coverage, m_MaximumRadius);
     std::ostringstream found;
     found << "medium " << m_Model.Describe() << ", " << int(std::lround(100.0 * area)) << "% of the sampled slices"
           << (framed ? ", inside a dark frame" : "");
     m_Finding = found.str();
-  }
-
-  /** k-means of the region's pixels (three clusters from the seed color and the 1st and 99th
-   * percentiles of L*), merged below 8 dE*uv apart and dropped below 3 %; each cluster's mean
-   * and covariance from its pixels. */
-  EmbeddingMediumModel
-  FitClusters(const std::vector<std::array<Color, PixelsPerBlock>> & pixels, const Color & seed) const
-  {
-    std::vector<Color> samples;
-    samples.reserve(pixels.size() * PixelsPerBlock);
-    for (const auto & block : pixels)
-    {
-      samples.insert(samples.end(), block.begin(), block.end());
-    }
-    std::vector<Color> centers{ seed };
-    if (!samples.empty())
-    {
-      std::vector<Color> byL(samples);
-      const auto lighter = [](const Color & a, const Color & b) { return a[0] < b[0]; };
-      const size_t lo = byL.size() / 100, hi = byL.size() - 1 - byL.size() / 100;
-      std::nth_element(byL.begin(), byL.begin() + std::ptrdiff_t(lo), byL.end(), lighter);
-      centers.push_back(byL[lo]);
-      std::nth_element(byL.begin(), byL.begin() + std::ptrdiff_t(hi), byL.end(), lighter);
-      centers.push_back(byL[hi]);
-    }
-    const auto nearest = [&centers](const Color & c) {
-      size_t best = 0;
-      for (size_t k = 1; k < centers.size(); ++k)
-      {
-        if (Distance(c, centers[k]) < Distance(c, centers[best]))
-        {
-          best = k;
-        }
-      }
-      return best;
-    };
-    for (int iteration = 0; iteration < 20; ++iteration)
-    {
-      std::vector<std::array<double, 4>> acc(centers.size(), { 0.0, 0.0, 0.0, 0.0 });
-      for (const Color & c : samples)
-      {
-        auto & a = acc[nearest(c)];
-        for (int k = 0; k < 3; ++k)
-        {
-          a[size_t(k)] += c[size_t(k)];
-        }
-        a[3] += 1.0;
-      }
-      std::vector<Color> next;
-      for (const auto & a : acc)
-      {
-        if (a[3] > 0.0)
-        {
-          next.push_back({ float(a[0] / a[3]), float(a[1] / a[3]), float(a[2] / a[3]) });
-        }
-      }
-      // Merge centers closer than 8 dE*uv (the later into the earlier).
-      std::vector<Color> merged;
-      for (const Color & c : next)
-      {
-        if (std::none_of(merged.begin(), merged.end(), [&](const Color & m) { return Distance(m, c) < 8.0; }))
-        {
-          merged.push_back(c);
-        }
-      }
-      const bool same = merged.size() == centers.size() &&
-                        std::equal(merged.begin(), merged.end(), centers.begin(), [](const Color & a, const Color & b) {
-                          return Distance(a, b) < 1e-3;
-                        });
-      centers = merged;
-      if (same)
-      {
-        break;
-      }
-    }
-    // The clusters' pixel statistics.
-    struct Moments
-    {
-      double n{ 0.0 };
-      double s[3]{};
-      double ss[3][3]{};
-    };
-    std::vector<Moments> moments(centers.size());
-    for (const Color & p : samples)
-    {
-      Moments & m = moments[nearest(p)];
-      m.n += 1.0;
-      for (int a = 0; a < 3; ++a)
-      {
-        m.s[a] += p[size_t(a)];
-        for (int b = 0; b < 3; ++b)
-        {
-          m.ss[a][b] += double(p[size_t(a)]) * double(p[size_t(b)]);
-        }
-      }
-    }
-    EmbeddingMediumModel model;
-    model.radius = m_MaximumRadius;
-    double all = 0.0;
-    for (const Moments & m : moments)
-    {
-      all += m.n;
-    }
-    const double floor2 = m_MinimumSpread * m_MinimumSpread;
-    bool uniform = true; // every cluster's own spread below the floor along every axis
-    for (const Moments & m : moments)
-    {
-      if (m.n < 0.03 * all || m.n < 2.0)
-      {
-        continue;
-      }
-      EmbeddingMediumModel::Cluster c;
-      for (int a = 0; a < 3; ++a)
-      {
-        c.mean[a] = m.s[a] / m.n;
-      }
-      for (int a = 0; a < 3; ++a)
-      {
-        for (int b = 0; b < 3; ++b)
-        {
-          c.covariance[a][b] = m.ss[a][b] / m.n - c.mean[a] * c.mean[b];
-        }
-        uniform = uniform && c.covariance[a][a] < floor2;
-        c.covariance[a][a] = std::max(c.covariance[a][a], 0.0) + floor2;
-      }
-      c.share = m.n / all;
-      if (EmbeddingMediumModel::Invert(c))
-      {
-        model.clusters.push_back(c);
-      }
-    }
-    // The radius: what holds Coverage of the medium's own pixels (at most MaximumRadius), so that
-    // the tolerance follows the medium's spread and not a fixed number of deviations. A uniform
-    // medium (a replaced background: no spread beyond the floor) keeps MaximumRadius, the sphere of
-    // MinimumSpread x MaximumRadius (12 dE*uv, the tolerance of a single color).
-    std::vector<double> distances;
-    for (const auto & block : pixels)
-    {
-      for (const Color & p : block)
-      {
-        const double l[3] = { p[0], p[1], p[2] };
-        double best = std::numeric_limits<double>::infinity();
-        for (const auto & c : model.clusters)
-        {
-          best = std::min(best, EmbeddingMediumModel::Distance2(c, l));
-        }
-        distances.push_back(std::sqrt(best));
-      }
-    }
-    if (!distances.empty() && model.Found() && !uniform)
-    {
-      const size_t k = std::min(distances.size() - 1, size_t(m_Coverage * double(distances.size())));
-      std::nth_element(distances.begin(), distances.begin() + std::ptrdiff_t(k), distances.end());
-      model.radius = std::min(m_MaximumRadius, std::max(1.0, distances[k]));
-    }
-    return model;
   }
 
   void
@@ -865,7 +605,7 @@ private:
         mean[size_t(k)] += b[size_t(k)] / float(std::max<size_t>(blocks.size(), 1));
       }
     }
-    m_Model = this->FitClusters(pixels, mean);
+    m_Model = EmbeddingMediumDetail::FitClusters(pixels, mean, m_MinimumSpread, m_Coverage, m_MaximumRadius);
     m_Finding = "medium from the sample region: " + m_Model.Describe();
   }
 

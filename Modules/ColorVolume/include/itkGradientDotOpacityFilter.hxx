@@ -41,11 +41,7 @@ GradientDotOpacityFilter<TInputImage, TOutputImage>::Ring::FillNoDirection(RealT
                                                                            size_t first,
                                                                            size_t count) const
 {
-  for (unsigned int c = 0; c < C; ++c)
-  {
-    std::fill_n(rec + c * stride + first, count, std::numeric_limits<RealType>::quiet_NaN());
-  }
-  std::fill_n(rec + C * stride + first, count, RealType(0));
+  ColorVolumeDetail::FillNoDirection<RealType, C>(rec, stride, first, count);
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -10,6 +10,7 @@
 #include "itkColorVolumeDispatch.h"
 #include "itkGradientDotOpacityFilterEnums.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -50,6 +51,19 @@ GradientDotUnits(const TInputPixel * __restrict in, TReal * __restrict planes, s
     }
     planes[C * stride + j] = direction ? r : TReal(0);
   }
+}
+
+/** Cells [first, first + count) of a record of C + 1 planes \a stride apart without a direction:
+ * NaN unit vector, norm 0 (the cells beside a line, and the lines beyond the image). */
+template <typename TReal, unsigned int C>
+void
+FillNoDirection(TReal * record, size_t stride, size_t first, size_t count)
+{
+  for (unsigned int c = 0; c < C; ++c)
+  {
+    std::fill_n(record + c * stride + first, count, std::numeric_limits<TReal>::quiet_NaN());
+  }
+  std::fill_n(record + C * stride + first, count, TReal(0));
 }
 
 /** GradientDotUnits for ColorVolumeMath::Dispatch. */

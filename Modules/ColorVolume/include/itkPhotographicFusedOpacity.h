@@ -236,7 +236,7 @@ private:
       units.sliceLength = record * size_t(gradientApron.GetSize(1));
       s.units.resize(3 * units.sliceLength + record);
       noDirection = s.units.data() + 3 * units.sliceLength;
-      FillNoDirection(noDirection, stride, 0, stride);
+      ColorVolumeDetail::FillNoDirection<float, C>(noDirection, stride, 0, stride);
     }
     s.gradient.resize(size_t(gradientApron.GetSize(0)));
     if (m_Suppress && !this->NeedsLuvRing())
@@ -442,22 +442,11 @@ private:
       const IndexValueType y = apron.GetIndex(1) + IndexValueType(r);
       float * rec = slice + r * units.rowLength;
       this->GradientLine(apron, y, z, luv, s, s.gradient.data());
-      FillNoDirection(rec, stride, 0, 1);
-      FillNoDirection(rec, stride, nx + 1, 1);
+      ColorVolumeDetail::FillNoDirection<float, C>(rec, stride, 0, 1);
+      ColorVolumeDetail::FillNoDirection<float, C>(rec, stride, nx + 1, 1);
       ColorVolumeMath::Dispatch<ColorVolumeDetail::GradientDotUnitsKernel<float, C>>(
         static_cast<const GradientPixelType *>(s.gradient.data()), rec + 1, stride, nx);
     }
-  }
-
-  /** Cells [first, first + count) of a record without a direction (NaN unit vector, norm 0). */
-  static void
-  FillNoDirection(float * rec, size_t stride, size_t first, size_t count)
-  {
-    for (unsigned int c = 0; c < C; ++c)
-    {
-      std::fill_n(rec + c * stride + first, count, std::numeric_limits<float>::quiet_NaN());
-    }
-    std::fill_n(rec + C * stride + first, count, 0.0f);
   }
 
   const TInputImage * m_Input;
