@@ -41,6 +41,10 @@ set(COLORVOL_ITK_COMPONENTS
   ITKImageIntensity
   ITKImageGrid
   ITKImageCompose
+  ITKConnectedComponents
+  ITKBinaryMathematicalMorphology
+  ITKMathematicalMorphology
+  ITKLabelMap
   ITKTestKernel
   ITKIOImageBase
   ITKIOPNG

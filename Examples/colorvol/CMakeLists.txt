@@ -4,6 +4,7 @@
 add_library(colorvol_commands STATIC
   colorvolArguments.cxx
   colorvolInput.cxx
+  colorvolSpecimen.cxx
   colorvolOutput.cxx
   colorvolMain.cxx
   colorvolRender.cxx

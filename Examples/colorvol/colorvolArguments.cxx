@@ -16,7 +16,8 @@ namespace colorvol
 {
 /** The options every command that reads a volume takes (InputHelp). */
 static const std::vector<std::string> InputOptionNames = { "--spacing", "--direction",  "--region",
-                                                           "--slices",  "--background", "--background-tolerance" };
+                                                           "--slices",  "--background", "--background-tolerance",
+                                                           "--specimen" };
 
 Arguments
 Parse(int argc,

@@ -266,7 +266,8 @@ Figures(int argc, char * argv[])
   {
     throw Failure("cannot create the output folder '" + dir + "'");
   }
-  const auto image = ReadInputWithRegion(a);
+  OpacitySettings options; // the background
+  const auto image = ReadInputWithRegion(a, &options);
   const long depth = static_cast<long>(image->GetLargestPossibleRegion().GetSize(2));
   const double zValue = a.Has("--slice") ? Number("--slice", a.Get("--slice")) : double(depth / 2);
   const long z = std::abs(zValue) < 1e9 ? std::lround(zValue) : -1;
@@ -281,11 +282,15 @@ Figures(int argc, char * argv[])
   }
   const auto size = static_cast<unsigned int>(std::lround(sizeValue));
   CheckVoxelBudget(double(size) * size, "a figure (--size " + a.Get("--size", "256") + ")");
-  const auto options = ReadOpacitySettings(a, image); // the background
   std::vector<Entry> entries;
   try
   {
-    WriteSliceFigures(OneSlice(image, z), options, dir, z, entries);
+    OpacitySettings sliceOptions = options;
+    auto sliceRegion = image->GetLargestPossibleRegion();
+    sliceRegion.SetIndex(2, sliceRegion.GetIndex(2) + z);
+    sliceRegion.SetSize(2, 1);
+    sliceOptions.specimen = ExtractMask(options.specimen.GetPointer(), sliceRegion);
+    WriteSliceFigures(OneSlice(image, z), sliceOptions, dir, z, entries);
     WriteRenderings(image, options, dir, size, entries);
   }
   catch (const itk::ExceptionObject & e)

@@ -39,15 +39,20 @@ input options:
                            Visible Human stacks: columns to the left, rows to anterior, slice
                            numbers to inferior: --direction 1,-1,-1). Default 1,1,1
   --region X,Y,W,H         in-plane sub-volume; --region center:WxH for a centred one; --region
-                           auto for the box around everything that is not --background
+                           auto for the box around the specimen (with a --background medium
+                           model) or around everything that is not the --background color
   --slices A-B             slice numbers A to B (stacks: the numbers in the file names; volumes: z)
-  --background COLOR       white, blue, none, auto (the default: mean of the slices' borders) or
-                           R,G,B: voxels within --background-tolerance dE*uv (default 12) become
-                           transparent; or medium (the embedding medium found in the data: gel
-                           with its streaks and shadows inside the frame, a few L*u*v* clusters
-                           with their own spread; nothing when there is none) or sample:X,Y,W,H
-                           (the medium fitted to that in-plane box); either says in one line what
-                           it found (unless --quiet)
+  --background B           medium (the default): the embedding medium found in the data (gel
+                           with its streaks and shadows inside the frame, a replaced white
+                           background: a few L*u*v* clusters with their own spread; nothing when
+                           there is none) becomes transparent, and says in one line what it
+                           found (unless --quiet); sample:X,Y,W,H: the medium fitted to that
+                           in-plane box; or a color: white, blue, auto (the mean of the slices'
+                           borders) or R,G,B, within --background-tolerance dE*uv (default 12);
+                           or none
+  --specimen on|off        with a medium: the opacity outside the specimen (the tissue connected
+                           inside the medium) is zero, so that the frame, cards, labels and
+                           markers are transparent (default on)
 )";
 
 namespace
@@ -234,13 +239,6 @@ ReadVolume(const std::string & in, const InputOptions & o)
   return image;
 }
 
-
-/** Whether --background names a medium model (medium, sample:X,Y,W,H) rather than a color. */
-bool
-NamesMediumModel(const std::string & text)
-{
-  return text == "medium" || text.rfind("sample:", 0) == 0;
-}
 
 /** --background: the color and whether to suppress it (for a medium model, the border's color:
  * --region auto's box). */
@@ -512,19 +510,37 @@ StreamInput(const Arguments & a, itk::SizeValueType memoryBudget)
 }
 
 RGBImage::Pointer
-ReadInputWithRegion(const Arguments & a)
+ReadInputWithRegion(const Arguments & a, OpacitySettings * settings)
 {
   auto image = ReadInput(a.positional[0], ReadInputOptions(a));
-  if (a.Get("--region") != "auto")
+  const std::string background = a.Get("--background", "medium");
+  if (a.Get("--region") == "auto" && NamesMediumModel(background))
   {
+    // The medium and the specimen of the whole volume, once: the box is the specimen's.
+    OpacitySettings whole = ReadOpacitySettings(a, image, true);
+    const auto box = SpecimenBox(whole.specimen.GetPointer(), image->GetLargestPossibleRegion());
+    image = Extract(image, box);
+    whole.specimen = a.Get("--specimen", "on") == "on" ? ExtractMask(whole.specimen.GetPointer(), box) : nullptr;
+    if (settings)
+    {
+      *settings = whole;
+    }
     return image;
   }
-  bool suppress = true;
-  auto foreground = itk::ForegroundRegionCalculator<RGBImage>::New();
-  foreground->SetImage(image);
-  foreground->SetBackgroundColor(BackgroundColor(a.Get("--background", "auto"), image, suppress));
-  foreground->Compute();
-  return Extract(image, foreground->GetRegion());
+  if (a.Get("--region") == "auto")
+  {
+    bool suppress = true;
+    auto foreground = itk::ForegroundRegionCalculator<RGBImage>::New();
+    foreground->SetImage(image);
+    foreground->SetBackgroundColor(BackgroundColor(background, image, suppress));
+    foreground->Compute();
+    image = Extract(image, foreground->GetRegion());
+  }
+  if (settings)
+  {
+    *settings = ReadOpacitySettings(a, image);
+  }
+  return image;
 }
 
 void
@@ -547,7 +563,7 @@ Name(TransferFunctionEnum tf)
 }
 
 OpacitySettings
-ReadOpacitySettings(const Arguments & a, const RGBImage * image)
+ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox)
 {
   OpacitySettings o;
   const std::string tf = a.Get("--tf", "luv-grad");
@@ -575,62 +591,19 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image)
   {
     o.backgroundTolerance = Number("--background-tolerance", a.Get("--background-tolerance"));
   }
-  const std::string background = a.Get("--background", "auto");
+  const std::string background = a.Get("--background", "medium");
   o.background = BackgroundColor(background, image, o.suppressBackground);
+  CheckSpecimenOptions(a);
+  const std::string specimen = a.Get("--specimen", "on");
   if (NamesMediumModel(background))
   {
-    auto calculator = itk::EmbeddingMediumCalculator<RGBImage>::New();
-    calculator->SetImage(image);
-    if (background != "medium")
+    FindMediumModel(a, image, background, o);
+    if (o.medium && (specimen == "on" || forTheBox))
     {
-      const auto v = Numbers("--background sample:", background.substr(7), 4);
-      if (!(v[0] >= 0 && v[1] >= 0 && v[2] >= 1 && v[3] >= 1))
-      {
-        throw UsageError("--background sample:X,Y,W,H expects X, Y >= 0 and W, H >= 1, got '" + background + "'");
-      }
-      itk::ImageRegion<2> box;
-      box.SetIndex({ { image->GetLargestPossibleRegion().GetIndex(0) + itk::IndexValueType(v[0]),
-                       image->GetLargestPossibleRegion().GetIndex(1) + itk::IndexValueType(v[1]) } });
-      box.SetSize({ { itk::SizeValueType(v[2]), itk::SizeValueType(v[3]) } });
-      const auto & largest = image->GetLargestPossibleRegion();
-      if (v[0] + v[2] > double(largest.GetSize(0)) || v[1] + v[3] > double(largest.GetSize(1)))
-      {
-        throw Failure("--background " + background.substr(0, 7) + " box " + background.substr(7) +
-                      " is not inside the slices (" + std::to_string(largest.GetSize(0)) + " x " +
-                      std::to_string(largest.GetSize(1)) + ")");
-      }
-      calculator->SetSampleRegion(box);
+      o.specimen = ComputeSpecimenMask(image, o);
     }
-    calculator->Compute();
-    o.mediumFinding = calculator->GetFinding();
-    if (calculator->GetModel().Found())
-    {
-      o.medium = std::make_shared<const itk::EmbeddingMediumModel>(calculator->GetModel());
-    }
-    else
-    {
-      o.suppressBackground = false; // no medium: nothing is suppressed
-    }
-    o.mediumFinding = "colorvol: --background " + background + ": " + o.mediumFinding;
   }
   return o;
-}
-
-void
-ReportMedium(const Arguments & a, const OpacitySettings & settings)
-{
-  if (settings.mediumFinding.empty() || a.Has("--quiet"))
-  {
-    return;
-  }
-  if (JobProgress * job = JobProgress::Current())
-  {
-    job->Note(settings.mediumFinding);
-  }
-  else
-  {
-    std::cerr << settings.mediumFinding << "\n";
-  }
 }
 
 itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::Pointer
@@ -657,8 +630,9 @@ ComputeOpacity(const RGBImage * image, const OpacitySettings & settings, Gradien
   {
     job->Observe(filter, "opacity");
   }
-  filter->Update();
-  FloatImage::Pointer out = filter->GetOutput();
+  const auto masked = MaskedOpacity(filter, settings);
+  masked->Update();
+  FloatImage::Pointer out = masked->GetOutput();
   out->DisconnectPipeline();
   if (gradient && filter->GetProduceGradient())
   {

@@ -25,6 +25,7 @@ namespace colorvol
 using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 3>;
 using FloatImage = itk::Image<float, 3>;
 using GradientImage = itk::Image<itk::Vector<float, 3>, 3>;
+using MaskImage = itk::Image<unsigned char, 3>;
 using TransferFunctionEnum = itk::PhotographicTransferFunctionEnums::TransferFunction;
 
 /** The help of the options every command that reads a volume takes. */
@@ -48,9 +49,14 @@ ReadInputOptions(const Arguments & a);
 RGBImage::Pointer
 ReadInput(const std::string & in, const InputOptions & o);
 
-/** ReadInput, then the box around everything that is not --background when --region auto. */
+struct OpacitySettings;
+
+/** ReadInput, then, with --region auto, the box around the specimen (a --background medium
+ * model: SpecimenMaskImageFilter on the whole volume) or around everything that is not the
+ * --background color. \a settings, when given, receives ReadOpacitySettings: with --region auto
+ * and a medium, those of the whole volume (the medium found once), the specimen mask cropped. */
 RGBImage::Pointer
-ReadInputWithRegion(const Arguments & a);
+ReadInputWithRegion(const Arguments & a, OpacitySettings * settings = nullptr);
 
 /** The in-plane sub-volume --region X,Y,W,H or center:WxH names in \a region (whole slices);
  * a bad spec is a UsageError, a box outside the slices a Failure. */
@@ -74,16 +80,57 @@ struct OpacitySettings
    * the line that says what was found (ReportMedium). */
   std::shared_ptr<const itk::EmbeddingMediumModel> medium;
   std::string mediumFinding;
+  /** With a medium found and --specimen on (the default): the specimen (SpecimenMaskImageFilter,
+   * 1 inside), outside which the opacity is zero; null otherwise. */
+  MaskImage::Pointer specimen;
 };
 
-/** The opacity options of \a a (--background auto estimates the background from \a image). */
+/** The opacity options of \a a (a --background medium model is estimated from \a image, and its
+ * specimen mask computed; with \a forTheBox, even with --specimen off). */
 OpacitySettings
-ReadOpacitySettings(const Arguments & a, const RGBImage * image);
+ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox = false);
+
+/** Whether --background names a medium model (medium, sample:X,Y,W,H) rather than a color. */
+bool
+NamesMediumModel(const std::string & text);
+
+/** --background medium or sample:X,Y,W,H (\a background): the model EmbeddingMediumCalculator
+ * finds in \a image, into \a o (medium, mediumFinding; no medium: nothing suppressed). */
+void
+FindMediumModel(const Arguments & a, const RGBImage * image, const std::string & background, OpacitySettings & o);
+
+/** The specimen of \a image inside \a o's medium (SpecimenMaskImageFilter), computed slab by slab
+ * when \a image is a pipeline's output; held whole (1 byte per voxel). */
+MaskImage::Pointer
+ComputeSpecimenMask(const RGBImage * image, const OpacitySettings & o);
+
+/** The box around \a mask's nonzero voxels, 3 voxels wider on each side, within \a whole (\a whole
+ * when the mask is null or empty). */
+RGBImage::RegionType
+SpecimenBox(const MaskImage * mask, const RGBImage::RegionType & whole);
+
+/** \a mask's sub-volume \a region, as Extract crops the image. */
+MaskImage::Pointer
+ExtractMask(const MaskImage * mask, const RGBImage::RegionType & region);
 
 /** Says what --background medium or sample: found, in one line (unless --quiet): called once every
  * option is checked, so that a failure stays the one line it is. */
 void
 ReportMedium(const Arguments & a, const OpacitySettings & settings);
+
+/** --specimen and --mask, checked before any work (UsageError). */
+void
+CheckSpecimenOptions(const Arguments & a);
+
+/** --mask M: writes the specimen mask of \a image (all 1 when no medium was found); a UsageError
+ * unless --background names a medium model. */
+void
+WriteSpecimenMask(const Arguments & a, const RGBImage * image, const OpacitySettings & settings);
+
+/** \a opacity, or, with a specimen mask in \a settings, itk::MaskImageFilter of it by the mask
+ * (zero outside the specimen). */
+itk::ImageSource<FloatImage>::Pointer
+MaskedOpacity(itk::ImageSource<FloatImage> * opacity, const OpacitySettings & settings);
 
 /** An input as a pipeline's output, not updated, and the filters that make it (an image holds
  * its source weakly: they live as long as this). */

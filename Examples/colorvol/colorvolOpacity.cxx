@@ -18,6 +18,8 @@ const char * const OpacityHelp = R"(usage: colorvol opacity IN -o OUT.mha [optio
 
   --tf NAME --scale S --exponent E   as for render
   --gradient G.mha                   also write the color distance gradient (Vector<float, 3>)
+  --mask M.mha                       also write the specimen mask (SpecimenMaskImageFilter: 1 on
+                                     the specimen, 0 elsewhere) for segmentation work
   --quiet                            no progress bar (one bar on standard error over reading,
                                      opacity and writing, with the time left)
 )";
@@ -28,7 +30,7 @@ Opacity(int argc, char * argv[])
   Arguments a;
   if (!ParseInputCommand(argc,
                          argv,
-                         { "--tf", "--scale", "--exponent", "--gradient" },
+                         { "--tf", "--scale", "--exponent", "--gradient", "--mask" },
                          { "--quiet" },
                          std::string(OpacityHelp) + InputHelp,
                          a))
@@ -43,6 +45,12 @@ Opacity(int argc, char * argv[])
   {
     throw UsageError("--gradient needs a gradient transfer function (rgb-*, luv-*), not --tf " + Name(tf));
   }
+  CheckSpecimenOptions(a);
+  CheckVolumeOutput(out);
+  if (a.Has("--gradient"))
+  {
+    CheckVolumeOutput(OptionOutputPath(a, "--gradient", a.positional[0]));
+  }
   std::unique_ptr<JobProgress> job;
   if (!a.Has("--quiet"))
   {
@@ -50,8 +58,8 @@ Opacity(int argc, char * argv[])
       "colorvol opacity",
       std::vector<JobProgress::Phase>{ { "reading", 1.0 }, { "opacity", 3.0 }, { "writing", 1.0 } });
   }
-  const auto image = ReadInputWithRegion(a);
-  const auto settings = ReadOpacitySettings(a, image);
+  OpacitySettings settings;
+  const auto image = ReadInputWithRegion(a, &settings);
   GradientImage::Pointer gradient;
   FloatImage::Pointer opacity;
   try
@@ -68,6 +76,7 @@ Opacity(int argc, char * argv[])
     job->Report(2, 0.0);
   }
   Write(opacity.GetPointer(), out);
+  WriteSpecimenMask(a, image, settings);
   if (job)
   {
     job->Finish();

@@ -96,6 +96,17 @@ OutputPath(const Arguments & a, const std::string & input)
   return out;
 }
 
+void
+CheckVolumeOutput(const std::string & path)
+{
+  const std::string ext = itk::AtomicWriteDetail::LowerExtension(path);
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg")
+  {
+    throw Failure("cannot write '" + path + "': " + (ext == ".png" ? "PNG" : "JPEG") +
+                  " holds 2-D images and this is a 3-D volume (write .mha, .nrrd or .nii.gz)");
+  }
+}
+
 std::string
 OptionOutputPath(const Arguments & a, const std::string & option, const std::string & input)
 {

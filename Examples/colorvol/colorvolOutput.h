@@ -29,6 +29,11 @@ OutputPath(const Arguments & a, const std::string & input = "");
 std::string
 OptionOutputPath(const Arguments & a, const std::string & option, const std::string & input = "");
 
+/** A Failure, before any work, when \a path's format holds only 2-D images (PNG, JPEG), the
+ * message the writer would give. */
+void
+CheckVolumeOutput(const std::string & path);
+
 /** Whether \a path is a folder. */
 bool
 IsDirectory(const std::string & path);

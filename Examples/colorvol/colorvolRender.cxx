@@ -87,6 +87,8 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
                            bricks rays reach (phantom:, slice stacks, uncompressed .mha, raw .nrrd)
   --brick-size N           bricks of N^3 voxels, a multiple of 8 (default: whole records when
                            they fit the budget and 512 MiB, about 33 Mvoxel, else 64)
+  --mask M.mha             also write the specimen mask (SpecimenMaskImageFilter, 1 inside) of
+                           the rendered volume
   --quiet                  no progress bar
 )";
 
@@ -99,6 +101,7 @@ Render(int argc, char * argv[])
     return 0;
   }
   const std::string out = OutputPath(a, a.positional[0]);
+  CheckSpecimenOptions(a);
   auto caster = RenderCaster::New();
   SetBricking(a, caster);
   // A generated input stays a pipeline: the caster pulls the regions it needs through the opacity
@@ -112,23 +115,30 @@ Render(int argc, char * argv[])
   const itk::SizeValueType budget =
     caster->GetMemoryBudget() > 0 ? caster->GetMemoryBudget() : RenderCaster::DefaultMemoryBudget();
   const StreamedInput streamed = StreamInput(a, budget);
-  caster->SetMemoryBudget(budget - streamed.sliceCacheBytes); // a stack's decoded slices share it
   RGBImage::Pointer image = streamed.image;
-  if (!image)
-  {
-    CheckWholeReadFits(a.positional[0], budget);
-    image = ReadInputWithRegion(a);
-  }
   OpacitySettings settings;
   try
   {
-    settings = ReadOpacitySettings(a, image);
+    if (image)
+    {
+      settings = ReadOpacitySettings(a, image);
+    }
+    else
+    {
+      CheckWholeReadFits(a.positional[0], budget);
+      image = ReadInputWithRegion(a, &settings);
+    }
   }
   catch (const itk::ExceptionObject & e)
   {
     throw Failure(itk::ImageFileChecks::OneLine(e));
   }
+  // A stack's decoded slices and the specimen mask share the budget.
+  const itk::SizeValueType held =
+    streamed.sliceCacheBytes + (settings.specimen ? settings.specimen->GetBufferedRegion().GetNumberOfPixels() : 0);
+  caster->SetMemoryBudget(budget > held ? budget - held : 1);
   const auto opacity = MakeOpacityFilter(image, settings);
+  const auto masked = MaskedOpacity(opacity, settings);
 
   caster->SetColorImage(image);
   SetCamera(a, caster);
@@ -136,7 +146,7 @@ Render(int argc, char * argv[])
   itk::FixedArray<double, 4> background;
   background.Fill(0.0);
   caster->SetBackground(background);
-  caster->SetOpacityImage(opacity->GetOutput());
+  caster->SetOpacityImage(masked->GetOutput());
   try
   {
     if (job)
@@ -169,6 +179,7 @@ Render(int argc, char * argv[])
     job->Report(job->GetNumberOfPhases() - 1, 0.0);
   }
   WriteRendering(caster->GetOutput(), out);
+  WriteSpecimenMask(a, image, settings);
   if (job)
   {
     job->Finish();

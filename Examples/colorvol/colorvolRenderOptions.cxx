@@ -10,9 +10,9 @@
 
 namespace colorvol
 {
-const std::vector<std::string> RenderOptions = { "--tf",   "--scale", "--exponent",        "--view",      "--up",
-                                                 "--size", "--zoom",  "--sample-distance", "--shading",   "--shadows",
-                                                 "--crop", "--clip",  "--memory-budget",   "--brick-size" };
+const std::vector<std::string> RenderOptions = { "--tf",   "--scale", "--exponent",        "--view",       "--up",
+                                                 "--size", "--zoom",  "--sample-distance", "--shading",    "--shadows",
+                                                 "--crop", "--clip",  "--memory-budget",   "--brick-size", "--mask" };
 const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
 
 /** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows. */

@@ -10,6 +10,10 @@ itk_module(ColorVolume
     ITKCommon
     ITKImageFilterBase
     ITKImageIntensity
+    ITKConnectedComponents
+    ITKBinaryMathematicalMorphology
+    ITKMathematicalMorphology
+    ITKLabelMap
   TEST_DEPENDS
     ITKTestKernel
     ITKGoogleTest

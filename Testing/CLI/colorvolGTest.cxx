@@ -780,7 +780,8 @@ TEST(colorvol, NonFiniteFloatVoxelsAreReadAsZeroAndSaidSo)
   {
     ASSERT_TRUE(std::isfinite(rendering[i]) && rendering[i] >= 0.0f && rendering[i] <= 1.0f) << "value " << i;
   }
-  r = RunColorvol("opacity cli_nonfinite.mha -o cli_nonfinite_opacity.mha --tf luv-dot18 --quiet");
+  // --background none: a uniform volume is all medium to --background medium (the default).
+  r = RunColorvol("opacity cli_nonfinite.mha -o cli_nonfinite_opacity.mha --tf luv-dot18 --background none --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   using FloatVolume = itk::Image<float, 3>;
   const auto opacity = ColorVolumeTest::ReadImage<FloatVolume>(Out("cli_nonfinite_opacity.mha"));
@@ -1511,8 +1512,14 @@ TEST(colorvol, BackgroundMediumFindsTheGelOrSaysThereIsNone)
   EXPECT_TRUE(
     ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_medium.mha")).GetPointer(),
                                   ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_none.mha")).GetPointer()));
-  // Negative control: the old default (the border's mean) suppresses part of the orbit.
-  ASSERT_EQ(RunColorvol("opacity '" + orbit + "' -o cli_orbit_auto.mha --tf luv-dot18 --quiet").code, 0);
+  // The default is --background medium: the orbit crop is unchanged by it.
+  ASSERT_EQ(RunColorvol("opacity '" + orbit + "' -o cli_orbit_default.mha --tf luv-dot18 --quiet").code, 0);
+  EXPECT_TRUE(
+    ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_default.mha")).GetPointer(),
+                                  ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_none.mha")).GetPointer()));
+  // Negative control: the border's mean color (--background auto) suppresses part of the orbit.
+  ASSERT_EQ(RunColorvol("opacity '" + orbit + "' -o cli_orbit_auto.mha --tf luv-dot18 --background auto --quiet").code,
+            0);
   EXPECT_FALSE(
     ColorVolumeTest::BitIdentical(ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_auto.mha")).GetPointer(),
                                   ColorVolumeTest::ReadImage<Float3>(Out("cli_orbit_none.mha")).GetPointer()));
@@ -1571,4 +1578,174 @@ TEST(colorvol, BackgroundMediumOfAStackIsTheSameForEverySlice)
     }
   }
   EXPECT_GT(unsuppressed, 5000u);
+}
+
+// The specimen of the real half-slice, by default: the gel, the frame, the card and the markers
+// lose their opacity and the tissue keeps it, measured against the reference mask made once
+// without the toolkit (Testing/Data/make_avf1432a_left_specimen.py); the same on every slice of a
+// stack of copies; --region auto boxes the specimen; --mask writes it.
+TEST(colorvol, SpecimenOfTheRealHalfSliceAndOfItsStack)
+{
+  COLORVOL_REQUIRE_DATA(gel, "vhf-gel/avf1432a_left.png");
+  using Float3 = itk::Image<float, 3>;
+  using Mask3 = itk::Image<unsigned char, 3>;
+  const auto reference = ColorVolumeTest::ReadImage<itk::Image<unsigned char, 2>>(ColorVolumeTest::BaselineDir() +
+                                                                                  "/avf1432a_left_specimen.png");
+  // The shares of the reference's non-specimen pixels with opacity and of its specimen without.
+  const auto shares = [&](const Float3 * opacity, long z, long x0 = 0, long y0 = 0) {
+    size_t gel = 0, left = 0, tissue = 0, lost = 0;
+    for (long y = 0; y < 1216; ++y)
+    {
+      for (long x = 0; x < 1024; ++x)
+      {
+        const bool inside = x >= x0 && y >= y0 && x - x0 < long(opacity->GetLargestPossibleRegion().GetSize(0)) &&
+                            y - y0 < long(opacity->GetLargestPossibleRegion().GetSize(1));
+        const bool opaque = inside && opacity->GetPixel({ { x - x0, y - y0, z } }) > 0.0f;
+        if (reference->GetPixel({ { x, y } }))
+        {
+          ++tissue;
+          lost += opaque ? 0 : 1;
+        }
+        else
+        {
+          ++gel;
+          left += opaque ? 1 : 0;
+        }
+      }
+    }
+    return std::make_pair(double(left) / double(gel), double(lost) / double(tissue));
+  };
+  ASSERT_EQ(RunColorvol("opacity '" + gel + "' -o cli_specimen.mha --tf L --mask cli_specimen_mask.mha --quiet").code,
+            0);
+  const auto one = shares(ColorVolumeTest::ReadImage<Float3>(Out("cli_specimen.mha")), 0);
+  EXPECT_LE(one.first, 0.01) << "gel left with opacity";
+  EXPECT_LE(one.second, 0.01) << "tissue lost";
+  const auto mask = ColorVolumeTest::ReadImage<Mask3>(Out("cli_specimen_mask.mha"));
+  size_t agree = 0;
+  for (long y = 0; y < 1216; ++y)
+  {
+    for (long x = 0; x < 1024; ++x)
+    {
+      agree += (mask->GetPixel({ { x, y, 0 } }) != 0) == (reference->GetPixel({ { x, y } }) != 0) ? 1 : 0;
+    }
+  }
+  EXPECT_GE(double(agree) / (1024.0 * 1216.0), 0.995);
+  // Negative control: without the specimen, the medium's colors alone leave the frame, the card
+  // and the markers opaque.
+  ASSERT_EQ(RunColorvol("opacity '" + gel + "' -o cli_specimen_off.mha --tf L --specimen off --quiet").code, 0);
+  EXPECT_GE(shares(ColorVolumeTest::ReadImage<Float3>(Out("cli_specimen_off.mha")), 0).first, 0.05);
+
+  // A stack of five copies: every slice cut as the one slice.
+  const std::string folder = Out("cli_specimen_stack");
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  for (int i = 1; i <= 5; ++i)
+  {
+    std::filesystem::copy_file(gel, folder + "/gel00" + std::to_string(i) + ".png");
+  }
+  ASSERT_EQ(RunColorvol("opacity '" + folder + "' -o cli_specimen_stack.mha --tf L --mask cli_specimen_stack_mask.mha" +
+                        " --quiet")
+              .code,
+            0);
+  const auto stackOpacity = ColorVolumeTest::ReadImage<Float3>(Out("cli_specimen_stack.mha"));
+  const auto stackMask = ColorVolumeTest::ReadImage<Mask3>(Out("cli_specimen_stack_mask.mha"));
+  for (long z = 0; z < 5; ++z)
+  {
+    const auto s = shares(stackOpacity, z);
+    EXPECT_LE(s.first, 0.01) << "slice " << z;
+    EXPECT_LE(s.second, 0.01) << "slice " << z;
+    size_t differ = 0;
+    for (long y = 0; y < 1216; ++y)
+    {
+      for (long x = 0; x < 1024; ++x)
+      {
+        differ += stackMask->GetPixel({ { x, y, z } }) != mask->GetPixel({ { x, y, 0 } }) ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(differ, 0u) << "slice " << z;
+  }
+
+  // --region auto: the box around the specimen (the reference's, x 283-1023, y 120-828, and a
+  // margin), not the frame's.
+  ASSERT_EQ(RunColorvol("opacity '" + gel + "' -o cli_specimen_box.mha --tf L --region auto --quiet").code, 0);
+  const auto box = ColorVolumeTest::ReadImage<Float3>(Out("cli_specimen_box.mha"));
+  const auto & region = box->GetLargestPossibleRegion();
+  const double x0 = std::round(box->GetOrigin()[0] / box->GetSpacing()[0]);
+  const double y0 = std::round(box->GetOrigin()[1] / box->GetSpacing()[1]);
+  EXPECT_LE(x0, 283.0);
+  EXPECT_GE(x0, 283.0 - 10.0);
+  EXPECT_LE(y0, 120.0);
+  EXPECT_GE(y0, 120.0 - 10.0);
+  EXPECT_GE(x0 + double(region.GetSize(0)) - 1.0, 1023.0);
+  EXPECT_GE(y0 + double(region.GetSize(1)) - 1.0, 828.0);
+  EXPECT_LE(y0 + double(region.GetSize(1)) - 1.0, 828.0 + 10.0);
+  const auto boxed = shares(box, 0, long(x0), long(y0));
+  EXPECT_LE(boxed.first, 0.01);
+  EXPECT_LE(boxed.second, 0.01);
+
+  ExpectFailure("opacity '" + gel + "' -o cli_bad.mha --mask cli_bad_mask.mha --background white",
+                2,
+                "--mask needs --background medium");
+  ExpectFailure("opacity '" + gel + "' -o cli_bad.mha --mask cli_bad_mask.png", 1, "PNG holds 2-D images");
+  ExpectFailure("opacity '" + gel + "' -o cli_bad.mha --specimen maybe", 2, "--specimen expects on or off");
+}
+
+// The head stack (its background replaced by white, gel inside the head) under the default
+// (--background medium, the specimen): the white is found, and the specimen removes only specks
+// of JPEG noise outside the head: the opacity is the white medium's alone (--specimen off) but
+// for at most 0.1% of its opaque voxels, each of them outside the head.
+TEST(colorvol, HeadStackIsUnchangedByTheDefault)
+{
+  COLORVOL_REQUIRE_DATA(folder, "vhp-head");
+  ASSERT_EQ(
+    RunColorvol("opacity '" + folder + "' -o cli_head_default.mha --tf luv-grad --spacing 1.32,1.32,5 --quiet").code,
+    0);
+  ASSERT_EQ(RunColorvol("opacity '" + folder +
+                        "' -o cli_head_white.mha --tf luv-grad --spacing 1.32,1.32,5 --background medium --specimen off"
+                        " --quiet")
+              .code,
+            0);
+  using Float3 = itk::Image<float, 3>;
+  const auto a = ColorVolumeTest::ReadImage<Float3>(Out("cli_head_default.mha"));
+  const auto b = ColorVolumeTest::ReadImage<Float3>(Out("cli_head_white.mha"));
+  const auto size = a->GetLargestPossibleRegion().GetSize();
+  size_t opaque = 0, removed = 0, changed = 0, outside = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<Float3> it(b, b->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const float d = a->GetPixel(it.GetIndex());
+    opaque += it.Get() > 0.0f ? 1 : 0;
+    if (d == it.Get())
+    {
+      continue;
+    }
+    ++changed;
+    removed += d == 0.0f ? 1 : 0;
+    // Outside the head: beyond the default's opaque span on the voxel's row,
+    const auto i = it.GetIndex();
+    long first = -1, last = -1;
+    for (long x = 0; x < long(size[0]); ++x)
+    {
+      if (a->GetPixel({ { x, i[1], i[2] } }) > 0.0f)
+      {
+        first = first < 0 ? x : first;
+        last = x;
+      }
+    }
+    // or a speck on its outline: next to a voxel transparent either way.
+    bool outline = false;
+    for (long dy = -1; dy <= 1; ++dy)
+    {
+      for (long dx = -1; dx <= 1; ++dx)
+      {
+        const itk::Index<3> n{ { i[0] + dx, i[1] + dy, i[2] } };
+        outline = outline || (b->GetLargestPossibleRegion().IsInside(n) && b->GetPixel(n) == 0.0f);
+      }
+    }
+    outside += first < 0 || i[0] < first || i[0] > last || outline ? 1 : 0;
+  }
+  ASSERT_GT(opaque, 100000u);
+  EXPECT_EQ(removed, changed) << "the default only removes";
+  EXPECT_EQ(outside, changed) << "every voxel removed lies outside the head";
+  EXPECT_LE(double(changed), 0.001 * double(opaque));
+  EXPECT_GT(changed, 0u) << "the specks outside the head are there to remove (the comparison can fail)";
 }

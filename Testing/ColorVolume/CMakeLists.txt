@@ -28,6 +28,7 @@ colorvol_add_gtest(ColorVolumePhotographicGTest
   itkPhotographicOpacityImageFilterGTest.cxx
   itkBackgroundSuppressionImageFilterGTest.cxx
   itkEmbeddingMediumCalculatorGTest.cxx
+  itkSpecimenMaskImageFilterGTest.cxx
   itkBorderColorCalculatorGTest.cxx
   itkForegroundRegionCalculatorGTest.cxx
   itkLabelBoundaryImageFilterGTest.cxx

@@ -366,6 +366,7 @@ private:
     {
       // A dark surround is the frame: the medium lies just inside it.
       const Color frame = seed;
+      m_Frame = frame;
       std::vector<Color> band; // the smooth blocks within three blocks of the frame
 
       for (Slice & s : m_Slices)
@@ -556,6 +557,11 @@ private:
     m_Model = EmbeddingMediumDetail::FitClusters(pixels, seed, m_MinimumSpread, m_Coverage, m_MaximumRadius);
     this->AddHeldBlocks(pixels);
     m_Model = EmbeddingMediumDetail::FitClusters(pixels, seed, m_MinimumSpread, m_Coverage, m_MaximumRadius);
+    m_Model.framed = framed;
+    for (int k = 0; k < 3; ++k)
+    {
+      m_Model.frame[k] = framed ? double(m_Frame[size_t(k)]) : 0.0;
+    }
     std::ostringstream found;
     found << "medium " << m_Model.Describe() << ", " << int(std::lround(100.0 * area)) << "% of the sampled slices"
           << (framed ? ", inside a dark frame" : "");
@@ -621,6 +627,7 @@ private:
   bool m_UseSampleRegion{ false };
   ImageRegion<2> m_SampleRegion;
   long m_Block{ 1 };
+  Color m_Frame{ 0.0f, 0.0f, 0.0f };
   std::vector<Slice> m_Slices;
   EmbeddingMediumModel m_Model;
   std::string m_Finding;

@@ -38,6 +38,10 @@ struct EmbeddingMediumModel
 
   std::vector<Cluster> clusters;
   double radius{ 3.5 };
+  /** The camera's dark surround around the medium (the holder's black frame), when there is one:
+   * its L*u*v* color. SpecimenMaskImageFilter keeps it out of the specimen. */
+  bool framed{ false };
+  double frame[3]{};
 
   bool
   Found() const

@@ -1,0 +1,369 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkSpecimenMaskImageFilter_hxx
+#define itkSpecimenMaskImageFilter_hxx
+
+#include "itkSpecimenMaskImageFilter.h"
+
+#include "itkBinaryDilateImageFilter.h"
+#include "itkBinaryFillholeImageFilter.h"
+#include "itkBinaryMorphologicalOpeningImageFilter.h"
+#include "itkConnectedComponentImageFilter.h"
+#include "itkFlatStructuringElement.h"
+#include "itkProgressReporter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+namespace itk
+{
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  const auto check = [this](const char * name, double value, bool ok) {
+    if (!ok)
+    {
+      itkExceptionMacro(<< name << " is " << value << "; it must be a finite number in its range");
+    }
+  };
+  check("FrameDistance", m_FrameDistance, std::isfinite(m_FrameDistance) && m_FrameDistance >= 0.0);
+  check("MinimumMediumOutline",
+        m_MinimumMediumOutline,
+        std::isfinite(m_MinimumMediumOutline) && m_MinimumMediumOutline >= 0.0 && m_MinimumMediumOutline <= 1.0);
+  check("MinimumChroma", m_MinimumChroma, std::isfinite(m_MinimumChroma) && m_MinimumChroma >= 0.0);
+  check("MinimumRelativeArea",
+        m_MinimumRelativeArea,
+        std::isfinite(m_MinimumRelativeArea) && m_MinimumRelativeArea >= 0.0 && m_MinimumRelativeArea <= 1.0);
+  check("MaximumHueDifference",
+        m_MaximumHueDifference,
+        std::isfinite(m_MaximumHueDifference) && m_MaximumHueDifference >= 0.0 && m_MaximumHueDifference <= 180.0);
+  if (m_OpeningRadius > 16)
+  {
+    itkExceptionMacro(<< "OpeningRadius is " << m_OpeningRadius << "; at most 16 pixels");
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::EnlargeOutputRequestedRegion(DataObject * output)
+{
+  Superclass::EnlargeOutputRequestedRegion(output);
+  auto * image = dynamic_cast<TOutputImage *>(output);
+  if (!image)
+  {
+    return;
+  }
+  OutputRegionType region = image->GetRequestedRegion();
+  const OutputRegionType & largest = image->GetLargestPossibleRegion();
+  for (unsigned int k = 0; k < 2; ++k)
+  {
+    region.SetIndex(k, largest.GetIndex(k));
+    region.SetSize(k, largest.GetSize(k));
+  }
+  image->SetRequestedRegion(region);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  auto * input = const_cast<TInputImage *>(this->GetInput());
+  if (!input)
+  {
+    return;
+  }
+  typename TInputImage::RegionType region = input->GetLargestPossibleRegion();
+  if constexpr (ImageDimension == 3)
+  {
+    const OutputRegionType & out = this->GetOutput()->GetRequestedRegion();
+    region.SetIndex(2, out.GetIndex(2));
+    region.SetSize(2, out.GetSize(2));
+  }
+  input->SetRequestedRegion(region);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::GenerateData()
+{
+  TOutputImage * output = this->GetOutput();
+  output->SetBufferedRegion(output->GetRequestedRegion());
+  output->Allocate();
+  const OutputRegionType region = output->GetRequestedRegion();
+  const size_t perSlice = size_t(region.GetSize(0)) * size_t(region.GetSize(1));
+  const SizeValueType slices = ImageDimension == 3 ? region.GetSize(ImageDimension - 1) : 1;
+  ProgressReporter progress(this, 0, slices);
+  std::vector<unsigned char> mask(perSlice);
+  for (SizeValueType i = 0; i < slices; ++i)
+  {
+    typename TOutputImage::IndexType index = region.GetIndex();
+    if constexpr (ImageDimension == 3)
+    {
+      index[2] += IndexValueType(i);
+    }
+    if (m_MediumModel && m_MediumModel->Found())
+    {
+      this->MaskSlice(ImageDimension == 3 ? index[ImageDimension - 1] : 0, mask.data());
+    }
+    else
+    {
+      std::fill(mask.begin(), mask.end(), static_cast<unsigned char>(1));
+    }
+    OutputPixelType * out = output->GetBufferPointer() + output->ComputeOffset(index);
+    for (size_t p = 0; p < perSlice; ++p)
+    {
+      out[p] = mask[p] ? m_InsideValue : OutputPixelType{};
+    }
+    progress.CompletedPixel();
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z, unsigned char * out) const
+{
+  const TInputImage * input = this->GetInput();
+  const auto & largest = input->GetLargestPossibleRegion();
+  const long nx = long(largest.GetSize(0)), ny = long(largest.GetSize(1));
+  const size_t n = size_t(nx) * size_t(ny);
+  const EmbeddingMediumModel & model = *m_MediumModel;
+  Functor::RGBToLuv<InputPixelType, Vector<float, 3>> luv;
+  luv.SetProfile(m_Profile);
+
+  // Medium (1), frame candidates (dark) and each pixel's chroma.
+  enum : unsigned char
+  {
+    Rest = 0,
+    Medium = 1,
+    Frame = 2
+  };
+  std::vector<unsigned char> cls(n, Rest), dark(n, 0), chromatic(n, 0);
+  std::vector<float> hueU(n, 0.0f), hueV(n, 0.0f); // the hue's unit vector, for chromatic pixels
+  std::vector<Vector<float, 3>> row;
+  row.resize(size_t(nx));
+  for (long y = 0; y < ny; ++y)
+  {
+    typename TInputImage::IndexType index = largest.GetIndex();
+    index[1] += y;
+    if constexpr (ImageDimension == 3)
+    {
+      index[2] = z;
+    }
+    luv.Convert(input->GetBufferPointer() + input->ComputeOffset(index), row.data(), row.size());
+    for (long x = 0; x < nx; ++x)
+    {
+      const size_t p = size_t(y * nx + x);
+      const double c[3] = { row[size_t(x)][0], row[size_t(x)][1], row[size_t(x)][2] };
+      if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) || model.Contains(c))
+      {
+        cls[p] = Medium;
+      }
+      if (model.framed)
+      {
+        const double d0 = c[0] - model.frame[0], d1 = c[1] - model.frame[1], d2 = c[2] - model.frame[2];
+        // Near the frame's color and gray: dark tissue near black is as dark, but it keeps its
+        // hue (chroma at least half its lightness).
+        const double chroma2 = c[1] * c[1] + c[2] * c[2];
+        dark[p] = d0 * d0 + d1 * d1 + d2 * d2 <= m_FrameDistance * m_FrameDistance &&
+                      chroma2 <= 0.25 * std::max(c[0], 4.0) * std::max(c[0], 4.0)
+                    ? 1
+                    : 0;
+      }
+      const double chroma = std::sqrt(c[1] * c[1] + c[2] * c[2]);
+      chromatic[p] = chroma >= m_MinimumChroma && chroma > 0.0 ? 1 : 0;
+      if (chromatic[p])
+      {
+        hueU[p] = float(c[1] / chroma);
+        hueV[p] = float(c[2] / chroma);
+      }
+    }
+  }
+
+  using LabelImage = Image<uint32_t, 2>;
+  const auto makeSlice = [nx, ny](const std::vector<unsigned char> & values) {
+    auto image = SliceClassImage::New();
+    image->SetRegions(Size<2>{ { SizeValueType(nx), SizeValueType(ny) } });
+    image->Allocate();
+    std::memcpy(image->GetBufferPointer(), values.data(), values.size());
+    return image;
+  };
+  const auto label = [](SliceClassImage * binary, SizeValueType & count) {
+    auto components = ConnectedComponentImageFilter<SliceClassImage, LabelImage>::New();
+    components->SetInput(binary);
+    components->SetFullyConnected(false);
+    components->SetBackgroundValue(0);
+    components->Update();
+    count = components->GetObjectCount();
+    LabelImage::Pointer labels = components->GetOutput();
+    labels->DisconnectPipeline();
+    return labels;
+  };
+
+  // The frame: the dark components that touch the slice's border.
+  if (model.framed)
+  {
+    auto binary = makeSlice(dark);
+    SizeValueType count = 0;
+    const auto labels = label(binary, count);
+    const uint32_t * l = labels->GetBufferPointer();
+    std::vector<unsigned char> border(size_t(count) + 1, 0);
+    for (long x = 0; x < nx; ++x)
+    {
+      border[l[size_t(x)]] = border[l[size_t((ny - 1) * nx + x)]] = 1;
+    }
+    for (long y = 0; y < ny; ++y)
+    {
+      border[l[size_t(y * nx)]] = border[l[size_t(y * nx + nx - 1)]] = 1;
+    }
+    border[0] = 0;
+    for (size_t p = 0; p < n; ++p)
+    {
+      if (border[l[p]])
+      {
+        cls[p] = Frame;
+      }
+    }
+  }
+
+  // The rest, opened, in components.
+  std::vector<unsigned char> rest(n);
+  for (size_t p = 0; p < n; ++p)
+  {
+    rest[p] = cls[p] == Rest ? 1 : 0;
+  }
+  using Kernel = FlatStructuringElement<2>;
+  Kernel::RadiusType radius;
+  radius.Fill(m_OpeningRadius);
+  const Kernel box = Kernel::Box(radius);
+  SliceClassImage::Pointer opened = makeSlice(rest);
+  if (m_OpeningRadius > 0)
+  {
+    auto opening = BinaryMorphologicalOpeningImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    opening->SetInput(opened);
+    opening->SetKernel(box);
+    opening->SetForegroundValue(1);
+    opening->SetBackgroundValue(0);
+    opening->Update();
+    opened = opening->GetOutput();
+    opened->DisconnectPipeline();
+  }
+  SizeValueType count = 0;
+  const auto labels = label(opened, count);
+  const uint32_t * l = labels->GetBufferPointer();
+
+  // Each component's area, chromatic pixels and outline.
+  struct Stats
+  {
+    size_t area{ 0 }, chromatic{ 0 }, outline{ 0 }, mediumOutline{ 0 };
+    double hueU{ 0.0 }, hueV{ 0.0 };
+  };
+  std::vector<Stats> stats(size_t(count) + 1);
+  for (long y = 0; y < ny; ++y)
+  {
+    for (long x = 0; x < nx; ++x)
+    {
+      const size_t p = size_t(y * nx + x);
+      const uint32_t k = l[p];
+      if (k == 0)
+      {
+        continue;
+      }
+      Stats & s = stats[k];
+      ++s.area;
+      s.chromatic += chromatic[p];
+      s.hueU += hueU[p];
+      s.hueV += hueV[p];
+      const long nbx[4] = { x - 1, x + 1, x, x };
+      const long nby[4] = { y, y, y - 1, y + 1 };
+      for (int j = 0; j < 4; ++j)
+      {
+        if (nbx[j] < 0 || nby[j] < 0 || nbx[j] >= nx || nby[j] >= ny)
+        {
+          continue; // the slice's edge is not an outline
+        }
+        const size_t q = size_t(nby[j] * nx + nbx[j]);
+        if (l[q] != k)
+        {
+          ++s.outline;
+          s.mediumOutline += cls[q] == Medium ? 1 : 0;
+        }
+      }
+    }
+  }
+  // Tissue: in the medium and chromatic; the specimen: the largest tissue component and the
+  // others of its hue and of at least MinimumRelativeArea of its area.
+  std::vector<unsigned char> keep(size_t(count) + 1, 0);
+  size_t seed = 0;
+  for (size_t k = 1; k <= size_t(count); ++k)
+  {
+    const Stats & s = stats[k];
+    const bool inMedium = s.outline == 0 || double(s.mediumOutline) >= m_MinimumMediumOutline * double(s.outline);
+    keep[k] = inMedium && 2 * s.chromatic >= s.area ? 1 : 0;
+    seed = keep[k] && (seed == 0 || s.area > stats[seed].area) ? k : seed;
+  }
+  const double cosine = std::cos(m_MaximumHueDifference * 3.14159265358979323846 / 180.0);
+  for (size_t k = 1; k <= size_t(count); ++k)
+  {
+    const Stats & s = stats[k];
+    const double norm = std::hypot(s.hueU, s.hueV) * std::hypot(stats[seed].hueU, stats[seed].hueV);
+    const bool hue = k == seed || m_MaximumHueDifference >= 180.0 ||
+                     (norm > 0.0 && (s.hueU * stats[seed].hueU + s.hueV * stats[seed].hueV) >= cosine * norm);
+    keep[k] = keep[k] && hue && double(s.area) >= m_MinimumRelativeArea * double(stats[seed].area) ? 1 : 0;
+  }
+  std::vector<unsigned char> specimen(n);
+  for (size_t p = 0; p < n; ++p)
+  {
+    specimen[p] = keep[l[p]];
+  }
+
+  // Give back what the opening took from the specimen's outline, then fill its holes.
+  SliceClassImage::Pointer result = makeSlice(specimen);
+  if (m_OpeningRadius > 0)
+  {
+    auto dilate = BinaryDilateImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    dilate->SetInput(result);
+    dilate->SetKernel(box);
+    dilate->SetForegroundValue(1);
+    dilate->SetBackgroundValue(0);
+    dilate->Update();
+    const unsigned char * grown = dilate->GetOutput()->GetBufferPointer();
+    for (size_t p = 0; p < n; ++p)
+    {
+      specimen[p] = specimen[p] || (grown[p] && rest[p]) ? 1 : 0;
+    }
+    result = makeSlice(specimen);
+  }
+  auto fill = BinaryFillholeImageFilter<SliceClassImage>::New();
+  fill->SetInput(result);
+  fill->SetForegroundValue(1);
+  fill->SetFullyConnected(false);
+  fill->Update();
+  std::memcpy(out, fill->GetOutput()->GetBufferPointer(), n);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "MediumModel: " << (m_MediumModel ? m_MediumModel->Describe() : std::string("none")) << std::endl;
+  os << indent << "InsideValue: " << static_cast<double>(m_InsideValue) << std::endl;
+  os << indent << "FrameDistance: " << m_FrameDistance << std::endl;
+  os << indent << "OpeningRadius: " << m_OpeningRadius << std::endl;
+  os << indent << "MinimumMediumOutline: " << m_MinimumMediumOutline << std::endl;
+  os << indent << "MinimumChroma: " << m_MinimumChroma << std::endl;
+  os << indent << "MinimumRelativeArea: " << m_MinimumRelativeArea << std::endl;
+  os << indent << "MaximumHueDifference: " << m_MaximumHueDifference << std::endl;
+}
+} // end namespace itk
+
+#endif
