@@ -601,6 +601,14 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox)
     if (o.medium && (specimen == "on" || forTheBox))
     {
       o.specimen = ComputeSpecimenMask(image, o);
+      const size_t n = o.specimen->GetBufferedRegion().GetNumberOfPixels();
+      const size_t inside = size_t(std::count_if(
+        o.specimen->GetBufferPointer(), o.specimen->GetBufferPointer() + n, [](unsigned char v) { return v != 0; }));
+      std::ostringstream line;
+      line.setf(std::ios::fixed);
+      line.precision(1);
+      line << "; the specimen " << 100.0 * double(inside) / double(std::max<size_t>(n, 1)) << "% of the voxels";
+      o.mediumFinding += line.str();
     }
   }
   return o;
