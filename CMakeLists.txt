@@ -23,13 +23,18 @@ if(COLORVOL_BUILD_FUZZERS)
     message(FATAL_ERROR "COLORVOL_BUILD_FUZZERS needs clang (CXX=clang++): libFuzzer is part of clang")
   endif()
   # Coverage instrumentation everywhere (the tool and the filters), sanitizers that abort on the
-  # first error: each finding becomes a crash libFuzzer saves.
+  # first error: each finding becomes a crash libFuzzer saves (pointer-overflow recoverable for
+  # scripts/ubsan-suppressions.txt, as under COLORVOL_SANITIZE).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-    -fno-omit-frame-pointer -g)
+    -fsanitize-recover=pointer-overflow -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(COLORVOL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Every UBSan report halts, except pointer-overflow, which stays recoverable so that
+  # scripts/ubsan-suppressions.txt can name ITK 5.2's own (its scanline filters' offsets on an
+  # image without a buffer); any other pointer-overflow report still halts (halt_on_error=1).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    -fsanitize-recover=pointer-overflow)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

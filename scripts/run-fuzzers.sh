@@ -30,7 +30,7 @@ export GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 # alloc_dealloc_mismatch=0: ITK 5.2's JPEGImageIO::Read (built by GCC, not instrumented) trips a
 # false new-vs-delete[] report in the clang build only; the GCC ASan build replays the same
 # inputs cleanly (ctest fuzz.*). detect_leaks=0: libFuzzer would count ITK's factory singletons.
-export ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions="$root/scripts/ubsan-suppressions.txt"
 status=0
 {
   echo "# Fuzzing report"

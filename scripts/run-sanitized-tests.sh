@@ -16,13 +16,14 @@ cmake -S "$root" -B "$build" -DCOLORVOL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDe
   || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "${COLORVOL_JOBS:-2}"
 # The style and install tests do not exercise the code: they run in the normal build. Both passes
-# use scripts/lsan-suppressions.txt (third-party leaks only, each explained there).
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# use scripts/lsan-suppressions.txt and scripts/ubsan-suppressions.txt (third-party reports only,
+# each explained there).
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions="$root/scripts/ubsan-suppressions.txt" \
   LSAN_OPTIONS=suppressions="$root/scripts/lsan-suppressions.txt":print_suppressions=0 \
   ctest --test-dir "$build" --output-on-failure -j "${COLORVOL_JOBS:-2}" -E "ClangFormat|ColorVolInstallConsumer|colorvol|fuzz\."
 # The tool's tests and the fuzz replays read corrupt PNGs through OpenImageIO, which leaks there
 # (scripts/lsan-suppressions.txt); the suppression needs whole allocation stacks.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0 \
   LSAN_OPTIONS=suppressions="$root/scripts/lsan-suppressions.txt":print_suppressions=0 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions="$root/scripts/ubsan-suppressions.txt" \
   ctest --test-dir "$build" --output-on-failure -j "${COLORVOL_JOBS:-2}" -R "colorvol|fuzz\."

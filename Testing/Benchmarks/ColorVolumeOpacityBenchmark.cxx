@@ -6,12 +6,18 @@
  *  and itk::OpacityTransferImageFilter, and the phantom source that feeds them, on 1 and 2
  *  threads, each as a fraction of the bandwidth bound measured in the same run, with the memory
  *  each filter adds at its peak (the kernel's high-water RSS mark, reset before the filter's first
- *  update).
+ *  update). SpecimenMask: SpecimenMaskImageFilter on the phantom and on 16 copies of the real
+ *  half-slice, against ITK's ConnectedComponentImageFilter on the same voxels.
  *
  *=========================================================================*/
 #include "ColorVolumeBenchmarkCommon.h"
 
+#include "itkBinaryThresholdImageFilter.h"
 #include "itkColorDistanceGradientFilter.h"
+#include "itkConnectedComponentImageFilter.h"
+#include "itkEmbeddingMediumCalculator.h"
+#include "itkImageFileReader.h"
+#include "itkSpecimenMaskImageFilter.h"
 #include "itkGradientDotOpacityFilter.h"
 #include "itkImage.h"
 #include "itkOpacityTransferImageFilter.h"
@@ -389,6 +395,79 @@ BM_FusedOverSeparate(benchmark::State & state)
     separateSeconds > 0.0 ? voxels * double(state.iterations()) / separateSeconds / 1e6 : 0.0;
 }
 
+/** The specimen mask's input: the phantom (0) or 16 copies of the real half-slice (1, null without
+ * the shared data). */
+const RGBImage *
+MaskInput(int which)
+{
+  if (which == 0)
+  {
+    return RGB();
+  }
+  static const auto gel = []() -> RGBImage::Pointer {
+    const std::string path = std::string(COLORVOL_SHARED_DATA_DIR) + "/vhf-gel/avf1432a_left.png";
+    if (!itksys::SystemTools::FileExists(path))
+    {
+      return nullptr;
+    }
+    using Slice = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+    auto reader = itk::ImageFileReader<Slice>::New();
+    reader->SetFileName(path);
+    reader->Update();
+    const Slice * slice = reader->GetOutput();
+    const auto size = slice->GetLargestPossibleRegion().GetSize();
+    auto stack = RGBImage::New();
+    stack->SetRegions(RGBImage::SizeType{ { size[0], size[1], 16 } });
+    stack->Allocate();
+    const size_t n = size_t(size[0]) * size_t(size[1]);
+    for (size_t z = 0; z < 16; ++z)
+    {
+      std::copy(slice->GetBufferPointer(), slice->GetBufferPointer() + n, stack->GetBufferPointer() + z * n);
+    }
+    return stack;
+  }();
+  return gel.GetPointer();
+}
+
+/** SpecimenMaskImageFilter (the medium found once beforehand) against ITK's 3-D
+ * ConnectedComponentImageFilter of the same voxels' non-medium mask, update by update in turn:
+ * mask_over_components is the ratio of their times (the whole mask costs that many labellings). */
+void
+BM_SpecimenMask(benchmark::State & state)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(1));
+  const RGBImage * rgb = MaskInput(int(state.range(0)));
+  if (rgb == nullptr)
+  {
+    state.SkipWithError("vhf-gel not found under COLORVOL_SHARED_DATA_DIR");
+    return;
+  }
+  using MaskImage = itk::Image<unsigned char, Dimension>;
+  auto calculator = itk::EmbeddingMediumCalculator<RGBImage>::New();
+  calculator->SetImage(rgb);
+  calculator->Compute();
+  const auto model = std::make_shared<const itk::EmbeddingMediumModel>(calculator->GetModel());
+  auto mask = itk::SpecimenMaskImageFilter<RGBImage, MaskImage>::New();
+  mask->SetInput(rgb);
+  mask->SetMediumModel(model);
+  // The peer's input: the voxels the mask keeps, as a binary image (a fixed input).
+  mask->Update();
+  auto binary = itk::BinaryThresholdImageFilter<MaskImage, MaskImage>::New();
+  binary->SetInput(mask->GetOutput());
+  binary->SetLowerThreshold(1);
+  const auto kept = DetachedOutput(binary.GetPointer());
+  auto components = itk::ConnectedComponentImageFilter<MaskImage, itk::Image<uint32_t, Dimension>>::New();
+  components->SetInput(kept);
+  const ForgetChains forget{ { mask.GetPointer(), components.GetPointer() } };
+  UseThreadsOnChain(mask, threads);
+  UseThreadsOnChain(components, threads);
+  components->Update();
+  const auto [maskSeconds, componentSeconds] = PairedSeconds(state, mask, components);
+  const double voxels = double(rgb->GetLargestPossibleRegion().GetNumberOfPixels());
+  state.counters["mask_Mvoxps"] = maskSeconds > 0.0 ? voxels * double(state.iterations()) / maskSeconds / 1e6 : 0.0;
+  state.counters["mask_over_components"] = componentSeconds > 0.0 ? maskSeconds / componentSeconds : 0.0;
+}
+
 } // namespace
 
 int
@@ -422,6 +501,11 @@ main(int argc, char ** argv)
   benchmark::RegisterBenchmark("FusedOverSeparate/LuvDot18", BM_FusedOverSeparate)
     ->ArgNames({ "input", "threads" })
     ->ArgsProduct({ { 0, 1, 2 }, { 1, 2 } })
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("SpecimenMask", BM_SpecimenMask)
+    ->ArgNames({ "input", "threads" })
+    ->ArgsProduct({ { 0, 1 }, { 1, 2 } })
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
   RegisterBandwidthBenchmarks();

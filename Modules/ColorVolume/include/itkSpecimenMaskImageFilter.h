@@ -30,8 +30,9 @@ namespace itk
  *   C*uv at most half their lightness L*: dark tissue keeps its hue) within FrameDistance
  *   (15 dE*uv) of the frame's color and connected to the slice's border through such pixels
  *   (ConnectedComponentImageFilter), which wins over medium;
- * - the rest, opened with a box of OpeningRadius (1: one-pixel bridges and specks go), is split
- *   into 4-connected components (ConnectedComponentImageFilter);
+ * - the rest, opened with a box of OpeningRadius (1: one-pixel bridges and specks go;
+ *   GrayscaleMorphologicalOpeningImageFilter, the binary opening on 0/1 pixels), is split into
+ *   4-connected components (ConnectedComponentImageFilter);
  * - a component is tissue when at least MinimumMediumOutline (0.75) of its outline (its
  *   4-neighbours outside it and inside the slice: the edge of a crop does not count) is medium,
  *   since a specimen lies in the medium while a card, a label or a strip at the frame lies against
@@ -43,12 +44,14 @@ namespace itk
  *   the fingers (one body looks alike), not the specks, nor a cast gray card or frost on the
  *   medium's block;
  * - what the opening took from the specimen's own outline is given back (the pixels of the rest
- *   within OpeningRadius of it), and the holes inside it are filled (BinaryFillholeImageFilter):
+ *   within OpeningRadius of it: GrayscaleDilateImageFilter), and the holes inside it are filled
+ *   (BinaryFillholeImageFilter):
  *   tissue enclosed by the specimen is specimen whatever its color.
  * No model, or a model that found no medium: the whole image is specimen.
  *
  * Each output slice needs the whole input slice (the requested region grows to whole slices);
- * the result depends on the image alone, not on threads or stream divisions.
+ * the work units take whole slices when there are several (one slice's filters share them
+ * otherwise). The result depends on the image alone, not on threads or stream divisions.
  * \ingroup ColorVolume
  */
 template <typename TInputImage, typename TOutputImage = Image<unsigned char, TInputImage::ImageDimension>>
@@ -123,9 +126,10 @@ protected:
 private:
   using SliceClassImage = Image<unsigned char, 2>;
 
-  /** The mask of the in-plane slice at \a z (0 for a 2-D image) into \a out (nx * ny values). */
+  /** The mask of the in-plane slice at \a z (0 for a 2-D image) into \a out (nx * ny values), its
+   * ITK filters on \a units work units. */
   void
-  MaskSlice(IndexValueType z, unsigned char * out) const;
+  MaskSlice(IndexValueType z, unsigned char * out, ThreadIdType units) const;
 
   std::shared_ptr<const EmbeddingMediumModel> m_MediumModel;
   ColorProfile m_Profile{ ColorProfile::SRGB() };

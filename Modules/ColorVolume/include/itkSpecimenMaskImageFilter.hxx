@@ -9,11 +9,12 @@
 
 #include "itkSpecimenMaskImageFilter.h"
 
-#include "itkBinaryDilateImageFilter.h"
 #include "itkBinaryFillholeImageFilter.h"
-#include "itkBinaryMorphologicalOpeningImageFilter.h"
 #include "itkConnectedComponentImageFilter.h"
 #include "itkFlatStructuringElement.h"
+#include "itkGrayscaleDilateImageFilter.h"
+#include "itkGrayscaleMorphologicalOpeningImageFilter.h"
+#include "itkPlatformMultiThreader.h"
 #include "itkProgressReporter.h"
 
 #include <algorithm>
@@ -101,35 +102,54 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::GenerateData()
   const OutputRegionType region = output->GetRequestedRegion();
   const size_t perSlice = size_t(region.GetSize(0)) * size_t(region.GetSize(1));
   const SizeValueType slices = ImageDimension == 3 ? region.GetSize(ImageDimension - 1) : 1;
-  ProgressReporter progress(this, 0, slices);
-  std::vector<unsigned char> mask(perSlice);
-  for (SizeValueType i = 0; i < slices; ++i)
-  {
+  const bool found = m_MediumModel && m_MediumModel->Found();
+  // Slices are independent: with several slices and work units each work unit takes whole slices
+  // (their ITK filters on one work unit), else one slice's filters take the work units.
+  const ThreadIdType units = this->GetNumberOfWorkUnits();
+  const bool acrossSlices = units > 1 && slices > 1;
+  const auto slice = [&](SizeValueType i) {
     typename TOutputImage::IndexType index = region.GetIndex();
     if constexpr (ImageDimension == 3)
     {
       index[2] += IndexValueType(i);
     }
-    if (m_MediumModel && m_MediumModel->Found())
+    std::vector<unsigned char> mask(perSlice, 1);
+    if (found)
     {
-      this->MaskSlice(ImageDimension == 3 ? index[ImageDimension - 1] : 0, mask.data());
-    }
-    else
-    {
-      std::fill(mask.begin(), mask.end(), static_cast<unsigned char>(1));
+      this->MaskSlice(ImageDimension == 3 ? index[ImageDimension - 1] : 0, mask.data(), acrossSlices ? 1 : units);
     }
     OutputPixelType * out = output->GetBufferPointer() + output->ComputeOffset(index);
     for (size_t p = 0; p < perSlice; ++p)
     {
       out[p] = mask[p] ? m_InsideValue : OutputPixelType{};
     }
-    progress.CompletedPixel();
+  };
+  if (acrossSlices)
+  {
+    // Threads of their own (PlatformMultiThreader), not the pool's: the slices' ITK filters use
+    // the pool, which a pool thread waiting for them would deadlock.
+    auto threader = PlatformMultiThreader::New();
+    threader->SetNumberOfWorkUnits(std::min<ThreadIdType>(units, ThreadIdType(slices)));
+    threader->ParallelizeArray(
+      0, slices, [&](SizeValueType i) { slice(i); }, nullptr);
+    this->UpdateProgress(1.0f);
+  }
+  else
+  {
+    ProgressReporter progress(this, 0, slices);
+    for (SizeValueType i = 0; i < slices; ++i)
+    {
+      slice(i);
+      progress.CompletedPixel();
+    }
   }
 }
 
 template <typename TInputImage, typename TOutputImage>
 void
-SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z, unsigned char * out) const
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
+                                                              unsigned char * out,
+                                                              ThreadIdType units) const
 {
   const TInputImage * input = this->GetInput();
   const auto & largest = input->GetLargestPossibleRegion();
@@ -196,8 +216,9 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z, 
     std::memcpy(image->GetBufferPointer(), values.data(), values.size());
     return image;
   };
-  const auto label = [](SliceClassImage * binary, SizeValueType & count) {
+  const auto label = [units](SliceClassImage * binary, SizeValueType & count) {
     auto components = ConnectedComponentImageFilter<SliceClassImage, LabelImage>::New();
+    components->SetNumberOfWorkUnits(units);
     components->SetInput(binary);
     components->SetFullyConnected(false);
     components->SetBackgroundValue(0);
@@ -247,11 +268,12 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z, 
   SliceClassImage::Pointer opened = makeSlice(rest);
   if (m_OpeningRadius > 0)
   {
-    auto opening = BinaryMorphologicalOpeningImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    // On a 0/1 image the flat grayscale opening is the binary one; for a box ITK runs it with the
+    // anchor algorithm, a few operations per pixel whatever the radius.
+    auto opening = GrayscaleMorphologicalOpeningImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    opening->SetNumberOfWorkUnits(units);
     opening->SetInput(opened);
     opening->SetKernel(box);
-    opening->SetForegroundValue(1);
-    opening->SetBackgroundValue(0);
     opening->Update();
     opened = opening->GetOutput();
     opened->DisconnectPipeline();
@@ -329,11 +351,10 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z, 
   SliceClassImage::Pointer result = makeSlice(specimen);
   if (m_OpeningRadius > 0)
   {
-    auto dilate = BinaryDilateImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    auto dilate = GrayscaleDilateImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    dilate->SetNumberOfWorkUnits(units);
     dilate->SetInput(result);
     dilate->SetKernel(box);
-    dilate->SetForegroundValue(1);
-    dilate->SetBackgroundValue(0);
     dilate->Update();
     const unsigned char * grown = dilate->GetOutput()->GetBufferPointer();
     for (size_t p = 0; p < n; ++p)
@@ -343,6 +364,7 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z, 
     result = makeSlice(specimen);
   }
   auto fill = BinaryFillholeImageFilter<SliceClassImage>::New();
+  fill->SetNumberOfWorkUnits(units);
   fill->SetInput(result);
   fill->SetForegroundValue(1);
   fill->SetFullyConnected(false);
