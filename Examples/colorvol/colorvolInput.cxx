@@ -50,9 +50,11 @@ input options:
                            in-plane box; or a color: white, blue, auto (the mean of the slices'
                            borders) or R,G,B, within --background-tolerance dE*uv (default 12);
                            or none
-  --specimen on|off        with a medium: the opacity outside the specimen (the tissue connected
+  --specimen auto|on|off   with a medium: the opacity outside the specimen (the tissue connected
                            inside the medium) is zero, so that the frame, cards, labels and
-                           markers are transparent (default on)
+                           markers are transparent. The mask is held whole (1 byte per voxel):
+                           auto (the default) computes it unless the volume is read brick by
+                           brick and the mask would take over an eighth of --memory-budget
 )";
 
 namespace
@@ -520,7 +522,7 @@ ReadInputWithRegion(const Arguments & a, OpacitySettings * settings)
     OpacitySettings whole = ReadOpacitySettings(a, image, true);
     const auto box = SpecimenBox(whole.specimen.GetPointer(), image->GetLargestPossibleRegion());
     image = Extract(image, box);
-    whole.specimen = a.Get("--specimen", "on") == "on" ? ExtractMask(whole.specimen.GetPointer(), box) : nullptr;
+    whole.specimen = a.Get("--specimen", "auto") != "off" ? ExtractMask(whole.specimen.GetPointer(), box) : nullptr;
     if (settings)
     {
       *settings = whole;
@@ -563,7 +565,7 @@ Name(TransferFunctionEnum tf)
 }
 
 OpacitySettings
-ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox)
+ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox, itk::SizeValueType maskBudget)
 {
   OpacitySettings o;
   const std::string tf = a.Get("--tf", "luv-grad");
@@ -594,11 +596,41 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox)
   const std::string background = a.Get("--background", "medium");
   o.background = BackgroundColor(background, image, o.suppressBackground);
   CheckSpecimenOptions(a);
-  const std::string specimen = a.Get("--specimen", "on");
+  const std::string specimen = a.Get("--specimen", "auto");
   if (NamesMediumModel(background))
   {
     FindMediumModel(a, image, background, o);
-    if (o.medium && (specimen == "on" || forTheBox))
+    // auto: the mask is held whole (1 byte per voxel), so a volume streamed brick by brick gets it
+    // only when it takes at most an eighth of the memory budget.
+    const double maskBytes = double(image->GetLargestPossibleRegion().GetNumberOfPixels());
+    const bool fits = !image->GetSource() || maskBudget == 0 || maskBytes <= double(maskBudget) / 8.0;
+    const auto size = [](double bytes) {
+      std::ostringstream os;
+      os.setf(std::ios::fixed);
+      os.precision(1);
+      if (bytes >= double(1u << 30))
+      {
+        os << bytes / double(1u << 30) << " GiB";
+      }
+      else
+      {
+        os << bytes / double(1u << 20) << " MiB";
+      }
+      return os.str();
+    };
+    if (o.medium && specimen == "auto" && !fits && !forTheBox)
+    {
+      o.mediumFinding += "; no specimen mask: it would hold " + size(maskBytes) +
+                         " of a volume read brick by brick, more than an eighth of the memory budget (--specimen on "
+                         "computes it first)";
+    }
+    if (o.medium && specimen == "on" && image->GetSource() && maskBudget > 0 && maskBytes > 0.5 * double(maskBudget))
+    {
+      throw Failure("--specimen on: the specimen mask (" + size(maskBytes) +
+                    ", 1 byte per voxel) does not fit half of the memory budget (" + size(double(maskBudget)) +
+                    "); raise --memory-budget or use --specimen off");
+    }
+    if (o.medium && (specimen == "on" || (specimen == "auto" && fits) || forTheBox))
     {
       o.specimen = ComputeSpecimenMask(image, o);
       const size_t n = o.specimen->GetBufferedRegion().GetNumberOfPixels();

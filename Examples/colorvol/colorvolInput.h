@@ -80,15 +80,20 @@ struct OpacitySettings
    * the line that says what was found (ReportMedium). */
   std::shared_ptr<const itk::EmbeddingMediumModel> medium;
   std::string mediumFinding;
-  /** With a medium found and --specimen on (the default): the specimen (SpecimenMaskImageFilter,
+  /** With a medium found and --specimen on or auto (the default): the specimen (SpecimenMaskImageFilter,
    * 1 inside), outside which the opacity is zero; null otherwise. */
   MaskImage::Pointer specimen;
 };
 
 /** The opacity options of \a a (a --background medium model is estimated from \a image, and its
- * specimen mask computed; with \a forTheBox, even with --specimen off). */
+ * specimen mask computed; with \a forTheBox, even with --specimen off). \a maskBudget (bytes, 0:
+ * none): with --specimen auto a pipeline's \a image (read brick by brick) gets the mask only when
+ * it takes at most an eighth of it; --specimen on refuses a mask over half of it. */
 OpacitySettings
-ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox = false);
+ReadOpacitySettings(const Arguments & a,
+                    const RGBImage * image,
+                    bool forTheBox = false,
+                    itk::SizeValueType maskBudget = 0);
 
 /** Whether --background names a medium model (medium, sample:X,Y,W,H) rather than a color. */
 bool

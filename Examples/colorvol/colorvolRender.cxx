@@ -121,7 +121,7 @@ Render(int argc, char * argv[])
   {
     if (image)
     {
-      settings = ReadOpacitySettings(a, image);
+      settings = ReadOpacitySettings(a, image, false, budget);
     }
     else
     {

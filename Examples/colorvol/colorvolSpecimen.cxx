@@ -176,10 +176,10 @@ MaskedOpacity(itk::ImageSource<FloatImage> * opacity, const OpacitySettings & se
 void
 CheckSpecimenOptions(const Arguments & a)
 {
-  const std::string specimen = a.Get("--specimen", "on");
-  if (specimen != "on" && specimen != "off")
+  const std::string specimen = a.Get("--specimen", "auto");
+  if (specimen != "auto" && specimen != "on" && specimen != "off")
   {
-    throw UsageError("--specimen expects on or off, got '" + specimen + "'");
+    throw UsageError("--specimen expects auto, on or off, got '" + specimen + "'");
   }
   if (!a.Has("--mask"))
   {
@@ -204,7 +204,7 @@ WriteSpecimenMask(const Arguments & a, const RGBImage * image, const OpacitySett
   MaskImage::Pointer mask = settings.specimen;
   if (!mask)
   {
-    // --specimen off: the mask still; no medium found: all of it is specimen.
+    // --specimen off (or auto without room for it): the mask still; no medium: all specimen.
     if (settings.medium)
     {
       mask = ComputeSpecimenMask(image, settings);

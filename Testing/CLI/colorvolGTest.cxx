@@ -1687,7 +1687,7 @@ TEST(colorvol, SpecimenOfTheRealHalfSliceAndOfItsStack)
                 2,
                 "--mask needs --background medium");
   ExpectFailure("opacity '" + gel + "' -o cli_bad.mha --mask cli_bad_mask.png", 1, "PNG holds 2-D images");
-  ExpectFailure("opacity '" + gel + "' -o cli_bad.mha --specimen maybe", 2, "--specimen expects on or off");
+  ExpectFailure("opacity '" + gel + "' -o cli_bad.mha --specimen maybe", 2, "--specimen expects auto, on or off");
 }
 
 // The head stack (its background replaced by white, gel inside the head) under the default
@@ -1748,4 +1748,34 @@ TEST(colorvol, HeadStackIsUnchangedByTheDefault)
   EXPECT_EQ(outside, changed) << "every voxel removed lies outside the head";
   EXPECT_LE(double(changed), 0.001 * double(opaque));
   EXPECT_GT(changed, 0u) << "the specks outside the head are there to remove (the comparison can fail)";
+}
+
+// The specimen mask is held whole (1 byte per voxel): a volume read brick by brick gets it under
+// --specimen auto only within an eighth of the memory budget (and says so when it does not), and
+// --specimen on refuses one over half of the budget. On the phantom (a body in its medium, nothing
+// else) the mask changes no pixel, in bricks too.
+TEST(colorvol, SpecimenMaskOfAVolumeReadBrickByBrickWithinTheBudget)
+{
+  const Result skipped =
+    RunColorvol("render phantom:256x256x64 -o cli_specimen_auto.png --size 64 --memory-budget 16M --tf luv-dot18");
+  ASSERT_EQ(skipped.code, 0) << skipped.err;
+  EXPECT_NE(skipped.err.find("no specimen mask: it would hold 4.0 MiB"), std::string::npos) << skipped.err;
+  const Result forced = RunColorvol(
+    "render phantom:256x256x64 -o cli_specimen_on.png --size 64 --memory-budget 16M --tf luv-dot18 --specimen on");
+  ASSERT_EQ(forced.code, 0) << forced.err;
+  EXPECT_NE(forced.err.find("the specimen 4"), std::string::npos) << forced.err;
+  EXPECT_NE(forced.err.find("bricks of"), std::string::npos) << "rendered in bricks: " << forced.err;
+  const auto a = ReadAllWithOpenImageIO(Out("cli_specimen_auto.png"), false);
+  const auto b = ReadAllWithOpenImageIO(Out("cli_specimen_on.png"), false);
+  ASSERT_EQ(a.size(), 64u * 64u * 4u);
+  EXPECT_EQ(a, b);
+  size_t opaque = 0;
+  for (size_t i = 3; i < a.size(); i += 4)
+  {
+    opaque += a[i] > 0.0f ? 1 : 0;
+  }
+  EXPECT_GT(opaque, 500u) << "the body is rendered";
+  ExpectFailure("render phantom:256x256x64 -o cli_bad.png --size 64 --memory-budget 6M --specimen on",
+                1,
+                "does not fit half of the memory budget");
 }
