@@ -109,6 +109,15 @@ FindMediumModel(const Arguments & a, const RGBImage * image, const std::string &
 MaskImage::Pointer
 ComputeSpecimenMask(const RGBImage * image, const OpacitySettings & o);
 
+/** With a medium in \a o: its specimen mask into \a o (and its share into the finding line) as
+ * --specimen says (ReadOpacitySettings' \a forTheBox and \a maskBudget). */
+void
+AddSpecimenMask(const Arguments & a,
+                const RGBImage * image,
+                bool forTheBox,
+                itk::SizeValueType maskBudget,
+                OpacitySettings & o);
+
 /** The box around \a mask's nonzero voxels, 3 voxels wider on each side, within \a whole (\a whole
  * when the mask is null or empty). */
 RGBImage::RegionType

@@ -16,6 +16,7 @@
 #include "itkStreamingImageFilter.h"
 
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <iostream>
 
@@ -89,6 +90,58 @@ ComputeSpecimenMask(const RGBImage * image, const OpacitySettings & o)
   MaskImage::Pointer mask = streamer->GetOutput();
   mask->DisconnectPipeline();
   return mask;
+}
+
+void
+AddSpecimenMask(const Arguments & a,
+                const RGBImage * image,
+                bool forTheBox,
+                itk::SizeValueType maskBudget,
+                OpacitySettings & o)
+{
+  const std::string specimen = a.Get("--specimen", "auto");
+  // auto: the mask is held whole (1 byte per voxel), so a volume streamed brick by brick gets it
+  // only when it takes at most an eighth of the memory budget.
+  const double maskBytes = double(image->GetLargestPossibleRegion().GetNumberOfPixels());
+  const bool fits = !image->GetSource() || maskBudget == 0 || maskBytes <= double(maskBudget) / 8.0;
+  const auto size = [](double bytes) {
+    std::ostringstream os;
+    os.setf(std::ios::fixed);
+    os.precision(1);
+    if (bytes >= double(1u << 30))
+    {
+      os << bytes / double(1u << 30) << " GiB";
+    }
+    else
+    {
+      os << bytes / double(1u << 20) << " MiB";
+    }
+    return os.str();
+  };
+  if (o.medium && specimen == "auto" && !fits && !forTheBox)
+  {
+    o.mediumFinding += "; no specimen mask: it would hold " + size(maskBytes) +
+                       " of a volume read brick by brick, more than an eighth of the memory budget (--specimen on "
+                       "computes it first)";
+  }
+  if (o.medium && specimen == "on" && image->GetSource() && maskBudget > 0 && maskBytes > 0.5 * double(maskBudget))
+  {
+    throw Failure("--specimen on: the specimen mask (" + size(maskBytes) +
+                  ", 1 byte per voxel) does not fit half of the memory budget (" + size(double(maskBudget)) +
+                  "); raise --memory-budget or use --specimen off");
+  }
+  if (o.medium && (specimen == "on" || (specimen == "auto" && fits) || forTheBox))
+  {
+    o.specimen = ComputeSpecimenMask(image, o);
+    const size_t n = o.specimen->GetBufferedRegion().GetNumberOfPixels();
+    const size_t inside = size_t(std::count_if(
+      o.specimen->GetBufferPointer(), o.specimen->GetBufferPointer() + n, [](unsigned char v) { return v != 0; }));
+    std::ostringstream line;
+    line.setf(std::ios::fixed);
+    line.precision(1);
+    line << "; the specimen " << 100.0 * double(inside) / double(std::max<size_t>(n, 1)) << "% of the voxels";
+    o.mediumFinding += line.str();
+  }
 }
 
 RGBImage::RegionType

@@ -18,6 +18,11 @@
 
 namespace itk
 {
+namespace SpecimenMaskDetail
+{
+struct SlicePixels;
+}
+
 /** \class SpecimenMaskImageFilter
  * \brief The specimen of a photographic RGB image: the connected tissue inside its embedding
  * medium, without the frame, cards, labels and markers around it. Output: InsideValue (default 1)
@@ -124,7 +129,9 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  using SliceClassImage = Image<unsigned char, 2>;
+  /** The classes, frame candidates, chroma and hue of the in-plane slice at \a z. */
+  void
+  ClassifySlice(IndexValueType z, SpecimenMaskDetail::SlicePixels & px) const;
 
   /** The mask of the in-plane slice at \a z (0 for a 2-D image) into \a out (nx * ny values), its
    * ITK filters on \a units work units. */

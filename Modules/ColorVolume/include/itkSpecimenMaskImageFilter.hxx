@@ -24,6 +24,152 @@
 
 namespace itk
 {
+namespace SpecimenMaskDetail
+{
+using SliceImage = Image<unsigned char, 2>;
+using LabelImage = Image<uint32_t, 2>;
+
+/** A slice's pixels: class (Rest, Medium, Frame), near the frame's color and gray (dark),
+ * chromatic, and the hue's unit vector of chromatic pixels. */
+struct SlicePixels
+{
+  enum : unsigned char
+  {
+    Rest = 0,
+    Medium = 1,
+    Frame = 2
+  };
+  long nx{ 0 }, ny{ 0 };
+  std::vector<unsigned char> cls, dark, chromatic;
+  std::vector<float> hueU, hueV;
+};
+
+inline SliceImage::Pointer
+MakeSlice(long nx, long ny, const std::vector<unsigned char> & values)
+{
+  auto image = SliceImage::New();
+  image->SetRegions(Size<2>{ { SizeValueType(nx), SizeValueType(ny) } });
+  image->Allocate();
+  std::memcpy(image->GetBufferPointer(), values.data(), values.size());
+  return image;
+}
+
+/** The 4-connected components of \a binary (ConnectedComponentImageFilter) and their \a count. */
+inline LabelImage::Pointer
+Label(SliceImage * binary, ThreadIdType units, SizeValueType & count)
+{
+  auto components = ConnectedComponentImageFilter<SliceImage, LabelImage>::New();
+  components->SetNumberOfWorkUnits(units);
+  components->SetInput(binary);
+  components->SetFullyConnected(false);
+  components->SetBackgroundValue(0);
+  components->Update();
+  count = components->GetObjectCount();
+  LabelImage::Pointer labels = components->GetOutput();
+  labels->DisconnectPipeline();
+  return labels;
+}
+
+/** The frame: the dark components that touch the slice's border become Frame. */
+inline void
+MarkFrame(SlicePixels & px, ThreadIdType units)
+{
+  const long nx = px.nx, ny = px.ny;
+  SizeValueType count = 0;
+  const auto labels = Label(MakeSlice(nx, ny, px.dark), units, count);
+  const uint32_t * l = labels->GetBufferPointer();
+  std::vector<unsigned char> border(size_t(count) + 1, 0);
+  for (long x = 0; x < nx; ++x)
+  {
+    border[l[size_t(x)]] = border[l[size_t((ny - 1) * nx + x)]] = 1;
+  }
+  for (long y = 0; y < ny; ++y)
+  {
+    border[l[size_t(y * nx)]] = border[l[size_t(y * nx + nx - 1)]] = 1;
+  }
+  border[0] = 0;
+  for (size_t p = 0; p < px.cls.size(); ++p)
+  {
+    if (border[l[p]])
+    {
+      px.cls[p] = SlicePixels::Frame;
+    }
+  }
+}
+
+/** Which of the \a count components \a l are the specimen (index 0, the background, never): tissue
+ * lies in the medium (at least \a minimumOutline of its outline, the slice's edge not counted) and
+ * is mostly chromatic; the specimen is the largest tissue component and those within
+ * \a maximumHue degrees of its mean hue and of at least \a minimumArea of its area. */
+inline std::vector<unsigned char>
+KeepSpecimen(const SlicePixels & px,
+             const uint32_t * l,
+             SizeValueType count,
+             double minimumOutline,
+             double maximumHue,
+             double minimumArea)
+{
+  const long nx = px.nx, ny = px.ny;
+  struct Stats
+  {
+    size_t area{ 0 }, chromatic{ 0 }, outline{ 0 }, mediumOutline{ 0 };
+    double hueU{ 0.0 }, hueV{ 0.0 };
+  };
+  std::vector<Stats> stats(size_t(count) + 1);
+  for (long y = 0; y < ny; ++y)
+  {
+    for (long x = 0; x < nx; ++x)
+    {
+      const size_t p = size_t(y * nx + x);
+      const uint32_t k = l[p];
+      if (k == 0)
+      {
+        continue;
+      }
+      Stats & s = stats[k];
+      ++s.area;
+      s.chromatic += px.chromatic[p];
+      s.hueU += px.hueU[p];
+      s.hueV += px.hueV[p];
+      const long nbx[4] = { x - 1, x + 1, x, x };
+      const long nby[4] = { y, y, y - 1, y + 1 };
+      for (int j = 0; j < 4; ++j)
+      {
+        if (nbx[j] < 0 || nby[j] < 0 || nbx[j] >= nx || nby[j] >= ny)
+        {
+          continue; // the slice's edge is not an outline
+        }
+        const size_t q = size_t(nby[j] * nx + nbx[j]);
+        if (l[q] != k)
+        {
+          ++s.outline;
+          s.mediumOutline += px.cls[q] == SlicePixels::Medium ? 1 : 0;
+        }
+      }
+    }
+  }
+  std::vector<unsigned char> keep(size_t(count) + 1, 0);
+  size_t seed = 0;
+  for (size_t k = 1; k <= size_t(count); ++k)
+  {
+    const Stats & s = stats[k];
+    const bool inMedium = s.outline == 0 || double(s.mediumOutline) >= minimumOutline * double(s.outline);
+    keep[k] = inMedium && 2 * s.chromatic >= s.area ? 1 : 0;
+    seed = keep[k] && (seed == 0 || s.area > stats[seed].area) ? k : seed;
+  }
+  const double cosine = std::cos(maximumHue * 3.14159265358979323846 / 180.0);
+  for (size_t k = 1; k <= size_t(count); ++k)
+  {
+    const Stats & s = stats[k];
+    const double norm = std::hypot(s.hueU, s.hueV) * std::hypot(stats[seed].hueU, stats[seed].hueV);
+    const bool hue = k == seed || maximumHue >= 180.0 ||
+                     (norm > 0.0 && (s.hueU * stats[seed].hueU + s.hueV * stats[seed].hueV) >= cosine * norm);
+    keep[k] = keep[k] && hue && double(s.area) >= minimumArea * double(stats[seed].area) ? 1 : 0;
+  }
+  return keep;
+}
+} // namespace SpecimenMaskDetail
+
 template <typename TInputImage, typename TOutputImage>
 void
 SpecimenMaskImageFilter<TInputImage, TOutputImage>::VerifyPreconditions() ITKv5_CONST
@@ -147,10 +293,10 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::GenerateData()
 
 template <typename TInputImage, typename TOutputImage>
 void
-SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
-                                                              unsigned char * out,
-                                                              ThreadIdType units) const
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::ClassifySlice(IndexValueType z,
+                                                                  SpecimenMaskDetail::SlicePixels & px) const
 {
+  using SpecimenMaskDetail::SlicePixels;
   const TInputImage * input = this->GetInput();
   const auto & largest = input->GetLargestPossibleRegion();
   const long nx = long(largest.GetSize(0)), ny = long(largest.GetSize(1));
@@ -158,16 +304,13 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
   const EmbeddingMediumModel & model = *m_MediumModel;
   Functor::RGBToLuv<InputPixelType, Vector<float, 3>> luv;
   luv.SetProfile(m_Profile);
-
-  // Medium (1), frame candidates (dark) and each pixel's chroma.
-  enum : unsigned char
-  {
-    Rest = 0,
-    Medium = 1,
-    Frame = 2
-  };
-  std::vector<unsigned char> cls(n, Rest), dark(n, 0), chromatic(n, 0);
-  std::vector<float> hueU(n, 0.0f), hueV(n, 0.0f); // the hue's unit vector, for chromatic pixels
+  px.nx = nx;
+  px.ny = ny;
+  px.cls.assign(n, SlicePixels::Rest);
+  px.dark.assign(n, 0);
+  px.chromatic.assign(n, 0);
+  px.hueU.assign(n, 0.0f);
+  px.hueV.assign(n, 0.0f);
   std::vector<Vector<float, 3>> row;
   row.resize(size_t(nx));
   for (long y = 0; y < ny; ++y)
@@ -185,92 +328,62 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
       const double c[3] = { row[size_t(x)][0], row[size_t(x)][1], row[size_t(x)][2] };
       if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) || model.Contains(c))
       {
-        cls[p] = Medium;
+        px.cls[p] = SlicePixels::Medium;
       }
+      const double chroma2 = c[1] * c[1] + c[2] * c[2];
       if (model.framed)
       {
         const double d0 = c[0] - model.frame[0], d1 = c[1] - model.frame[1], d2 = c[2] - model.frame[2];
         // Near the frame's color and gray: dark tissue near black is as dark, but it keeps its
         // hue (chroma at least half its lightness).
-        const double chroma2 = c[1] * c[1] + c[2] * c[2];
-        dark[p] = d0 * d0 + d1 * d1 + d2 * d2 <= m_FrameDistance * m_FrameDistance &&
-                      chroma2 <= 0.25 * std::max(c[0], 4.0) * std::max(c[0], 4.0)
-                    ? 1
-                    : 0;
+        px.dark[p] = d0 * d0 + d1 * d1 + d2 * d2 <= m_FrameDistance * m_FrameDistance &&
+                         chroma2 <= 0.25 * std::max(c[0], 4.0) * std::max(c[0], 4.0)
+                       ? 1
+                       : 0;
       }
-      const double chroma = std::sqrt(c[1] * c[1] + c[2] * c[2]);
-      chromatic[p] = chroma >= m_MinimumChroma && chroma > 0.0 ? 1 : 0;
-      if (chromatic[p])
+      const double chroma = std::sqrt(chroma2);
+      px.chromatic[p] = chroma >= m_MinimumChroma && chroma > 0.0 ? 1 : 0;
+      if (px.chromatic[p])
       {
-        hueU[p] = float(c[1] / chroma);
-        hueV[p] = float(c[2] / chroma);
+        px.hueU[p] = float(c[1] / chroma);
+        px.hueV[p] = float(c[2] / chroma);
       }
     }
   }
+}
 
-  using LabelImage = Image<uint32_t, 2>;
-  const auto makeSlice = [nx, ny](const std::vector<unsigned char> & values) {
-    auto image = SliceClassImage::New();
-    image->SetRegions(Size<2>{ { SizeValueType(nx), SizeValueType(ny) } });
-    image->Allocate();
-    std::memcpy(image->GetBufferPointer(), values.data(), values.size());
-    return image;
-  };
-  const auto label = [units](SliceClassImage * binary, SizeValueType & count) {
-    auto components = ConnectedComponentImageFilter<SliceClassImage, LabelImage>::New();
-    components->SetNumberOfWorkUnits(units);
-    components->SetInput(binary);
-    components->SetFullyConnected(false);
-    components->SetBackgroundValue(0);
-    components->Update();
-    count = components->GetObjectCount();
-    LabelImage::Pointer labels = components->GetOutput();
-    labels->DisconnectPipeline();
-    return labels;
-  };
-
-  // The frame: the dark components that touch the slice's border.
-  if (model.framed)
+template <typename TInputImage, typename TOutputImage>
+void
+SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
+                                                              unsigned char * out,
+                                                              ThreadIdType units) const
+{
+  using namespace SpecimenMaskDetail;
+  SlicePixels px;
+  this->ClassifySlice(z, px);
+  const long nx = px.nx, ny = px.ny;
+  const size_t n = px.cls.size();
+  if (m_MediumModel->framed)
   {
-    auto binary = makeSlice(dark);
-    SizeValueType count = 0;
-    const auto labels = label(binary, count);
-    const uint32_t * l = labels->GetBufferPointer();
-    std::vector<unsigned char> border(size_t(count) + 1, 0);
-    for (long x = 0; x < nx; ++x)
-    {
-      border[l[size_t(x)]] = border[l[size_t((ny - 1) * nx + x)]] = 1;
-    }
-    for (long y = 0; y < ny; ++y)
-    {
-      border[l[size_t(y * nx)]] = border[l[size_t(y * nx + nx - 1)]] = 1;
-    }
-    border[0] = 0;
-    for (size_t p = 0; p < n; ++p)
-    {
-      if (border[l[p]])
-      {
-        cls[p] = Frame;
-      }
-    }
+    MarkFrame(px, units);
   }
 
   // The rest, opened, in components.
   std::vector<unsigned char> rest(n);
   for (size_t p = 0; p < n; ++p)
   {
-    rest[p] = cls[p] == Rest ? 1 : 0;
+    rest[p] = px.cls[p] == SlicePixels::Rest ? 1 : 0;
   }
   using Kernel = FlatStructuringElement<2>;
   Kernel::RadiusType radius;
   radius.Fill(m_OpeningRadius);
   const Kernel box = Kernel::Box(radius);
-  SliceClassImage::Pointer opened = makeSlice(rest);
+  SliceImage::Pointer opened = MakeSlice(nx, ny, rest);
   if (m_OpeningRadius > 0)
   {
     // On a 0/1 image the flat grayscale opening is the binary one; for a box ITK runs it with the
     // anchor algorithm, a few operations per pixel whatever the radius.
-    auto opening = GrayscaleMorphologicalOpeningImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    auto opening = GrayscaleMorphologicalOpeningImageFilter<SliceImage, SliceImage, Kernel>::New();
     opening->SetNumberOfWorkUnits(units);
     opening->SetInput(opened);
     opening->SetKernel(box);
@@ -279,68 +392,10 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
     opened->DisconnectPipeline();
   }
   SizeValueType count = 0;
-  const auto labels = label(opened, count);
+  const auto labels = Label(opened, units, count);
   const uint32_t * l = labels->GetBufferPointer();
-
-  // Each component's area, chromatic pixels and outline.
-  struct Stats
-  {
-    size_t area{ 0 }, chromatic{ 0 }, outline{ 0 }, mediumOutline{ 0 };
-    double hueU{ 0.0 }, hueV{ 0.0 };
-  };
-  std::vector<Stats> stats(size_t(count) + 1);
-  for (long y = 0; y < ny; ++y)
-  {
-    for (long x = 0; x < nx; ++x)
-    {
-      const size_t p = size_t(y * nx + x);
-      const uint32_t k = l[p];
-      if (k == 0)
-      {
-        continue;
-      }
-      Stats & s = stats[k];
-      ++s.area;
-      s.chromatic += chromatic[p];
-      s.hueU += hueU[p];
-      s.hueV += hueV[p];
-      const long nbx[4] = { x - 1, x + 1, x, x };
-      const long nby[4] = { y, y, y - 1, y + 1 };
-      for (int j = 0; j < 4; ++j)
-      {
-        if (nbx[j] < 0 || nby[j] < 0 || nbx[j] >= nx || nby[j] >= ny)
-        {
-          continue; // the slice's edge is not an outline
-        }
-        const size_t q = size_t(nby[j] * nx + nbx[j]);
-        if (l[q] != k)
-        {
-          ++s.outline;
-          s.mediumOutline += cls[q] == Medium ? 1 : 0;
-        }
-      }
-    }
-  }
-  // Tissue: in the medium and chromatic; the specimen: the largest tissue component and the
-  // others of its hue and of at least MinimumRelativeArea of its area.
-  std::vector<unsigned char> keep(size_t(count) + 1, 0);
-  size_t seed = 0;
-  for (size_t k = 1; k <= size_t(count); ++k)
-  {
-    const Stats & s = stats[k];
-    const bool inMedium = s.outline == 0 || double(s.mediumOutline) >= m_MinimumMediumOutline * double(s.outline);
-    keep[k] = inMedium && 2 * s.chromatic >= s.area ? 1 : 0;
-    seed = keep[k] && (seed == 0 || s.area > stats[seed].area) ? k : seed;
-  }
-  const double cosine = std::cos(m_MaximumHueDifference * 3.14159265358979323846 / 180.0);
-  for (size_t k = 1; k <= size_t(count); ++k)
-  {
-    const Stats & s = stats[k];
-    const double norm = std::hypot(s.hueU, s.hueV) * std::hypot(stats[seed].hueU, stats[seed].hueV);
-    const bool hue = k == seed || m_MaximumHueDifference >= 180.0 ||
-                     (norm > 0.0 && (s.hueU * stats[seed].hueU + s.hueV * stats[seed].hueV) >= cosine * norm);
-    keep[k] = keep[k] && hue && double(s.area) >= m_MinimumRelativeArea * double(stats[seed].area) ? 1 : 0;
-  }
+  const std::vector<unsigned char> keep =
+    KeepSpecimen(px, l, count, m_MinimumMediumOutline, m_MaximumHueDifference, m_MinimumRelativeArea);
   std::vector<unsigned char> specimen(n);
   for (size_t p = 0; p < n; ++p)
   {
@@ -348,10 +403,10 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
   }
 
   // Give back what the opening took from the specimen's outline, then fill its holes.
-  SliceClassImage::Pointer result = makeSlice(specimen);
+  SliceImage::Pointer result = MakeSlice(nx, ny, specimen);
   if (m_OpeningRadius > 0)
   {
-    auto dilate = GrayscaleDilateImageFilter<SliceClassImage, SliceClassImage, Kernel>::New();
+    auto dilate = GrayscaleDilateImageFilter<SliceImage, SliceImage, Kernel>::New();
     dilate->SetNumberOfWorkUnits(units);
     dilate->SetInput(result);
     dilate->SetKernel(box);
@@ -361,9 +416,9 @@ SpecimenMaskImageFilter<TInputImage, TOutputImage>::MaskSlice(IndexValueType z,
     {
       specimen[p] = specimen[p] || (grown[p] && rest[p]) ? 1 : 0;
     }
-    result = makeSlice(specimen);
+    result = MakeSlice(nx, ny, specimen);
   }
-  auto fill = BinaryFillholeImageFilter<SliceClassImage>::New();
+  auto fill = BinaryFillholeImageFilter<SliceImage>::New();
   fill->SetNumberOfWorkUnits(units);
   fill->SetInput(result);
   fill->SetForegroundValue(1);
