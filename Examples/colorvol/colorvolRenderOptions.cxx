@@ -10,12 +10,14 @@
 
 namespace colorvol
 {
-const std::vector<std::string> RenderOptions = { "--tf",   "--scale", "--exponent",        "--view",       "--up",
-                                                 "--size", "--zoom",  "--sample-distance", "--shading",    "--shadows",
-                                                 "--crop", "--clip",  "--memory-budget",   "--brick-size", "--mask" };
+const std::vector<std::string> RenderOptions = { "--tf",      "--scale",         "--exponent",      "--view",
+                                                 "--up",      "--size",          "--zoom",          "--sample-distance",
+                                                 "--shading", "--shadows",       "--oblique-parts", "--crop",
+                                                 "--clip",    "--memory-budget", "--brick-size",    "--mask" };
 const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
 
-/** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows. */
+/** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows,
+ * --oblique-parts. */
 void
 SetCamera(const Arguments & a, RenderCaster * caster)
 {
@@ -66,6 +68,7 @@ SetCamera(const Arguments & a, RenderCaster * caster)
   }
   caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
   caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
+  caster->SetObliqueSubSampling(OnOff("--oblique-parts", a.Get("--oblique-parts", "on")));
 }
 
 /** --crop and --clip. */

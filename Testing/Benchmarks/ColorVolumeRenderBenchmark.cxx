@@ -121,6 +121,7 @@ struct Settings
   bool shadows{ false };
   unsigned int size{ 0 }; // output size; 0: the scene's
   std::string view;       // "" (along the scene's axis), "oblique", "perspective" or "inside"
+  bool parts{ true };     // ObliqueSubSampling
 };
 
 FloatCaster::Pointer
@@ -169,6 +170,7 @@ MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
   caster->SetEmptySpaceSkipping(s.skipping);
   caster->SetShading(s.shading);
   caster->SetShadows(s.shadows);
+  caster->SetObliqueSubSampling(s.parts);
   UseThreads(caster, threads);
   return caster;
 }
@@ -230,6 +232,7 @@ Reference(const std::string & sceneName,
     fine.shading = shading;
     fine.shadows = shadows;
     fine.view = view;
+    fine.parts = false; // one sample at the middle of each 1/16-voxel segment, in every view
     auto caster = MakeCaster(scene, fine, 2);
     caster->Update();
     image = caster->GetOutput();
@@ -526,10 +529,20 @@ main(int argc, char ** argv)
     {
       for (const bool shading : { true, false })
       {
+        for (const double spv : { 0.5, 1.0, 2.0, 4.0 })
+        {
+          Settings s = base;
+          s.samplesPerVoxel = spv;
+          s.shading = shading;
+          s.view = view;
+          Register(scene, Label(s) + "/view:" + view, s, false);
+        }
+        // The same view at the middles of the segments (ObliqueSubSampling off).
         Settings s = base;
         s.shading = shading;
         s.view = view;
-        Register(scene, Label(s) + "/view:" + view, s, false);
+        s.parts = false;
+        Register(scene, Label(s) + "/view:" + view + "/parts:0", s, false);
       }
     }
     if (scene == "vhp-head")

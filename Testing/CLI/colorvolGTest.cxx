@@ -225,6 +225,15 @@ TEST(colorvol, RenderEveryTransferFunction)
                 " --size 24");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("100%"), std::string::npos) << "progress bar on stderr: " << r.err;
+  // An oblique view at the middles of its segments differs from the default (eight parts each).
+  const std::string oblique = "render '" + in + "' --view 1,0.3,-0.4 --size 32 --quiet --background blue -o ";
+  ASSERT_EQ(RunColorvol(oblique + "cli_oblique_parts.png").code, 0);
+  ASSERT_EQ(RunColorvol(oblique + "cli_oblique_middles.png --oblique-parts off").code, 0);
+  auto parts = ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out("cli_oblique_parts.png"));
+  auto middles =
+    ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out("cli_oblique_middles.png"));
+  EXPECT_FALSE(ColorVolumeTest::BitIdentical(parts.GetPointer(), middles.GetPointer()));
+  ExpectFailure(oblique + "cli_oblique_bad.png --oblique-parts maybe", 2, "--oblique-parts");
 }
 
 TEST(colorvol, OpacityWritesFeatureVolumes)

@@ -310,7 +310,8 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
   // interpolated between the segment's ends (exact there: the trilinear interpolant is linear
   // along an axis-parallel ray inside a cell). Against the 1/16-voxel reference that is several
   // times closer than the same render through the general path (taken here by a specular
-  // coefficient too small to add light, or without shading by a view 1e-7 off the axis).
+  // coefficient too small to add light, or without shading by a view 1e-7 off the axis with
+  // ObliqueSubSampling off).
   const auto hash = [](const itk::Index<3> & i) {
     uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
     h ^= h >> 13;
@@ -370,12 +371,14 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
       off.Normalize();
       caster->SetViewDirection(off);
     }
+    caster->ObliqueSubSamplingOff(); // (the tilted ray at the middles of its segments)
     caster->SetSampleDistance(1.0 / 16);
     caster->Update();
     auto fineGeneral = ColorVolumeTest::DeepCopy(caster->GetOutput());
     caster->SetSampleDistance(k.step);
     caster->Update();
     const double generalError = RenderRMSE(caster->GetOutput(), fineGeneral.GetPointer());
+    caster->ObliqueSubSamplingOn();
     caster->SetView(k.view);
     // The two references are the same model: they agree to far less than the general error (the
     // sub-sampled one is near the fine references' own).
@@ -414,6 +417,84 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
     for (int c = 0; c < 3; ++c)
     {
       EXPECT_NEAR(stopped[c], Center(subSampled.GetPointer())[c], 0.05) << "view " << k.view;
+    }
+  }
+}
+
+TEST(ColorVolumeRayCastImageFilter, ObliqueRaysMarchedInPartsMatchTheFineReference)
+{
+  // The textured ball of the test above, seen obliquely, in perspective and from inside: along
+  // such rays the interpolant has kinks where the ray crosses a cell's side, and one sample per
+  // segment at its middle (ObliqueSubSampling off) is far from the 1/16-voxel reference. Marched
+  // as its segments' eighths, each sampled exactly at its middle, a ray lands several times closer
+  // to it, with the same bits with and without empty-space skipping, on every instruction set and
+  // for any number of threads.
+  const auto hash = [](const itk::Index<3> & i) {
+    uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
+    h ^= h >> 13;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15;
+    return double(h & 0xffffu) / 65535.0;
+  };
+  const Phantom p = MakePhantom({ { 28, 26, 24 } }, V(1, 1, 1), [&](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double r = std::sqrt(std::pow(i[0] - 13.5, 2) + std::pow(i[1] - 12.5, 2) + std::pow(i[2] - 11.5, 2));
+    const double t = hash(i);
+    a = r < 10.0 ? float(0.05 + 0.3 * t) : 0.0f;
+    col = Color(float(0.3 + 0.6 * t), 0.6f, float(0.9 - 0.5 * t));
+  });
+  struct Case
+  {
+    const char * name;
+    Vec direction;
+    bool perspective;
+    double cameraDistance;
+    double step;
+  };
+  for (const bool shading : { true, false })
+  {
+    for (const Case & k : { Case{ "oblique", V(0.3, 1, -0.4), false, 0.0, 1.0 },
+                            Case{ "diagonal", V(1, 1, 1), false, 0.0, 1.0 },
+                            Case{ "oblique, 0.7 voxel", V(0.3, 1, -0.4), false, 0.0, 0.7 },
+                            Case{ "perspective", V(-0.5, 1, 0.2), true, 0.0, 1.0 },
+                            Case{ "inside", V(0.2, 1, -0.1), true, 6.0, 1.0 } })
+    {
+      const std::string label = std::string(k.name) + (shading ? ", shaded" : ", unshaded");
+      auto caster = MakeCaster(p, 40);
+      caster->SetShading(shading);
+      caster->SetLightDirection(V(0.4, -0.5, 0.6));
+      caster->SetViewDirection(k.direction);
+      if (k.perspective)
+      {
+        caster->SetProjection(Projection::Perspective);
+        caster->SetViewAngle(k.cameraDistance > 0.0 ? 80.0 : 30.0);
+        caster->SetCameraDistance(k.cameraDistance);
+      }
+      caster->ObliqueSubSamplingOff();
+      caster->SetSampleDistance(1.0 / 16);
+      caster->Update();
+      auto fine = ColorVolumeTest::DeepCopy(caster->GetOutput());
+      caster->SetSampleDistance(k.step);
+      caster->Update();
+      const double middleError = RenderRMSE(caster->GetOutput(), fine.GetPointer());
+      caster->ObliqueSubSamplingOn();
+      caster->Update();
+      auto parts = ColorVolumeTest::DeepCopy(caster->GetOutput());
+      const double partsError = RenderRMSE(parts.GetPointer(), fine.GetPointer());
+      std::cout << label << ": RMSE " << partsError << " in parts, " << middleError << " at the middles\n";
+      EXPECT_GT(Center(parts.GetPointer())[3], 0.5f) << label;
+      EXPECT_GT(middleError, 1e-4) << label << ": a hard case for one sample per segment";
+      EXPECT_LT(partsError, 0.25 * middleError) << label;
+
+      caster->EmptySpaceSkippingOff();
+      caster->Update();
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(parts.GetPointer(), caster->GetOutput())) << label;
+      caster->EmptySpaceSkippingOn();
+      itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::Baseline);
+      caster->Modified();
+      caster->Update();
+      itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::AVX512);
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(parts.GetPointer(), caster->GetOutput())) << label;
+      ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 3);
     }
   }
 }
@@ -460,7 +541,9 @@ TEST(ColorVolumeRayCastImageFilter, ShadowsOfAnOccluder)
   caster->Update();
   const float offSpot = caster->GetOutput()->GetPixel(s)[0];
   const float offAway = caster->GetOutput()->GetPixel(w)[0];
-  EXPECT_NEAR(offSpot, offAway, 1e-4) << "without shadows the plate is uniform";
+  // (the two pixels' rays meet the plate's surface, where the normals change, up to half a pixel
+  // apart in their phase on the voxel grid)
+  EXPECT_NEAR(offSpot, offAway, 2e-4) << "without shadows the plate is uniform";
   caster->ShadowsOn();
   caster->Update();
   const float onSpot = caster->GetOutput()->GetPixel(s)[0];
@@ -574,6 +657,28 @@ TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
       caster->Update();
       EXPECT_TRUE(ColorVolumeTest::BitIdentical(unskipped.GetPointer(), caster->GetOutput()))
         << "view " << view << " step " << step;
+    }
+  }
+  // Rays marched part by part (ObliqueSubSampling): a segment skipped while a part of it lies
+  // beyond the empty block shows here.
+  for (const bool perspective : { false, true })
+  {
+    for (const Vec & direction : { V(0.3, 1, -0.4), V(1, 1, 1), V(-1, 0.05, 0.02) })
+    {
+      for (const double step : { 0.3, 0.5, 1.0 })
+      {
+        caster->SetViewDirection(direction);
+        caster->SetProjection(perspective ? Projection::Perspective : Projection::Orthographic);
+        caster->SetSampleDistance(step);
+        caster->EmptySpaceSkippingOff();
+        caster->Update();
+        OutImage::Pointer unskipped = caster->GetOutput();
+        unskipped->DisconnectPipeline();
+        caster->EmptySpaceSkippingOn();
+        caster->Update();
+        EXPECT_TRUE(ColorVolumeTest::BitIdentical(unskipped.GetPointer(), caster->GetOutput()))
+          << "direction " << direction << (perspective ? " perspective" : "") << " step " << step;
+      }
     }
   }
 }
@@ -977,6 +1082,9 @@ TEST(ColorVolumeRayCastImageFilter, BadInputAndParameters)
   EXPECT_NE(os.str().find("Shadows: On"), std::string::npos);
   EXPECT_NE(os.str().find("Projection: itk::ColorVolumeRayCastImageFilterEnums::Projection::Perspective"),
             std::string::npos);
+  COLORVOL_EXPECT_MTIME_BUMP(caster, ObliqueSubSamplingOff());
+  caster->Print(os);
+  EXPECT_NE(os.str().find("ObliqueSubSampling: Off"), std::string::npos);
 
   caster->SetViewDirection(V(0, 0, 0));
   COLORVOL_EXPECT_ITK_EXCEPTION(caster->Update(), "ColorVolumeRayCastImageFilter", "ViewDirection");

@@ -77,9 +77,18 @@ namespace itk
  * for an eighth of the segment, lit and composited as above: the result of eight times the
  * samples for the cost of one interpolation per segment or cell, and one sample per voxel reads
  * each voxel plane's four records once (docs/performance.md has the
- * errors against a 1/16-voxel reference, and the times). Other rays (oblique, perspective,
- * shadows, specular) sample the middles of their segments. Segments clipped by the volume or a
- * clip plane are sub-sampled between their clipped ends.
+ * errors against a 1/16-voxel reference, and the times). Other rays without shadows or specular
+ * light (oblique, perspective, from inside the volume, or along an axis at a sample distance that
+ * is no whole fraction or multiple of the spacing) whose segments span at most one voxel along
+ * each axis (one sample per voxel or more) are marched part by part (ObliqueSubSampling, default
+ * on; itkRayCastPartMarch.h): along them the interpolant has kinks where the ray crosses a cell's
+ * side and curves between, so each of a segment's SubSamples parts is sampled exactly at its
+ * middle, from the eight corner records of its cell read once while the ray stays in the cell;
+ * the parts' opacity and lit term are computed as above and the parts composited one by one. That
+ * costs about 2.5 times one sample per segment and has a fifth to a tenth of its error
+ * (docs/performance.md); ObliqueSubSamplingOff (a coarse interactive frame) samples the middles of
+ * the segments, as do rays with shadows or specular light and rays of fewer samples per voxel.
+ * Segments clipped by the volume or a clip plane are sub-sampled between their clipped ends.
  *
  * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
  * lies inside is rendered, as if the outside had opacity 0), up to 6 clip planes (each keeps
@@ -239,6 +248,12 @@ public:
   itkSetMacro(EmptySpaceSkipping, bool);
   itkGetConstMacro(EmptySpaceSkipping, bool);
   itkBooleanMacro(EmptySpaceSkipping);
+  /** Rays in any direction (without shadows or specular light, one sample per voxel or more)
+   * marched as their segments' SubSamples parts, each sampled at its middle (default on); off:
+   * one sample at each segment's middle (faster, several times the error). */
+  itkSetMacro(ObliqueSubSampling, bool);
+  itkGetConstMacro(ObliqueSubSampling, bool);
+  itkBooleanMacro(ObliqueSubSampling);
   /** RGBA in [0, 1] (for 8-bit output) shown where rays do not reach full opacity. */
   itkSetMacro(Background, BackgroundType);
   itkGetConstReferenceMacro(Background, BackgroundType);
@@ -523,6 +538,7 @@ private:
   double m_OpacityUnitDistance{ 0.0 };
   double m_EarlyRayTerminationThreshold{ 0.99 };
   bool m_EmptySpaceSkipping{ true };
+  bool m_ObliqueSubSampling{ true };
   BackgroundType m_Background{ BackgroundType::Filled(0.0) };
   bool m_Shading{ true };
   bool m_Shadows{ false };

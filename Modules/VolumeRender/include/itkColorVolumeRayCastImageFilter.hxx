@@ -280,6 +280,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::UpdateS
                      scene.camera.physicalToIndex);
   scene.shading = m_Shading;
   scene.emptySpaceSkipping = m_EmptySpaceSkipping;
+  scene.obliqueSubSampling = m_ObliqueSubSampling;
   scene.earlyRayTerminationThreshold = m_EarlyRayTerminationThreshold;
 
   // One tile to the right, in index space, for the prefetching. Where a pixel step moves along
@@ -652,6 +653,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PrintSe
   os << indent << "OpacityUnitDistance: " << m_OpacityUnitDistance << std::endl;
   os << indent << "EarlyRayTerminationThreshold: " << m_EarlyRayTerminationThreshold << std::endl;
   os << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "On" : "Off") << std::endl;
+  os << indent << "ObliqueSubSampling: " << (m_ObliqueSubSampling ? "On" : "Off") << std::endl;
   os << indent << "Background: " << m_Background << std::endl;
   os << indent << "Shading: " << (m_Shading ? "On" : "Off") << std::endl;
   os << indent << "Shadows: " << (m_Shadows ? "On" : "Off") << std::endl;

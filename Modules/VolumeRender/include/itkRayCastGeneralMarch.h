@@ -19,6 +19,25 @@ namespace itk
 {
 namespace RayCastDetail
 {
+/** The ray parameter where \a ray leaves empty-space block \a b. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+BlockExit(const RayCastScene & scene, const RayCastRay & ray, const long b[3])
+{
+  double exit = std::numeric_limits<double>::max();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (ray.d[a] > 0.0)
+    {
+      exit = std::min(exit, (double(scene.lo[a] + 8 * (b[a] + 1)) - ray.o[a]) * ray.inv[a]);
+    }
+    else if (ray.d[a] < 0.0)
+    {
+      exit = std::min(exit, (double(scene.lo[a] + 8 * b[a]) - ray.o[a]) * ray.inv[a]);
+    }
+  }
+  return exit;
+}
+
 /** Empty-space skipping in the general march, at sample \a k in padded cell \a cell: when the cell
  * lies in an empty block, \a k becomes the last sample before the block's exit and the result is
  * true (every sample up to the exit has opacity exactly 0); in an occupied block \a checkFrom
@@ -42,18 +61,7 @@ SkipEmptyBlock(const RayCastScene & scene,
   // The first sample whose midpoint may lie beyond the block's exit: every sample before it lies
   // in this block (convex, and this sample is inside it).
   const long b[3] = { bx >> 3, by >> 3, bz >> 3 };
-  double exit = std::numeric_limits<double>::max();
-  for (int a = 0; a < 3; ++a)
-  {
-    if (ray.d[a] > 0.0)
-    {
-      exit = std::min(exit, (double(scene.lo[a] + 8 * (b[a] + 1)) - ray.o[a]) * ray.inv[a]);
-    }
-    else if (ray.d[a] < 0.0)
-    {
-      exit = std::min(exit, (double(scene.lo[a] + 8 * b[a]) - ray.o[a]) * ray.inv[a]);
-    }
-  }
+  const double exit = BlockExit(scene, ray, b);
   // A margin far above the rounding of the positions: a sample that close to the face is looked
   // at again. (A multiply by 1 / step: its rounding is far below the margin.)
   const double margin = 1e-9 * (std::abs(exit) + mc.step);

@@ -7,6 +7,7 @@
 #ifndef itkRayCastRenderPixel_h
 #define itkRayCastRenderPixel_h
 
+#include "itkRayCastPartMarch.h"
 #include "itkRayCastGeneralMarch.h"
 #include "itkRayCastSubSampledMarch.h"
 
@@ -19,7 +20,9 @@ namespace RayCastDetail
  * exactly), false when it is done (\a state.acc is then its premultiplied RGBA before the
  * background: 0 where the ray misses the volume). Rays without shadows or specular light that
  * run parallel to an index axis with a whole number of segments per voxel, or of 2, 4 or 8 voxels
- * per segment, take the sub-sampled march, all others the general march. With \a fetchAcross the ray also prefetches
+ * per segment, take the sub-sampled march; other rays without them whose segments span at most a
+ * voxel along each axis the part march (with the scene's obliqueSubSampling); all others the
+ * general march. With \a fetchAcross the ray also prefetches
  * the records that the ray one tile to the right will read. VF16C: the caller is compiled for AVX2
  * or AVX-512 (F16C). */
 template <bool VShading, bool VF16C>
@@ -34,8 +37,8 @@ MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & s
   }
   int sliceAxis = 0;
   long segmentsPerVoxel = 0, voxelsPerSegment = 0;
-  if ((!VShading || (!scene.lighting.shadows && !scene.lighting.specularOn)) &&
-      AlignToVoxelPlanes(ray, scene.sampling.step, sliceAxis, segmentsPerVoxel, voxelsPerSegment))
+  const bool subSampled = !VShading || (!scene.lighting.shadows && !scene.lighting.specularOn);
+  if (subSampled && AlignToVoxelPlanes(ray, scene.sampling.step, sliceAxis, segmentsPerVoxel, voxelsPerSegment))
   {
     const MarchConstants constants(scene, ray);
     const FaceRay face = MakeFaceRay(scene, ray, constants, sliceAxis);
@@ -45,6 +48,10 @@ MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & s
         scene, ray, constants, face, segmentsPerVoxel, voxelsPerSegment, fetchAcross, state);
     }
     // The ray's column lies outside the padded records: the general march finds no sample either.
+  }
+  else if (subSampled && scene.obliqueSubSampling && PartMarched(ray, scene.sampling.step))
+  {
+    return PartMarch<VShading, VF16C>(scene, ray, fetchAcross, state);
   }
   return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state);
 }

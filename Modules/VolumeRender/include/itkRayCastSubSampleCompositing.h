@@ -28,35 +28,35 @@ struct SubSampleParts
   double overUnit;
 };
 
-/** Four of a segment's parts whose middles lie at \a u of the way from the records \a s0 to \a s1
- * (every record channel is s0 + (s1 - s0) u between them), a lane whose \a live is 0 no part:
- * their alpha (record units), lit term (RayCastLighting::Lit4, with shading; else 1), opacity a
- * and ratio = a / alpha, which takes the alpha-weighted color to the part's color times its
- * opacity (0 where alpha is 0: such a part adds nothing). Independent of the ray so far, so that
- * the square-root chains of a segment's parts overlap. */
+/** Four of a segment's parts at \a u of the way along it: their alpha (record units), lit term (RayCastLighting::Lit4,
+ * with shading; else 1), opacity a and ratio = a / alpha, which takes the alpha-weighted color to the part's color
+ * times its opacity (0 where alpha is 0: such a part adds nothing). Independent of the ray so far, so that the
+ * square-root chains of a segment's parts overlap. */
 struct FourParts
 {
   Float4 u, alphaRecord, lit, a, ratio;
 };
 
+/** FourParts of parts whose records' alpha is \a alphaRecord and (with shading) normal \a nx, \a
+ * ny, \a nz, at \a u of the way along their segment. */
 template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE FourParts
-MakeFourParts(const float s0[8],
-              const float s1[8],
-              const Float4 u,
-              const Float4 live,
-              const SubSampleParts & parts,
-              const RayCastLighting & lighting)
+MakeFourPartsOf(const Float4 u,
+                const Float4 alphaRecord,
+                const Float4 nx,
+                const Float4 ny,
+                const Float4 nz,
+                const SubSampleParts & parts,
+                const RayCastLighting & lighting)
 {
   const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
-  const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
   FourParts p;
   p.u = u;
-  p.alphaRecord = at(0) * live;
+  p.alphaRecord = alphaRecord;
   p.lit = ones;
   if constexpr (VShading)
   {
-    p.lit = lighting.Lit4(at(4), at(5), at(6));
+    p.lit = lighting.Lit4(nx, ny, nz);
   }
   // Of the records' alpha: half floats times HalfScale with shading, float without.
   constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
@@ -98,6 +98,26 @@ MakeFourParts(const float s0[8],
     }
   }
   return p;
+}
+
+/** FourParts of parts whose middles lie at \a u of the way from the records \a s0 to \a s1 (every
+ * record channel is s0 + (s1 - s0) u between them), a lane whose \a live is 0 no part. */
+template <bool VShading>
+ITK_COLORVOLUME_ALWAYS_INLINE FourParts
+MakeFourParts(const float s0[8],
+              const float s1[8],
+              const Float4 u,
+              const Float4 live,
+              const SubSampleParts & parts,
+              const RayCastLighting & lighting)
+{
+  const auto at = [&](int c) -> Float4 { return s0[c] + (s1[c] - s0[c]) * u; };
+  if constexpr (VShading)
+  {
+    return MakeFourPartsOf<VShading>(u, at(0) * live, at(4), at(5), at(6), parts, lighting);
+  }
+  const Float4 none{};
+  return MakeFourPartsOf<VShading>(u, at(0) * live, none, none, none, parts, lighting);
 }
 
 /** Composites the four parts \a p (MakeFourParts of \a s0, \a s1) front to back. True when the
