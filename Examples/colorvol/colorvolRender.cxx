@@ -80,7 +80,7 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
   --shading on|off         ambient + diffuse shading (default on)
   --shadows on|off         shadows (default off)
   --oblique-parts on|off   rays off the axes sampled at the middles of eight parts of each
-                           segment (default on), or at the segments' middles (off: about 2.5x
+                           segment (default on), or at the segments' middles (off: 2.5-4x
                            faster, several times the error)
   --crop X0,Y0,Z0,X1,Y1,Z1 render only this index box
   --clip PX,PY,PZ,NX,NY,NZ keep the half-space the normal points into (up to 6)

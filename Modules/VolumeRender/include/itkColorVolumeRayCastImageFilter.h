@@ -85,7 +85,7 @@ namespace itk
  * side and curves between, so each of a segment's SubSamples parts is sampled exactly at its
  * middle, from the eight corner records of its cell read once while the ray stays in the cell;
  * the parts' opacity and lit term are computed as above and the parts composited one by one. That
- * costs about 2.5 times one sample per segment and has a fifth to a tenth of its error
+ * costs 2.5 to 4 times one sample per segment and has about a tenth of its error
  * (docs/performance.md); ObliqueSubSamplingOff (a coarse interactive frame) samples the middles of
  * the segments, as do rays with shadows or specular light and rays of fewer samples per voxel.
  * Segments clipped by the volume or a clip plane are sub-sampled between their clipped ends.

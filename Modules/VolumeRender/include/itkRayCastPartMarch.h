@@ -27,9 +27,11 @@ namespace RayCastDetail
  * sampled exactly at its middle: the records of the cell a part lies in are read once (eight
  * corners, converted once) while the ray stays in the cell, and each part's records are their
  * trilinear weighting (eight multiply-adds of eight channels); the parts' opacity (corrected for
- * an eighth of a segment: square roots, no exp or log) and lit term are computed eight lanes at a
+ * an eighth of a segment: square roots, no exp or log) and lit term are computed four lanes at a
  * time, and the parts are composited front to back one by one. So a ray in any direction gets
- * SubSamples times the samples for about the cost of the axis-parallel sub-sampled march.
+ * SubSamples times the samples for 2.5 to 4 times the cost of one sample per segment (the
+ * axis-parallel sub-sampled march, which needs one interpolation per segment, costs a third to a
+ * fourth of it; docs/performance.md).
  *
  * Part P covers [P, P + 1] step / SubSamples of the ray; parts cut by the edge of D are sampled at
  * the middle of what remains, their opacity corrected for its length. A part's records depend on
