@@ -81,6 +81,12 @@ if(COLORVOL_BUILD_EXAMPLES)
   add_subdirectory(Examples)
 endif()
 
+# The Python package (pybind11 bindings over the modules and the tool's options).
+option(COLORVOL_BUILD_PYTHON "Build the Python package colorvol (Wrapping/Python)" ON)
+if(COLORVOL_BUILD_PYTHON AND TARGET colorvol_commands AND NOT COLORVOL_BUILD_FUZZERS AND NOT COLORVOL_SANITIZE)
+  add_subdirectory(Wrapping/Python)
+endif()
+
 if(COLORVOL_BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -28,6 +28,9 @@ if(TARGET colorvol AND NOT COLORVOL_BUILD_FUZZERS)
   add_subdirectory(Fuzz) # the fuzz targets replayed on their seeds and found crashes
 endif()
 add_subdirectory(Install)
+if(COLORVOL_PYTHON_BUILT)
+  add_subdirectory(Python)
+endif()
 
 # The main job's renderer (ColorVolumeRenderExample) on the Visible Human head at 256 x 256 gives
 # the render baselines, each compared per channel by colorvol_add_color_baseline_test within 2
@@ -62,6 +65,7 @@ if(CLANG_FORMAT_EXECUTABLE)
   file(GLOB_RECURSE COLORVOL_FORMATTED_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/Modules/*.h ${PROJECT_SOURCE_DIR}/Modules/*.hxx
     ${PROJECT_SOURCE_DIR}/Examples/*.h ${PROJECT_SOURCE_DIR}/Examples/*.cxx
-    ${PROJECT_SOURCE_DIR}/Testing/*.h ${PROJECT_SOURCE_DIR}/Testing/*.cxx)
+    ${PROJECT_SOURCE_DIR}/Testing/*.h ${PROJECT_SOURCE_DIR}/Testing/*.cxx
+    ${PROJECT_SOURCE_DIR}/Wrapping/*.h ${PROJECT_SOURCE_DIR}/Wrapping/*.cxx)
   add_test(NAME ClangFormat COMMAND ${CLANG_FORMAT_EXECUTABLE} --dry-run -Werror ${COLORVOL_FORMATTED_SOURCES})
 endif()

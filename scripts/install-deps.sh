@@ -10,6 +10,8 @@ PACKAGES=(
   openimageio-tools           # oiiotool / idiff
   libgtest-dev                # GoogleTest 1.12
   clang-format                # style check (ITK 5.2 settings)
+  python3-dev python3-numpy pybind11-dev  # the Python package (Wrapping/Python)
+  python3-pytest python3-pil  # its tests (Testing/Python)
 )
 PACKAGES+=("$@")
 

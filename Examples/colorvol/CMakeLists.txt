@@ -15,7 +15,9 @@ add_library(colorvol_commands STATIC
   colorvolRankTF.cxx
   colorvolCompare.cxx)
 target_include_directories(colorvol_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-set_target_properties(colorvol_commands PROPERTIES UNITY_BUILD ${COLORVOL_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0)
+# Position-independent: the Python module (Wrapping/Python) links it too.
+set_target_properties(colorvol_commands PROPERTIES UNITY_BUILD ${COLORVOL_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0
+  POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(colorvol_commands PUBLIC ColorVol::VolumeRender ColorVol::ColorVolumeIO)
 
 add_executable(colorvol main.cxx)

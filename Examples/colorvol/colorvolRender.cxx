@@ -106,7 +106,7 @@ Render(int argc, char * argv[])
   const std::string out = OutputPath(a, a.positional[0]);
   CheckSpecimenOptions(a);
   auto caster = RenderCaster::New();
-  SetBricking(a, caster);
+  SetBricking(a, caster.GetPointer());
   // A generated input stays a pipeline: the caster pulls the regions it needs through the opacity
   // filter (whole, or brick by brick); a read one is in memory.
   std::unique_ptr<JobProgress> job;
@@ -144,8 +144,8 @@ Render(int argc, char * argv[])
   const auto masked = MaskedOpacity(opacity, settings);
 
   caster->SetColorImage(image);
-  SetCamera(a, caster);
-  SetCutAways(a, caster);
+  SetCamera(a, caster.GetPointer());
+  SetCutAways(a, caster.GetPointer());
   itk::FixedArray<double, 4> background;
   background.Fill(0.0);
   caster->SetBackground(background);

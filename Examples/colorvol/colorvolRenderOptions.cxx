@@ -18,15 +18,16 @@ const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
 
 /** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows,
  * --oblique-parts. */
+template <typename TCaster>
 void
-SetCamera(const Arguments & a, RenderCaster * caster)
+SetCamera(const Arguments & a, TCaster * caster)
 {
   const std::string view = a.Get("--view", "left");
-  const std::map<std::string, RenderCaster::ViewEnum> presets = {
-    { "left", RenderCaster::ViewEnum::Left },         { "right", RenderCaster::ViewEnum::Right },
-    { "anterior", RenderCaster::ViewEnum::Anterior }, { "posterior", RenderCaster::ViewEnum::Posterior },
-    { "superior", RenderCaster::ViewEnum::Superior }, { "inferior", RenderCaster::ViewEnum::Inferior },
-    { "top", RenderCaster::ViewEnum::Superior },      { "side", RenderCaster::ViewEnum::Left }
+  const std::map<std::string, typename TCaster::ViewEnum> presets = {
+    { "left", TCaster::ViewEnum::Left },         { "right", TCaster::ViewEnum::Right },
+    { "anterior", TCaster::ViewEnum::Anterior }, { "posterior", TCaster::ViewEnum::Posterior },
+    { "superior", TCaster::ViewEnum::Superior }, { "inferior", TCaster::ViewEnum::Inferior },
+    { "top", TCaster::ViewEnum::Superior },      { "side", TCaster::ViewEnum::Left }
   };
   if (presets.count(view))
   {
@@ -37,8 +38,8 @@ SetCamera(const Arguments & a, RenderCaster * caster)
     const auto v = Numbers("--view", view, 3);
     caster->SetViewDirection(itk::Vector<double, 3>(v.data()));
     caster->SetViewUp(std::abs(v[2]) > 0.9 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-                        ? RenderCaster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()))
-                        : RenderCaster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, 0, 1 }.data())));
+                        ? typename TCaster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, -1, 0 }.data()))
+                        : typename TCaster::VectorType(itk::Vector<double, 3>(std::vector<double>{ 0, 0, 1 }.data())));
   }
   if (a.Has("--up"))
   {
@@ -60,7 +61,7 @@ SetCamera(const Arguments & a, RenderCaster * caster)
   }
   if (a.Has("--perspective"))
   {
-    caster->SetProjection(RenderCaster::ProjectionEnum::Perspective);
+    caster->SetProjection(TCaster::ProjectionEnum::Perspective);
   }
   if (a.Has("--sample-distance"))
   {
@@ -72,8 +73,9 @@ SetCamera(const Arguments & a, RenderCaster * caster)
 }
 
 /** --crop and --clip. */
+template <typename TCaster>
 void
-SetCutAways(const Arguments & a, RenderCaster * caster)
+SetCutAways(const Arguments & a, TCaster * caster)
 {
   if (a.Has("--crop"))
   {
@@ -99,8 +101,9 @@ SetCutAways(const Arguments & a, RenderCaster * caster)
   }
 }
 
+template <typename TCaster>
 void
-SetBricking(const Arguments & a, RenderCaster * caster)
+SetBricking(const Arguments & a, TCaster * caster)
 {
   if (a.Has("--memory-budget"))
   {
@@ -116,4 +119,12 @@ SetBricking(const Arguments & a, RenderCaster * caster)
     caster->SetBrickSize(static_cast<unsigned int>(n));
   }
 }
+
+#define COLORVOL_RENDER_OPTIONS(TCaster)                                                                               \
+  template void SetCamera<TCaster>(const Arguments &, TCaster *);                                                      \
+  template void SetCutAways<TCaster>(const Arguments &, TCaster *);                                                    \
+  template void SetBricking<TCaster>(const Arguments &, TCaster *);
+COLORVOL_RENDER_OPTIONS(RenderCaster)
+COLORVOL_RENDER_OPTIONS(FloatColorRenderCaster)
+#undef COLORVOL_RENDER_OPTIONS
 } // namespace colorvol

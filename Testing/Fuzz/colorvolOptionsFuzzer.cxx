@@ -166,9 +166,9 @@ RenderOptions(const std::vector<std::string> & lines)
   opacity->Allocate(true);
   caster->SetColorImage(TinyVolume());
   caster->SetOpacityImage(opacity);
-  if (Try("bricking", [&] { colorvol::SetBricking(a, caster); }) &&
-      Try("camera", [&] { colorvol::SetCamera(a, caster); }) &&
-      Try("cut-aways", [&] { colorvol::SetCutAways(a, caster); }))
+  if (Try("bricking", [&] { colorvol::SetBricking(a, caster.GetPointer()); }) &&
+      Try("camera", [&] { colorvol::SetCamera(a, caster.GetPointer()); }) &&
+      Try("cut-aways", [&] { colorvol::SetCutAways(a, caster.GetPointer()); }))
   {
     Try("caster", [&] { caster->UpdateOutputInformation(); });
   }
