@@ -2,5 +2,6 @@ colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest
   itkColorVolumeRayCastImageFilterGTest.cxx
   ColorVolumePipelineGTest.cxx
   ColorVolumeRenderRegressionGTest.cxx
-  ColorVolumeRayCastBricksGTest.cxx)
+  ColorVolumeRayCastBricksGTest.cxx
+  ColorVolumeRayCastPartsGTest.cxx)
 target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender ColorVol::ColorVolumeIO)

@@ -406,6 +406,48 @@ public:
     m_ShadowAlpha.Release();
   }
 
+  // A part of the scene.
+  /** Renders only the part of the scene in the cells of the index region \a region (of the
+   * largest region, within the render region): the bricks it covers, which it must cover whole
+   * (along each axis it starts at the render region's start plus a multiple of BrickSize and ends
+   * at such a boundary or at the render region's end). Every other brick reads as transparent and
+   * its inputs are never pulled: only the part's bricks' are (the region, one voxel more of color
+   * above, one more of opacity on either side, within the render region), so each input's buffer
+   * need hold only that, while its largest region (the whole volume) frames the camera.
+   * The output is the part's premultiplied color and opacity over Background (leave it 0 to
+   * composite the parts): the parts of a partition, composited front to back with the over
+   * operator (GetBrickRegionsFrontToBack), give the whole rendering but for float rounding and
+   * each part's own early ray termination (within 1 - EarlyRayTerminationThreshold per component;
+   * 1 turns it off). For a render split across processes or machines (colorvol.dask.render).
+   * Needs BrickSize > 0 and integer color (float color's scale is found over the whole render
+   * region); not with shadows (they read every brick). */
+  void
+  SetPartialRegion(const RegionType & region)
+  {
+    if (!m_UsePartialRegion || region != m_PartialRegion)
+    {
+      m_PartialRegion = region;
+      m_UsePartialRegion = true;
+      this->Modified();
+    }
+  }
+  void
+  RemovePartialRegion()
+  {
+    if (m_UsePartialRegion)
+    {
+      m_UsePartialRegion = false;
+      this->Modified();
+    }
+  }
+  itkGetConstReferenceMacro(PartialRegion, RegionType);
+  itkGetConstMacro(UsePartialRegion, bool);
+  /** The render region's bricks of BrickSize (> 0) in an order in which every ray of the camera
+   * meets them front to back, after UpdateOutputInformation(): the parts to render with
+   * SetPartialRegion and composite in this order. */
+  std::vector<RegionType>
+  GetBrickRegionsFrontToBack();
+
 protected:
   ColorVolumeRayCastImageFilter();
   ~ColorVolumeRayCastImageFilter() override = default;
@@ -469,6 +511,18 @@ private:
   /** Throws ProcessAborted when the render was aborted. */
   void
   CheckAbort() const;
+  /** Checks PartialRegion against the bricks, the color type and shadows (after ChooseBricks). */
+  void
+  VerifyPartialRegion() const;
+  /** The eye (perspective) and the view direction in the records' padded index coordinates. */
+  void
+  EyeAndDirection(double eye[3], double direction[3]) const;
+  /** The pixels of \a region (as offsets in it) whose rays may meet PartialRegion (all without one). */
+  std::vector<uint32_t>
+  PartialPixels(const OutputImageRegionType & region) const;
+  /** Whether brick \a id of the cache lies in PartialRegion (always, without one). */
+  bool
+  RendersBrick(long id) const;
   /** Brick \a id's records, from the cache or built (its inputs pulled). */
   const RayCastDetail::RayCastVoxelRecords *
   AcquireBrick(long id, const RayCastDetail::RayCastVoxelRecords::Key & key, float colorScale);
@@ -550,6 +604,8 @@ private:
   bool m_Headlight{ true };
   RegionType m_CropRegion{};
   bool m_UseCropRegion{ false };
+  RegionType m_PartialRegion{};
+  bool m_UsePartialRegion{ false };
   PointType m_CropBoxCorners[2]{};
   bool m_UseCropBox{ false };
   std::vector<ClipPlane> m_ClipPlanes;

@@ -392,11 +392,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ChooseB
   const long last[3] = { padded[0] - 1, padded[1] - 1, padded[2] - 1 };
   const SizeValueType whole = RayCastDetail::RayCastVoxelRecords::WindowBytes(zero, last);
   const auto megabytes = [](SizeValueType bytes) { return double(bytes) / double(1 << 20); };
-  if (m_BrickSize == 0 && whole <= std::min<SizeValueType>(budget, WholeRecordsLimit))
+  if (m_BrickSize == 0 && whole <= std::min<SizeValueType>(budget, WholeRecordsLimit) && !m_UsePartialRegion)
   {
     m_BrickSizeUsed = 0;
     return;
   }
+  this->VerifyPartialRegion();
   m_BrickSizeUsed = m_BrickSize > 0 ? m_BrickSize : 64u;
   // The largest brick: S + 1 records along each axis, the first and last also the padding.
   const SizeValueType largest = RayCastDetail::RayCastBrickCache::LargestBrickBytes(padded, long(m_BrickSizeUsed));
@@ -667,6 +668,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PrintSe
   os << indent << "CropBox: " << (m_UseCropBox ? "" : "(unused) ") << m_CropBoxCorners[0] << " - "
      << m_CropBoxCorners[1] << std::endl;
   os << indent << "CutAway: " << (m_CutAway ? "On" : "Off") << std::endl;
+  os << indent << "PartialRegion: " << (m_UsePartialRegion ? "" : "(unused) ") << m_PartialRegion << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << (m_MemoryBudget ? "" : " (default)") << std::endl;
   os << indent << "BrickSize: " << m_BrickSize << (m_BrickSize ? "" : " (default)") << std::endl;
   os << indent << "ClipPlanes: " << m_ClipPlanes.size() << std::endl;

@@ -124,6 +124,162 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Acquire
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::VerifyPartialRegion() const
+{
+  if (!m_UsePartialRegion)
+  {
+    return;
+  }
+  if (m_BrickSize == 0)
+  {
+    itkExceptionMacro(<< "PartialRegion " << m_PartialRegion << " needs a BrickSize (> 0) to align with");
+  }
+  if (!std::is_integral<ColorComponentType>::value)
+  {
+    itkExceptionMacro(
+      << "PartialRegion needs integer color: float color's scale is found over the whole render region");
+  }
+  if (m_Shadows && m_Shading)
+  {
+    itkExceptionMacro(<< "PartialRegion cannot render shadows: shadow rays read every brick");
+  }
+  const long S = long(m_BrickSize);
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    const long lo = long(m_PartialRegion.GetIndex(k)) - long(m_RenderRegion.GetIndex(k));
+    const long hi = lo + long(m_PartialRegion.GetSize(k));
+    const long size = long(m_RenderRegion.GetSize(k));
+    if (lo < 0 || hi > size || hi <= lo || lo % S != 0 || (hi % S != 0 && hi != size))
+    {
+      itkExceptionMacro(<< "PartialRegion " << m_PartialRegion << " is not a union of the render region "
+                        << m_RenderRegion << "'s bricks of BrickSize " << m_BrickSize << " (axis " << k << ")");
+    }
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+bool
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RendersBrick(long id) const
+{
+  if (!m_UsePartialRegion)
+  {
+    return true;
+  }
+  const long * count = m_Cache.GetCount();
+  const long b[3] = { id % count[0], (id / count[0]) % count[1], id / (count[0] * count[1]) };
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    const long start = b[k] * long(m_BrickSizeUsed);
+    const long lo = long(m_PartialRegion.GetIndex(k)) - long(m_RenderRegion.GetIndex(k));
+    if (start < lo || start >= lo + long(m_PartialRegion.GetSize(k)))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+std::vector<uint32_t>
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PartialPixels(
+  const OutputImageRegionType & region) const
+{
+  std::vector<uint32_t> all;
+  long lo[2] = { 0, 0 }, hi[2] = { long(region.GetSize(0)) - 1, long(region.GetSize(1)) - 1 };
+  if (m_UsePartialRegion)
+  {
+    // The part's box (one voxel wider: its cells' corners and gradients) projected: rays outside
+    // its footprint, one pixel more, cannot meet it. A corner behind the eye: every ray.
+    const ColorImageType * color = this->GetInput();
+    double box[2][2] = { { 1e300, 1e300 }, { -1e300, -1e300 } };
+    bool visible = true;
+    for (int c = 0; c < 8 && visible; ++c)
+    {
+      ContinuousIndex<double, 3> index;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        index[k] = (c >> k) & 1 ? double(m_PartialRegion.GetIndex(k) + IndexValueType(m_PartialRegion.GetSize(k)))
+                                : double(m_PartialRegion.GetIndex(k)) - 1.0;
+      }
+      PointType point;
+      color->TransformContinuousIndexToPhysicalPoint(index, point);
+      ContinuousIndex<double, 2> q;
+      visible = this->TransformPhysicalPointToImage(point, q);
+      for (unsigned int k = 0; k < 2 && visible; ++k)
+      {
+        box[0][k] = std::min(box[0][k], q[k]);
+        box[1][k] = std::max(box[1][k], q[k]);
+      }
+    }
+    for (unsigned int k = 0; k < 2 && visible; ++k)
+    {
+      lo[k] = std::max(lo[k], long(std::floor(box[0][k])) - 1 - long(region.GetIndex(k)));
+      hi[k] = std::min(hi[k], long(std::ceil(box[1][k])) + 1 - long(region.GetIndex(k)));
+    }
+  }
+  const uint32_t width = uint32_t(region.GetSize(0));
+  for (long y = lo[1]; y <= hi[1]; ++y)
+  {
+    for (long x = lo[0]; x <= hi[0]; ++x)
+    {
+      all.push_back(uint32_t(y) * width + uint32_t(x));
+    }
+  }
+  return all;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GetBrickRegionsFrontToBack()
+  -> std::vector<RegionType>
+{
+  if (m_BrickSize == 0)
+  {
+    itkExceptionMacro(<< "GetBrickRegionsFrontToBack needs a BrickSize (> 0)");
+  }
+  this->UpdateScene();
+  const RayCastDetail::RayCastVoxelRecords layout = this->MakeLayout();
+  RayCastDetail::RayCastBrickCache bricks;
+  RayCastDetail::RayCastEmptySpaceMap unused;
+  bricks.Configure(layout, RayCastDetail::RayCastVoxelRecords::Key{}, long(m_BrickSize), 0, unused);
+  double eye[3], direction[3];
+  this->EyeAndDirection(eye, direction);
+  std::vector<RegionType> regions;
+  const long * count = bricks.GetCount();
+  for (const long id : bricks.VisibilityOrder(m_Scene.camera.perspective, eye, direction))
+  {
+    const long b[3] = { id % count[0], (id / count[0]) % count[1], id / (count[0] * count[1]) };
+    RegionType region;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      const long start = b[k] * long(m_BrickSize);
+      const long end = b[k] == count[k] - 1 ? long(m_RenderRegion.GetSize(k)) : start + long(m_BrickSize);
+      region.SetIndex(k, m_RenderRegion.GetIndex(k) + start);
+      region.SetSize(k, SizeValueType(end - start));
+    }
+    regions.push_back(region);
+  }
+  return regions;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::EyeAndDirection(double eye[3],
+                                                                                         double direction[3]) const
+{
+  const double rel[3] = { m_Scene.camera.eye[0] - m_Scene.camera.origin[0],
+                          m_Scene.camera.eye[1] - m_Scene.camera.origin[1],
+                          m_Scene.camera.eye[2] - m_Scene.camera.origin[2] };
+  RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, rel, eye);
+  RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, m_Scene.camera.forward, direction);
+  for (int k = 0; k < 3; ++k)
+  {
+    eye[k] -= double(m_Scene.lo[k] - RayCastDetail::RayCastVoxelRecords::PadLow); // padded coordinates
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::CheckAbort() const
 {
   if (this->GetAbortGenerateData())
@@ -241,8 +397,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
     none.SetWindow(nowhere, nowhere);
     none.UseZeros(m_Cache.Zeros(), key, colorScale);
     m_Scene.records = &none;
-    std::vector<uint32_t> all(pixels);
-    std::iota(all.begin(), all.end(), 0u);
+    std::vector<uint32_t> all = this->PartialPixels(region);
     PausedRays paused;
     this->MarchRaysInParallel(all.data(), all.size(), states.data(), paused);
     enqueue(paused);
@@ -251,17 +406,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
 
   // The bricks front to back; each ray continues in the brick it enters, later in the order.
   double eye[3], direction[3];
-  {
-    const double rel[3] = { m_Scene.camera.eye[0] - m_Scene.camera.origin[0],
-                            m_Scene.camera.eye[1] - m_Scene.camera.origin[1],
-                            m_Scene.camera.eye[2] - m_Scene.camera.origin[2] };
-    RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, rel, eye);
-    RayCastDetail::MatVec(m_Scene.camera.physicalToIndex, m_Scene.camera.forward, direction);
-    for (int k = 0; k < 3; ++k)
-    {
-      eye[k] -= double(m_Scene.lo[k] - RayCastVoxelRecords::PadLow); // padded coordinates
-    }
-  }
+  this->EyeAndDirection(eye, direction);
   const std::vector<long> order = m_Cache.VisibilityOrder(m_Scene.camera.perspective, eye, direction);
   // Shadows: every brick's alpha first, whole, in the order the view rays then visit the bricks
   // (the cache keeps the first ones it builds for them).
@@ -299,7 +444,18 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
         continue;
       }
       this->CheckAbort();
-      m_Scene.records = this->AcquireBrick(id, key, colorScale);
+      // Outside PartialRegion a brick reads as transparent, its inputs never requested.
+      std::unique_ptr<RayCastVoxelRecords> transparent;
+      if (this->RendersBrick(id))
+      {
+        m_Scene.records = this->AcquireBrick(id, key, colorScale);
+      }
+      else
+      {
+        transparent = m_Cache.MakeBrick(id);
+        transparent->UseZeros(m_Cache.Zeros(), key, colorScale);
+        m_Scene.records = transparent.get();
+      }
       std::vector<uint32_t> rays;
       rays.swap(queue);
       std::sort(rays.begin(), rays.end()); // neighbouring rays read neighbouring records
@@ -313,6 +469,15 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
           itkExceptionMacro(<< "a ray stopped in brick " << id << " at a cell that brick serves");
         }
         again = again || rank[size_t(ray.second)] < i; // a ray back toward the eye (not in a valid order)
+      }
+      if (m_UsePartialRegion && this->RendersBrick(id))
+      {
+        // A ray leaving the (convex) part never returns to it: what follows reads as transparent.
+        paused.erase(
+          std::remove_if(paused.begin(),
+                         paused.end(),
+                         [this](const std::pair<uint32_t, long> & ray) { return !this->RendersBrick(ray.second); }),
+          paused.end());
       }
       enqueue(paused);
       this->UpdateProgress(progressDone + (1.0f - progressDone) * float(i + 1) / float(order.size() + 1));
