@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev                # GoogleTest 1.12
   clang-format                # style check (ITK 5.2 settings)
   python3-dev python3-numpy pybind11-dev  # the Python package (Wrapping/Python)
+  python3-dask python3-distributed python3-zarr  # colorvol.dask
   python3-pytest python3-pil  # its tests (Testing/Python)
 )
 PACKAGES+=("$@")

@@ -240,6 +240,68 @@ def _on_off(value):
     return "on" if value else "off"
 
 
+_RENDER_KEYWORDS = (
+    "view",
+    "up",
+    "size",
+    "zoom",
+    "perspective",
+    "view_angle",
+    "camera_distance",
+    "sample_distance",
+    "shading",
+    "shadows",
+    "oblique_parts",
+    "specular",
+    "specular_power",
+    "crop",
+    "clip",
+    "early_termination",
+    "memory_budget",
+    "brick_size",
+)
+
+
+def _render_options(keywords):
+    """render's keywords as the tool's options (name -> values) and the caster's other settings."""
+    unknown = set(keywords) - set(_RENDER_KEYWORDS)
+    if unknown:
+        raise TypeError("render got unexpected keywords %s" % ", ".join(sorted(unknown)))
+    get = keywords.get
+    view = get("view", "left")
+    options = {"--view": [view if isinstance(view, str) else _numbers(view, 3, "view")]}
+    if get("up") is not None:
+        options["--up"] = [_numbers(get("up"), 3, "up")]
+    size = get("size", 512)
+    if isinstance(size, numbers.Integral) and not isinstance(size, bool):
+        options["--size"] = [str(int(size))]
+    else:
+        w, h = size
+        options["--size"] = ["%dx%d" % (int(w), int(h))]
+    if get("zoom") is not None:
+        options["--zoom"] = [_number(get("zoom"))]
+    if get("perspective"):
+        options["--perspective"] = ["1"]
+    if get("sample_distance") is not None:
+        options["--sample-distance"] = [_number(get("sample_distance"))]
+    options["--shading"] = [_on_off(get("shading", True))]
+    options["--shadows"] = [_on_off(get("shadows", False))]
+    options["--oblique-parts"] = [_on_off(get("oblique_parts", True))]
+    if get("crop") is not None:
+        options["--crop"] = [",".join(str(int(c)) for c in get("crop"))]
+    if get("clip"):
+        options["--clip"] = [_numbers(c, 6, "clip") for c in get("clip")]
+    if get("memory_budget") is not None:
+        options["--memory-budget"] = [str(int(get("memory_budget")))]
+    if get("brick_size") is not None:
+        options["--brick-size"] = [str(int(get("brick_size")))]
+    settings = {}
+    for name in ("early_termination", "specular", "specular_power", "view_angle", "camera_distance"):
+        if get(name) is not None:
+            settings[name] = float(get(name))
+    return options, settings
+
+
 def render(
     rgb,
     opacity,
@@ -286,42 +348,28 @@ def render(
     alpha = numpy.asarray(opacity.array if isinstance(opacity, Volume) else opacity)
     if array.dtype == numpy.uint16:
         array = (array.astype(numpy.float32) / numpy.float32(65535.0)).astype(numpy.float32)
-    options = {}
-    options["--view"] = [view if isinstance(view, str) else _numbers(view, 3, "view")]
-    if up is not None:
-        options["--up"] = [_numbers(up, 3, "up")]
-    if isinstance(size, numbers.Integral) and not isinstance(size, bool):
-        options["--size"] = [str(int(size))]
-    else:
-        w, h = size
-        options["--size"] = ["%dx%d" % (int(w), int(h))]
-    if zoom is not None:
-        options["--zoom"] = [_number(zoom)]
-    if perspective:
-        options["--perspective"] = ["1"]
-    if sample_distance is not None:
-        options["--sample-distance"] = [_number(sample_distance)]
-    options["--shading"] = [_on_off(shading)]
-    options["--shadows"] = [_on_off(shadows)]
-    options["--oblique-parts"] = [_on_off(oblique_parts)]
-    if crop is not None:
-        options["--crop"] = [",".join(str(int(c)) for c in crop)]
-    if clip:
-        options["--clip"] = [_numbers(c, 6, "clip") for c in clip]
-    if memory_budget is not None:
-        options["--memory-budget"] = [str(int(memory_budget))]
-    if brick_size is not None:
-        options["--brick-size"] = [str(int(brick_size))]
-    settings = {}
-    for name, value in (
-        ("early_termination", early_termination),
-        ("specular", specular),
-        ("specular_power", specular_power),
-        ("view_angle", view_angle),
-        ("camera_distance", camera_distance),
-    ):
-        if value is not None:
-            settings[name] = float(value)
+    options, settings = _render_options(
+        dict(
+            view=view,
+            up=up,
+            size=size,
+            zoom=zoom,
+            perspective=perspective,
+            view_angle=view_angle,
+            camera_distance=camera_distance,
+            sample_distance=sample_distance,
+            shading=shading,
+            shadows=shadows,
+            oblique_parts=oblique_parts,
+            specular=specular,
+            specular_power=specular_power,
+            crop=crop,
+            clip=clip,
+            early_termination=early_termination,
+            memory_budget=memory_budget,
+            brick_size=brick_size,
+        )
+    )
     back = [float(b) for b in background]
     if len(back) != 4:
         raise ValueError("background expects premultiplied (R, G, B, A), got %r" % (background,))

@@ -70,15 +70,20 @@ Contiguous(const py::array & array)
 std::array<itk::SizeValueType, 3>
 VolumeShape(const py::array & array, unsigned int channels, const std::string & what);
 
-/** An ITK image over \a array's buffer (no copy): \a array must be C-contiguous with
- * sizeof(PixelType) bytes per voxel and outlive the image; the filters only read their inputs. */
+/** An ITK image over \a array's buffer (no copy), its region starting at index \a start (x, y,
+ * z): \a array must be C-contiguous with sizeof(PixelType) bytes per voxel and outlive the image;
+ * the filters only read their inputs. */
 template <typename TImage>
 typename TImage::Pointer
-ImageOver(const py::array & array, const std::array<itk::SizeValueType, 3> & zyx, const Geometry & g)
+ImageOver(const py::array & array,
+          const std::array<itk::SizeValueType, 3> & zyx,
+          const Geometry & g,
+          const std::array<itk::IndexValueType, 3> & start = { { 0, 0, 0 } })
 {
   static_assert(TImage::ImageDimension == 3, "volumes only");
   auto image = TImage::New();
   typename TImage::RegionType region;
+  region.SetIndex({ { start[0], start[1], start[2] } });
   typename TImage::SpacingType spacing;
   typename TImage::PointType origin;
   typename TImage::DirectionType direction;

@@ -10,6 +10,8 @@
 
 #include "colorvolRenderOptions.h"
 
+#include "itkHeldRegionImageSource.h"
+
 #include <pybind11/stl.h>
 
 #include <map>
@@ -27,6 +29,10 @@ struct Extras
   std::array<double, 4> background;
   std::map<std::string, double> settings;
 };
+
+template <typename TCaster>
+void
+Configure(TCaster * caster, const Arguments & a, const Extras & e);
 
 template <typename TCaster, typename TComponent>
 py::array
@@ -49,11 +55,23 @@ Render(const py::array & rgb,
                         std::to_string(zyx[2]) + ")");
   }
   auto caster = TCaster::New();
-  SetBricking(a, caster.GetPointer());
   caster->SetColorImage(ImageOver<ColorImage>(color, zyx, g));
   caster->SetOpacityImage(ImageOver<FloatImage>(alpha, zyx, g));
-  SetCamera(a, caster.GetPointer());
-  SetCutAways(a, caster.GetPointer());
+  Configure(caster.GetPointer(), a, e);
+  Run(caster, progress);
+  typename TCaster::OutputImageType::Pointer out = caster->GetOutput();
+  out->DisconnectPipeline();
+  return ArrayOf<float>(out.GetPointer(), 4);
+}
+
+/** The tool's options and the extras onto \a caster. */
+template <typename TCaster>
+void
+Configure(TCaster * caster, const Arguments & a, const Extras & e)
+{
+  SetBricking(a, caster);
+  SetCamera(a, caster);
+  SetCutAways(a, caster);
   itk::FixedArray<double, 4> background;
   for (unsigned int c = 0; c < 4; ++c)
   {
@@ -75,12 +93,60 @@ Render(const py::array & rgb,
     {
       throw ArgumentError("render has no setting '" + s.first + "'");
     }
-    (caster.GetPointer()->*(it->second))(s.second);
+    (caster->*(it->second))(s.second);
   }
-  Run(caster, progress);
-  typename TCaster::OutputImageType::Pointer out = caster->GetOutput();
-  out->DisconnectPipeline();
-  return ArrayOf<float>(out.GetPointer(), 4);
+}
+
+/** A region (x0, y0, z0, x1, y1, z1: first and one past the last index) as an ITK region. */
+itk::ImageRegion<3>
+RegionOf(const std::array<long, 6> & box)
+{
+  itk::ImageRegion<3> region;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    if (box[k + 3] <= box[k])
+    {
+      throw ArgumentError("region expects (x0, y0, z0, x1, y1, z1) with x0 < x1, y0 < y1, z0 < z1");
+    }
+    region.SetIndex(k, box[k]);
+    region.SetSize(k, itk::SizeValueType(box[k + 3] - box[k]));
+  }
+  return region;
+}
+
+std::array<long, 6>
+BoxOf(const itk::ImageRegion<3> & region)
+{
+  std::array<long, 6> box;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    box[k] = long(region.GetIndex(k));
+    box[k + 3] = long(region.GetIndex(k) + itk::IndexValueType(region.GetSize(k)));
+  }
+  return box;
+}
+
+/** A source of the whole volume \a whole (x, y, z sizes) holding \a array, whose first voxel is
+ * \a start (x, y, z). */
+template <typename TImage, typename TComponent>
+typename itk::HeldRegionImageSource<TImage>::Pointer
+HeldSource(const py::array_t<TComponent, py::array::c_style> & array,
+           unsigned int channels,
+           const std::array<long, 3> & start,
+           const std::array<long, 3> & whole,
+           const Geometry & g,
+           const std::string & what)
+{
+  const auto zyx = VolumeShape(array, channels, what);
+  auto source = itk::HeldRegionImageSource<TImage>::New();
+  source->SetImage(ImageOver<TImage>(array, zyx, g, { { start[0], start[1], start[2] } }));
+  typename TImage::RegionType largest;
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    largest.SetSize(k, itk::SizeValueType(whole[k]));
+  }
+  source->SetLargestRegion(largest);
+  return source;
 }
 } // namespace
 
@@ -125,6 +191,86 @@ AddRender(py::module_ & m)
     py::arg("background"),
     py::arg("settings"),
     py::arg("progress"));
+  m.def(
+    "render_plan",
+    [](const std::array<long, 3> & whole,
+       const py::object & spacing,
+       const py::object & origin,
+       const py::object & direction,
+       const std::map<std::string, std::vector<std::string>> & options,
+       const std::map<std::string, double> & settings) {
+      // The camera of the whole volume, with one voxel held: the bricks front to back.
+      const auto g = ReadGeometry(spacing, origin, direction);
+      const py::array_t<uint8_t, py::array::c_style> voxel({ 1, 1, 1, 3 });
+      const py::array_t<float, py::array::c_style> alpha({ 1, 1, 1 });
+      const auto color = HeldSource<RGBImage, uint8_t>(voxel, 3, { { 0, 0, 0 } }, whole, g, "render_plan");
+      const auto opacity = HeldSource<FloatImage, float>(alpha, 0, { { 0, 0, 0 } }, whole, g, "render_plan");
+      Arguments a;
+      a.values = options;
+      auto caster = RenderCaster::New();
+      caster->SetColorImage(color->GetOutput());
+      caster->SetOpacityImage(opacity->GetOutput());
+      Configure(caster.GetPointer(), a, Extras{ { { 0, 0, 0, 0 } }, settings });
+      caster->UpdateOutputInformation();
+      std::vector<std::array<long, 6>> boxes;
+      for (const auto & region : caster->GetBrickRegionsFrontToBack())
+      {
+        boxes.push_back(BoxOf(region));
+      }
+      return boxes;
+    },
+    py::arg("whole"),
+    py::arg("spacing"),
+    py::arg("origin"),
+    py::arg("direction"),
+    py::arg("options"),
+    py::arg("settings"));
+  m.def(
+    "render_part",
+    [](const py::array & rgb,
+       const py::array & opacity,
+       const std::array<long, 3> & colorStart,
+       const std::array<long, 3> & opacityStart,
+       const std::array<long, 3> & whole,
+       const std::array<long, 6> & part,
+       const py::object & spacing,
+       const py::object & origin,
+       const py::object & direction,
+       const std::map<std::string, std::vector<std::string>> & options,
+       const std::map<std::string, double> & settings) {
+      const auto g = ReadGeometry(spacing, origin, direction);
+      if (ComponentOf(rgb, "render_part's rgb") != Component::UInt8 ||
+          ComponentOf(opacity, "render_part's opacity") != Component::Float32)
+      {
+        throw ArgumentError("render_part takes uint8 RGB and float32 opacity", true);
+      }
+      const auto c = Contiguous<uint8_t>(rgb);
+      const auto o = Contiguous<float>(opacity);
+      const auto color = HeldSource<RGBImage, uint8_t>(c, 3, colorStart, whole, g, "render_part's rgb");
+      const auto alpha = HeldSource<FloatImage, float>(o, 0, opacityStart, whole, g, "render_part's opacity");
+      Arguments a;
+      a.values = options;
+      auto caster = RenderCaster::New();
+      caster->SetColorImage(color->GetOutput());
+      caster->SetOpacityImage(alpha->GetOutput());
+      Configure(caster.GetPointer(), a, Extras{ { { 0, 0, 0, 0 } }, settings });
+      caster->SetPartialRegion(RegionOf(part));
+      Run(caster, py::none());
+      RenderCaster::OutputImageType::Pointer out = caster->GetOutput();
+      out->DisconnectPipeline();
+      return ArrayOf<float>(out.GetPointer(), 4);
+    },
+    py::arg("rgb"),
+    py::arg("opacity"),
+    py::arg("color_start"),
+    py::arg("opacity_start"),
+    py::arg("whole"),
+    py::arg("part"),
+    py::arg("spacing"),
+    py::arg("origin"),
+    py::arg("direction"),
+    py::arg("options"),
+    py::arg("settings"));
 }
 } // namespace python
 } // namespace colorvol
