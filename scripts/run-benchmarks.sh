@@ -49,6 +49,23 @@ if [ "${COLORVOL_BENCHMARK_SCALE:-1}" != 0 ]; then
 else
   rm -f "$out/scale.json" "$out/bricks.json"
 fi
+# colorvol.dask on a LocalCluster of 1 and 2 worker processes, from a zarr store of the phantom
+# (scratch: COLORVOL_BENCHMARK_SCRATCH or $TMPDIR); the Visible-Male-size store is 13 GB.
+scratch="${COLORVOL_BENCHMARK_SCRATCH:-${TMPDIR:-/tmp}}/colorvol-dask"
+mkdir -p "$scratch"
+dask_bench() { # SIZE BRICK WORKERS REPEAT
+  echo "== dask $1" >&2
+  PYTHONPATH="$build/Wrapping/Python" "$python" "$root/Testing/Benchmarks/colorvol_dask_benchmark.py" \
+    --size "$1" --brick "$2" --workers "$3" --repeat "$4" --store "$scratch/phantom_$1.zarr" --out "$out" | tee "$out/dask_$1.txt"
+}
+# The interpreter the bindings were built for (CMake's choice: it has NumPy).
+python="$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")"
+if [ -n "$python" ] && [ -n "$(ls "$build"/Wrapping/Python/colorvol/_colorvol*.so 2> /dev/null)" ]; then
+  dask_bench 512x512x256 64 1,2 3
+  if [ "${COLORVOL_BENCHMARK_SCALE:-1}" != 0 ]; then
+    dask_bench 2048x1216x1871 128 2 1
+  fi
+fi
 # The JSONs name the programs by their path in the build folder, not on this machine.
 sed -i -E 's|"executable": "[^"]*/(Testing/Benchmarks/[^"/]*)"|"executable": "\1"|' "$out"/*.json
 python3 "$root/scripts/benchmark-report.py" "$out"

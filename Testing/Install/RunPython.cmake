@@ -1,6 +1,6 @@
 # Installs the ColorVol build tree into a prefix under WORK_DIR, then imports the installed
 # package colorvol (not the build tree's) with PYTHON from the prefix's site-packages and runs
-# every Python block of the README's "From Python" section.
+# every Python block of the README's "From Python" section, each as a script.
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${COLORVOL_BINARY_DIR} --prefix ${prefix} OUTPUT_QUIET
@@ -24,7 +24,9 @@ if(NOT end EQUAL -1)
   math(EXPR end "${end} + 3")
   string(SUBSTRING "${section}" 0 ${end} section)
 endif()
-set(script "import os, colorvol\nassert os.path.realpath(colorvol.__file__).startswith(os.path.realpath('${site}')), colorvol.__file__\n")
+file(MAKE_DIRECTORY ${WORK_DIR}/run)
+file(WRITE ${WORK_DIR}/installed.py "import os, colorvol\nassert os.path.realpath(colorvol.__file__).startswith(os.path.realpath('${site}')), colorvol.__file__\n")
+set(scripts ${WORK_DIR}/installed.py)
 set(blocks 0)
 string(FIND "${section}" "```python\n" open)
 while(NOT open EQUAL -1)
@@ -33,17 +35,19 @@ while(NOT open EQUAL -1)
   string(FIND "${section}" "```" close)
   string(SUBSTRING "${section}" 0 ${close} block)
   string(SUBSTRING "${section}" ${close} -1 section)
-  string(APPEND script "${block}\n")
+  file(WRITE ${WORK_DIR}/readme_${blocks}.py "${block}")
+  list(APPEND scripts ${WORK_DIR}/readme_${blocks}.py)
   math(EXPR blocks "${blocks} + 1")
   string(FIND "${section}" "```python\n" open)
 endwhile()
 if(blocks LESS 1)
   message(FATAL_ERROR "README.md's 'From Python' section has no Python block")
 endif()
-file(WRITE ${WORK_DIR}/readme.py "${script}")
-file(MAKE_DIRECTORY ${WORK_DIR}/run)
-execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} PYTHONDONTWRITEBYTECODE=1 ${PYTHON} ${WORK_DIR}/readme.py
-  WORKING_DIRECTORY ${WORK_DIR}/run RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "the README's Python blocks failed against the installed package: ${rc}")
-endif()
+# Each block is a script of its own (a block that starts worker processes has them import it).
+foreach(script ${scripts})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} PYTHONDONTWRITEBYTECODE=1 ${PYTHON} ${script}
+    WORKING_DIRECTORY ${WORK_DIR}/run RESULT_VARIABLE rc TIMEOUT 300)
+  if(rc)
+    message(FATAL_ERROR "${script} (the README's Python) failed against the installed package: ${rc}")
+  endif()
+endforeach()

@@ -333,3 +333,51 @@ TEST(ColorVolumeRayCastParts, RegionsThatAreNoUnionOfBricksAndOtherMisusesThrow)
   c->SetPartialRegion(good);
   EXPECT_THROW(c->Update(), itk::ExceptionObject);
 }
+
+TEST(ColorVolumeRayCastParts, AllAPartColorsLiesInItsFootprint)
+{
+  // Every pixel a part colors lies in GetPartialRegionFootprint(), and the footprint requested
+  // alone gives those pixels bit for bit (the rest of the image is never computed).
+  const Phantom8 p = TexturedBall8();
+  for (const auto & scene : PartScenes())
+  {
+    auto planner = Caster8::New();
+    planner->SetColorImage(p.color);
+    planner->SetOpacityImage(p.alpha);
+    planner->SetBrickSize(16);
+    scene.set(planner);
+    planner->UpdateOutputInformation();
+    for (const auto & region : planner->GetBrickRegionsFrontToBack())
+    {
+      auto part = Caster8::New();
+      part->SetColorImage(p.color);
+      part->SetOpacityImage(p.alpha);
+      part->SetBrickSize(16);
+      scene.set(part);
+      part->SetPartialRegion(region);
+      const auto whole = Update(part);
+      part->UpdateOutputInformation();
+      const auto footprint = part->GetPartialRegionFootprint();
+      itk::ImageRegionConstIteratorWithIndex<OutImage> it(whole, whole->GetLargestPossibleRegion());
+      for (; !it.IsAtEnd(); ++it)
+      {
+        const bool colored = it.Get()[3] != 0.0f || it.Get()[0] != 0.0f;
+        EXPECT_TRUE(!colored || footprint.IsInside(it.GetIndex()))
+          << scene.name << " " << region << " " << it.GetIndex();
+      }
+      if (footprint.GetNumberOfPixels() == 0)
+      {
+        continue;
+      }
+      part->GetOutput()->SetRequestedRegion(footprint);
+      part->Modified();
+      part->Update();
+      EXPECT_EQ(part->GetOutput()->GetBufferedRegion(), footprint);
+      itk::ImageRegionConstIteratorWithIndex<OutImage> f(part->GetOutput(), footprint);
+      for (; !f.IsAtEnd(); ++f)
+      {
+        ASSERT_EQ(f.Get(), whole->GetPixel(f.GetIndex())) << scene.name;
+      }
+    }
+  }
+}

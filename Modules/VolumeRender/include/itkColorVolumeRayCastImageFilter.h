@@ -447,6 +447,11 @@ public:
    * SetPartialRegion and composite in this order. */
   std::vector<RegionType>
   GetBrickRegionsFrontToBack();
+  /** The output pixels whose rays may meet PartialRegion, after UpdateOutputInformation() (the
+   * largest region without one, or when the part's box reaches behind the eye): the only ones a
+   * part colors, so that a caller may request just these (the output's requested region). */
+  OutputImageRegionType
+  GetPartialRegionFootprint() const;
 
 protected:
   ColorVolumeRayCastImageFilter();

@@ -180,49 +180,69 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Renders
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+auto
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::GetPartialRegionFootprint() const
+  -> OutputImageRegionType
+{
+  OutputImageRegionType largest = this->GetOutput()->GetLargestPossibleRegion();
+  if (!m_UsePartialRegion)
+  {
+    return largest;
+  }
+  // The part's box (one voxel wider: its cells' corners and gradients) projected, one pixel more:
+  // rays outside cannot meet it. A corner behind the eye: every ray.
+  const ColorImageType * color = this->GetInput();
+  double box[2][2] = { { 1e300, 1e300 }, { -1e300, -1e300 } };
+  for (int c = 0; c < 8; ++c)
+  {
+    ContinuousIndex<double, 3> index;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      index[k] = (c >> k) & 1 ? double(m_PartialRegion.GetIndex(k) + IndexValueType(m_PartialRegion.GetSize(k)))
+                              : double(m_PartialRegion.GetIndex(k)) - 1.0;
+    }
+    PointType point;
+    color->TransformContinuousIndexToPhysicalPoint(index, point);
+    ContinuousIndex<double, 2> q;
+    if (!this->TransformPhysicalPointToImage(point, q))
+    {
+      return largest;
+    }
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      box[0][k] = std::min(box[0][k], q[k]);
+      box[1][k] = std::max(box[1][k], q[k]);
+    }
+  }
+  OutputImageRegionType footprint;
+  for (unsigned int k = 0; k < 2; ++k)
+  {
+    const double lo = std::max(std::floor(box[0][k]) - 1.0, double(largest.GetIndex(k)));
+    const double hi =
+      std::min(std::ceil(box[1][k]) + 1.0, double(largest.GetIndex(k)) + double(largest.GetSize(k)) - 1.0);
+    footprint.SetIndex(k, IndexValueType(lo));
+    footprint.SetSize(k, hi >= lo ? SizeValueType(hi - lo + 1.0) : 0);
+  }
+  return footprint;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 std::vector<uint32_t>
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PartialPixels(
   const OutputImageRegionType & region) const
 {
   std::vector<uint32_t> all;
-  long lo[2] = { 0, 0 }, hi[2] = { long(region.GetSize(0)) - 1, long(region.GetSize(1)) - 1 };
-  if (m_UsePartialRegion)
+  OutputImageRegionType rays = this->GetPartialRegionFootprint();
+  if (!rays.Crop(region))
   {
-    // The part's box (one voxel wider: its cells' corners and gradients) projected: rays outside
-    // its footprint, one pixel more, cannot meet it. A corner behind the eye: every ray.
-    const ColorImageType * color = this->GetInput();
-    double box[2][2] = { { 1e300, 1e300 }, { -1e300, -1e300 } };
-    bool visible = true;
-    for (int c = 0; c < 8 && visible; ++c)
-    {
-      ContinuousIndex<double, 3> index;
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        index[k] = (c >> k) & 1 ? double(m_PartialRegion.GetIndex(k) + IndexValueType(m_PartialRegion.GetSize(k)))
-                                : double(m_PartialRegion.GetIndex(k)) - 1.0;
-      }
-      PointType point;
-      color->TransformContinuousIndexToPhysicalPoint(index, point);
-      ContinuousIndex<double, 2> q;
-      visible = this->TransformPhysicalPointToImage(point, q);
-      for (unsigned int k = 0; k < 2 && visible; ++k)
-      {
-        box[0][k] = std::min(box[0][k], q[k]);
-        box[1][k] = std::max(box[1][k], q[k]);
-      }
-    }
-    for (unsigned int k = 0; k < 2 && visible; ++k)
-    {
-      lo[k] = std::max(lo[k], long(std::floor(box[0][k])) - 1 - long(region.GetIndex(k)));
-      hi[k] = std::min(hi[k], long(std::ceil(box[1][k])) + 1 - long(region.GetIndex(k)));
-    }
+    return all;
   }
   const uint32_t width = uint32_t(region.GetSize(0));
-  for (long y = lo[1]; y <= hi[1]; ++y)
+  for (IndexValueType y = rays.GetIndex(1); y < rays.GetIndex(1) + IndexValueType(rays.GetSize(1)); ++y)
   {
-    for (long x = lo[0]; x <= hi[0]; ++x)
+    for (IndexValueType x = rays.GetIndex(0); x < rays.GetIndex(0) + IndexValueType(rays.GetSize(0)); ++x)
     {
-      all.push_back(uint32_t(y) * width + uint32_t(x));
+      all.push_back(uint32_t(y - region.GetIndex(1)) * width + uint32_t(x - region.GetIndex(0)));
     }
   }
   return all;

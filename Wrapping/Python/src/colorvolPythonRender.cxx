@@ -255,10 +255,19 @@ AddRender(py::module_ & m)
       caster->SetOpacityImage(alpha->GetOutput());
       Configure(caster.GetPointer(), a, Extras{ { { 0, 0, 0, 0 } }, settings });
       caster->SetPartialRegion(RegionOf(part));
+      // Only the pixels whose rays may meet the part: (image, row, column of its first pixel).
+      caster->UpdateOutputInformation();
+      const auto footprint = caster->GetPartialRegionFootprint();
+      if (footprint.GetNumberOfPixels() == 0)
+      {
+        return py::object(py::none());
+      }
+      caster->GetOutput()->SetRequestedRegion(footprint);
       Run(caster, py::none());
       RenderCaster::OutputImageType::Pointer out = caster->GetOutput();
       out->DisconnectPipeline();
-      return ArrayOf<float>(out.GetPointer(), 4);
+      return py::object(
+        py::make_tuple(ArrayOf<float>(out.GetPointer(), 4), footprint.GetIndex(1), footprint.GetIndex(0)));
     },
     py::arg("rgb"),
     py::arg("opacity"),
