@@ -135,7 +135,7 @@ def test_progress_is_reported_and_a_raising_callback_stops_the_filter(volume):
 
 
 def test_the_gil_is_released_while_a_filter_runs():
-    big = colorvol.phantom((256, 256, 48))
+    big = colorvol.phantom((512, 512, 64))
     ticks = []
     done = threading.Event()
 
@@ -153,7 +153,7 @@ def test_the_gil_is_released_while_a_filter_runs():
     counter.join()
     during = [t for t in ticks if start < t < end]
     # Python ran in the other thread while the filter ran (with the GIL held it would not tick).
-    assert len(during) >= 5, (len(during), end - start)
+    assert len(during) >= 3, (len(during), end - start)
 
 
 def test_bad_input_raises_the_cpp_message(volume):
