@@ -19,8 +19,6 @@ import statistics
 import sys
 import time
 
-import numpy
-
 import colorvol
 import colorvol.dask as cdask
 

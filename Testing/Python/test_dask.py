@@ -9,7 +9,6 @@ import time
 import numpy
 import pytest
 
-import dask
 import dask.array as da
 
 import colorvol

@@ -72,7 +72,7 @@ def _check_rgb(darr, what):
     return darr
 
 
-def _check_background(background, dtype):
+def _check_background(background):
     if isinstance(background, str) and background not in ("none", "white", "blue"):
         raise ValueError(
             "background='%s' needs the whole volume (a model of the medium, a specimen mask): "
@@ -97,7 +97,7 @@ def opacity(
     bit to colorvol.opacity of the whole array for any chunking. background: None, a color,
     "white" or "blue" (a per-voxel test; the medium models need the whole volume)."""
     darr = _check_rgb(darr, "colorvol.dask.opacity")
-    _check_background(background, darr.dtype)
+    _check_background(background)
     depth = halo(tf)
     darr = darr.rechunk({3: -1})
     # overlap needs chunks at least as deep as the halo
@@ -233,7 +233,7 @@ def render(
     for name in ("memory_budget", "brick_size", "progress"):
         if name in keywords:
             raise TypeError("colorvol.dask.render takes brick=, not %s=" % name)
-    _check_background(background_color, darr.dtype)
+    _check_background(background_color)
     depth = halo(tf)
     whole = [int(darr.shape[2]), int(darr.shape[1]), int(darr.shape[0])]  # x, y, z
     options, settings = colorvol._render_options(dict(keywords, brick_size=brick))
