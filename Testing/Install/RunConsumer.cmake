@@ -1,39 +1,22 @@
 # Installs the ColorVol build tree into a prefix under WORK_DIR, then builds and runs the
 # consumer project against that prefix with find_package(ColorVol REQUIRED).
-file(REMOVE_RECURSE ${WORK_DIR})
+include(${CMAKE_CURRENT_LIST_DIR}/InstallCommon.cmake)
 set(prefix ${WORK_DIR}/prefix)
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${COLORVOL_BINARY_DIR} --prefix ${prefix}
-  RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "cmake --install failed: ${rc}")
-endif()
+colorvol_install_into(${prefix})
 if(NOT EXISTS ${prefix}/include/ColorVol/itkRGBToLuvImageFilter.h)
   message(FATAL_ERROR "headers were not installed under ${prefix}/include/ColorVol")
 endif()
 # The consumer's sources, plus every C++ block of the README's "pipeline in ten lines" section
 # wrapped in main(): the README's code must compile against the installed package.
 file(COPY ${CONSUMER_SOURCE_DIR}/ DESTINATION ${WORK_DIR}/src)
-file(READ ${README} readme)
-string(FIND "${readme}" "## The pipeline in ten lines" start)
-if(start EQUAL -1)
-  message(FATAL_ERROR "README.md has no 'The pipeline in ten lines' section")
+colorvol_readme_blocks(${README} "The pipeline in ten lines" cpp ${WORK_DIR}/blocks snippets)
+if(snippets LESS 2)
+  message(FATAL_ERROR "README.md's pipeline section has ${snippets} C++ blocks, expected 2")
 endif()
-string(SUBSTRING "${readme}" ${start} -1 section)
-string(SUBSTRING "${section}" 3 -1 rest)
-string(FIND "${rest}" "\n## " end)
-if(NOT end EQUAL -1)
-  math(EXPR end "${end} + 3")
-  string(SUBSTRING "${section}" 0 ${end} section)
-endif()
-set(snippets 0)
-string(FIND "${section}" "```cpp\n" open)
-while(NOT open EQUAL -1)
-  math(EXPR open "${open} + 7")
-  string(SUBSTRING "${section}" ${open} -1 section)
-  string(FIND "${section}" "```" close)
-  string(SUBSTRING "${section}" 0 ${close} snippet)
-  string(SUBSTRING "${section}" ${close} -1 section)
-  file(WRITE ${WORK_DIR}/src/readme_snippet_${snippets}.cxx
+math(EXPR last "${snippets} - 1")
+foreach(i RANGE ${last})
+  file(READ ${WORK_DIR}/blocks/block_${i}.txt snippet)
+  file(WRITE ${WORK_DIR}/src/readme_snippet_${i}.cxx
 "#include \"itkColorDistanceGradientFilter.h\"
 #include \"itkColorVolumeRayCastImageFilter.h\"
 #include \"itkGradientDotOpacityFilter.h\"
@@ -50,12 +33,7 @@ ${snippet}
   return 0;
 }
 ")
-  math(EXPR snippets "${snippets} + 1")
-  string(FIND "${section}" "```cpp\n" open)
-endwhile()
-if(snippets LESS 2)
-  message(FATAL_ERROR "README.md's pipeline section has ${snippets} C++ blocks, expected 2")
-endif()
+endforeach()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
   RESULT_VARIABLE rc)

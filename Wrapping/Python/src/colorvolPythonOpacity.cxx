@@ -162,6 +162,86 @@ FilterOpacity(const py::array & rgb,
   }
   return py::make_tuple(ArrayOf<float>(out.GetPointer(), 0), gradient);
 }
+/** colorvol.opacity: 8-bit sRGB through the tool's settings (its options, its messages, the same
+ * bits as colorvol opacity), other input through PhotographicOpacityImageFilter. */
+py::tuple
+Opacity(const py::array & rgb,
+        const std::string & tf,
+        const py::object & scale,
+        double exponent,
+        const py::object & background,
+        double tolerance,
+        const std::string & specimen,
+        const std::string & profile,
+        const py::object & spacing,
+        const py::object & origin,
+        const py::object & direction,
+        bool withGradient,
+        const py::object & progress)
+{
+  const auto g = ReadGeometry(spacing, origin, direction);
+  const auto component = ComponentOf(rgb, "opacity's rgb");
+  const bool named = py::isinstance<py::str>(background);
+  if (component == Component::UInt8 && profile == "srgb")
+  {
+    // The tool's path: its options, its messages, the same bits as colorvol opacity.
+    Arguments a;
+    a.values["--tf"] = { tf };
+    if (!scale.is_none())
+    {
+      a.values["--scale"] = { std::string(py::str(py::repr(py::float_(scale)))) };
+    }
+    a.values["--exponent"] = { std::string(py::str(py::repr(py::float_(exponent)))) };
+    a.values["--background-tolerance"] = { std::string(py::str(py::repr(py::float_(tolerance)))) };
+    a.values["--specimen"] = { specimen };
+    if (background.is_none())
+    {
+      a.values["--background"] = { "none" };
+    }
+    else if (named)
+    {
+      a.values["--background"] = { background.cast<std::string>() };
+    }
+    else
+    {
+      const auto c = background.cast<std::array<double, 3>>();
+      a.values["--background"] = { std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]) };
+    }
+    return ToolOpacity(rgb, g, a, withGradient, progress);
+  }
+  py::object color = background;
+  if (named)
+  {
+    // The tool's named colors; the medium models need 8-bit sRGB.
+    const auto b = background.cast<std::string>();
+    const auto blue = itk::PhotographicPhantomImageSource<RGBImage>::MediumColor();
+    if (b == "none")
+    {
+      color = py::none();
+    }
+    else if (b == "white" || b == "blue")
+    {
+      color = b == "white" ? py::make_tuple(255, 255, 255) : py::make_tuple(blue[0], blue[1], blue[2]);
+    }
+    else
+    {
+      throw ArgumentError("background='" + b + "' is for 8-bit sRGB input (dtype uint8, profile 'srgb'); give " +
+                          "this input a color (R, G, B in 0..255), 'white', 'blue' or None");
+    }
+  }
+  const auto p = ProfileByName(profile, 2.2);
+  switch (component)
+  {
+    case Component::UInt8:
+      return FilterOpacity<uint8_t>(rgb, g, tf, scale, exponent, color, tolerance, p, withGradient, progress);
+    case Component::UInt16:
+      return FilterOpacity<uint16_t>(rgb, g, tf, scale, exponent, color, tolerance, p, withGradient, progress);
+    case Component::Float32:
+      return FilterOpacity<float>(rgb, g, tf, scale, exponent, color, tolerance, p, withGradient, progress);
+    default:
+      throw ArgumentError("opacity's rgb has dtype " + DtypeName(rgb) + "; expected uint8, uint16 or float32", true);
+  }
+}
 } // namespace
 
 void
@@ -226,98 +306,21 @@ AddOpacity(py::module_ & m)
     py::arg("origin"),
     py::arg("direction"),
     py::arg("progress"));
-  m.def(
-    "opacity",
-    [](const py::array & rgb,
-       const std::string & tf,
-       const py::object & scale,
-       double exponent,
-       const py::object & background,
-       double tolerance,
-       const std::string & specimen,
-       const std::string & profile,
-       const py::object & spacing,
-       const py::object & origin,
-       const py::object & direction,
-       bool withGradient,
-       const py::object & progress) {
-      const auto g = ReadGeometry(spacing, origin, direction);
-      const auto component = ComponentOf(rgb, "opacity's rgb");
-      const bool named = py::isinstance<py::str>(background);
-      if (component == Component::UInt8 && profile == "srgb")
-      {
-        // The tool's path: its options, its messages, the same bits as colorvol opacity.
-        Arguments a;
-        a.values["--tf"] = { tf };
-        if (!scale.is_none())
-        {
-          a.values["--scale"] = { std::string(py::str(py::repr(py::float_(scale)))) };
-        }
-        a.values["--exponent"] = { std::string(py::str(py::repr(py::float_(exponent)))) };
-        a.values["--background-tolerance"] = { std::string(py::str(py::repr(py::float_(tolerance)))) };
-        a.values["--specimen"] = { specimen };
-        if (background.is_none())
-        {
-          a.values["--background"] = { "none" };
-        }
-        else if (named)
-        {
-          a.values["--background"] = { background.cast<std::string>() };
-        }
-        else
-        {
-          const auto c = background.cast<std::array<double, 3>>();
-          a.values["--background"] = { std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]) };
-        }
-        return ToolOpacity(rgb, g, a, withGradient, progress);
-      }
-      py::object color = background;
-      if (named)
-      {
-        // The tool's named colors; the medium models need 8-bit sRGB.
-        const auto b = background.cast<std::string>();
-        const auto blue = itk::PhotographicPhantomImageSource<RGBImage>::MediumColor();
-        if (b == "none")
-        {
-          color = py::none();
-        }
-        else if (b == "white" || b == "blue")
-        {
-          color = b == "white" ? py::make_tuple(255, 255, 255) : py::make_tuple(blue[0], blue[1], blue[2]);
-        }
-        else
-        {
-          throw ArgumentError("background='" + b + "' is for 8-bit sRGB input (dtype uint8, profile 'srgb'); give " +
-                              "this input a color (R, G, B in 0..255), 'white', 'blue' or None");
-        }
-      }
-      const auto p = ProfileByName(profile, 2.2);
-      switch (component)
-      {
-        case Component::UInt8:
-          return FilterOpacity<uint8_t>(rgb, g, tf, scale, exponent, color, tolerance, p, withGradient, progress);
-        case Component::UInt16:
-          return FilterOpacity<uint16_t>(rgb, g, tf, scale, exponent, color, tolerance, p, withGradient, progress);
-        case Component::Float32:
-          return FilterOpacity<float>(rgb, g, tf, scale, exponent, color, tolerance, p, withGradient, progress);
-        default:
-          throw ArgumentError("opacity's rgb has dtype " + DtypeName(rgb) + "; expected uint8, uint16 or float32",
-                              true);
-      }
-    },
-    py::arg("rgb"),
-    py::arg("tf"),
-    py::arg("scale"),
-    py::arg("exponent"),
-    py::arg("background"),
-    py::arg("background_tolerance"),
-    py::arg("specimen"),
-    py::arg("profile"),
-    py::arg("spacing"),
-    py::arg("origin"),
-    py::arg("direction"),
-    py::arg("return_gradient"),
-    py::arg("progress"));
+  m.def("opacity",
+        &Opacity,
+        py::arg("rgb"),
+        py::arg("tf"),
+        py::arg("scale"),
+        py::arg("exponent"),
+        py::arg("background"),
+        py::arg("background_tolerance"),
+        py::arg("specimen"),
+        py::arg("profile"),
+        py::arg("spacing"),
+        py::arg("origin"),
+        py::arg("direction"),
+        py::arg("return_gradient"),
+        py::arg("progress"));
 }
 } // namespace python
 } // namespace colorvol

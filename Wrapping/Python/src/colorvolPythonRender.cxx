@@ -148,6 +148,23 @@ HeldSource(const py::array_t<TComponent, py::array::c_style> & array,
   source->SetLargestRegion(largest);
   return source;
 }
+
+/** The 8-bit caster of a part of the whole volume (over held-region sources), the tool's options
+ * and the settings on it, its background 0 (parts composite over it later). */
+RenderCaster::Pointer
+HeldCaster(const RGBImage * color,
+           const FloatImage * opacity,
+           const std::map<std::string, std::vector<std::string>> & options,
+           const std::map<std::string, double> & settings)
+{
+  Arguments a;
+  a.values = options;
+  auto caster = RenderCaster::New();
+  caster->SetColorImage(color);
+  caster->SetOpacityImage(opacity);
+  Configure(caster.GetPointer(), a, Extras{ { { 0, 0, 0, 0 } }, settings });
+  return caster;
+}
 } // namespace
 
 void
@@ -205,12 +222,7 @@ AddRender(py::module_ & m)
       const py::array_t<float, py::array::c_style> alpha({ 1, 1, 1 });
       const auto color = HeldSource<RGBImage, uint8_t>(voxel, 3, { { 0, 0, 0 } }, whole, g, "render_plan");
       const auto opacity = HeldSource<FloatImage, float>(alpha, 0, { { 0, 0, 0 } }, whole, g, "render_plan");
-      Arguments a;
-      a.values = options;
-      auto caster = RenderCaster::New();
-      caster->SetColorImage(color->GetOutput());
-      caster->SetOpacityImage(opacity->GetOutput());
-      Configure(caster.GetPointer(), a, Extras{ { { 0, 0, 0, 0 } }, settings });
+      const auto caster = HeldCaster(color->GetOutput(), opacity->GetOutput(), options, settings);
       caster->UpdateOutputInformation();
       std::vector<std::array<long, 6>> boxes;
       for (const auto & region : caster->GetBrickRegionsFrontToBack())
@@ -248,12 +260,7 @@ AddRender(py::module_ & m)
       const auto o = Contiguous<float>(opacity);
       const auto color = HeldSource<RGBImage, uint8_t>(c, 3, colorStart, whole, g, "render_part's rgb");
       const auto alpha = HeldSource<FloatImage, float>(o, 0, opacityStart, whole, g, "render_part's opacity");
-      Arguments a;
-      a.values = options;
-      auto caster = RenderCaster::New();
-      caster->SetColorImage(color->GetOutput());
-      caster->SetOpacityImage(alpha->GetOutput());
-      Configure(caster.GetPointer(), a, Extras{ { { 0, 0, 0, 0 } }, settings });
+      const auto caster = HeldCaster(color->GetOutput(), alpha->GetOutput(), options, settings);
       caster->SetPartialRegion(RegionOf(part));
       // Only the pixels whose rays may meet the part: (image, row, column of its first pixel).
       caster->UpdateOutputInformation();

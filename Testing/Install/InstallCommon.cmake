@@ -1,0 +1,45 @@
+# What the install tests share: the build tree installed into a fresh prefix, and the code blocks
+# of one README section written out as files.
+
+# Installs COLORVOL_BINARY_DIR into ${prefix} (emptied first, with the rest of WORK_DIR).
+function(colorvol_install_into prefix)
+  file(REMOVE_RECURSE ${WORK_DIR})
+  execute_process(COMMAND ${CMAKE_COMMAND} --install ${COLORVOL_BINARY_DIR} --prefix ${prefix} OUTPUT_QUIET
+    RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "cmake --install failed: ${rc}")
+  endif()
+endfunction()
+
+# Writes the ```<language> blocks of README's section "## <title>" (up to the next "## ") to
+# <directory>/block_<i>.txt and sets <count> to their number.
+function(colorvol_readme_blocks readme title language directory count)
+  file(READ ${readme} text)
+  string(FIND "${text}" "## ${title}" start)
+  if(start EQUAL -1)
+    message(FATAL_ERROR "README.md has no '${title}' section")
+  endif()
+  string(SUBSTRING "${text}" ${start} -1 section)
+  string(SUBSTRING "${section}" 3 -1 rest)
+  string(FIND "${rest}" "\n## " end)
+  if(NOT end EQUAL -1)
+    math(EXPR end "${end} + 3")
+    string(SUBSTRING "${section}" 0 ${end} section)
+  endif()
+  set(fence "```${language}\n")
+  string(LENGTH "${fence}" skip)
+  set(n 0)
+  file(MAKE_DIRECTORY ${directory})
+  string(FIND "${section}" "${fence}" open)
+  while(NOT open EQUAL -1)
+    math(EXPR open "${open} + ${skip}")
+    string(SUBSTRING "${section}" ${open} -1 section)
+    string(FIND "${section}" "```" close)
+    string(SUBSTRING "${section}" 0 ${close} block)
+    string(SUBSTRING "${section}" ${close} -1 section)
+    file(WRITE ${directory}/block_${n}.txt "${block}")
+    math(EXPR n "${n} + 1")
+    string(FIND "${section}" "${fence}" open)
+  endwhile()
+  set(${count} ${n} PARENT_SCOPE)
+endfunction()
