@@ -8,6 +8,7 @@ add_library(colorvol_commands STATIC
   colorvolOutput.cxx
   colorvolMain.cxx
   colorvolRender.cxx
+  colorvolRenderJob.cxx
   colorvolRenderOptions.cxx
   colorvolOpacity.cxx
   colorvolPhantom.cxx

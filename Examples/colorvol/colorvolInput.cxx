@@ -565,7 +565,11 @@ Name(TransferFunctionEnum tf)
 }
 
 OpacitySettings
-ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox, itk::SizeValueType maskBudget)
+ReadOpacitySettings(const Arguments & a,
+                    const RGBImage * image,
+                    bool forTheBox,
+                    itk::SizeValueType maskBudget,
+                    const OpacitySettings * sameMedium)
 {
   OpacitySettings o;
   const std::string tf = a.Get("--tf", "luv-grad");
@@ -594,8 +598,17 @@ ReadOpacitySettings(const Arguments & a, const RGBImage * image, bool forTheBox,
     o.backgroundTolerance = Number("--background-tolerance", a.Get("--background-tolerance"));
   }
   const std::string background = a.Get("--background", "medium");
-  o.background = BackgroundColor(background, image, o.suppressBackground);
   CheckSpecimenOptions(a);
+  if (sameMedium && NamesMediumModel(background))
+  {
+    o.background = sameMedium->background;
+    o.suppressBackground = sameMedium->suppressBackground;
+    o.medium = sameMedium->medium;
+    o.mediumFinding = sameMedium->mediumFinding;
+    o.specimen = sameMedium->specimen;
+    return o;
+  }
+  o.background = BackgroundColor(background, image, o.suppressBackground);
   if (NamesMediumModel(background))
   {
     FindMediumModel(a, image, background, o);

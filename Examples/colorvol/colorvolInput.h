@@ -88,12 +88,15 @@ struct OpacitySettings
 /** The opacity options of \a a (a --background medium model is estimated from \a image, and its
  * specimen mask computed; with \a forTheBox, even with --specimen off). \a maskBudget (bytes, 0:
  * none): with --specimen auto a pipeline's \a image (read brick by brick) gets the mask only when
- * it takes at most an eighth of it; --specimen on refuses a mask over half of it. */
+ * it takes at most an eighth of it; --specimen on refuses a mask over half of it. \a sameMedium:
+ * settings read before for the same --background medium model and --specimen, whose medium and
+ * mask are taken as they are. */
 OpacitySettings
 ReadOpacitySettings(const Arguments & a,
                     const RGBImage * image,
                     bool forTheBox = false,
-                    itk::SizeValueType maskBudget = 0);
+                    itk::SizeValueType maskBudget = 0,
+                    const OpacitySettings * sameMedium = nullptr);
 
 /** Whether --background names a medium model (medium, sample:X,Y,W,H) rather than a color. */
 bool

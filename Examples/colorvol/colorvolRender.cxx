@@ -6,66 +6,15 @@
 #include "colorvolCommands.h"
 #include "colorvolInput.h"
 #include "colorvolOutput.h"
-#include "colorvolRenderOptions.h"
+#include "colorvolRenderJob.h"
 
-#include "itkColorVolumeRayCastImageFilter.h"
 #include "itkImageFileChecks.h"
-#include "itkRGBAPixel.h"
-#include "itkSliceStackFileNames.h"
 
-#include <cmath>
 #include <iostream>
-#include <sstream>
-#include <map>
-
 #include <memory>
-#include <sys/stat.h>
 
 namespace colorvol
 {
-namespace
-{
-/** A file that cannot stream (compressed, or a format read whole) must fit the budget whole: its
- * RGB and the opacity computed from it (4 bytes per voxel) at the least. */
-void
-CheckWholeReadFits(const std::string & in, itk::SizeValueType budget)
-{
-  struct stat st;
-  if (in.rfind("phantom:", 0) == 0 || itk::SliceStackFileNames::IsStack(in) || ::stat(in.c_str(), &st) != 0 ||
-      !S_ISREG(st.st_mode))
-  {
-    return; // not a file: ReadInput says what it is
-  }
-  itk::ImageIOBase::Pointer io;
-  try
-  {
-    io = itk::ImageFileChecks::ReadHeader(in);
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw Failure(itk::ImageFileChecks::OneLine(e));
-  }
-  double voxels = 1.0;
-  for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
-  {
-    voxels *= double(io->GetDimensions(d));
-  }
-  const double bytes = voxels * (3.0 + 4.0);
-  if (bytes > double(budget))
-  {
-    std::ostringstream os;
-    os.precision(3);
-    os << "'" << in
-       << "' cannot be read region by region (only uncompressed MetaImage and raw NRRD stream) and read whole "
-       << "its " << voxels * 1e-6 << " Mvoxel need " << bytes / double(1 << 30) << " GiB, more than --memory-budget "
-       << double(budget) / double(1 << 30)
-       << " GiB; write it as uncompressed .mha or .nrrd to render it brick by brick";
-    throw Failure(os.str());
-  }
-}
-
-} // namespace
-
 const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options]
 
   --tf NAME                L, u, v, rgb-grad, luv-grad, rgb-dot16|17|18, luv-dot16|17|18
@@ -105,51 +54,19 @@ Render(int argc, char * argv[])
   }
   const std::string out = OutputPath(a, a.positional[0]);
   CheckSpecimenOptions(a);
-  auto caster = RenderCaster::New();
-  SetBricking(a, caster.GetPointer());
-  // A generated input stays a pipeline: the caster pulls the regions it needs through the opacity
-  // filter (whole, or brick by brick); a read one is in memory.
+  // A generated or streamed input stays a pipeline: the caster pulls the regions it needs
+  // through the opacity filter (whole, or brick by brick); a read one is in memory.
   std::unique_ptr<JobProgress> job;
   if (!a.Has("--quiet"))
   {
     job = std::make_unique<JobProgress>("colorvol render",
                                         std::vector<JobProgress::Phase>{ { "reading", 1.0 }, { "rendering", 9.0 } });
   }
-  const itk::SizeValueType budget =
-    caster->GetMemoryBudget() > 0 ? caster->GetMemoryBudget() : RenderCaster::DefaultMemoryBudget();
-  const StreamedInput streamed = StreamInput(a, budget);
-  RGBImage::Pointer image = streamed.image;
-  OpacitySettings settings;
-  try
-  {
-    if (image)
-    {
-      settings = ReadOpacitySettings(a, image, false, budget);
-    }
-    else
-    {
-      CheckWholeReadFits(a.positional[0], budget);
-      image = ReadInputWithRegion(a, &settings);
-    }
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw Failure(itk::ImageFileChecks::OneLine(e));
-  }
-  // A stack's decoded slices and the specimen mask share the budget.
-  const itk::SizeValueType held =
-    streamed.sliceCacheBytes + (settings.specimen ? settings.specimen->GetBufferedRegion().GetNumberOfPixels() : 0);
-  caster->SetMemoryBudget(budget > held ? budget - held : 1);
-  const auto opacity = MakeOpacityFilter(image, settings);
-  const auto masked = MaskedOpacity(opacity, settings);
-
-  caster->SetColorImage(image);
-  SetCamera(a, caster.GetPointer());
-  SetCutAways(a, caster.GetPointer());
-  itk::FixedArray<double, 4> background;
-  background.Fill(0.0);
-  caster->SetBackground(background);
-  caster->SetOpacityImage(masked->GetOutput());
+  RenderJob render(a);
+  render.SetView(a);
+  RenderCaster * caster = render.GetCaster();
+  const OpacitySettings & settings = render.GetSettings();
+  const RGBImage * image = render.GetImage();
   try
   {
     if (job)
@@ -159,15 +76,16 @@ Render(int argc, char * argv[])
       caster->UpdateOutputInformation();
       if (caster->GetBrickSizeUsed() > 0)
       {
-        job->ReplacePhases(streamed.image ? 0 : 1,
+        job->ReplacePhases(render.IsStreamed() ? 0 : 1,
                            { { "opacity and rendering, brick by brick", 9.0 }, { "writing", 0.3 } });
-        job->Observe(caster.GetPointer(), "opacity and rendering, brick by brick");
+        job->Observe(caster, "opacity and rendering, brick by brick");
       }
       else
       {
-        job->ReplacePhases(streamed.image ? 0 : 1, { { "opacity", 4.0 }, { "rendering", 5.0 }, { "writing", 0.3 } });
-        job->Observe(opacity.GetPointer(), "opacity");
-        job->Observe(caster.GetPointer(), "rendering");
+        job->ReplacePhases(render.IsStreamed() ? 0 : 1,
+                           { { "opacity", 4.0 }, { "rendering", 5.0 }, { "writing", 0.3 } });
+        job->Observe(render.GetOpacityFilter(), "opacity");
+        job->Observe(caster, "rendering");
       }
     }
     ReportMedium(a, settings);

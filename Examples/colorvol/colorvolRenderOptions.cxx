@@ -17,7 +17,8 @@ const std::vector<std::string> RenderOptions = { "--tf",      "--scale",        
 const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
 
 /** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows,
- * --oblique-parts. */
+ * --oblique-parts: each one absent sets its default, so that a caster set again for another view
+ * (colorvol view) is the caster colorvol render would set up for it. */
 template <typename TCaster>
 void
 SetCamera(const Arguments & a, TCaster * caster)
@@ -55,28 +56,23 @@ SetCamera(const Arguments & a, TCaster * caster)
   }
   CheckVoxelBudget(w * h, "the rendering (--size " + size + ")");
   caster->SetOutputSize({ { itk::SizeValueType(w), itk::SizeValueType(h) } });
-  if (a.Has("--zoom"))
-  {
-    caster->SetZoom(Number("--zoom", a.Get("--zoom")));
-  }
-  if (a.Has("--perspective"))
-  {
-    caster->SetProjection(TCaster::ProjectionEnum::Perspective);
-  }
-  if (a.Has("--sample-distance"))
-  {
-    caster->SetSampleDistance(Number("--sample-distance", a.Get("--sample-distance")));
-  }
+  caster->SetZoom(a.Has("--zoom") ? Number("--zoom", a.Get("--zoom")) : 1.0);
+  caster->SetProjection(a.Has("--perspective") ? TCaster::ProjectionEnum::Perspective
+                                               : TCaster::ProjectionEnum::Orthographic);
+  // 0: the smallest spacing.
+  caster->SetSampleDistance(a.Has("--sample-distance") ? Number("--sample-distance", a.Get("--sample-distance")) : 0.0);
   caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
   caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
   caster->SetObliqueSubSampling(OnOff("--oblique-parts", a.Get("--oblique-parts", "on")));
 }
 
-/** --crop and --clip. */
+/** --crop and --clip (absent: none). */
 template <typename TCaster>
 void
 SetCutAways(const Arguments & a, TCaster * caster)
 {
+  caster->RemoveCrop();
+  caster->RemoveAllClipPlanes();
   if (a.Has("--crop"))
   {
     const auto c = Indices("--crop", a.Get("--crop"), 6);
