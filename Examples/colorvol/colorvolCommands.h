@@ -22,6 +22,8 @@ int
 RankTF(int argc, char * argv[]);
 int
 Compare(int argc, char * argv[]);
+int
+View(int argc, char * argv[]);
 
 extern const char * const RenderHelp;
 extern const char * const OpacityHelp;
@@ -29,6 +31,7 @@ extern const char * const PhantomHelp;
 extern const char * const FiguresHelp;
 extern const char * const RankHelp;
 extern const char * const CompareHelp;
+extern const char * const ViewHelp;
 } // namespace colorvol
 
 /** The tool as a function (main, and the fuzzers): the command's exit code, every error reported

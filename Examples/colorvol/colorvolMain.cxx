@@ -34,6 +34,7 @@ commands:
   rank-tf [IN --labels L]  score every transfer function by how well its opacity delineates the
                            label boundaries (default: on the phantom)
   compare A B              compare two images channel by channel (regression tests)
+  view IN                  explore IN in the browser: a local server and its page
   help [COMMAND]           this text, or a command's options
 
 IN is any volume or image ITK reads (MetaImage, NRRD, NIfTI, TIFF, PNG, JPEG, EXR, ...), a folder
@@ -77,6 +78,10 @@ ColorvolMain(int argc, char * argv[])
     {
       return Compare(argc, argv);
     }
+    if (command == "view")
+    {
+      return View(argc, argv);
+    }
     if (command == "help" || command == "--help" || command == "-h")
     {
       const std::string what = argc > 2 ? argv[2] : "";
@@ -86,6 +91,7 @@ ColorvolMain(int argc, char * argv[])
                     : what == "rank-tf" ? std::string(RankHelp)
                     : what == "figures" ? std::string(FiguresHelp) + InputHelp
                     : what == "compare" ? std::string(CompareHelp)
+                    : what == "view"    ? std::string(ViewHelp) + InputHelp
                                         : std::string(MainHelp));
       return 0;
     }

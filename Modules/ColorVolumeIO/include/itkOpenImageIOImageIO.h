@@ -12,6 +12,7 @@
 #include "itkObjectFactoryBase.h"
 #include "itkVersion.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -173,6 +174,18 @@ public:
   WriteImageInformation() override
   {}
 
+  /** Write into \a buffer (replacing its contents) instead of the file, which then only names
+   * the format (OpenImageIO's IOVecOutput; formats whose plugin supports "ioproxy": PNG, JPEG,
+   * OpenEXR, TIFF, ...); nullptr: write the file. The buffer is the caller's. */
+  void
+  SetMemoryOutput(std::vector<unsigned char> * buffer)
+  {
+    m_MemoryOutput = buffer;
+  }
+  /** zlib's level 1-9 for PNG (fast to small); 0: OpenImageIO's default (6). */
+  itkSetClampMacro(PNGCompressionLevel, int, 0, 9);
+  itkGetConstMacro(PNGCompressionLevel, int);
+
   void
   Write(const void * buffer) override
   {
@@ -214,6 +227,22 @@ public:
     {
       spec.attribute("compression", "zip");
     }
+    if (m_PNGCompressionLevel > 0)
+    {
+      spec.attribute("png:compressionLevel", m_PNGCompressionLevel);
+    }
+    std::unique_ptr<OIIO::Filesystem::IOVecOutput> memory;
+    if (m_MemoryOutput)
+    {
+      if (!out->supports("ioproxy"))
+      {
+        itkExceptionMacro(<< "OpenImageIO's " << out->format_name() << " writer cannot write into memory");
+      }
+      m_MemoryOutput->clear();
+      memory = std::make_unique<OIIO::Filesystem::IOVecOutput>(*m_MemoryOutput);
+      void * proxy = memory.get();
+      spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    }
     const std::vector<OIIO::ImageSpec> specs(pages, spec);
     const size_t pageBytes = size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) * type.size();
     bool ok =
@@ -242,6 +271,9 @@ protected:
   ~OpenImageIOImageIO() override = default;
 
 private:
+  std::vector<unsigned char> * m_MemoryOutput{ nullptr };
+  int m_PNGCompressionLevel{ 0 };
+
   std::unique_ptr<OIIO::ImageInput>
   OpenInput() const
   {

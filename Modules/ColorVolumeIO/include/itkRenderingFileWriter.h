@@ -14,6 +14,8 @@
 #include "itkUnaryFunctorImageFilter.h"
 
 #include <string>
+#include <type_traits>
+#include <vector>
 
 namespace itk
 {
@@ -124,6 +126,47 @@ WriteRenderingAtomically(const TImage * premultiplied, const std::string & path)
       return;
     }
   }
+}
+
+/** The file WriteRenderingAtomically writes to \a name, made in memory: the same bytes, for a
+ * picture format OpenImageIO writes into memory (PNG, JPEG, TIFF, OpenEXR); \a name only names
+ * the format. \a pngLevel: zlib's level 1-9 for PNG (0: the writer's default, as in the file). */
+template <typename TImage>
+std::vector<unsigned char>
+EncodeRendering(const TImage * premultiplied, const std::string & name, int pngLevel = 0)
+{
+  using FloatPixel = typename TImage::PixelType;
+  static_assert(std::is_floating_point<typename FloatPixel::ValueType>::value, "a float RGBA rendering");
+  using ByteImage = Image<RGBAPixel<unsigned char>, TImage::ImageDimension>;
+  std::vector<unsigned char> bytes;
+  auto io = OpenImageIOImageIO::New();
+  io->SetMemoryOutput(&bytes);
+  io->SetPNGCompressionLevel(pngLevel);
+  const auto write = [&](auto * image) {
+    using ImageType = std::remove_const_t<std::remove_pointer_t<decltype(image)>>;
+    auto writer = ImageFileWriter<ImageType>::New();
+    writer->SetInput(image);
+    writer->SetFileName(name);
+    writer->SetImageIO(io);
+    writer->SetUseCompression(true);
+    writer->Update();
+  };
+  switch (RenderingAlphaConvention(name))
+  {
+    case RenderingAlphaEnum::AssociatedFloat:
+      write(premultiplied);
+      break;
+    case RenderingAlphaEnum::Straight8: {
+      auto straight = StraightAlphaImageFilter<TImage, ByteImage>::New();
+      straight->SetInput(premultiplied);
+      straight->Update();
+      write(straight->GetOutput());
+      break;
+    }
+    case RenderingAlphaEnum::Premultiplied8:
+      itkGenericExceptionMacro(<< "EncodeRendering: " << name << " is a volume format; it encodes picture formats");
+  }
+  return bytes;
 }
 } // end namespace itk
 

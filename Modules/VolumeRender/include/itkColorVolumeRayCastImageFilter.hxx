@@ -594,7 +594,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Generat
     0,
     units,
     [&](SizeValueType) {
-      for (SizeValueType band = next++; band < bands; band = next++)
+      // AbortGenerateData (set by another thread or a progress observer) is checked per band.
+      for (SizeValueType band = next++; band < bands && !this->GetAbortGenerateData(); band = next++)
       {
         OutputImageRegionType part = region;
         part.SetIndex(1, region.GetIndex(1) + IndexValueType(band * TileSize));
@@ -603,6 +604,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::Generat
       }
     },
     nullptr);
+  this->CheckAbort();
   this->AfterThreadedGenerateData();
 }
 
