@@ -30,6 +30,7 @@ endif()
 add_subdirectory(Install)
 if(COLORVOL_PYTHON_BUILT)
   add_subdirectory(Python)
+  add_subdirectory(View) # colorvol view: the same interpreter drives the server and the browser
 endif()
 
 # The main job's renderer (ColorVolumeRenderExample) on the Visible Human head at 256 x 256 gives

@@ -195,7 +195,8 @@ View(int argc, char * argv[])
       Answer(res, 405, "only GET: the page's files, info, render, histogram and command");
       return httplib::Server::HandlerResponse::Handled;
     }
-    if (!req.body.empty())
+    if (!req.body.empty() || (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0") ||
+        req.has_header("Transfer-Encoding"))
     {
       Answer(res, 413, "a GET request has no body");
       return httplib::Server::HandlerResponse::Handled;

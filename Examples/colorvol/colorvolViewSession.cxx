@@ -247,8 +247,8 @@ ViewSession::Parse(const ViewParameters & p) const
       // SetCamera checks the form; the server caps the pixels.
       const std::string size = a.Get("--size");
       const auto x = size.find('x');
-      const double w = Number("size", size.substr(0, x));
-      const double h = x == std::string::npos ? w : Number("size", size.substr(x + 1));
+      const double w = Number("--size", size.substr(0, x));
+      const double h = x == std::string::npos ? w : Number("--size", size.substr(x + 1));
       if (w * h > m_MaxPixels)
       {
         throw BadRequest("size " + size + " is more than the " + std::to_string(long(m_MaxPixels)) +
@@ -267,11 +267,39 @@ ViewSession::Parse(const ViewParameters & p) const
   }
 }
 
+void
+ViewSession::Check(const Arguments & a)
+{
+  // On the job itself, as a render sets it (it waits for the render in flight).
+  this->SetOpacityOptions(a);
+  try
+  {
+    m_Job->SetView(a);
+    m_Job->GetCaster()->UpdateOutputInformation();
+  }
+  catch (const UsageError & e)
+  {
+    throw BadRequest(e.what());
+  }
+  catch (const Failure & e)
+  {
+    throw BadRequest(e.what());
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw BadRequest(itk::ImageFileChecks::OneLine(e));
+  }
+}
+
 std::string
-ViewSession::Command(const ViewParameters & p) const
+ViewSession::Command(const ViewParameters & p)
 {
   std::string line;
-  this->Parse(p); // checked as the render checks it
+  const Arguments a = this->Parse(p);
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    this->Check(a); // the parameters a render would refuse are refused here
+  }
   for (const auto & arg : this->CommandArguments(p))
   {
     line += (line.empty() ? "" : " ") + ShellQuoted(arg);
@@ -422,6 +450,7 @@ ViewSession::Histogram(const ViewParameters & p)
 {
   const Arguments a = this->Parse(p);
   std::lock_guard<std::mutex> lock(m_Mutex);
+  this->Check(a);
   const std::string key = RenderJob::OpacityKey(a);
   if (key == m_HistogramKey && !m_Histogram.empty())
   {

@@ -66,7 +66,7 @@ public:
 
   /** The colorvol render command line that writes \a p's full-quality frame (shell-quoted). */
   std::string
-  Command(const ViewParameters & p) const;
+  Command(const ViewParameters & p);
 
   /** The opacity histogram for \a p's opacity options, as JSON: 64 bins over (0, 1], the count of
    * transparent voxels, whether it is of sampled slices (a volume rendered brick by brick). */
@@ -86,6 +86,10 @@ private:
   Parse(const ViewParameters & p) const;
   bool
   SetOpacityOptions(const Arguments & a);
+  /** Sets \a a on the job as Render does, without rendering (BadRequest for what it refuses);
+   * m_Mutex held. */
+  void
+  Check(const Arguments & a);
 
   std::string m_Input;                    // as colorvol render reads it from any folder
   std::vector<std::string> m_InputOptions; // the view's input options, passed on
