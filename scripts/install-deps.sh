@@ -13,6 +13,8 @@ PACKAGES=(
   python3-dev python3-numpy pybind11-dev  # the Python package (Wrapping/Python)
   python3-dask python3-distributed python3-zarr  # colorvol.dask
   python3-pytest python3-pil  # its tests (Testing/Python)
+  libcpp-httplib-dev          # colorvol view's HTTP server
+  chromium chromium-driver python3-selenium  # colorvol view's page tested in a browser (Testing/View)
 )
 PACKAGES+=("$@")
 

@@ -19,6 +19,8 @@
 #include <cstring>
 #include <iostream>
 #include <set>
+#include <netdb.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 namespace colorvol
@@ -48,10 +50,9 @@ web page can drive it; a bad parameter gets 400 and a line saying why. Ctrl-C st
 
 namespace
 {
-const std::vector<std::string> ViewOptions = { "--port",  "--host",      "--max-size", "--tf",
-                                               "--scale", "--exponent",  "--view",     "--up",
-                                               "--zoom",  "--shading",   "--shadows",  "--memory-budget",
-                                               "--brick-size" };
+const std::vector<std::string> ViewOptions = { "--port",     "--host",          "--max-size",  "--tf",   "--scale",
+                                               "--exponent", "--view",          "--up",        "--zoom", "--shading",
+                                               "--shadows",  "--memory-budget", "--brick-size" };
 const std::vector<std::string> ViewFlags = { "--quiet" };
 
 std::string
@@ -86,7 +87,8 @@ struct HostCheck
   {
     const std::string h = Lower(hostHeader);
     const auto colon = h.rfind(':');
-    if (colon == std::string::npos || h.substr(colon + 1) != port || (h.find(']') != std::string::npos && h.find(']') > colon))
+    if (colon == std::string::npos || h.substr(colon + 1) != port ||
+        (h.find(']') != std::string::npos && h.find(']') > colon))
     {
       return false;
     }
@@ -186,8 +188,10 @@ View(int argc, char * argv[])
     if (req.has_header("Origin") && !(Lower(req.get_header_value("Origin")).rfind(scheme, 0) == 0 &&
                                       hosts.Accepts(req.get_header_value("Origin").substr(scheme.size()))))
     {
-      Answer(res, 403, "refused: the request comes from another web page (Origin " +
-                         req.get_header_value("Origin").substr(0, 80) + ")");
+      Answer(res,
+             403,
+             "refused: the request comes from another web page (Origin " +
+               req.get_header_value("Origin").substr(0, 80) + ")");
       return httplib::Server::HandlerResponse::Handled;
     }
     if (req.method != "GET" && req.method != "HEAD")
@@ -248,13 +252,32 @@ View(int argc, char * argv[])
     }
   });
 
+  // SO_REUSEADDR only (cpp-httplib's default adds SO_REUSEPORT, with which a second server on the
+  // same port would share its connections instead of failing).
+  server.set_socket_options([](int socket) {
+    int yes = 1;
+    ::setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   std::signal(SIGPIPE, SIG_IGN);
+  {
+    addrinfo hints{};
+    hints.ai_socktype = SOCK_STREAM;
+    hints.ai_flags = AI_PASSIVE;
+    addrinfo * found = nullptr;
+    const int error = ::getaddrinfo(host.c_str(), nullptr, &hints, &found);
+    if (error != 0)
+    {
+      throw Failure("--host '" + host + "' does not resolve: " + ::gai_strerror(error));
+    }
+    ::freeaddrinfo(found);
+  }
+  errno = 0;
   const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, int(port)) ? int(port) : -1);
   if (bound < 0)
   {
     const int error = errno;
-    throw Failure("cannot listen on " + host + ":" + std::to_string(long(port)) + ": " +
-                  (error ? std::strerror(error) : "the address is not this machine's or the port is taken"));
+    throw Failure("cannot listen on " + host + (port == 0 ? " (any free port)" : ":" + std::to_string(long(port))) +
+                  (error ? std::string(": ") + std::strerror(error) : std::string()));
   }
   hosts.port = std::to_string(bound);
   hosts.names = { "127.0.0.1", "localhost", "[::1]" };

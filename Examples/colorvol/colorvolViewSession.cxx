@@ -26,27 +26,14 @@ namespace
 {
 /** The page's parameters: colorvol render's options without their dashes (perspective takes
  * on|off); clip may come up to six times, the others once. */
-const std::vector<std::string> PageParameters = { "tf",
-                                                  "scale",
-                                                  "exponent",
-                                                  "background",
-                                                  "background-tolerance",
-                                                  "view",
-                                                  "up",
-                                                  "size",
-                                                  "zoom",
-                                                  "perspective",
-                                                  "sample-distance",
-                                                  "shading",
-                                                  "shadows",
-                                                  "oblique-parts",
-                                                  "crop",
-                                                  "clip" };
+const std::vector<std::string> PageParameters = {
+  "tf",          "scale",           "exponent", "background", "background-tolerance", "view", "up",  "size", "zoom",
+  "perspective", "sample-distance", "shading",  "shadows",    "oblique-parts",        "crop", "clip"
+};
 
 /** The options of colorvol view's command line passed on to the render command line. */
-const std::vector<std::string> PassedOptions = { "--spacing",  "--direction",     "--region",
-                                                 "--slices",   "--specimen",      "--memory-budget",
-                                                 "--brick-size" };
+const std::vector<std::string> PassedOptions = { "--spacing",  "--direction",     "--region",    "--slices",
+                                                 "--specimen", "--memory-budget", "--brick-size" };
 
 /** A value the page may send: short, and only the characters numbers, names and lists use. */
 void
@@ -174,9 +161,7 @@ CountOpacity(const FloatImage * opacity,
 } // namespace
 
 ViewSession::ViewSession(const Arguments & a, double maxPixels)
-  : m_Input(AbsoluteInput(a.positional.at(0)))
-  , m_First(a)
-  , m_MaxPixels(maxPixels)
+  : m_Input(AbsoluteInput(a.positional.at(0))), m_First(a), m_MaxPixels(maxPixels)
 {
   for (const auto & name : PassedOptions)
   {
@@ -390,8 +375,9 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
       }
     };
     tags.emplace_back(filter,
-                      filter->AddObserver(itk::ProgressEvent(), std::function<void(const itk::EventObject &)>(
-                                                                  [check](const itk::EventObject &) { check(); })));
+                      filter->AddObserver(
+                        itk::ProgressEvent(),
+                        std::function<void(const itk::EventObject &)>([check](const itk::EventObject &) { check(); })));
   }
   const auto removeObservers = [this, &tags] {
     {
@@ -514,7 +500,8 @@ ViewSession::Info() const
   const auto origin = image->GetOrigin();
   const RenderCaster * caster = m_Job->GetCaster();
   // The box of the voxel centres in physical space: its centre and half extent per axis.
-  double lo[3] = { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+  double lo[3] = { std::numeric_limits<double>::max(),
+                   std::numeric_limits<double>::max(),
                    std::numeric_limits<double>::max() };
   double hi[3] = { -lo[0], -lo[1], -lo[2] };
   for (unsigned int corner = 0; corner < 8; ++corner)

@@ -33,9 +33,7 @@ struct BadRequest : std::runtime_error
 /** A render that a newer one replaced before or while it ran (answered with 409). */
 struct Superseded : std::runtime_error
 {
-  Superseded()
-    : std::runtime_error("superseded by a newer request")
-  {}
+  Superseded() : std::runtime_error("superseded by a newer request") {}
 };
 
 class ViewSession
@@ -91,14 +89,14 @@ private:
   void
   Check(const Arguments & a);
 
-  std::string m_Input;                    // as colorvol render reads it from any folder
+  std::string m_Input;                     // as colorvol render reads it from any folder
   std::vector<std::string> m_InputOptions; // the view's input options, passed on
   Arguments m_First;
   double m_MaxPixels;
   std::unique_ptr<RenderJob> m_Job;
   std::mutex m_Mutex;
   std::atomic<uint64_t> m_Latest{ 0 };
-  std::mutex m_RunningMutex;                // guards m_Running
+  std::mutex m_RunningMutex;                   // guards m_Running
   std::vector<itk::ProcessObject *> m_Running; // the filters of the render in flight
   unsigned int m_CoarseFactor{ 2 };
   std::string m_HistogramKey, m_Histogram;

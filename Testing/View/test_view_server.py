@@ -284,3 +284,38 @@ def test_bricked_volume_frames_and_sampled_histogram(start_server, tmp_path):
         assert run_command(line, tmp_path) == png
     h = json.loads(s.request("/histogram", {"tf": "luv-dot18"})[2])
     assert h["sampled"] is True and h["transparent"] + sum(h["bins"]) == 160 * 144 * 8
+
+
+def test_other_address_accepts_address_literals_not_names(start_server):
+    s = start_server(PHANTOM, "--host", "0.0.0.0")
+    for host, status in (("127.0.0.1", 200), ("10.1.2.3", 200), ("[fe80::1]", 200), ("localhost", 200),
+                         ("evil.example", 403), ("10.1.2.3.evil.example", 403)):
+        assert s.request("/info", headers={"Host": "%s:%d" % (host, s.port)})[0] == status, host
+
+
+def run_view(*args, timeout=60):
+    import subprocess
+
+    return subprocess.run([tool_path(), "view"] + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+def test_command_line_errors_are_one_line():
+    for args, code, says in ((["phantom:8x8x8", "--port", "99999"], 2, "--port"),
+                             (["phantom:8x8x8", "--max-size", "3"], 2, "--max-size"),
+                             (["phantom:8x8x8", "--bogus"], 2, "unknown option"),
+                             (["/nonexistent/volume.mha"], 1, "/nonexistent/volume.mha"),
+                             (["phantom:8x8x8", "--tf", "nope"], 2, "--tf"),
+                             (["phantom:8x8x8", "--host", "192.0.2.1", "--port", "0"], 1, "cannot listen on 192.0.2.1"),
+                             (["phantom:8x8x8", "--host", "nosuch.invalid"], 1, "--host 'nosuch.invalid' does not")):
+        result = run_view(*args)
+        assert result.returncode == code, (args, result.returncode, result.stderr)
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1 and says in lines[0], (args, result.stderr)
+    assert "usage: colorvol view IN" in run_view("--help").stdout
+
+
+def test_port_in_use_is_one_line(start_server):
+    s = start_server(PHANTOM)
+    result = run_view(PHANTOM, "--port", str(s.port))
+    assert result.returncode == 1 and result.stderr.count("\n") == 1
+    assert "cannot listen on 127.0.0.1:%d" % s.port in result.stderr

@@ -361,7 +361,8 @@ async function start() {
   Object.assign(state, { view: first.view, up: first.up, zoom: first.zoom, shading: first.shading,
     shadows: first.shadows, perspective: first.perspective });
   state.cropBox = [...info.index, ...info.index.map((i, k) => i + info.size[k] - 1)];
-  $('input').textContent = `${info.input}: ${info.size.join(' × ')} voxels of ` +
+  $('input').title = info.input;
+  $('input').textContent = `${info.input.split('/').pop()}: ${info.size.join(' × ')} voxels of ` +
     `${info.spacing.map((s) => number(s)).join(' × ')} mm`;
   setupControls();
   setupPointer();
