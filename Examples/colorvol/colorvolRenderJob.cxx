@@ -103,7 +103,8 @@ RenderJob::RenderJob(const Arguments & a) : m_Caster(RenderCaster::New())
   background.Fill(0.0);
   m_Caster->SetBackground(background);
   m_OpacityKey = OpacityKey(a);
-  m_MediumKey = MediumKey(a);
+  m_MediumKey = m_FirstMediumKey = MediumKey(a);
+  m_FirstSettings = settings;
   this->UseSettings(settings);
 }
 
@@ -115,25 +116,29 @@ RenderJob::SetOpacityOptions(const Arguments & a)
   {
     return false;
   }
-  const bool sameMedium = MediumKey(a) == m_MediumKey;
+  // The medium model and specimen mask of the current or the first options are reused.
+  const std::string mediumKey = MediumKey(a);
+  const OpacitySettings * sameMedium = mediumKey == m_MediumKey        ? &m_Settings
+                                       : mediumKey == m_FirstMediumKey ? &m_FirstSettings
+                                                                       : nullptr;
   if (!sameMedium && m_RegionAuto && NamesMediumModel(a.Get("--background", "medium")))
   {
     // The box of --region auto is the specimen's in the first medium: another medium would make
     // another box, another volume.
     throw Failure("with --region auto the --background medium model stays the one the volume was cropped with ('" +
-                  m_MediumKey.substr(0, m_MediumKey.find('\n')) + "')");
+                  m_FirstMediumKey.substr(0, m_FirstMediumKey.find('\n')) + "')");
   }
   OpacitySettings settings;
   try
   {
-    settings = ReadOpacitySettings(a, m_Image, false, m_Streamed ? m_Budget : 0, sameMedium ? &m_Settings : nullptr);
+    settings = ReadOpacitySettings(a, m_Image, false, m_Streamed ? m_Budget : 0, sameMedium);
   }
   catch (const itk::ExceptionObject & e)
   {
     throw Failure(itk::ImageFileChecks::OneLine(e));
   }
   m_OpacityKey = key;
-  m_MediumKey = MediumKey(a);
+  m_MediumKey = mediumKey;
   this->UseSettings(settings);
   return true;
 }

@@ -29,7 +29,8 @@ public:
 
   /** a's opacity options (--tf, --scale, --exponent, --background, --background-tolerance,
    * --specimen): a new opacity pipeline when they differ from the current ones (the medium model
-   * and specimen mask are reused while --background and --specimen stay). Returns whether it
+   * and specimen mask of the current or the first options are reused when --background and
+   * --specimen are theirs). Returns whether it
    * changed. UsageError or Failure as colorvol render gives them; the job is unchanged then. */
   bool
   SetOpacityOptions(const Arguments & a);
@@ -84,8 +85,8 @@ private:
   RGBImage::Pointer m_Image;
   bool m_Streamed{ false };
   itk::SizeValueType m_Budget{ 0 };
-  OpacitySettings m_Settings;
-  std::string m_OpacityKey, m_MediumKey;
+  OpacitySettings m_Settings, m_FirstSettings;
+  std::string m_OpacityKey, m_MediumKey, m_FirstMediumKey;
   bool m_RegionAuto{ false };
   itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::Pointer m_Opacity;
   itk::ImageSource<FloatImage>::Pointer m_Masked;
