@@ -19,6 +19,9 @@
 #include <limits>
 #include <sstream>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#  include <malloc.h>
+#endif
 
 namespace colorvol
 {
@@ -297,7 +300,18 @@ ViewSession::SetOpacityOptions(const Arguments & a)
 {
   try
   {
-    return m_Job->SetOpacityOptions(a);
+    if (!m_Job->SetOpacityOptions(a))
+    {
+      return false;
+    }
+    // The records of the old opacity go before the new ones are built, and their memory back to
+    // the system: the next render may build on another request thread, whose malloc arena would
+    // not reuse it, and hold a budget's worth beside the freed one.
+    m_Job->GetCaster()->ReleaseRecords();
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+    return true;
   }
   catch (const UsageError & e)
   {

@@ -216,7 +216,9 @@ def test_newer_request_cancels_the_render_in_flight(start_server):
 
 
 def test_flood_of_changes_leaves_the_server_answering(start_server):
-    s = start_server(PHANTOM, "--memory-budget", "64M")
+    # A volume whose records (about 8 bytes a voxel) are over the budget: rendered brick by brick.
+    budget_mib = 48
+    s = start_server("phantom:256x224x160", "--memory-budget", "%dM" % budget_mib, "--brick-size", "32")
     baseline = s.request("/render", oblique(size="320x240"))
     assert baseline[0] == 200
     frame_ms = float(baseline[1]["X-Colorvol-Milliseconds"])
@@ -244,8 +246,9 @@ def test_flood_of_changes_leaves_the_server_answering(start_server):
     assert status == 200
     # The next frame takes a frame's time (its opacity is recomputed: the flood's last tf may differ).
     assert float(headers["X-Colorvol-Milliseconds"]) < 3.0 * frame_ms + 250.0
-    # Memory stays within the budget's reach.
-    assert s.rss_kib() - rss_before < 64 * 1024
+    # Memory stays within the budget: the bricks of each new opacity replace the old ones (no
+    # second budget's worth, the peak included).
+    assert s.rss_kib("VmHWM") - rss_before < budget_mib * 1024, (s.rss_kib("VmHWM"), rss_before)
 
 
 def opacity_volume(tmp_path, *options):
