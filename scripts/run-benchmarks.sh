@@ -19,7 +19,8 @@ cmake -S "$root" -B "$build" -DCOLORVOL_BUILD_BENCHMARKS=ON > "$build/configure-
   || { cat "$build/configure-benchmarks.log"; exit 1; }
 grep "Benchmarks:" "$build/configure-benchmarks.log" || true
 programs=(ColorVolumeLuvBenchmark ColorVolumeOpacityBenchmark ColorVolumeRenderBenchmark ColorVolumePipelineBenchmark)
-cmake --build "$build" -j "${COLORVOL_JOBS:-2}" --target "${programs[@]}"
+cmake --build "$build" -j "${COLORVOL_JOBS:-2}" --target "${programs[@]}" colorvol
+data="${COLORVOL_DATA_DIR:-$root/../shared/data}"
 # Transparent huge pages for large buffers: on this kind of VM a first touch of fresh memory costs
 # about 3.5 s/GB with 4 KB pages and 0.08 s/GB with 2 MB pages (docs/performance.md).
 export GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}"
@@ -66,6 +67,19 @@ if [ -n "$python" ] && [ -n "$(ls "$build"/Wrapping/Python/colorvol/_colorvol*.s
     dask_bench 2048x1216x1871 128 2 1
   fi
 fi
+# colorvol view's frames over HTTP: the head stack (whole in memory) and a phantom over its
+# --memory-budget (brick by brick).
+view_bench() { # NAME INPUT...
+  local name="$1"
+  shift
+  echo "== view $name" >&2
+  "${python:-python3}" "$root/Testing/Benchmarks/colorvol_view_benchmark.py" --tool "$build/Examples/colorvol/colorvol" \
+    -- "$@" | tee "$out/view_$name.txt"
+}
+if [ -f "$data/vhp-head/1020.jpg" ]; then
+  view_bench head "$data/vhp-head" --spacing 1.32,1.32,5 --direction 1,-1,-1 --tf luv-dot18
+fi
+view_bench bricked phantom:1024x608x512 --memory-budget 1G --tf luv-dot18
 # The JSONs name the programs by their path in the build folder, not on this machine.
 sed -i -E 's|"executable": "[^"]*/(Testing/Benchmarks/[^"/]*)"|"executable": "\1"|' "$out"/*.json
 python3 "$root/scripts/benchmark-report.py" "$out"

@@ -110,7 +110,7 @@ RenderParameters(const httplib::Request & req)
   ViewParameters p;
   for (const auto & kv : req.params)
   {
-    if (kv.first != "quality" && kv.first != "seq")
+    if (kv.first != "quality")
     {
       p.insert(kv);
     }
@@ -237,6 +237,7 @@ View(int argc, char * argv[])
       res.set_header("X-Colorvol-Milliseconds", std::to_string(frame.milliseconds));
       res.set_header("X-Colorvol-Size", std::to_string(frame.width) + "x" + std::to_string(frame.height));
       res.set_header("X-Colorvol-Opacity-Changed", frame.opacityChanged ? "1" : "0");
+      res.set_header("X-Colorvol-Opacity-Updates", std::to_string(frame.opacityRuns));
       res.set_content(std::string(frame.png.begin(), frame.png.end()), "image/png");
       if (!quiet)
       {

@@ -393,6 +393,11 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
                         itk::ProgressEvent(),
                         std::function<void(const itk::EventObject &)>([check](const itk::EventObject &) { check(); })));
   }
+  // How often the opacity is computed (a brick of it, or the whole): reported with the frame.
+  tags.emplace_back(m_Job->GetOpacityFilter(),
+                    m_Job->GetOpacityFilter()->AddObserver(itk::StartEvent(),
+                                                           std::function<void(const itk::EventObject &)>(
+                                                             [this](const itk::EventObject &) { ++m_OpacityRuns; })));
   const auto removeObservers = [this, &tags] {
     {
       std::lock_guard<std::mutex> running(m_RunningMutex);
@@ -427,6 +432,7 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
   frame.renderMilliseconds =
     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   frame.png = itk::EncodeRendering(caster->GetOutput(), "frame.png", coarse ? 1 : 0);
+  frame.opacityRuns = m_OpacityRuns;
   frame.width = unsigned(caster->GetOutputSize()[0]);
   frame.height = unsigned(caster->GetOutputSize()[1]);
   frame.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -52,6 +52,7 @@ public:
     double renderMilliseconds{ 0.0 }; // of which the rendering (the rest: the PNG)
     unsigned int width{ 0 }, height{ 0 };
     bool opacityChanged{ false };
+    uint64_t opacityRuns{ 0 }; // the opacity filter's updates so far (whole, or one per brick)
   };
 
   /** Renders \a p: \a coarse gives a frame of fewer pixels and samples (for a view being
@@ -99,6 +100,7 @@ private:
   std::mutex m_RunningMutex;                   // guards m_Running
   std::vector<itk::ProcessObject *> m_Running; // the filters of the render in flight
   unsigned int m_CoarseFactor{ 2 };
+  uint64_t m_OpacityRuns{ 0 };
   std::string m_HistogramKey, m_Histogram;
 };
 } // namespace colorvol

@@ -89,6 +89,27 @@ def test_coarse_frame_has_fewer_pixels_of_the_same_view(phantom_server):
     assert np.abs(reduced - coarse).mean() < 0.5 * np.abs(other - coarse).mean()
 
 
+def test_opacity_is_computed_only_when_its_options_change(phantom_server):
+    def updates(**extra):
+        status, headers, body = phantom_server.request("/render", oblique(**extra))
+        assert status == 200, body
+        return int(headers["X-Colorvol-Opacity-Updates"])
+
+    first = updates()
+    assert first >= 1
+    # Camera, size, lighting, sampling and cut-aways: the opacity held is used again.
+    for extra in ({"view": "0.3,0.9,0.2"}, {"zoom": "1.7"}, {"size": "64x48"}, {"shading": "off"},
+                  {"shadows": "on"}, {"sample-distance": "0.5"}, {"perspective": "on"},
+                  {"crop": "5,5,5,60,60,30"}, {"clip": "48,40,24,0,0,1"}):
+        assert updates(**extra) == first, extra
+    # Its own options: computed again, once each.
+    assert updates(exponent="2") == first + 1
+    assert updates(exponent="2", view="0,1,0") == first + 1
+    assert updates(tf="L") == first + 2
+    assert updates(background="none", tf="L") == first + 3
+    assert updates(background="none", tf="L", **{"background-tolerance": "30"}) == first + 4
+
+
 BAD = [
     ({"tf": "bogus"}, "--tf expects one of"),
     ({"scale": "-1"}, "--scale"),

@@ -27,7 +27,8 @@ const rotated = (v, axis, angle) => {
   const c = Math.cos(angle), s = Math.sin(angle);
   return plus(plus(scaled(v, c), scaled(cross(axis, v), s)), scaled(axis, dot(axis, v) * (1 - c)));
 };
-const fixed = (v) => v.map((x) => (Math.abs(x) < 5e-7 ? 0 : x).toFixed(6)).join(',');
+// Six decimals, no trailing zeros (never an exponent: the smallest is 0.000001).
+const fixed = (v) => v.map((x) => String(Number((Math.abs(x) < 5e-7 ? 0 : x).toFixed(6)))).join(',');
 const number = (x) => String(Number(Number(x).toPrecision(6)));
 
 // ---- the query ----
