@@ -22,6 +22,9 @@
 #include <netdb.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#  include <malloc.h>
+#endif
 
 namespace colorvol
 {
@@ -164,13 +167,20 @@ View(int argc, char * argv[])
   }
   const std::string host = a.Get("--host", "127.0.0.1");
   const bool quiet = a.Has("--quiet");
+#if defined(__GLIBC__)
+  // Two malloc arenas: renders run on whichever request thread comes, and each thread's own
+  // arena would keep up to main()'s trim threshold of freed bricks (peak 2.6 GB at
+  // --memory-budget 1G over a session; 1.4 GB so, as fast).
+  mallopt(M_ARENA_MAX, 2);
+#endif
 
   ViewSession session(a, maxSize * maxSize);
 
   httplib::Server server;
-  // Four connections at once: a render, a histogram and the page's own files; a render waits for
-  // the one before (which it cancels).
-  server.new_task_queue = [] { return new httplib::ThreadPool(4); };
+  // Eight connections at once (a browser keeps up to six open to one server, idle ones for the
+  // keep-alive's 2 s); renders take turns, the newest cancelling the one in flight.
+  server.new_task_queue = [] { return new httplib::ThreadPool(8); };
+  server.set_keep_alive_timeout(2);
   server.set_payload_max_length(1024);
   server.set_keep_alive_max_count(1000);
   server.set_read_timeout(10, 0);

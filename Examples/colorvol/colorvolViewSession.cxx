@@ -275,6 +275,7 @@ ViewSession::Check(const Arguments & a)
   }
   catch (const itk::ExceptionObject & e)
   {
+    m_Job->GetCaster()->ResetPipeline();
     throw BadRequest(itk::ImageFileChecks::OneLine(e));
   }
 }
@@ -374,7 +375,10 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
   // A newer request aborts this one: ITK's abort, set by that request and by this one's progress
   // observers (which also catch a request that came as a filter started).
   std::vector<std::pair<itk::ProcessObject *, unsigned long>> tags;
-  const std::vector<itk::ProcessObject *> filters = { caster, m_Job->GetOpacityFilter(), m_Job->GetMaskedOpacity() };
+  // The caster only: the opacity filters run to their end (their slabs' mini-pipelines do not
+  // recover from an abort half-way: the next update copied from a slab that was never made).
+  // In bricks the caster computes each brick's opacity and checks the abort between bricks.
+  const std::vector<itk::ProcessObject *> filters = { caster };
   {
     std::lock_guard<std::mutex> running(m_RunningMutex);
     m_Running = filters;
@@ -420,11 +424,15 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
   }
   catch (const itk::ProcessAborted &)
   {
+    // An update that threw leaves the pipeline's filters marked as updating, so that the next
+    // Update would return at once with the old image: ITK's ResetPipeline clears that.
+    caster->ResetPipeline();
     removeObservers();
     throw Superseded();
   }
   catch (const itk::ExceptionObject & e)
   {
+    caster->ResetPipeline();
     removeObservers();
     throw BadRequest(itk::ImageFileChecks::OneLine(e));
   }
@@ -501,6 +509,7 @@ ViewSession::Histogram(const ViewParameters & p)
   }
   catch (const itk::ExceptionObject & e)
   {
+    m_Job->GetCaster()->ResetPipeline(); // and the opacity filters upstream of it
     throw BadRequest(itk::ImageFileChecks::OneLine(e));
   }
   std::ostringstream os;

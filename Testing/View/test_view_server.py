@@ -135,7 +135,7 @@ BAD = [
 
 
 @pytest.mark.parametrize("case", range(len(BAD)))
-def test_bad_parameter_gets_400_and_one_line(phantom_server, case):
+def test_bad_parameter_gets_400_and_one_line(phantom_server, case, tmp_path):
     params, says = BAD[case]
     for path in ("/render", "/command", "/histogram"):
         if path != "/render" and "quality" in params:
@@ -147,6 +147,7 @@ def test_bad_parameter_gets_400_and_one_line(phantom_server, case):
         assert text.endswith("\n") and "\n" not in text[:-1] and len(text) < 400, text
         assert says in text, text
     assert phantom_server.alive()
+    assert_frame_is_its_command(phantom_server, oblique(), tmp_path)
 
 
 def test_repeated_parameter_and_too_many_planes(phantom_server):
@@ -217,7 +218,14 @@ def test_listens_on_loopback_only(phantom_server):
     assert listening == ["0100007F"], listening  # 127.0.0.1 only
 
 
-def test_newer_request_cancels_the_render_in_flight(start_server):
+def assert_frame_is_its_command(server, params, folder):
+    status, _, png = server.request("/render", params)
+    assert status == 200, png
+    line = server.request("/command", params)[2].decode().strip()
+    assert run_command(line, folder) == png, "the frame is not its command's PNG"
+
+
+def test_newer_request_cancels_the_render_in_flight(start_server, tmp_path):
     s = start_server(PHANTOM)
     slow = oblique(size="2048x2048", shadows="on", **{"sample-distance": "0.2"})
     answers = {}
@@ -232,14 +240,18 @@ def test_newer_request_cancels_the_render_in_flight(start_server):
     thread.join()
     assert quick[0] == 200
     assert answers["slow"][0] == 409 and b"superseded" in answers["slow"][2]
-    # The same slow scene, not cancelled, renders (so the 409 above was the cancel).
+    # The same slow scene, not cancelled, renders (so the 409 above was the cancel), and frames
+    # after a cancelled render are their command's (an aborted update must not leave it stuck).
     assert s.request("/render", dict(slow, size="256x256"))[0] == 200
+    assert_frame_is_its_command(s, oblique(view="0.2,0.9,0.4"), tmp_path)
 
 
-def test_flood_of_changes_leaves_the_server_answering(start_server):
-    # A volume whose records (about 8 bytes a voxel) are over the budget: rendered brick by brick.
-    budget_mib = 48
-    s = start_server("phantom:256x224x160", "--memory-budget", "%dM" % budget_mib, "--brick-size", "32")
+@pytest.mark.parametrize("bricked", [False, True])
+def test_flood_of_changes_leaves_the_server_answering(start_server, tmp_path, bricked):
+    # Bricked: a volume whose records (about 8 bytes a voxel) are over the budget.
+    budget_mib = 48 if bricked else 256
+    s = start_server("phantom:256x224x160", "--memory-budget", "%dM" % budget_mib,
+                     *(["--brick-size", "32"] if bricked else []))
     baseline = s.request("/render", oblique(size="320x240"))
     assert baseline[0] == 200
     frame_ms = float(baseline[1]["X-Colorvol-Milliseconds"])
@@ -263,8 +275,10 @@ def test_flood_of_changes_leaves_the_server_answering(start_server):
         t.join()
     assert len(statuses) == 200 and set(statuses) <= {200, 409}, sorted(set(statuses))
     assert statuses.count(409) > 0
-    status, headers, _ = s.request("/render", oblique(size="320x240", view="0.3,-0.9,0.2"))
+    after = oblique(size="320x240", view="0.3,-0.9,0.2")
+    status, headers, _ = s.request("/render", after)
     assert status == 200
+    assert_frame_is_its_command(s, dict(after, zoom="1.2"), tmp_path)
     # The next frame takes a frame's time (its opacity is recomputed: the flood's last tf may differ).
     assert float(headers["X-Colorvol-Milliseconds"]) < 3.0 * frame_ms + 250.0
     # Memory stays within the budget: the bricks of each new opacity replace the old ones (no
