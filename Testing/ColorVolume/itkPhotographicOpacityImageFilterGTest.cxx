@@ -354,3 +354,90 @@ TEST(PhotographicOpacityImageFilter, AMediumModelSuppressesWhatItHoldsInOnePassA
     }
   }
 }
+
+TEST(PhotographicOpacityImageFilter, AnUpdateAfterAnAbortIsAFreshFiltersBitForBit)
+{
+  // A pipeline user (colorvol view, a GUI's cancel button) aborts an update part-way: the filter
+  // throws ProcessAborted, and the next Update() computes the whole output again, equal to a fresh
+  // filter's, whether it ran in one pass or through its mini-pipeline (with the gradient output),
+  // whole or slab by slab, aborted in its first or a later slab, on 1 and 2 threads. Without
+  // ResetPipeline after the internal abort, the mini-pipeline's filters downstream of the one that
+  // threw stayed marked as updating and the next update read their empty outputs (a crash); L's
+  // component filter is a mini-pipeline of its own.
+  auto source = itk::PhotographicPhantomImageSource<RGBImage>::New();
+  source->SetSize({ { 40, 36, 40 } });
+  source->Update();
+  const RGBImage::Pointer phantom = source->GetOutput();
+  struct Abort
+  {
+    float at;
+    bool done;
+  };
+  for (const TF tf : { TF::LuvDot18, TF::LuvGradient, TF::L })
+  {
+    for (const bool fused : { true, false })
+    {
+      for (const itk::SizeValueType maximumBytes : { itk::SizeValueType(0), itk::SizeValueType(1) })
+      {
+        for (const unsigned int threads : { 1u, 2u })
+        {
+          const auto make = [&]() {
+            auto filter = Opacity::New();
+            filter->SetInput(phantom);
+            filter->SetTransferFunction(tf);
+            filter->SetExponent(1.3);
+            filter->SetFused(fused);
+            filter->SetProduceGradient(!fused && itk::PhotographicTransferFunction::UsesGradient(tf));
+            filter->SetMaximumIntermediateBytes(maximumBytes);
+            filter->SetNumberOfWorkUnits(threads);
+            return filter;
+          };
+          auto fresh = make();
+          fresh->Update();
+          unsigned int aborts = 0;
+          for (const float at : { 0.05f, 0.5f, 0.85f })
+          {
+            auto filter = make();
+            Abort abort{ at, false };
+            auto observer = itk::CStyleCommand::New();
+            observer->SetClientData(&abort);
+            observer->SetCallback([](itk::Object * o, const itk::EventObject &, void * data) {
+              auto * a = static_cast<Abort *>(data);
+              auto * p = static_cast<itk::ProcessObject *>(o);
+              if (!a->done && p->GetProgress() >= a->at)
+              {
+                a->done = true;
+                p->AbortGenerateDataOn();
+              }
+            });
+            const unsigned long tag = filter->AddObserver(itk::ProgressEvent(), observer);
+            bool aborted = false;
+            try
+            {
+              filter->Update();
+            }
+            catch (const itk::ProcessAborted &)
+            {
+              aborted = true;
+            }
+            filter->RemoveObserver(tag);
+            const std::string what = std::string(itk::PhotographicTransferFunction::Name(tf)) +
+                                     (fused ? " fused" : "") + " slabs " +
+                                     std::to_string(filter->GetNumberOfSlabs(phantom->GetLargestPossibleRegion())) +
+                                     " at " + std::to_string(at) + " threads " + std::to_string(threads);
+            aborts += aborted ? 1 : 0; // an abort set by a last progress report finds the work done
+            EXPECT_NO_THROW(filter->Update()) << what;
+            EXPECT_TRUE(ColorVolumeTest::BitIdentical(filter->GetOutput(), fresh->GetOutput())) << what;
+            if (filter->GetProduceGradient())
+            {
+              EXPECT_TRUE(ColorVolumeTest::BitIdentical(filter->GetGradientOutput(), fresh->GetGradientOutput()))
+                << what;
+            }
+          }
+          EXPECT_GE(aborts, 1u) << itk::PhotographicTransferFunction::Name(tf) << " fused " << fused << " threads "
+                                << threads;
+        }
+      }
+    }
+  }
+}

@@ -112,9 +112,13 @@ protected:
   /** Runs \a last, the mini-pipeline's last filter, into this filter's output (in \a slabs
    * slabs along the last axis), and copies the gradient into the second output when
    * ProduceGradient is on. Filters registered with the progress accumulator take 1 / slabs of
-   * their weight (each slab's run adds it again). */
+   * their weight (each slab's run adds it again). An abort or a failure resets the
+   * mini-pipeline before it propagates, so that the next update runs it again whole. */
   void
   RunIntoOutput(ImageSource<TOutputImage> * last, unsigned int slabs = 1);
+  /** RunIntoOutput without the reset. */
+  void
+  RunMiniPipeline(ImageSource<TOutputImage> * last, unsigned int slabs);
   /** RunIntoOutput in \a slabs > 1 slabs. */
   void
   RunSlabsIntoOutput(ImageSource<TOutputImage> * last, unsigned int slabs);
