@@ -375,10 +375,9 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
   // A newer request aborts this one: ITK's abort, set by that request and by this one's progress
   // observers (which also catch a request that came as a filter started).
   std::vector<std::pair<itk::ProcessObject *, unsigned long>> tags;
-  // The caster only: the opacity filters run to their end (their slabs' mini-pipelines do not
-  // recover from an abort half-way: the next update copied from a slab that was never made).
-  // In bricks the caster computes each brick's opacity and checks the abort between bricks.
-  const std::vector<itk::ProcessObject *> filters = { caster };
+  // The caster (per band of rows, between bricks) and the opacity filter (an opacity of the whole
+  // volume, or a brick's): the next update after an abort computes what was cut short again.
+  const std::vector<itk::ProcessObject *> filters = { caster, m_Job->GetOpacityFilter() };
   {
     std::lock_guard<std::mutex> running(m_RunningMutex);
     m_Running = filters;

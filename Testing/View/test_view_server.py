@@ -246,6 +246,39 @@ def test_newer_request_cancels_the_render_in_flight(start_server, tmp_path):
     assert_frame_is_its_command(s, oblique(view="0.2,0.9,0.4"), tmp_path)
 
 
+@pytest.mark.parametrize("tf", ["luv-dot18", "L"])
+def test_an_opacity_cut_short_is_computed_again(start_server, tmp_path, tf):
+    # A new opacity (here a new exponent) for a volume held whole takes most of a frame; a request
+    # with the same opacity that comes meanwhile aborts it half-way and computes it again (the
+    # opacity filter's updates count 2 for the two requests, where an opacity already done counts
+    # 1), and its frame is its command's PNG. Delays from short to long until one lands in the
+    # opacity computation. Eq. 18 runs in one pass, L through a mini-pipeline (the server crashed
+    # on the update after its abort until the filter reset its mini-pipeline).
+    s = start_server("phantom:320x320x256", "--specimen", "off")
+    size = {"size": "96x96"}
+    status, headers, _ = s.request("/render", oblique(tf=tf, **size))
+    assert status == 200
+    updates = int(headers["X-Colorvol-Opacity-Updates"])
+    cut_short = None
+    for k, delay in enumerate([0.02, 0.05, 0.1, 0.2, 0.02, 0.05, 0.1, 0.2]):
+        p = oblique(tf=tf, exponent="%.2f" % (1.5 + 0.1 * k), **size)
+        answers = {}
+        thread = threading.Thread(target=lambda: answers.update(first=s.request("/render", p)))
+        thread.start()
+        time.sleep(delay)
+        second = dict(p, view="0.2,0.9,0.4")
+        status, headers, png = s.request("/render", second)
+        thread.join()
+        assert status == 200, png
+        now = int(headers["X-Colorvol-Opacity-Updates"])
+        if answers["first"][0] == 409 and now == updates + 2:
+            cut_short = second
+            break
+        updates = now
+    assert cut_short is not None, "no request landed in an opacity computation"
+    assert_frame_is_its_command(s, cut_short, tmp_path)
+
+
 @pytest.mark.parametrize("bricked", [False, True])
 def test_flood_of_changes_leaves_the_server_answering(start_server, tmp_path, bricked):
     # Bricked: a volume whose records (about 8 bytes a voxel) are over the budget.
