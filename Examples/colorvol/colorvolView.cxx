@@ -145,49 +145,13 @@ Guarded(httplib::Response & res, TWork && work)
     Answer(res, 500, what);
   }
 }
-} // namespace
-
-int
-View(int argc, char * argv[])
+/** The checks every request passes before its route (pre-routing): its Host and Origin name this
+ * server, GET only, no body. */
+void
+GuardRequests(httplib::Server & server, const HostCheck & hosts)
 {
-  Arguments a;
-  if (!ParseInputCommand(argc, argv, ViewOptions, ViewFlags, std::string(ViewHelp) + InputHelp, a))
-  {
-    return 0;
-  }
-  const double port = a.Has("--port") ? Number("--port", a.Get("--port")) : 8765.0;
-  if (!(port >= 0 && port <= 65535 && port == std::floor(port)))
-  {
-    throw UsageError("--port expects 0..65535, got '" + a.Get("--port") + "'");
-  }
-  const double maxSize = a.Has("--max-size") ? Number("--max-size", a.Get("--max-size")) : 2048.0;
-  if (!(maxSize >= 16 && maxSize <= 16384 && maxSize == std::floor(maxSize)))
-  {
-    throw UsageError("--max-size expects 16..16384, got '" + a.Get("--max-size") + "'");
-  }
-  const std::string host = a.Get("--host", "127.0.0.1");
-  const bool quiet = a.Has("--quiet");
-#if defined(__GLIBC__)
-  // Two malloc arenas: renders run on whichever request thread comes, and each thread's own
-  // arena would keep up to main()'s trim threshold of freed bricks (peak 2.6 GB at
-  // --memory-budget 1G over a session; 1.4 GB so, as fast).
-  mallopt(M_ARENA_MAX, 2);
-#endif
-
-  ViewSession session(a, maxSize * maxSize);
-
-  httplib::Server server;
-  // Eight connections at once (a browser keeps up to six open to one server, idle ones for the
-  // keep-alive's 2 s); renders take turns, the newest cancelling the one in flight.
-  server.new_task_queue = [] { return new httplib::ThreadPool(8); };
-  server.set_keep_alive_timeout(2);
-  server.set_payload_max_length(1024);
-  server.set_keep_alive_max_count(1000);
-  server.set_read_timeout(10, 0);
-  server.set_write_timeout(30, 0);
-  HostCheck hosts;
-  const std::string scheme = "http://";
-  server.set_pre_routing_handler([&](const httplib::Request & req, httplib::Response & res) {
+  server.set_pre_routing_handler([&hosts](const httplib::Request & req, httplib::Response & res) {
+    static const std::string scheme = "http://";
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Content-Type-Options", "nosniff");
     if (!hosts.Accepts(req.get_header_value("Host")))
@@ -217,6 +181,12 @@ View(int argc, char * argv[])
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
+}
+
+/** The page's files and the session's routes; every other path is 404 with one line. */
+void
+AddRoutes(httplib::Server & server, ViewSession & session, bool quiet)
+{
   for (const auto & file : ViewPageFiles())
   {
     const ViewPageFile page = file;
@@ -226,16 +196,16 @@ View(int argc, char * argv[])
       res.set_content(page.content, page.type);
     });
   }
-  server.Get("/info", [&](const httplib::Request &, httplib::Response & res) {
+  server.Get("/info", [&session](const httplib::Request &, httplib::Response & res) {
     Guarded(res, [&] { res.set_content(session.Info(), "application/json"); });
   });
-  server.Get("/command", [&](const httplib::Request & req, httplib::Response & res) {
+  server.Get("/command", [&session](const httplib::Request & req, httplib::Response & res) {
     Guarded(res, [&] { res.set_content(session.Command(RenderParameters(req)) + "\n", "text/plain; charset=utf-8"); });
   });
-  server.Get("/histogram", [&](const httplib::Request & req, httplib::Response & res) {
+  server.Get("/histogram", [&session](const httplib::Request & req, httplib::Response & res) {
     Guarded(res, [&] { res.set_content(session.Histogram(RenderParameters(req)), "application/json"); });
   });
-  server.Get("/render", [&](const httplib::Request & req, httplib::Response & res) {
+  server.Get("/render", [&session, quiet](const httplib::Request & req, httplib::Response & res) {
     Guarded(res, [&] {
       const std::string quality = req.has_param("quality") ? req.get_param_value("quality") : "full";
       if (quality != "full" && quality != "coarse")
@@ -262,14 +232,19 @@ View(int argc, char * argv[])
       Answer(res, 404, "not found: the server serves its page, info, render, histogram and command only");
     }
   });
+}
 
+/** Binds \a server to \a host and \a port (0: any free port) and returns the Host values that name
+ * it there; a host that does not resolve or a port taken is one Failure line. */
+HostCheck
+Bind(httplib::Server & server, const std::string & host, int port)
+{
   // SO_REUSEADDR only (cpp-httplib's default adds SO_REUSEPORT, with which a second server on the
   // same port would share its connections instead of failing).
   server.set_socket_options([](int socket) {
     int yes = 1;
     ::setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
   });
-  std::signal(SIGPIPE, SIG_IGN);
   {
     addrinfo hints{};
     hints.ai_socktype = SOCK_STREAM;
@@ -283,13 +258,14 @@ View(int argc, char * argv[])
     ::freeaddrinfo(found);
   }
   errno = 0;
-  const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, int(port)) ? int(port) : -1);
+  const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
   if (bound < 0)
   {
     const int error = errno;
-    throw Failure("cannot listen on " + host + (port == 0 ? " (any free port)" : ":" + std::to_string(long(port))) +
+    throw Failure("cannot listen on " + host + (port == 0 ? " (any free port)" : ":" + std::to_string(port)) +
                   (error ? std::string(": ") + std::strerror(error) : std::string()));
   }
+  HostCheck hosts;
   hosts.port = std::to_string(bound);
   hosts.names = { "127.0.0.1", "localhost", "[::1]" };
   const bool ipv6 = host.find(':') != std::string::npos;
@@ -303,8 +279,55 @@ View(int argc, char * argv[])
     }
     hosts.anyAddressLiteral = host == "0.0.0.0" || host == "::";
   }
+  return hosts;
+}
+} // namespace
+
+int
+View(int argc, char * argv[])
+{
+  Arguments a;
+  if (!ParseInputCommand(argc, argv, ViewOptions, ViewFlags, std::string(ViewHelp) + InputHelp, a))
+  {
+    return 0;
+  }
+  const double port = a.Has("--port") ? Number("--port", a.Get("--port")) : 8765.0;
+  if (!(port >= 0 && port <= 65535 && port == std::floor(port)))
+  {
+    throw UsageError("--port expects 0..65535, got '" + a.Get("--port") + "'");
+  }
+  const double maxSize = a.Has("--max-size") ? Number("--max-size", a.Get("--max-size")) : 2048.0;
+  if (!(maxSize >= 16 && maxSize <= 16384 && maxSize == std::floor(maxSize)))
+  {
+    throw UsageError("--max-size expects 16..16384, got '" + a.Get("--max-size") + "'");
+  }
+  const std::string host = a.Get("--host", "127.0.0.1");
+#if defined(__GLIBC__)
+  // Two malloc arenas: renders run on whichever request thread comes, and each thread's own
+  // arena would keep up to main()'s trim threshold of freed bricks (peak 2.6 GB at
+  // --memory-budget 1G over a session; 1.4 GB so, as fast).
+  mallopt(M_ARENA_MAX, 2);
+#endif
+
+  ViewSession session(a, maxSize * maxSize);
+
+  httplib::Server server;
+  // Eight connections at once (a browser keeps up to six open to one server, idle ones for the
+  // keep-alive's 2 s); renders take turns, the newest cancelling the one in flight.
+  server.new_task_queue = [] { return new httplib::ThreadPool(8); };
+  server.set_keep_alive_timeout(2);
+  server.set_payload_max_length(1024);
+  server.set_keep_alive_max_count(1000);
+  server.set_read_timeout(10, 0);
+  server.set_write_timeout(30, 0);
+  HostCheck hosts; // filled by Bind before the first request is read
+  GuardRequests(server, hosts);
+  AddRoutes(server, session, a.Has("--quiet"));
+  std::signal(SIGPIPE, SIG_IGN);
+  hosts = Bind(server, host, int(port));
+  const bool ipv6 = host.find(':') != std::string::npos;
   const std::string shown = host == "0.0.0.0" || host == "::" ? "127.0.0.1" : ipv6 ? "[" + host + "]" : host;
-  std::cout << "colorvol view: http://" << shown << ":" << bound << "/ (Ctrl-C stops)" << std::endl;
+  std::cout << "colorvol view: http://" << shown << ":" << hosts.port << "/ (Ctrl-C stops)" << std::endl;
   server.listen_after_bind();
   return 0;
 }
