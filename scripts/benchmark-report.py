@@ -218,7 +218,7 @@ def main():
     # Ray caster.
     rc = loaded["render"]
     if rc:
-        md.append("## Ray caster: ms/frame against image error (reference: 16 samples per voxel, no early termination)\n")
+        md.append("## Ray caster: ms/frame against image error (reference: 64 samples per voxel, 16 with shadows, no early termination)\n")
         body = []
         for r in rc:
             if "error" in r:
@@ -359,7 +359,7 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
                 "on" if v.get("shading") else "off", ms(v) * 1.05)
         if series:
             plots.append(("raycast_speed_error.svg", """
-set logscale xy; set xlabel 'image RMSE x 255, worst channel, against 1/16-voxel reference (log)'
+set logscale xy; set xlabel 'image RMSE x 255, worst channel, against the 1/64-voxel reference (log)'
 set ylabel 'ms/frame, 1 thread (log)'; set grid; set key top right font ',8'
 set title 'Ray caster: speed against error (lines: sample distance along an axis; points: other views at 1 spv; VTK: points where scored, dashed where not)' font ',9'
 %s

@@ -3,7 +3,7 @@
  *  The ray caster, speed against error: ms/frame of itk::ColorVolumeRayCastImageFilter against
  *  sample distance, early-ray-termination threshold, empty-space skipping, shading and shadows,
  *  each with its image error (RMSE and max, per RGBA channel, in [0, 1]) against a reference
- *  rendered at 1/16 voxel with the same lighting and no early termination. Two scenes: the
+ *  rendered at 1/64 voxel (1/16 with shadows) with the same lighting and no early termination. Two scenes: the
  *  phantom at 512 x 512 x 64 rendered along z into 512 x 512, and the Visible Human head stack
  *  (vhp-head, when ../shared/data is there) from the side. Where VTK (libvtk9-dev) was found at
  *  configure time and an X display exists (xvfb-run), the same 512 x 512 x 64 RGBA scene is
@@ -208,7 +208,15 @@ MaybeWrite(const FloatRender * image, const std::string & name)
   writer->Update();
 }
 
-/** The reference of a scene, lighting and size: 16 samples per voxel, no early termination. */
+/** The reference's samples per voxel: converged (against 128, its RMSE changes by at most
+ * 0.008/255 on the oblique and inside views of both scenes; at 16, the inside views' error read
+ * 0.87 where it is 0.72, and finer renderings than the reference seemed to get worse). */
+constexpr double ReferenceSamplesPerVoxel = 64.0;
+/** With shadows, whose rays march at the sample distance too (the cost grows with its square). */
+constexpr double ShadowReferenceSamplesPerVoxel = 16.0;
+
+/** The reference of a scene, lighting and size: ReferenceSamplesPerVoxel samples per voxel (one at
+ * the middle of each segment), no early termination. */
 const FloatRender *
 Reference(const std::string & sceneName,
           const Scene & scene,
@@ -226,13 +234,13 @@ Reference(const std::string & sceneName,
     Settings fine;
     // Shadow rays march at the sample distance too, so their cost grows with its square: the
     // shadow benchmarks render 128 x 128.
-    fine.samplesPerVoxel = 16.0;
+    fine.samplesPerVoxel = shadows ? ShadowReferenceSamplesPerVoxel : ReferenceSamplesPerVoxel;
     fine.size = size;
     fine.ert = 1.0;
     fine.shading = shading;
     fine.shadows = shadows;
     fine.view = view;
-    fine.parts = false; // one sample at the middle of each 1/16-voxel segment, in every view
+    fine.parts = false; // one sample at the middle of each 1/64-voxel segment, in every view
     auto caster = MakeCaster(scene, fine, 2);
     caster->Update();
     image = caster->GetOutput();
@@ -435,7 +443,7 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   state.counters["samples_per_voxel"] = 1.0;
   state.counters["shading"] = shading;
 
-  // VTK's image against our 1/16-voxel reference (RGB: VTK's alpha is not read back), rows
+  // VTK's image against our 1/64-voxel reference (RGB: VTK's alpha is not read back), rows
   // flipped (VTK's first row is the bottom one). Only without shading is the model the same
   // (emission-absorption with the same opacity); VTK's lighting (normals, light, sidedness) is its
   // own, so a shaded difference is no error: the shaded image is written, not scored.
@@ -547,7 +555,7 @@ main(int argc, char ** argv)
     }
     if (scene == "vhp-head")
     {
-      // Shadow rays at 1/16 voxel over the 512 x 512 x 64 phantom would take minutes: the head only.
+      // Shadow rays at the reference's 1/16 voxel over the 512 x 512 x 64 phantom would take minutes: the head only.
       Settings s = base;
       s.shadows = true;
       s.size = 128;
