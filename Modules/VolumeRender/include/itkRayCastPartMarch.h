@@ -149,6 +149,179 @@ struct PartBatch
   int count;
 };
 
+/** What PartMarch's batches need of a ray: its parts, their length and the middle of part 0 and
+ * the step between parts' middles in index space. */
+struct PartGeometry
+{
+  RaySegments parts;
+  double partStep;
+  double base[3];
+  double partAxis[3];
+};
+
+/** Fills \a batch with the records of the parts of segment [.., \a segmentEnd) from \a k, up to
+ * the ray's last part or the first whose cell the records do not serve (then \a paused is set
+ * and \a state says where to resume); returns the part after the batch's last and sets \a any
+ * when a part has a corner of opacity. */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE long
+FillPartBatch(const RayCastScene & scene,
+              const RayCastRay & ray,
+              const MarchConstants & mc,
+              const PartGeometry & g,
+              bool fetchAcross,
+              long k,
+              long segmentEnd,
+              CellCorners<VShading> & corners,
+              PartBatch & batch,
+              RayMarchState & state,
+              bool & paused,
+              bool & any)
+{
+  const RaySegments & parts = g.parts;
+  const double partStep = g.partStep;
+  const RayCastVoxelRecords & records = *scene.records;
+  const Float8 zero{};
+  batch.count = 0;
+  any = false;
+  long next = k;
+  const long last = std::min(parts.last, segmentEnd - 1);
+  for (; next <= last; ++next)
+  {
+    const bool whole = parts.IsWhole(next);
+    double q[3];
+    float * out = batch.record[batch.count];
+    batch.cut[batch.count] = !whole;
+    if (whole)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        q[a] = g.base[a] + double(next) * g.partAxis[a];
+      }
+    }
+    else
+    {
+      const double s0 = std::max(double(next) * partStep, ray.t0);
+      const double s1 = std::min(double(next + 1) * partStep, ray.t1);
+      if (!(s1 > s0))
+      {
+        std::memcpy(out, &zero, sizeof(zero));
+        batch.cutLength[batch.count++] = 0.0;
+        continue;
+      }
+      batch.cutLength[batch.count] = (s1 - s0) / scene.sampling.unitDistance;
+      const double t = 0.5 * (s0 + s1);
+      for (int a = 0; a < 3; ++a)
+      {
+        q[a] = ray.o[a] + t * ray.d[a] - mc.lo[a];
+      }
+    }
+    long cell[3];
+    float f[3];
+    if (!CellOf(mc, q, cell, f))
+    {
+      std::memcpy(out, &zero, sizeof(zero));
+      ++batch.count;
+      continue;
+    }
+    if (cell[0] != corners.cell[0] || cell[1] != corners.cell[1] || cell[2] != corners.cell[2])
+    {
+      if (!records.Serves(cell))
+      {
+        state.next = next;
+        std::copy(cell, cell + 3, state.cell);
+        paused = true;
+        break;
+      }
+      if (mc.prefetch && fetchAcross)
+      {
+        PrefetchAcross<VShading>(scene, q);
+      }
+      corners.template Load<VF16C>(records, cell);
+    }
+    if (!(corners.maxAlpha > 0.0f))
+    {
+      std::memcpy(out, &zero, sizeof(zero)); // every corner transparent
+      ++batch.count;
+      continue;
+    }
+    typename CellCorners<VShading>::Record r;
+    corners.At(f, r);
+    std::memcpy(out, &r, sizeof(r));
+    any = true;
+    ++batch.count;
+  }
+  return next;
+}
+
+/** Composites \a batch's parts front to back into \a acc: their opacity and lit term four lanes at
+ * a time, a part cut by the edge of D with its own length. True when the ray reached \a threshold
+ * (it is then completed with the color of its last part with material). */
+template <bool VShading>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+CompositePartBatch(const PartBatch & batch,
+                   const SubSampleParts & wholeParts,
+                   const RayCastLighting & lighting,
+                   const MarchConstants & mc,
+                   float threshold,
+                   RayAccumulation & acc)
+{
+  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
+  const auto lane = [&](int c, int from) {
+    return Float4{
+      batch.record[from][c], batch.record[from + 1][c], batch.record[from + 2][c], batch.record[from + 3][c]
+    };
+  };
+  const Float4 none{};
+  FourParts half[2];
+  for (int h = 0; h < 2 && 4 * h < batch.count; ++h)
+  {
+    if constexpr (VShading)
+    {
+      half[h] = MakeFourPartsOf<VShading>(
+        none, lane(0, 4 * h), lane(4, 4 * h), lane(5, 4 * h), lane(6, 4 * h), wholeParts, lighting);
+    }
+    else
+    {
+      half[h] = MakeFourPartsOf<VShading>(none, lane(0, 4 * h), none, none, none, wholeParts, lighting);
+    }
+  }
+  for (int j = 0; j < batch.count; ++j)
+  {
+    const float * r = batch.record[j];
+    const float alphaRecord = r[0];
+    if (!(alphaRecord > 0.0f))
+    {
+      continue;
+    }
+    float a = half[j >> 2].a[j & 3];
+    float ratio = half[j >> 2].ratio[j & 3];
+    if (batch.cut[j])
+    {
+      a = static_cast<float>(CorrectOpacity(double(std::min(alphaRecord * alphaUnit, 1.0f)), batch.cutLength[j]));
+      ratio = a / alphaRecord;
+    }
+    const float lit = half[j >> 2].lit[j & 3];
+    const float w = (1.0f - acc.A) * (mc.colorScale * ratio * lit);
+    acc.C[0] += w * r[1];
+    acc.C[1] += w * r[2];
+    acc.C[2] += w * r[3];
+    acc.A = a + acc.A * (1.0f - a);
+    if (acc.A >= threshold)
+    {
+      const float rest = (1.0f - acc.A) * mc.colorScale * lit / alphaRecord;
+      acc.C[0] += rest * r[1];
+      acc.C[1] += rest * r[2];
+      acc.C[2] += rest * r[3];
+      acc.A = 1.0f;
+      return true;
+    }
+  }
+  return false;
+}
+
+/** Marches \a ray from \a state as described above, batch by batch of a segment's parts; true when
+ * it paused at a cell the records do not serve (\a state then says where to resume). */
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, RayMarchState & state)
@@ -158,19 +331,19 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
   static_assert(SubSamples == 8, "parts of 2^-3 segments");
   constexpr long Parts = SubSamples;
   const double partStep = mc.step / Parts;
-  const RaySegments parts(ray, partStep);
+  const PartGeometry g{ RaySegments(ray, partStep),
+                        partStep,
+                        { ray.o[0] + 0.5 * partStep * ray.d[0] - mc.lo[0],
+                          ray.o[1] + 0.5 * partStep * ray.d[1] - mc.lo[1],
+                          ray.o[2] + 0.5 * partStep * ray.d[2] - mc.lo[2] },
+                        { partStep * ray.d[0], partStep * ray.d[1], partStep * ray.d[2] } };
+  const RaySegments & parts = g.parts;
   const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 3, mc.stepOverUnit / SubSamples };
   const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
-  const double base[3] = { ray.o[0] + 0.5 * partStep * ray.d[0] - mc.lo[0],
-                           ray.o[1] + 0.5 * partStep * ray.d[1] - mc.lo[1],
-                           ray.o[2] + 0.5 * partStep * ray.d[2] - mc.lo[2] };
-  const double partAxis[3] = { partStep * ray.d[0], partStep * ray.d[1], partStep * ray.d[2] };
   const float threshold = mc.terminate ? mc.threshold : 2.0f;
-  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
   RayAccumulation acc = state.acc;
   CellCorners<VShading> corners;
   PartBatch batch;
-  const Float8 zero{};
   long k = std::max(parts.first, state.next);
   long blockCheckFrom = std::numeric_limits<long>::min(); // segments before it start in an occupied block
   bool paused = false;
@@ -186,7 +359,7 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
       double q[3];
       for (int a = 0; a < 3; ++a)
       {
-        q[a] = base[a] + double(k) * partAxis[a];
+        q[a] = g.base[a] + double(k) * g.partAxis[a];
       }
       long skipTo = segment;
       // (a bricked render builds a block's map with its brick: only a served cell's block is known)
@@ -199,132 +372,15 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
     }
     // The segment's parts from k, up to the ray's last or the first whose cell the records do not
     // serve.
-    batch.count = 0;
-    bool any = false; // a part with a corner of opacity
-    long next = k;
-    const long last = std::min(parts.last, segmentEnd - 1);
-    for (; next <= last; ++next)
-    {
-      const bool whole = parts.IsWhole(next);
-      double q[3];
-      float * out = batch.record[batch.count];
-      batch.cut[batch.count] = !whole;
-      if (whole)
-      {
-        for (int a = 0; a < 3; ++a)
-        {
-          q[a] = base[a] + double(next) * partAxis[a];
-        }
-      }
-      else
-      {
-        const double s0 = std::max(double(next) * partStep, ray.t0);
-        const double s1 = std::min(double(next + 1) * partStep, ray.t1);
-        if (!(s1 > s0))
-        {
-          std::memcpy(out, &zero, sizeof(zero));
-          batch.cutLength[batch.count++] = 0.0;
-          continue;
-        }
-        batch.cutLength[batch.count] = (s1 - s0) / scene.sampling.unitDistance;
-        const double t = 0.5 * (s0 + s1);
-        for (int a = 0; a < 3; ++a)
-        {
-          q[a] = ray.o[a] + t * ray.d[a] - mc.lo[a];
-        }
-      }
-      long cell[3];
-      float f[3];
-      if (!CellOf(mc, q, cell, f))
-      {
-        std::memcpy(out, &zero, sizeof(zero));
-        ++batch.count;
-        continue;
-      }
-      if (cell[0] != corners.cell[0] || cell[1] != corners.cell[1] || cell[2] != corners.cell[2])
-      {
-        if (!records.Serves(cell))
-        {
-          state.next = next;
-          std::copy(cell, cell + 3, state.cell);
-          paused = true;
-          break;
-        }
-        if (mc.prefetch && fetchAcross)
-        {
-          PrefetchAcross<VShading>(scene, q);
-        }
-        corners.template Load<VF16C>(records, cell);
-      }
-      if (!(corners.maxAlpha > 0.0f))
-      {
-        std::memcpy(out, &zero, sizeof(zero)); // every corner transparent
-        ++batch.count;
-        continue;
-      }
-      typename CellCorners<VShading>::Record r;
-      corners.At(f, r);
-      std::memcpy(out, &r, sizeof(r));
-      any = true;
-      ++batch.count;
-    }
+    bool any = false;
+    const long next =
+      FillPartBatch<VShading, VF16C>(scene, ray, mc, g, fetchAcross, k, segmentEnd, corners, batch, state, paused, any);
     k = next;
     if (!any)
     {
       continue;
     }
-    // The batch's opacity and lit term, four lanes at a time.
-    const auto lane = [&](int c, int from) {
-      return Float4{
-        batch.record[from][c], batch.record[from + 1][c], batch.record[from + 2][c], batch.record[from + 3][c]
-      };
-    };
-    const Float4 none{};
-    FourParts half[2];
-    for (int h = 0; h < 2 && 4 * h < batch.count; ++h)
-    {
-      if constexpr (VShading)
-      {
-        half[h] = MakeFourPartsOf<VShading>(
-          none, lane(0, 4 * h), lane(4, 4 * h), lane(5, 4 * h), lane(6, 4 * h), wholeParts, lighting);
-      }
-      else
-      {
-        half[h] = MakeFourPartsOf<VShading>(none, lane(0, 4 * h), none, none, none, wholeParts, lighting);
-      }
-    }
-    for (int j = 0; j < batch.count; ++j)
-    {
-      const float * r = batch.record[j];
-      const float alphaRecord = r[0];
-      if (!(alphaRecord > 0.0f))
-      {
-        continue;
-      }
-      float a = half[j >> 2].a[j & 3];
-      float ratio = half[j >> 2].ratio[j & 3];
-      if (batch.cut[j])
-      {
-        a = static_cast<float>(CorrectOpacity(double(std::min(alphaRecord * alphaUnit, 1.0f)), batch.cutLength[j]));
-        ratio = a / alphaRecord;
-      }
-      const float lit = half[j >> 2].lit[j & 3];
-      const float w = (1.0f - acc.A) * (mc.colorScale * ratio * lit);
-      acc.C[0] += w * r[1];
-      acc.C[1] += w * r[2];
-      acc.C[2] += w * r[3];
-      acc.A = a + acc.A * (1.0f - a);
-      if (acc.A >= threshold)
-      {
-        const float rest = (1.0f - acc.A) * mc.colorScale * lit / alphaRecord;
-        acc.C[0] += rest * r[1];
-        acc.C[1] += rest * r[2];
-        acc.C[2] += rest * r[3];
-        acc.A = 1.0f;
-        stopped = true;
-        break;
-      }
-    }
+    stopped = CompositePartBatch<VShading>(batch, wholeParts, lighting, mc, threshold, acc);
   }
   state.acc = acc;
   state.done = !paused;
