@@ -16,6 +16,25 @@ namespace itk
 {
 namespace ColorVolumeDetail
 {
+/** Runs \a work, which updates a filter's mini-pipeline ending in \a last; when it throws (an abort,
+ * a failure), resets the mini-pipeline before the exception propagates. ProcessObject resets only
+ * upstream of the filter that throws, so the internal filters downstream of it would stay marked as
+ * updating, and the next update would return at once with their outputs empty. */
+template <typename TWork>
+void
+ResetMiniPipelineOnFailure(ProcessObject * last, TWork && work)
+{
+  try
+  {
+    work();
+  }
+  catch (...)
+  {
+    last->ResetPipeline();
+    throw;
+  }
+}
+
 /** Throws when \a filter's input is empty (a zero-size axis): there is nothing to compute, and ITK
  * would otherwise return an empty image silently. Called at Update() (from
  * GenerateInputRequestedRegion). An empty *requested* region of a non-empty input is not an

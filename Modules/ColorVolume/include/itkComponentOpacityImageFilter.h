@@ -144,18 +144,7 @@ protected:
     // and parameters did not change (this filter may run for a reason it does not see).
     m_Window->GraftOutput(this->GetOutput());
     m_Window->Modified();
-    try
-    {
-      m_Window->Update();
-    }
-    catch (...)
-    {
-      // An abort or a failure inside leaves the window filter marked as updating (ProcessObject
-      // resets only upstream of the filter that throws): without the reset the next update would
-      // return at once with an empty output.
-      m_Window->ResetPipeline();
-      throw;
-    }
+    ColorVolumeDetail::ResetMiniPipelineOnFailure(m_Window, [this] { m_Window->Update(); });
     this->GraftOutput(m_Window->GetOutput());
     // The internal filters' last progress reports may come from worker threads that observers
     // never see: report the end from here.

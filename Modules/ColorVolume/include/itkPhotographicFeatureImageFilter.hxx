@@ -98,18 +98,7 @@ void
 PhotographicFeatureImageFilter<TInputImage, TOutputImage>::RunIntoOutput(ImageSource<TOutputImage> * last,
                                                                          unsigned int slabs)
 {
-  try
-  {
-    this->RunMiniPipeline(last, slabs);
-  }
-  catch (...)
-  {
-    // An aborted or failed internal update leaves the internal filters downstream of the one that
-    // threw marked as updating (ProcessObject resets only upstream of the filter that throws), so
-    // that the next update would return at once with their outputs empty: ITK's remedy.
-    last->ResetPipeline();
-    throw;
-  }
+  ColorVolumeDetail::ResetMiniPipelineOnFailure(last, [&] { this->RunMiniPipeline(last, slabs); });
 }
 
 template <typename TInputImage, typename TOutputImage>
