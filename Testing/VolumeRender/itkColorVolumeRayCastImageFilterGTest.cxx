@@ -19,6 +19,8 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <random>
+#include <vector>
 
 using namespace RayCastTest;
 
@@ -614,6 +616,96 @@ TEST(ColorVolumeRayCastImageFilter, CropBoxEqualsZeroOutsideAndRequestsOnlyIt)
   boxed->SetCropBox(b, a);
   boxed->UpdateOutputInformation();
   EXPECT_EQ(boxed->GetRenderRegion(), crop);
+}
+
+TEST(ColorVolumeRayCastImageFilter, EmptySpaceMapMarksExactlyTheBlocksAndGroupsTouchingOpacity)
+{
+  // A region of 21 x 13 x 18 voxels (no axis a multiple of the 8-cell blocks or the 2-cell groups)
+  // with sparse opacity, some of it on the last voxel of a group's support (voxel 2 g + 2, shared
+  // with group g + 1) and of the region: every block and every group must be marked occupied
+  // exactly when a voxel of its support (cells [8 b, 8 b + 8) or [2 g, 2 g + 2) and the next voxel
+  // along each axis) has opacity, on 1 and 2 threads.
+  using Map = itk::RayCastDetail::RayCastEmptySpaceMap;
+  constexpr long PadLow = itk::RayCastDetail::RayCastVoxelRecords::PadLow;
+  constexpr long PadHigh = itk::RayCastDetail::RayCastVoxelRecords::PadHigh;
+  const long size[3] = { 21, 13, 18 };
+  const long padded[3] = { size[0] + PadLow + PadHigh, size[1] + PadLow + PadHigh, size[2] + PadLow + PadHigh };
+  constexpr unsigned int RecordSize = 8;
+  std::vector<uint16_t> records(size_t(padded[0] * padded[1] * padded[2]) * RecordSize, 0);
+  std::vector<uint8_t> alpha(size_t(size[0] * size[1] * size[2]), 0);
+  const auto set = [&](long x, long y, long z) {
+    alpha[size_t((z * size[1] + y) * size[0] + x)] = 1;
+    records[size_t(((z + PadLow) * padded[1] + y + PadLow) * padded[0] + x + PadLow) * RecordSize] = 0x3c00;
+  };
+  std::mt19937 random(5);
+  for (int i = 0; i < 40; ++i)
+  {
+    set(long(random() % size[0]), long(random() % size[1]), long(random() % size[2]));
+  }
+  set(4, 4, 4);    // the last voxel of group (1, 1, 1)'s support, the first of group (2, 2, 2)'s
+  set(20, 12, 17); // the region's last voxel
+  set(8, 0, 9);    // a block's first voxel along x: blocks 0 and 1 touch it
+  const long stageLo[3] = { 0, 0, 0 };
+  const long cellLo[3] = { 0, 0, 0 };
+  const long cellHi[3] = { padded[0] - 1, padded[1] - 1, padded[2] - 1 };
+  const auto any = [&](const long lo[3], const long hi[3]) { // voxels [lo, hi] within the region
+    for (long z = lo[2]; z <= std::min(hi[2], size[2] - 1); ++z)
+    {
+      for (long y = lo[1]; y <= std::min(hi[1], size[1] - 1); ++y)
+      {
+        for (long x = lo[0]; x <= std::min(hi[0], size[0] - 1); ++x)
+        {
+          if (alpha[size_t((z * size[1] + y) * size[0] + x)] != 0)
+          {
+            return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
+  for (const int threads : { 1, 2 })
+  {
+    auto threader = itk::MultiThreaderBase::New();
+    threader->SetNumberOfWorkUnits(threads);
+    threader->SetMaximumNumberOfThreads(threads);
+    Map map;
+    map.Reset(size);
+    map.Build(records.data(), stageLo, padded, PadLow, RecordSize, cellLo, cellHi, threader);
+    long occupiedGroups = 0, groups = 0;
+    for (long gz = 0; 2 * gz < size[2]; ++gz)
+    {
+      for (long gy = 0; 2 * gy < size[1]; ++gy)
+      {
+        for (long gx = 0; 2 * gx < size[0]; ++gx)
+        {
+          const long lo[3] = { 2 * gx, 2 * gy, 2 * gz }, hi[3] = { 2 * gx + 2, 2 * gy + 2, 2 * gz + 2 };
+          const bool expected = any(lo, hi);
+          ASSERT_EQ(map.IsGroupOccupied(gx, gy, gz), expected)
+            << "group " << gx << " " << gy << " " << gz << ", " << threads << " threads";
+          occupiedGroups += expected;
+          ++groups;
+        }
+      }
+    }
+    for (long bz = 0; bz < map.GetCount(2); ++bz)
+    {
+      for (long by = 0; by < map.GetCount(1); ++by)
+      {
+        for (long bx = 0; bx < map.GetCount(0); ++bx)
+        {
+          const long b[3] = { bx, by, bz };
+          const long lo[3] = { 8 * bx, 8 * by, 8 * bz }, hi[3] = { 8 * bx + 8, 8 * by + 8, 8 * bz + 8 };
+          ASSERT_EQ(map.IsOccupied(b), any(lo, hi)) << "block " << bx << " " << by << " " << bz;
+        }
+      }
+    }
+    // Both kinds of group occur (the comparison above can fail either way).
+    EXPECT_GT(occupiedGroups, 40);
+    EXPECT_LT(occupiedGroups, groups / 2);
+    EXPECT_TRUE(map.IsGroupOccupied(1, 1, 1)); // voxel (4, 4, 4) in both supports
+    EXPECT_TRUE(map.IsGroupOccupied(2, 2, 2));
+  }
 }
 
 TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)

@@ -20,7 +20,12 @@ namespace RayCastDetail
 {
 /** Empty-space skipping: the render region in blocks of 8^3 cells, each marked empty when every
  * voxel it touches (its 8^3 voxels and the next one along each axis, the trilinear support) has
- * opacity 0, so that a ray may skip it with output bit-identical to sampling it. */
+ * opacity 0, so that a ray may skip it with output bit-identical to sampling it; and within each
+ * block its 4^3 groups of 2^3 cells, one bit each, marked the same way (the 3^3 voxels a group
+ * touches), for the part march's segments, which lie in at most 2^3 cells. A block is one 64-bit
+ * word (bit 16 gz + 4 gy + gx for group (gx, gy, gz) of the block): 1/64 byte per voxel. Real
+ * tissue needs the groups: of the head stack's segments in occupied blocks seen obliquely, 69 %
+ * touch only transparent groups (the phantom's 36 %). */
 class RayCastEmptySpaceMap
 {
 public:
@@ -36,7 +41,7 @@ public:
       m_Size[k] = size[k];
       m_Count[k] = (size[k] + BlockSize - 1) / BlockSize;
     }
-    m_Occupied.assign(size_t(m_Count[0] * m_Count[1] * m_Count[2]), 0);
+    m_Groups.assign(size_t(m_Count[0] * m_Count[1] * m_Count[2]), 0);
   }
 
   /** Builds the blocks whose cells lie in the padded cells [cellLo, cellHi) from 16-bit voxel
@@ -73,23 +78,43 @@ public:
         {
           for (long bx = first[0]; bx < last[0]; ++bx)
           {
-            bool occupied = false;
-            for (long z = 8 * long(bz); z <= std::min(8 * long(bz) + 8, sz - 1) && !occupied; ++z)
+            // Bit x of rows[z][y]: voxel (8 bx + x, 8 by + y, 8 bz + z) has opacity (0 beyond the region).
+            uint16_t rows[9][9] = {};
+            for (long z = 0; z <= 8 && 8 * long(bz) + z < sz; ++z)
             {
-              for (long y = 8 * by; y <= std::min(8 * by + 8, sy - 1) && !occupied; ++y)
+              for (long y = 0; y <= 8 && 8 * by + y < sy; ++y)
               {
-                const uint16_t * r =
-                  records +
-                  ((size_t(z + padLow - stageLo[2]) * size_t(py) + size_t(y + padLow - stageLo[1])) * size_t(px) +
-                   size_t(padLow - stageLo[0])) *
-                    recordSize;
-                for (long x = 8 * bx; x <= std::min(8 * bx + 8, sx - 1); ++x)
+                const uint16_t * r = records + ((size_t(8 * long(bz) + z + padLow - stageLo[2]) * size_t(py) +
+                                                 size_t(8 * by + y + padLow - stageLo[1])) *
+                                                  size_t(px) +
+                                                size_t(8 * bx + padLow - stageLo[0])) *
+                                                 recordSize;
+                unsigned int mask = 0;
+                for (long x = 0; x <= 8 && 8 * bx + x < sx; ++x)
                 {
-                  occupied = occupied || r[size_t(x) * recordSize] != 0;
+                  mask |= unsigned(r[size_t(x) * recordSize] != 0) << x;
+                }
+                rows[z][y] = uint16_t(mask);
+              }
+            }
+            // Group (gx, gy, gz) touches voxels [2 g, 2 g + 2] along each axis.
+            uint64_t groups = 0;
+            for (int gz = 0; gz < 4; ++gz)
+            {
+              for (int gy = 0; gy < 4; ++gy)
+              {
+                unsigned int m = 0;
+                for (int z = 2 * gz; z <= 2 * gz + 2; ++z)
+                {
+                  m |= unsigned(rows[z][2 * gy]) | unsigned(rows[z][2 * gy + 1]) | unsigned(rows[z][2 * gy + 2]);
+                }
+                for (int gx = 0; gx < 4; ++gx)
+                {
+                  groups |= uint64_t(((m >> (2 * gx)) & 7u) != 0) << (16 * gz + 4 * gy + gx);
                 }
               }
             }
-            m_Occupied[size_t((long(bz) * m_Count[1] + by) * m_Count[0] + bx)] = occupied ? 1 : 0;
+            m_Groups[size_t((long(bz) * m_Count[1] + by) * m_Count[0] + bx)] = groups;
           }
         }
       },
@@ -103,17 +128,32 @@ public:
     return m_Count[axis];
   }
 
+  /** The render region's size in cells along \a axis. */
+  long
+  GetSize(int axis) const
+  {
+    return m_Size[axis];
+  }
+
   /** Whether block \a b (block indices, each below GetCount) holds any opacity. */
   bool
   IsOccupied(const long b[3]) const
   {
-    return m_Occupied[size_t((b[2] * m_Count[1] + b[1]) * m_Count[0] + b[0])] != 0;
+    return m_Groups[size_t((b[2] * m_Count[1] + b[1]) * m_Count[0] + b[0])] != 0;
+  }
+
+  /** Whether the group of cells [2 g, 2 g + 2) (each cell index below GetSize) holds any opacity. */
+  bool
+  IsGroupOccupied(long gx, long gy, long gz) const
+  {
+    const uint64_t block = m_Groups[size_t(((gz >> 2) * m_Count[1] + (gy >> 2)) * m_Count[0] + (gx >> 2))];
+    return ((block >> (16 * (gz & 3) + 4 * (gy & 3) + (gx & 3))) & 1u) != 0;
   }
 
 private:
   long m_Size[3]{};
   long m_Count[3]{};
-  std::vector<uint8_t> m_Occupied;
+  std::vector<uint64_t> m_Groups;
 };
 } // namespace RayCastDetail
 } // end namespace itk

@@ -138,6 +138,41 @@ SkipEmptySegmentParts(const RayCastScene & scene,
   return false;
 }
 
+/** Whether every cell of the box of padded cells between \a a and \a b (the cells of a whole
+ * segment's first and last parts, which hold every part between: segments span at most one voxel
+ * along each axis) lies in a transparent group of the empty-space map, so that each of the
+ * segment's parts has opacity exactly 0. False for a cell outside the map. */
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+SegmentCellsTransparent(const RayCastEmptySpaceMap & map, const long a[3], const long b[3])
+{
+  constexpr long PadLow = RayCastVoxelRecords::PadLow;
+  long lo[3], hi[3];
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const long l = std::min(a[axis], b[axis]) - PadLow, h = std::max(a[axis], b[axis]) - PadLow;
+    if (!(l >= 0 && h < map.GetSize(axis)))
+    {
+      return false;
+    }
+    lo[axis] = l >> 1;
+    hi[axis] = h >> 1;
+  }
+  for (long gz = lo[2]; gz <= hi[2]; ++gz)
+  {
+    for (long gy = lo[1]; gy <= hi[1]; ++gy)
+    {
+      for (long gx = lo[0]; gx <= hi[0]; ++gx)
+      {
+        if (map.IsGroupOccupied(gx, gy, gz))
+        {
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 /** Up to eight consecutive parts of a ray: their records (eight channels with shading; else the
  * first four), and for each whether it was cut by the edge of D (then its length in opacity unit
  * distances). */
@@ -367,6 +402,26 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
           SkipEmptySegmentParts(scene, ray, mc, cell, skipTo, blockCheckFrom))
       {
         k = skipTo * Parts;
+        continue;
+      }
+    }
+    // A whole segment in transparent groups of cells adds nothing: skipped (its parts' records
+    // would all be 0). Its first and last parts' cells must be served (a bricked render builds a
+    // block's groups with its brick).
+    if (scene.emptySpaceSkipping && k == segment * Parts && parts.IsWhole(k) && parts.IsWhole(segmentEnd - 1))
+    {
+      double qa[3], qb[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        qa[a] = g.base[a] + double(k) * g.partAxis[a];
+        qb[a] = g.base[a] + double(segmentEnd - 1) * g.partAxis[a];
+      }
+      long ca[3], cb[3];
+      float f[3];
+      if (CellOf(mc, qa, ca, f) && CellOf(mc, qb, cb, f) && records.Serves(ca) && records.Serves(cb) &&
+          SegmentCellsTransparent(scene.emptySpace, ca, cb))
+      {
+        k = segmentEnd;
         continue;
       }
     }
