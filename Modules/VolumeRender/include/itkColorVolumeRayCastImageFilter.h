@@ -95,8 +95,9 @@ namespace itk
  * the half-space its normal points into) and CutAway (a plane through the centre facing the camera).
  *
  * Only what the scene needs is computed: the inputs' requested region is the crop region; blocks
- * of 8^3 voxels whose opacity is all 0 are skipped (EmptySpaceSkipping, default on) with output
- * bit-identical to not skipping; rays that miss the box cost one intersection test. Every pixel is
+ * of 8^3 voxels whose opacity is all 0 are skipped (EmptySpaceSkipping, default on), and so are the
+ * part march's segments that lie in transparent groups of 2^3 cells, with output bit-identical to
+ * not skipping; rays that miss the box cost one intersection test. Every pixel is
  * computed independently (rays in tiles of 8 x 8 for cache reuse), so the output is bit-identical
  * for any number of threads, and no input produces NaN.
  *

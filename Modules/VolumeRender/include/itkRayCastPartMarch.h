@@ -37,8 +37,9 @@ namespace RayCastDetail
  * the middle of what remains, their opacity corrected for its length. A part's records depend on
  * P alone, and compositing is one part at a time, so a march paused at a part whose cell the
  * scene's records do not serve and resumed in the window that serves it continues exactly (any
- * brick). Empty-space skipping passes over the parts whose middles lie in an empty block (their
- * opacity is exactly 0): bit-identical. */
+ * brick). Empty-space skipping passes over the parts whose middles lie in an empty block, and
+ * over a whole segment whose cells all lie in transparent 2^3-cell groups (their opacity is exactly
+ * 0): bit-identical. */
 
 /** Whether the segments of \a ray (of \a step mm) span at most one voxel along every index axis. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
@@ -383,6 +384,7 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
   long blockCheckFrom = std::numeric_limits<long>::min(); // segments before it start in an occupied block
   bool paused = false;
   bool stopped = false;
+  bool tryGroups = true; // whether the last segment marched had no opacity
   while (k <= parts.last && !paused && !stopped)
   {
     const long segment = k >= 0 ? k / Parts : -((Parts - 1 - k) / Parts);
@@ -407,8 +409,10 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
     }
     // A whole segment in transparent groups of cells adds nothing: skipped (its parts' records
     // would all be 0). Its first and last parts' cells must be served (a bricked render builds a
-    // block's groups with its brick).
-    if (scene.emptySpaceSkipping && k == segment * Parts && parts.IsWhole(k) && parts.IsWhole(segmentEnd - 1))
+    // block's groups with its brick). Tried only after a segment without opacity (or before the
+    // first), so that a ray through tissue does not pay for it.
+    if (scene.emptySpaceSkipping && tryGroups && k == segment * Parts && parts.IsWhole(k) &&
+        parts.IsWhole(segmentEnd - 1))
     {
       double qa[3], qb[3];
       for (int a = 0; a < 3; ++a)
@@ -431,6 +435,7 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
     const long next =
       FillPartBatch<VShading, VF16C>(scene, ray, mc, g, fetchAcross, k, segmentEnd, corners, batch, state, paused, any);
     k = next;
+    tryGroups = !any;
     if (!any)
     {
       continue;
