@@ -195,6 +195,36 @@ struct PartGeometry
   double partAxis[3];
 };
 
+/** The padded cell of whole part \a k's middle; false outside the records' cells. */
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+WholePartCell(const MarchConstants & mc, const PartGeometry & g, long k, long cell[3])
+{
+  double q[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    q[a] = g.base[a] + double(k) * g.partAxis[a];
+  }
+  float f[3];
+  return CellOf(mc, q, cell, f);
+}
+
+/** Whether the whole segment of parts [\a k, \a segmentEnd) lies in transparent groups of cells
+ * (SegmentCellsTransparent), so that it adds nothing (its parts' records would all be 0). Its
+ * first and last parts' cells must be served: a bricked render builds a block's groups with its
+ * brick. */
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+SegmentInTransparentGroups(const RayCastScene & scene,
+                           const MarchConstants & mc,
+                           const PartGeometry & g,
+                           long k,
+                           long segmentEnd)
+{
+  long first[3], last[3];
+  return g.parts.IsWhole(k) && g.parts.IsWhole(segmentEnd - 1) && WholePartCell(mc, g, k, first) &&
+         WholePartCell(mc, g, segmentEnd - 1, last) && scene.records->Serves(first) && scene.records->Serves(last) &&
+         SegmentCellsTransparent(scene.emptySpace, first, last);
+}
+
 /** Fills \a batch with the records of the parts of segment [.., \a segmentEnd) from \a k, up to
  * the ray's last part or the first whose cell the records do not serve (then \a paused is set
  * and \a state says where to resume); returns the part after the batch's last and sets \a any
@@ -392,42 +422,22 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
     if (scene.emptySpaceSkipping && k == segment * Parts && segment >= blockCheckFrom && parts.IsWhole(k))
     {
       long cell[3];
-      float f[3];
-      double q[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        q[a] = g.base[a] + double(k) * g.partAxis[a];
-      }
       long skipTo = segment;
       // (a bricked render builds a block's map with its brick: only a served cell's block is known)
-      if (CellOf(mc, q, cell, f) && records.Serves(cell) &&
+      if (WholePartCell(mc, g, k, cell) && records.Serves(cell) &&
           SkipEmptySegmentParts(scene, ray, mc, cell, skipTo, blockCheckFrom))
       {
         k = skipTo * Parts;
         continue;
       }
     }
-    // A whole segment in transparent groups of cells adds nothing: skipped (its parts' records
-    // would all be 0). Its first and last parts' cells must be served (a bricked render builds a
-    // block's groups with its brick). Tried only after a segment without opacity (or before the
-    // first), so that a ray through tissue does not pay for it.
-    if (scene.emptySpaceSkipping && tryGroups && k == segment * Parts && parts.IsWhole(k) &&
-        parts.IsWhole(segmentEnd - 1))
+    // Tried only after a segment without opacity (or before the first), so that a ray through
+    // tissue does not pay for it.
+    if (scene.emptySpaceSkipping && tryGroups && k == segment * Parts &&
+        SegmentInTransparentGroups(scene, mc, g, k, segmentEnd))
     {
-      double qa[3], qb[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        qa[a] = g.base[a] + double(k) * g.partAxis[a];
-        qb[a] = g.base[a] + double(segmentEnd - 1) * g.partAxis[a];
-      }
-      long ca[3], cb[3];
-      float f[3];
-      if (CellOf(mc, qa, ca, f) && CellOf(mc, qb, cb, f) && records.Serves(ca) && records.Serves(cb) &&
-          SegmentCellsTransparent(scene.emptySpace, ca, cb))
-      {
-        k = segmentEnd;
-        continue;
-      }
+      k = segmentEnd;
+      continue;
     }
     // The segment's parts from k, up to the ray's last or the first whose cell the records do not
     // serve.
