@@ -197,32 +197,38 @@ TEST(ColorVolumeRayCastBricks, BitIdenticalToTheWholeRecordsForAnyBrickSizeViewC
 {
   const Phantom p = TexturedPhantom();
   auto caster = MakeCaster(p, 40);
-  for (const bool shading : { true, false })
+  // (CellFacePieces: a part of a ray cut at a brick's face pauses between its pieces)
+  for (const bool pieces : { false, true })
   {
-    caster->SetShading(shading);
-    for (const Scene & scene : Scenes())
+    caster->SetCellFacePieces(pieces);
+    for (const bool shading : { true, false })
     {
-      Reset(caster);
-      scene.set(caster);
-      caster->SetBrickSize(0);
-      caster->SetNumberOfWorkUnits(2);
-      const OutImage::Pointer whole = Render(caster);
-      ASSERT_EQ(caster->GetBrickSizeUsed(), 0u);
-      for (const unsigned int brick : { 8u, 16u, 24u, 64u })
+      caster->SetShading(shading);
+      for (const Scene & scene : Scenes())
       {
-        for (const unsigned int units : { 1u, 2u })
+        Reset(caster);
+        scene.set(caster);
+        caster->SetBrickSize(0);
+        caster->SetNumberOfWorkUnits(2);
+        const OutImage::Pointer whole = Render(caster);
+        ASSERT_EQ(caster->GetBrickSizeUsed(), 0u);
+        for (const unsigned int brick : { 8u, 16u, 24u, 64u })
         {
-          caster->SetBrickSize(brick);
-          caster->SetNumberOfWorkUnits(units);
-          const OutImage::Pointer bricked = Render(caster);
-          ASSERT_EQ(caster->GetBrickSizeUsed(), brick);
-          EXPECT_TRUE(ColorVolumeTest::BitIdentical(whole.GetPointer(), bricked.GetPointer()))
-            << scene.name << (shading ? ", shaded" : ", unshaded") << ", bricks of " << brick << ", " << units
-            << " work units";
+          for (const unsigned int units : { 1u, 2u })
+          {
+            caster->SetBrickSize(brick);
+            caster->SetNumberOfWorkUnits(units);
+            const OutImage::Pointer bricked = Render(caster);
+            ASSERT_EQ(caster->GetBrickSizeUsed(), brick);
+            EXPECT_TRUE(ColorVolumeTest::BitIdentical(whole.GetPointer(), bricked.GetPointer()))
+              << scene.name << (shading ? ", shaded" : ", unshaded") << (pieces ? ", cell-face pieces" : "")
+              << ", bricks of " << brick << ", " << units << " work units";
+          }
         }
       }
     }
   }
+  caster->SetCellFacePieces(false);
   // Negative control: the same comparison sees one voxel's change.
   Reset(caster);
   caster->SetBrickSize(0);

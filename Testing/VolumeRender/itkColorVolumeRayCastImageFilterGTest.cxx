@@ -24,6 +24,73 @@
 
 using namespace RayCastTest;
 
+namespace
+{
+/** A value in [0, 1] that looks random from voxel to voxel: texture for the phantoms below. */
+double
+VoxelNoise(const itk::Index<3> & i)
+{
+  uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return double(h & 0xffffu) / 65535.0;
+}
+
+/** Whether \a caster renders the same bits with empty-space skipping as without (left on). */
+bool
+SkippingChangesNothing(Caster * caster)
+{
+  caster->EmptySpaceSkippingOff();
+  caster->Update();
+  OutImage::Pointer unskipped = caster->GetOutput();
+  unskipped->DisconnectPipeline();
+  caster->EmptySpaceSkippingOn();
+  caster->Update();
+  return ColorVolumeTest::BitIdentical(unskipped.GetPointer(), caster->GetOutput());
+}
+
+/** Renders \a caster in each of \a directions, orthographic and in perspective, at each sample
+ * distance of \a steps, with empty-space skipping off and on: the same bits expected. */
+void
+ExpectObliqueSkippingBitIdentical(Caster * caster,
+                                  const std::vector<Vec> & directions,
+                                  const std::vector<double> & steps)
+{
+  for (const bool perspective : { false, true })
+  {
+    for (const Vec & direction : directions)
+    {
+      for (const double step : steps)
+      {
+        caster->SetViewDirection(direction);
+        caster->SetProjection(perspective ? Projection::Perspective : Projection::Orthographic);
+        caster->SetSampleDistance(step);
+        EXPECT_TRUE(SkippingChangesNothing(caster))
+          << "direction " << direction << (perspective ? " perspective" : "") << " step " << step
+          << (caster->GetCellFacePieces() ? " cell-face pieces" : "");
+      }
+    }
+  }
+}
+/** \a caster (skipping on) renders \a rendered again with the same bits without empty-space
+ * skipping, on the baseline instruction set, for any number of threads and stream division. */
+void
+ExpectSameBitsEverywhere(Caster * caster, const OutImage * rendered, const std::string & label)
+{
+  caster->EmptySpaceSkippingOff();
+  caster->Update();
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(rendered, caster->GetOutput())) << label;
+  caster->EmptySpaceSkippingOn();
+  itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::Baseline);
+  caster->Modified();
+  caster->Update();
+  itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::AVX512);
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(rendered, caster->GetOutput())) << label;
+  ColorVolumeTest::ExpectThreadAndStreamInvariance(caster, 3);
+}
+} // namespace
+
 TEST(ColorVolumeRayCastImageFilter, BeerLambertAlongAxesAndObliquely)
 {
   // A homogeneous volume of color c and opacity alpha per unit distance d0 = 1 mm: the centre
@@ -314,16 +381,9 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
   // times closer than the same render through the general path (taken here by a specular
   // coefficient too small to add light, or without shading by a view 1e-7 off the axis with
   // ObliqueSubSampling off).
-  const auto hash = [](const itk::Index<3> & i) {
-    uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return double(h & 0xffffu) / 65535.0;
-  };
   const Phantom p = MakePhantom({ { 28, 26, 24 } }, V(1, 1, 1), [&](const itk::Index<3> & i, ColorF & col, float & a) {
     const double r = std::sqrt(std::pow(i[0] - 13.5, 2) + std::pow(i[1] - 12.5, 2) + std::pow(i[2] - 11.5, 2));
-    const double t = hash(i);
+    const double t = VoxelNoise(i);
     a = r < 10.0 ? float(0.05 + 0.3 * t) : 0.0f;
     col = Color(float(0.3 + 0.6 * t), 0.6f, float(0.9 - 0.5 * t));
   });
@@ -431,16 +491,9 @@ TEST(ColorVolumeRayCastImageFilter, ObliqueRaysMarchedInPartsMatchTheFineReferen
   // as its segments' eighths, each sampled exactly at its middle, a ray lands several times closer
   // to it, with the same bits with and without empty-space skipping, on every instruction set and
   // for any number of threads.
-  const auto hash = [](const itk::Index<3> & i) {
-    uint32_t h = uint32_t(i[0] * 73856093) ^ uint32_t(i[1] * 19349663) ^ uint32_t(i[2] * 83492791);
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return double(h & 0xffffu) / 65535.0;
-  };
   const Phantom p = MakePhantom({ { 28, 26, 24 } }, V(1, 1, 1), [&](const itk::Index<3> & i, ColorF & col, float & a) {
     const double r = std::sqrt(std::pow(i[0] - 13.5, 2) + std::pow(i[1] - 12.5, 2) + std::pow(i[2] - 11.5, 2));
-    const double t = hash(i);
+    const double t = VoxelNoise(i);
     a = r < 10.0 ? float(0.05 + 0.3 * t) : 0.0f;
     col = Color(float(0.3 + 0.6 * t), 0.6f, float(0.9 - 0.5 * t));
   });
@@ -487,16 +540,58 @@ TEST(ColorVolumeRayCastImageFilter, ObliqueRaysMarchedInPartsMatchTheFineReferen
       EXPECT_GT(middleError, 1e-4) << label << ": a hard case for one sample per segment";
       EXPECT_LT(partsError, 0.25 * middleError) << label;
 
-      caster->EmptySpaceSkippingOff();
+      ExpectSameBitsEverywhere(caster, parts.GetPointer(), label);
+    }
+  }
+}
+
+TEST(ColorVolumeRayCastImageFilter, CellFacePiecesFollowTheKinksNextToOpaqueVoxels)
+{
+  // Opacity alternating between 0.97 and 0.02 from voxel to voxel (a checkerboard): along a ray
+  // the extinction -ln(1 - alpha) of the interpolant changes its slope by much at every face of a
+  // cell, and parts sampled once across a face miss the kink. Cut at the faces (CellFacePieces),
+  // each piece sampled at its middle in its own cell, they land closer to the 1/128-voxel
+  // reference (seen from inside, where the first voxels decide the image, at about half the
+  // error), with the same bits for any number of threads, on every instruction set and with and
+  // without empty-space skipping.
+  const Phantom p = MakePhantom({ { 24, 22, 20 } }, V(1, 1, 1), [&](const itk::Index<3> & i, ColorF & col, float & a) {
+    const double t = VoxelNoise(i);
+    a = (i[0] + i[1] + i[2]) % 2 == 0 ? 0.97f : 0.02f;
+    col = Color(float(0.2 + 0.7 * t), float(0.8 - 0.5 * t), 0.4f);
+  });
+  for (const bool shading : { false, true })
+  {
+    for (const bool inside : { true, false })
+    {
+      const std::string label = std::string(inside ? "inside" : "oblique") + (shading ? ", shaded" : ", unshaded");
+      auto caster = MakeCaster(p, 40);
+      caster->SetShading(shading);
+      caster->SetLightDirection(V(0.4, -0.5, 0.6));
+      caster->SetViewDirection(V(0.35, 1, -0.2));
+      caster->SetEarlyRayTerminationThreshold(1.0);
+      if (inside)
+      {
+        caster->SetProjection(Projection::Perspective);
+        caster->SetViewAngle(70.0);
+        caster->SetCameraDistance(5.0);
+      }
+      caster->ObliqueSubSamplingOff();
+      caster->SetSampleDistance(1.0 / 128);
       caster->Update();
-      EXPECT_TRUE(ColorVolumeTest::BitIdentical(parts.GetPointer(), caster->GetOutput())) << label;
-      caster->EmptySpaceSkippingOn();
-      itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::Baseline);
-      caster->Modified();
+      auto fine = ColorVolumeTest::DeepCopy(caster->GetOutput());
+      caster->ObliqueSubSamplingOn();
+      caster->SetSampleDistance(1.0);
       caster->Update();
-      itk::ColorVolumeMath::SetInstructionSetLimit(itk::ColorVolumeMath::InstructionSet::AVX512);
-      EXPECT_TRUE(ColorVolumeTest::BitIdentical(parts.GetPointer(), caster->GetOutput())) << label;
-      ColorVolumeTest::ExpectThreadAndStreamInvariance(caster.GetPointer(), 3);
+      const double partsError = RenderRMSE(caster->GetOutput(), fine.GetPointer());
+      caster->CellFacePiecesOn();
+      caster->Update();
+      auto pieces = ColorVolumeTest::DeepCopy(caster->GetOutput());
+      const double piecesError = RenderRMSE(pieces.GetPointer(), fine.GetPointer());
+      std::cout << label << ": RMSE " << piecesError << " in pieces, " << partsError << " in whole parts\n";
+      EXPECT_GT(partsError, 1e-4) << label << ": a hard case for whole parts";
+      EXPECT_LT(piecesError, (inside ? 0.7 : 0.9) * partsError) << label;
+
+      ExpectSameBitsEverywhere(caster, pieces.GetPointer(), label);
     }
   }
 }
@@ -741,37 +836,33 @@ TEST(ColorVolumeRayCastImageFilter, EmptySpaceSkippingAndThreadsAreBitIdentical)
     {
       caster->SetView(view);
       caster->SetSampleDistance(step);
-      caster->EmptySpaceSkippingOff();
-      caster->Update();
-      OutImage::Pointer unskipped = caster->GetOutput();
-      unskipped->DisconnectPipeline();
-      caster->EmptySpaceSkippingOn();
-      caster->Update();
-      EXPECT_TRUE(ColorVolumeTest::BitIdentical(unskipped.GetPointer(), caster->GetOutput()))
-        << "view " << view << " step " << step;
+      EXPECT_TRUE(SkippingChangesNothing(caster)) << "view " << view << " step " << step;
     }
   }
   // Rays marched part by part (ObliqueSubSampling): a segment skipped while a part of it lies
   // beyond the empty block shows here.
-  for (const bool perspective : { false, true })
+  ExpectObliqueSkippingBitIdentical(caster, { V(0.3, 1, -0.4), V(1, 1, 1), V(-1, 0.05, 0.02) }, { 0.3, 0.5, 1.0 });
+}
+
+TEST(ColorVolumeRayCastImageFilter, PartMarchSkipsNoPieceBeyondAnEmptyBlocksFace)
+{
+  // Opacity only in the voxels x = 9 ... 15: the 8^3-cell blocks of cells 0-7 and 16-23 are empty,
+  // and the cells just across their faces (8 and 15) have one opaque corner, so that a part
+  // straddling the face has a piece of opacity beyond it (CellFacePieces). Oblique rays in +x and
+  // -x, orthographic and perspective, cross the faces at every phase of their parts: a skip to the
+  // last segment whose last part's middle (rather than its end) lies in the empty block misses that
+  // piece.
+  const Phantom p = MakePhantom({ { 32, 20, 20 } }, V(1, 1, 1), [](const itk::Index<3> & i, ColorF & col, float & a) {
+    a = (i[0] >= 9 && i[0] <= 15) ? 0.4f : 0.0f;
+    col = Color(0.3f + 0.02f * float(i[0]), 0.6f, 0.2f + 0.01f * float(i[1]));
+  });
+  auto caster = MakeCaster(p, 48);
+  caster->SetEarlyRayTerminationThreshold(1.0);
+  for (const bool pieces : { true, false })
   {
-    for (const Vec & direction : { V(0.3, 1, -0.4), V(1, 1, 1), V(-1, 0.05, 0.02) })
-    {
-      for (const double step : { 0.3, 0.5, 1.0 })
-      {
-        caster->SetViewDirection(direction);
-        caster->SetProjection(perspective ? Projection::Perspective : Projection::Orthographic);
-        caster->SetSampleDistance(step);
-        caster->EmptySpaceSkippingOff();
-        caster->Update();
-        OutImage::Pointer unskipped = caster->GetOutput();
-        unskipped->DisconnectPipeline();
-        caster->EmptySpaceSkippingOn();
-        caster->Update();
-        EXPECT_TRUE(ColorVolumeTest::BitIdentical(unskipped.GetPointer(), caster->GetOutput()))
-          << "direction " << direction << (perspective ? " perspective" : "") << " step " << step;
-      }
-    }
+    caster->SetCellFacePieces(pieces);
+    ExpectObliqueSkippingBitIdentical(
+      caster, { V(1, 0.23, 0.11), V(-1, 0.17, -0.13), V(1, -0.05, 0.31) }, { 0.37, 0.5, 1.0 });
   }
 }
 

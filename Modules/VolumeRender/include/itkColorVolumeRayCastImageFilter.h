@@ -255,6 +255,15 @@ public:
   itkSetMacro(ObliqueSubSampling, bool);
   itkGetConstMacro(ObliqueSubSampling, bool);
   itkBooleanMacro(ObliqueSubSampling);
+  /** With ObliqueSubSampling, cut each part where it crosses the faces of cells and sample each
+   * piece at its middle (default off). Along a ray the interpolant has a kink at each face, and
+   * next to voxels of opacity 1 the extinction -ln(1 - alpha) changes its slope there by much, so
+   * a part sampled once across a face misses it: the concentric rings of a perspective view from
+   * inside opaque tissue. On, the head seen from inside at one sample per voxel has about half the
+   * error, at 1.6 to 1.8 times the cost of the part-marched views (docs/performance.md). */
+  itkSetMacro(CellFacePieces, bool);
+  itkGetConstMacro(CellFacePieces, bool);
+  itkBooleanMacro(CellFacePieces);
   /** RGBA in [0, 1] (for 8-bit output) shown where rays do not reach full opacity. */
   itkSetMacro(Background, BackgroundType);
   itkGetConstReferenceMacro(Background, BackgroundType);
@@ -599,6 +608,7 @@ private:
   double m_EarlyRayTerminationThreshold{ 0.99 };
   bool m_EmptySpaceSkipping{ true };
   bool m_ObliqueSubSampling{ true };
+  bool m_CellFacePieces{ false };
   BackgroundType m_Background{ BackgroundType::Filled(0.0) };
   bool m_Shading{ true };
   bool m_Shadows{ false };

@@ -9,6 +9,7 @@
 
 #include "itkRayCastGeneralMarch.h"
 #include "itkRayCastSubSampleCompositing.h"
+#include "itkColorVolumeFastMath.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,12 +35,14 @@ namespace RayCastDetail
  * fourth of it; docs/performance.md).
  *
  * Part P covers [P, P + 1] step / SubSamples of the ray; parts cut by the edge of D are sampled at
- * the middle of what remains, their opacity corrected for its length. A part's records depend on
- * P alone, and compositing is one part at a time, so a march paused at a part whose cell the
- * scene's records do not serve and resumed in the window that serves it continues exactly (any
- * brick). Empty-space skipping passes over the parts whose middles lie in an empty block, and
- * over a whole segment whose cells all lie in transparent 2^3-cell groups (their opacity is exactly
- * 0): bit-identical. */
+ * the middle of what remains, their opacity corrected for its length. With the scene's
+ * cellFacePieces a part is also cut where it crosses the faces of cells, and each piece sampled at
+ * its middle in its own cell (PartPieces). A piece's records depend on its part P and its place
+ * in it alone, and compositing is one piece at a time, so a march paused at a piece whose cell
+ * the scene's records do not serve and resumed in the window that serves it continues exactly
+ * (any brick). Empty-space skipping passes over the segments that start and end in an empty
+ * block, and over a whole segment whose cells all lie in transparent 2^3-cell groups (their
+ * opacity is exactly 0): bit-identical. */
 
 /** Whether the segments of \a ray (of \a step mm) span at most one voxel along every index axis. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
@@ -100,16 +103,18 @@ struct CellCorners
   }
 };
 
-/** Empty-space skipping at segment \a k whose first part's middle lies in padded cell \a cell:
- * when the cell's block is empty and the segment's last part's middle lies in it too, \a k becomes
- * the first segment whose last part's middle may lie beyond the block's exit and the result is
- * true (every part before has opacity exactly 0); in an occupied block \a checkFrom becomes that
+/** Empty-space skipping at segment \a k whose first sample lies in padded cell \a cell: when the
+ * cell's block is empty and the segment's last sample (\a lastSample of a step from its start: its
+ * last part's middle, or with cell-face pieces its end) lies in it too, \a k becomes the first
+ * segment whose last sample may lie beyond the block's exit and the result is true (every sample
+ * before lies in the block: opacity exactly 0); in an occupied block \a checkFrom becomes that
  * segment. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 SkipEmptySegmentParts(const RayCastScene & scene,
                       const RayCastRay & ray,
                       const MarchConstants & mc,
                       const long cell[3],
+                      double lastSample,
                       long & k,
                       long & checkFrom)
 {
@@ -124,11 +129,11 @@ SkipEmptySegmentParts(const RayCastScene & scene,
   const long b[3] = { bx >> 3, by >> 3, bz >> 3 };
   const double exit = BlockExit(scene, ray, b);
   const double margin = 1e-9 * (std::abs(exit) + mc.step);
-  // Segment j's last part's middle lies at (j + 1 - 1 / (2 SubSamples)) step.
-  const long next = static_cast<long>(std::floor((exit - margin) * mc.inverseStep - (1.0 - 0.5 / SubSamples))) + 1;
+  // Segment j's last sample lies at (j + lastSample) step.
+  const long next = static_cast<long>(std::floor((exit - margin) * mc.inverseStep - lastSample)) + 1;
   if (!map.IsOccupied(b))
   {
-    if (next > k) // (else the segment's last part may lie beyond the block)
+    if (next > k) // (else the segment's last sample may lie beyond the block)
     {
       k = next;
       return true;
@@ -140,9 +145,9 @@ SkipEmptySegmentParts(const RayCastScene & scene,
 }
 
 /** Whether every cell of the box of padded cells between \a a and \a b (the cells of a whole
- * segment's first and last parts, which hold every part between: segments span at most one voxel
- * along each axis) lies in a transparent group of the empty-space map, so that each of the
- * segment's parts has opacity exactly 0. False for a cell outside the map. */
+ * segment's start and end, which hold every piece between: segments span at most one voxel along
+ * each axis) lies in a transparent group of the empty-space map, so that each of the segment's
+ * pieces has opacity exactly 0. False for a cell outside the map. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 SegmentCellsTransparent(const RayCastEmptySpaceMap & map, const long a[3], const long b[3])
 {
@@ -174,44 +179,99 @@ SegmentCellsTransparent(const RayCastEmptySpaceMap & map, const long a[3], const
   return true;
 }
 
-/** Up to eight consecutive parts of a ray: their records (eight channels with shading; else the
- * first four), and for each whether it was cut by the edge of D (then its length in opacity unit
- * distances). */
+/** The pieces of one segment's parts (up to four per part: a part is cut where it crosses the
+ * faces of cells, at most one per axis): their records (eight channels with shading; else the first
+ * four), and for each whether it is not a whole part (cut by a face or by the edge of D: then its
+ * length in opacity unit distances). */
 struct PartBatch
 {
-  alignas(32) float record[8][8];
-  double cutLength[8];
-  bool cut[8];
+  static constexpr int Capacity = 4 * SubSamples;
+  alignas(32) float record[Capacity][8];
+  double cutLength[Capacity];
+  bool cut[Capacity];
   int count;
 };
 
-/** What PartMarch's batches need of a ray: its parts, their length and the middle of part 0 and
- * the step between parts' middles in index space. */
+/** What PartMarch's batches need of a ray: its parts, their length (mm and opacity unit
+ * distances), the ray's origin, the middle of part 0 and the step between parts in index space. */
 struct PartGeometry
 {
   RaySegments parts;
   double partStep;
+  double partOverUnit;
+  float halfExtent[3]; // half a part's extent along each axis (cells), rounded up
+  double origin[3];
   double base[3];
   double partAxis[3];
 };
 
-/** The padded cell of whole part \a k's middle; false outside the records' cells. */
+/** Half of \a extent's magnitude (cells) as a float a little above it, so that a part whose
+ * middle's fraction of its cell lies within it of the cell's sides is looked at for faces. */
+inline float
+HalfExtent(double extent)
+{
+  return static_cast<float>(0.5 * std::abs(extent)) * (1.0f + 0x1p-16f) + 0x1p-20f;
+}
+
+/** The fractions \a u[0] = 0 < ... < u[n] = 1 of a part from \a start to \a end (index space)
+ * where it crosses the faces of cells (at most one per axis: a part spans less than a voxel along
+ * each); returns its number of pieces n, 1 when it lies in one cell. Along a ray the trilinear
+ * interpolant has a kink at each face, and near a voxel of opacity 1 the extinction -ln(1 - alpha)
+ * changes its slope there by much: a part sampled once across a face misses it (the rings of a
+ * perspective view from inside opaque tissue), its pieces sampled each at their middles do not. */
+ITK_COLORVOLUME_ALWAYS_INLINE int
+PartPieces(const double start[3], const double end[3], double u[5])
+{
+  int n = 1;
+  u[0] = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double fs = std::floor(start[a]), fe = std::floor(end[a]);
+    if (fs != fe)
+    {
+      u[n++] = (std::max(fs, fe) - start[a]) / (end[a] - start[a]);
+    }
+  }
+  // (at most three crossings, in order of u)
+  if (n > 2 && u[2] < u[1])
+  {
+    std::swap(u[1], u[2]);
+  }
+  if (n > 3)
+  {
+    if (u[3] < u[2])
+    {
+      std::swap(u[2], u[3]);
+    }
+    if (u[2] < u[1])
+    {
+      std::swap(u[1], u[2]);
+    }
+  }
+  u[n] = 1.0;
+  return n;
+}
+
+/** The padded cell of the point \a at parts along the ray from its origin (a whole part's start,
+ * middle or end); false outside the records' cells. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
-WholePartCell(const MarchConstants & mc, const PartGeometry & g, long k, long cell[3])
+PartPointCell(const MarchConstants & mc, const PartGeometry & g, double at, long cell[3])
 {
   double q[3];
   for (int a = 0; a < 3; ++a)
   {
-    q[a] = g.base[a] + double(k) * g.partAxis[a];
+    q[a] = g.origin[a] + at * g.partAxis[a];
   }
   float f[3];
   return CellOf(mc, q, cell, f);
 }
 
 /** Whether the whole segment of parts [\a k, \a segmentEnd) lies in transparent groups of cells
- * (SegmentCellsTransparent), so that it adds nothing (its parts' records would all be 0). Its
- * first and last parts' cells must be served: a bricked render builds a block's groups with its
- * brick. */
+ * (SegmentCellsTransparent), so that it adds nothing (its samples' records would all be 0): the
+ * box of the cells of its first and last samples (the middles of its first and last parts, or
+ * with cell-face pieces its start and end), which must be served (a bricked render builds a
+ * block's groups with its brick). */
+template <bool VPieces>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 SegmentInTransparentGroups(const RayCastScene & scene,
                            const MarchConstants & mc,
@@ -219,17 +279,36 @@ SegmentInTransparentGroups(const RayCastScene & scene,
                            long k,
                            long segmentEnd)
 {
+  constexpr double inset = VPieces ? 0.0 : 0.5;
   long first[3], last[3];
-  return g.parts.IsWhole(k) && g.parts.IsWhole(segmentEnd - 1) && WholePartCell(mc, g, k, first) &&
-         WholePartCell(mc, g, segmentEnd - 1, last) && scene.records->Serves(first) && scene.records->Serves(last) &&
-         SegmentCellsTransparent(scene.emptySpace, first, last);
+  return g.parts.IsWhole(k) && g.parts.IsWhole(segmentEnd - 1) && PartPointCell(mc, g, double(k) + inset, first) &&
+         PartPointCell(mc, g, double(segmentEnd) - inset, last) && scene.records->Serves(first) &&
+         scene.records->Serves(last) && SegmentCellsTransparent(scene.emptySpace, first, last);
 }
 
-/** Fills \a batch with the records of the parts of segment [.., \a segmentEnd) from \a k, up to
- * the ray's last part or the first whose cell the records do not serve (then \a paused is set
- * and \a state says where to resume); returns the part after the batch's last and sets \a any
- * when a part has a corner of opacity. */
-template <bool VShading, bool VF16C>
+/** Where a paused part march resumes: part \a part from its piece \a piece, held in
+ * RayMarchState::next as 4 part + piece (the lowest long: from the first part). */
+struct PartResume
+{
+  long part;
+  int piece;
+};
+ITK_COLORVOLUME_ALWAYS_INLINE PartResume
+PartResumeOf(long next)
+{
+  if (next == std::numeric_limits<long>::min())
+  {
+    return { next, 0 };
+  }
+  return { next >> 2, static_cast<int>(next & 3) }; // (an arithmetic shift: the floor for parts < 0)
+}
+
+/** Fills \a batch with the records of the pieces of the parts of segment [.., \a segmentEnd)
+ * from part \a k (its piece \a piece), each sampled at its middle, up to the ray's last part or
+ * the first piece whose cell the records do not serve (then \a paused is set and \a state says
+ * where to resume); returns the part after the batch's last and sets \a any when a piece has a
+ * corner of opacity. */
+template <bool VShading, bool VF16C, bool VPieces>
 ITK_COLORVOLUME_ALWAYS_INLINE long
 FillPartBatch(const RayCastScene & scene,
               const RayCastRay & ray,
@@ -237,6 +316,7 @@ FillPartBatch(const RayCastScene & scene,
               const PartGeometry & g,
               bool fetchAcross,
               long k,
+              int piece,
               long segmentEnd,
               CellCorners<VShading> & corners,
               PartBatch & batch,
@@ -252,17 +332,19 @@ FillPartBatch(const RayCastScene & scene,
   any = false;
   long next = k;
   const long last = std::min(parts.last, segmentEnd - 1);
-  for (; next <= last; ++next)
+  for (; next <= last; ++next, piece = 0)
   {
     const bool whole = parts.IsWhole(next);
-    double q[3];
-    float * out = batch.record[batch.count];
-    batch.cut[batch.count] = !whole;
+    // The part's middle (index space) and length in opacity unit distances; where it crosses the
+    // faces of cells also its start and end and its pieces between them.
+    double mid[3], start[3], end[3], u[5];
+    double length = g.partOverUnit;
+    int pieces = 1;
     if (whole)
     {
       for (int a = 0; a < 3; ++a)
       {
-        q[a] = g.base[a] + double(next) * g.partAxis[a];
+        mid[a] = g.base[a] + double(next) * g.partAxis[a];
       }
     }
     else
@@ -271,58 +353,125 @@ FillPartBatch(const RayCastScene & scene,
       const double s1 = std::min(double(next + 1) * partStep, ray.t1);
       if (!(s1 > s0))
       {
-        std::memcpy(out, &zero, sizeof(zero));
-        batch.cutLength[batch.count++] = 0.0;
-        continue;
+        continue; // (no piece of the ray)
       }
-      batch.cutLength[batch.count] = (s1 - s0) / scene.sampling.unitDistance;
+      length = (s1 - s0) / scene.sampling.unitDistance;
       const double t = 0.5 * (s0 + s1);
       for (int a = 0; a < 3; ++a)
       {
-        q[a] = ray.o[a] + t * ray.d[a] - mc.lo[a];
+        mid[a] = ray.o[a] + t * ray.d[a] - mc.lo[a];
+        start[a] = ray.o[a] + s0 * ray.d[a] - mc.lo[a];
+        end[a] = ray.o[a] + s1 * ray.d[a] - mc.lo[a];
       }
     }
-    long cell[3];
-    float f[3];
-    if (!CellOf(mc, q, cell, f))
+    long midCell[3];
+    float midF[3];
+    const bool midInside = CellOf(mc, mid, midCell, midF);
+    if constexpr (!VPieces)
     {
-      std::memcpy(out, &zero, sizeof(zero));
-      ++batch.count;
-      continue;
+      // (one piece: the part's middle)
     }
-    if (cell[0] != corners.cell[0] || cell[1] != corners.cell[1] || cell[2] != corners.cell[2])
+    else if (whole)
     {
-      if (!records.Serves(cell))
+      // Whether the part may cross a face (its pieces are found exactly below).
+      bool crosses = !midInside;
+      for (int a = 0; a < 3; ++a)
       {
-        state.next = next;
-        std::copy(cell, cell + 3, state.cell);
-        paused = true;
-        break;
+        crosses = crosses || midF[a] < g.halfExtent[a] || midF[a] > 1.0f - g.halfExtent[a];
       }
-      if (mc.prefetch && fetchAcross)
+      if (crosses)
       {
-        PrefetchAcross<VShading>(scene, q);
+        for (int a = 0; a < 3; ++a)
+        {
+          start[a] = g.origin[a] + double(next) * g.partAxis[a];
+          end[a] = start[a] + g.partAxis[a];
+        }
+        pieces = PartPieces(start, end, u);
       }
-      corners.template Load<VF16C>(records, cell);
     }
-    if (!(corners.maxAlpha > 0.0f))
+    else
     {
-      std::memcpy(out, &zero, sizeof(zero)); // every corner transparent
-      ++batch.count;
-      continue;
+      pieces = PartPieces(start, end, u);
     }
-    typename CellCorners<VShading>::Record r;
-    corners.At(f, r);
-    std::memcpy(out, &r, sizeof(r));
-    any = true;
-    ++batch.count;
+    for (; piece < pieces; ++piece)
+    {
+      long cell[3];
+      float f[3];
+      bool inside = midInside;
+      double q[3];
+      if (pieces == 1)
+      {
+        std::copy(mid, mid + 3, q);
+        std::copy(midCell, midCell + 3, cell);
+        std::copy(midF, midF + 3, f);
+      }
+      else
+      {
+        const double m = 0.5 * (u[piece] + u[piece + 1]);
+        for (int a = 0; a < 3; ++a)
+        {
+          q[a] = start[a] + m * (end[a] - start[a]);
+        }
+        inside = CellOf(mc, q, cell, f);
+      }
+      float * out = batch.record[batch.count];
+      batch.cut[batch.count] = !whole || pieces > 1;
+      batch.cutLength[batch.count] = pieces == 1 ? length : length * (u[piece + 1] - u[piece]);
+      if (!inside)
+      {
+        std::memcpy(out, &zero, sizeof(zero));
+        ++batch.count;
+        continue;
+      }
+      if (cell[0] != corners.cell[0] || cell[1] != corners.cell[1] || cell[2] != corners.cell[2])
+      {
+        if (!records.Serves(cell))
+        {
+          state.next = 4 * next + piece;
+          std::copy(cell, cell + 3, state.cell);
+          paused = true;
+          return next;
+        }
+        if (mc.prefetch && fetchAcross)
+        {
+          PrefetchAcross<VShading>(scene, q);
+        }
+        corners.template Load<VF16C>(records, cell);
+      }
+      if (!(corners.maxAlpha > 0.0f))
+      {
+        std::memcpy(out, &zero, sizeof(zero)); // every corner transparent
+        ++batch.count;
+        continue;
+      }
+      typename CellCorners<VShading>::Record r;
+      corners.At(f, r);
+      std::memcpy(out, &r, sizeof(r));
+      any = true;
+      ++batch.count;
+    }
   }
   return next;
 }
 
-/** Composites \a batch's parts front to back into \a acc: their opacity and lit term four lanes at
- * a time, a part cut by the edge of D with its own length. True when the ray reached \a threshold
- * (it is then completed with the color of its last part with material). */
+/** The opacity of a piece of \a length opacity unit distances (not a whole part) whose records'
+ * alpha is \a alphaRecord (> 0) in units of \a alphaUnit: 1 - (1 - alpha)^length by FastLog2 and
+ * FastExp2 in double (within 1e-15 of the power in absolute terms, every dispatch level the same
+ * bits), 1 where alpha is. */
+ITK_COLORVOLUME_ALWAYS_INLINE float
+PieceOpacity(float alphaRecord, float alphaUnit, double length)
+{
+  const double keep = 1.0 - std::min(double(alphaRecord * alphaUnit), 1.0);
+  if (!(keep > 0.0))
+  {
+    return 1.0f;
+  }
+  return static_cast<float>(1.0 - ColorVolumeMath::FastExp2(length * ColorVolumeMath::FastLog2(keep)));
+}
+
+/** Composites \a batch's pieces front to back into \a acc: their opacity and lit term four lanes
+ * at a time, a piece that is not a whole part with its own length. True when the ray reached \a
+ * threshold (it is then completed with the color of its last piece with material). */
 template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 CompositePartBatch(const PartBatch & batch,
@@ -339,8 +488,8 @@ CompositePartBatch(const PartBatch & batch,
     };
   };
   const Float4 none{};
-  FourParts half[2];
-  for (int h = 0; h < 2 && 4 * h < batch.count; ++h)
+  FourParts half[PartBatch::Capacity / 4];
+  for (int h = 0; 4 * h < batch.count; ++h)
   {
     if constexpr (VShading)
     {
@@ -364,7 +513,7 @@ CompositePartBatch(const PartBatch & batch,
     float ratio = half[j >> 2].ratio[j & 3];
     if (batch.cut[j])
     {
-      a = static_cast<float>(CorrectOpacity(double(std::min(alphaRecord * alphaUnit, 1.0f)), batch.cutLength[j]));
+      a = PieceOpacity(alphaRecord, alphaUnit, batch.cutLength[j]);
       ratio = a / alphaRecord;
     }
     const float lit = half[j >> 2].lit[j & 3];
@@ -386,23 +535,29 @@ CompositePartBatch(const PartBatch & batch,
   return false;
 }
 
-/** Marches \a ray from \a state as described above, batch by batch of a segment's parts; true when
- * it paused at a cell the records do not serve (\a state then says where to resume). */
-template <bool VShading, bool VF16C>
+/** Marches \a ray from \a state as described above, batch by batch of a segment's parts (cut at
+ * the faces of cells with \a VPieces); true when it paused at a cell the records do not serve (\a
+ * state then says where to resume). */
+template <bool VShading, bool VF16C, bool VPieces>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
-PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, RayMarchState & state)
+PartMarchOf(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, RayMarchState & state)
 {
   const MarchConstants mc(scene, ray);
   const RayCastVoxelRecords & records = *scene.records;
   static_assert(SubSamples == 8, "parts of 2^-3 segments");
   constexpr long Parts = SubSamples;
   const double partStep = mc.step / Parts;
-  const PartGeometry g{ RaySegments(ray, partStep),
-                        partStep,
-                        { ray.o[0] + 0.5 * partStep * ray.d[0] - mc.lo[0],
-                          ray.o[1] + 0.5 * partStep * ray.d[1] - mc.lo[1],
-                          ray.o[2] + 0.5 * partStep * ray.d[2] - mc.lo[2] },
-                        { partStep * ray.d[0], partStep * ray.d[1], partStep * ray.d[2] } };
+  const PartGeometry g{
+    RaySegments(ray, partStep),
+    partStep,
+    mc.stepOverUnit / Parts,
+    { HalfExtent(partStep * ray.d[0]), HalfExtent(partStep * ray.d[1]), HalfExtent(partStep * ray.d[2]) },
+    { ray.o[0] - mc.lo[0], ray.o[1] - mc.lo[1], ray.o[2] - mc.lo[2] },
+    { ray.o[0] + 0.5 * partStep * ray.d[0] - mc.lo[0],
+      ray.o[1] + 0.5 * partStep * ray.d[1] - mc.lo[1],
+      ray.o[2] + 0.5 * partStep * ray.d[2] - mc.lo[2] },
+    { partStep * ray.d[0], partStep * ray.d[1], partStep * ray.d[2] }
+  };
   const RaySegments & parts = g.parts;
   const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 3, mc.stepOverUnit / SubSamples };
   const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
@@ -410,7 +565,9 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
   RayAccumulation acc = state.acc;
   CellCorners<VShading> corners;
   PartBatch batch;
-  long k = std::max(parts.first, state.next);
+  const PartResume resume = PartResumeOf(state.next);
+  long k = std::max(parts.first, resume.part);
+  int piece = k == resume.part ? resume.piece : 0;
   long blockCheckFrom = std::numeric_limits<long>::min(); // segments before it start in an occupied block
   bool paused = false;
   bool stopped = false;
@@ -424,27 +581,32 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
       long cell[3];
       long skipTo = segment;
       // (a bricked render builds a block's map with its brick: only a served cell's block is known)
-      if (WholePartCell(mc, g, k, cell) && records.Serves(cell) &&
-          SkipEmptySegmentParts(scene, ray, mc, cell, skipTo, blockCheckFrom))
+      // (the segment's first and last samples: its parts' middles, or its start and end)
+      constexpr double inset = VPieces ? 0.0 : 0.5;
+      if (PartPointCell(mc, g, double(k) + inset, cell) && records.Serves(cell) &&
+          SkipEmptySegmentParts(scene, ray, mc, cell, 1.0 - inset / Parts, skipTo, blockCheckFrom))
       {
         k = skipTo * Parts;
+        piece = 0;
         continue;
       }
     }
     // Tried only after a segment without opacity (or before the first), so that a ray through
     // tissue does not pay for it.
     if (scene.emptySpaceSkipping && tryGroups && k == segment * Parts &&
-        SegmentInTransparentGroups(scene, mc, g, k, segmentEnd))
+        SegmentInTransparentGroups<VPieces>(scene, mc, g, k, segmentEnd))
     {
       k = segmentEnd;
+      piece = 0;
       continue;
     }
-    // The segment's parts from k, up to the ray's last or the first whose cell the records do not
-    // serve.
+    // The pieces of the segment's parts from k, up to the ray's last part or the first piece whose
+    // cell the records do not serve.
     bool any = false;
-    const long next =
-      FillPartBatch<VShading, VF16C>(scene, ray, mc, g, fetchAcross, k, segmentEnd, corners, batch, state, paused, any);
+    const long next = FillPartBatch<VShading, VF16C, VPieces>(
+      scene, ray, mc, g, fetchAcross, k, piece, segmentEnd, corners, batch, state, paused, any);
     k = next;
+    piece = 0;
     tryGroups = !any;
     if (!any)
     {
@@ -455,6 +617,15 @@ PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, 
   state.acc = acc;
   state.done = !paused;
   return paused;
+}
+
+/** PartMarchOf, its parts cut at the faces of cells with the scene's cellFacePieces. */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+PartMarch(const RayCastScene & scene, const RayCastRay & ray, bool fetchAcross, RayMarchState & state)
+{
+  return scene.cellFacePieces ? PartMarchOf<VShading, VF16C, true>(scene, ray, fetchAcross, state)
+                              : PartMarchOf<VShading, VF16C, false>(scene, ray, fetchAcross, state);
 }
 } // namespace RayCastDetail
 } // end namespace itk

@@ -38,6 +38,7 @@ struct RayCastScene
   bool shading{ true };
   bool emptySpaceSkipping{ true };
   bool obliqueSubSampling{ true }; // rays off the axes marched part by part (itkRayCastPartMarch.h)
+  bool cellFacePieces{ false };    // and their parts cut at the faces of cells
   double earlyRayTerminationThreshold{ 0.99 };
   /** Rays are cast in tiles of TileSize x TileSize pixels; tileAcross is one tile to the right in
    * index space, and every fetchEvery-th ray of a tile's row prefetches the records that the ray
