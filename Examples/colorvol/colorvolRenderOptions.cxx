@@ -10,14 +10,15 @@
 
 namespace colorvol
 {
-const std::vector<std::string> RenderOptions = { "--tf",      "--scale",         "--exponent",      "--view",
-                                                 "--up",      "--size",          "--zoom",          "--sample-distance",
-                                                 "--shading", "--shadows",       "--oblique-parts", "--crop",
-                                                 "--clip",    "--memory-budget", "--brick-size",    "--mask" };
+const std::vector<std::string> RenderOptions = { "--tf",      "--scale",   "--exponent",      "--view",
+                                                 "--up",      "--size",    "--zoom",          "--sample-distance",
+                                                 "--shading", "--shadows", "--oblique-parts", "--face-pieces",
+                                                 "--crop",    "--clip",    "--memory-budget", "--brick-size",
+                                                 "--mask" };
 const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
 
 /** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows,
- * --oblique-parts: each one absent sets its default, so that a caster set again for another view
+ * --oblique-parts, --face-pieces: each one absent sets its default, so that a caster set again for another view
  * (colorvol view) is the caster colorvol render would set up for it. */
 template <typename TCaster>
 void
@@ -64,6 +65,7 @@ SetCamera(const Arguments & a, TCaster * caster)
   caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
   caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
   caster->SetObliqueSubSampling(OnOff("--oblique-parts", a.Get("--oblique-parts", "on")));
+  caster->SetCellFacePieces(OnOff("--face-pieces", a.Get("--face-pieces", "off")));
 }
 
 /** --crop and --clip (absent: none). */

@@ -29,10 +29,23 @@ namespace
 {
 /** The page's parameters: colorvol render's options without their dashes (perspective takes
  * on|off); clip may come up to six times, the others once. */
-const std::vector<std::string> PageParameters = {
-  "tf",          "scale",           "exponent", "background", "background-tolerance", "view", "up",  "size", "zoom",
-  "perspective", "sample-distance", "shading",  "shadows",    "oblique-parts",        "crop", "clip"
-};
+const std::vector<std::string> PageParameters = { "tf",
+                                                  "scale",
+                                                  "exponent",
+                                                  "background",
+                                                  "background-tolerance",
+                                                  "view",
+                                                  "up",
+                                                  "size",
+                                                  "zoom",
+                                                  "perspective",
+                                                  "sample-distance",
+                                                  "shading",
+                                                  "shadows",
+                                                  "oblique-parts",
+                                                  "face-pieces",
+                                                  "crop",
+                                                  "clip" };
 
 /** The options of colorvol view's command line passed on to the render command line. */
 const std::vector<std::string> PassedOptions = { "--spacing",  "--direction",     "--region",    "--slices",

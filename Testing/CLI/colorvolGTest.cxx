@@ -234,6 +234,14 @@ TEST(colorvol, RenderEveryTransferFunction)
     ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out("cli_oblique_middles.png"));
   EXPECT_FALSE(ColorVolumeTest::BitIdentical(parts.GetPointer(), middles.GetPointer()));
   ExpectFailure(oblique + "cli_oblique_bad.png --oblique-parts maybe", 2, "--oblique-parts");
+  // Parts cut at the faces of cells differ from whole parts (and --face-pieces off is the default).
+  ASSERT_EQ(RunColorvol(oblique + "cli_oblique_pieces.png --face-pieces on").code, 0);
+  ASSERT_EQ(RunColorvol(oblique + "cli_oblique_whole.png --face-pieces off").code, 0);
+  auto pieces = ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out("cli_oblique_pieces.png"));
+  auto whole = ColorVolumeTest::ReadImage<itk::Image<itk::RGBAPixel<unsigned char>, 2>>(Out("cli_oblique_whole.png"));
+  EXPECT_FALSE(ColorVolumeTest::BitIdentical(parts.GetPointer(), pieces.GetPointer()));
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(parts.GetPointer(), whole.GetPointer()));
+  ExpectFailure(oblique + "cli_oblique_bad.png --face-pieces 2", 2, "--face-pieces");
 }
 
 TEST(colorvol, OpacityWritesFeatureVolumes)

@@ -31,6 +31,7 @@ def to_8bit(rgba):
         (["--clip", "20,16,16,-1,0,0", "--sample-distance", "0.5"], dict(clip=[(20, 16, 16, -1, 0, 0)], sample_distance=0.5)),
         (["--brick-size", "8", "--memory-budget", "64K"], dict(brick_size=8, memory_budget=65536)),
         (["--shadows", "on", "--oblique-parts", "off", "--view", "0.3,1,0.2"], dict(shadows=True, oblique_parts=False, view=(0.3, 1, 0.2))),
+        (["--face-pieces", "on", "--view", "0.3,1,0.2", "--perspective"], dict(face_pieces=True, view=(0.3, 1, 0.2), perspective=True)),
     ],
 )
 def test_the_same_image_as_colorvol_render(tmp_path, tool, scene, options, keywords):

@@ -252,6 +252,7 @@ _RENDER_KEYWORDS = (
     "shading",
     "shadows",
     "oblique_parts",
+    "face_pieces",
     "specular",
     "specular_power",
     "crop",
@@ -287,6 +288,7 @@ def _render_options(keywords):
     options["--shading"] = [_on_off(get("shading", True))]
     options["--shadows"] = [_on_off(get("shadows", False))]
     options["--oblique-parts"] = [_on_off(get("oblique_parts", True))]
+    options["--face-pieces"] = [_on_off(get("face_pieces", False))]
     if get("crop") is not None:
         options["--crop"] = [",".join(str(int(c)) for c in get("crop"))]
     if get("clip"):
@@ -319,6 +321,7 @@ def render(
     shading=True,
     shadows=False,
     oblique_parts=True,
+    face_pieces=False,
     specular=None,
     specular_power=None,
     crop=None,
@@ -361,6 +364,7 @@ def render(
             shading=shading,
             shadows=shadows,
             oblique_parts=oblique_parts,
+            face_pieces=face_pieces,
             specular=specular,
             specular_power=specular_power,
             crop=crop,
