@@ -145,9 +145,9 @@ SkipEmptySegmentParts(const RayCastScene & scene,
 }
 
 /** Whether every cell of the box of padded cells between \a a and \a b (the cells of a whole
- * segment's start and end, which hold every piece between: segments span at most one voxel along
- * each axis) lies in a transparent group of the empty-space map, so that each of the segment's
- * pieces has opacity exactly 0. False for a cell outside the map. */
+ * segment's first and last samples, which hold every sample between: segments span at most one
+ * voxel along each axis) lies in a transparent group of the empty-space map, so that each of the
+ * segment's samples has opacity exactly 0. False for a cell outside the map. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 SegmentCellsTransparent(const RayCastEmptySpaceMap & map, const long a[3], const long b[3])
 {
