@@ -330,19 +330,23 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
                             f.write('%g %g "%g spv"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), r.get("samples_per_voxel")))
                     series.append("'%s' using 1:2 with linespoints title '%s, shading %s', '' using 1:2:3 with labels "
                                   "offset 1,0.5 font ',7' notitle" % (dat, scene, "on" if shade else "off"))
-        # Every other view at one sample per voxel: a point each, named by its view.
+        # Every other view at one sample per voxel: a point each, named by its view (and with the
+        # parts cut at the faces of cells, CellFacePieces, another point each).
         for scene in ("phantom512x512x64", "vhp-head"):
             for shade in (1, 0):
-                rows = find(rc, r"^RayCast/%s/spv:1/ert:0.99/skip:1/shade:%d/shadows:0/view:[a-z]+/threads:1/" % (scene, shade))
-                if rows:
-                    dat = os.path.join(folder, "raycast_%s_shade%d_views.dat" % (scene, shade))
-                    with open(dat, "w") as f:
-                        for r in rows:
-                            view = re.search(r"/view:([a-z]+)/", r["name"]).group(1)
-                            f.write('%g %g "%s"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), view))
-                    series.append("'%s' using 1:2 with points pt %d ps 1.2 title '%s, shading %s, other views (1 spv)', "
-                                  "'' using 1:2:3 with labels offset 1,-0.5 font ',7' notitle"
-                                  % (dat, 5 if shade else 4, scene, "on" if shade else "off"))
+                for pieces, suffix, label in (("", "", "other views (1 spv)"),
+                                              ("pieces:1/", "_pieces", "other views, cell-face pieces (1 spv)")):
+                    rows = find(rc, r"^RayCast/%s/spv:1/ert:0.99/skip:1/shade:%d/shadows:0/view:[a-z]+/%sthreads:1/"
+                                % (scene, shade, pieces))
+                    if rows:
+                        dat = os.path.join(folder, "raycast_%s_shade%d_views%s.dat" % (scene, shade, suffix))
+                        with open(dat, "w") as f:
+                            for r in rows:
+                                view = re.search(r"/view:([a-z]+)/", r["name"]).group(1)
+                                f.write('%g %g "%s"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), view + (" +p" if pieces else "")))
+                        series.append("'%s' using 1:2 with points pt %d ps 1.2 title '%s, shading %s, %s', "
+                                      "'' using 1:2:3 with labels offset 1,-0.5 font ',7' notitle"
+                                      % (dat, (5 if shade else 4) + (2 if pieces else 0), scene, "on" if shade else "off", label))
         vtk = find(rc, r"^VTKFixedPointRayCast/.*threads:1/")
         extra = ""
         for v in vtk:

@@ -122,6 +122,7 @@ struct Settings
   unsigned int size{ 0 }; // output size; 0: the scene's
   std::string view;       // "" (along the scene's axis), "oblique", "perspective" or "inside"
   bool parts{ true };     // ObliqueSubSampling
+  bool pieces{ false };   // CellFacePieces
 };
 
 FloatCaster::Pointer
@@ -171,6 +172,7 @@ MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
   caster->SetShading(s.shading);
   caster->SetShadows(s.shadows);
   caster->SetObliqueSubSampling(s.parts);
+  caster->SetCellFacePieces(s.pieces);
   UseThreads(caster, threads);
   return caster;
 }
@@ -545,10 +547,14 @@ main(int argc, char ** argv)
           s.view = view;
           Register(scene, Label(s) + "/view:" + view, s, false);
         }
-        // The same view at the middles of the segments (ObliqueSubSampling off).
+        // The same view with the parts cut at the faces of cells (CellFacePieces on).
         Settings s = base;
         s.shading = shading;
         s.view = view;
+        s.pieces = true;
+        Register(scene, Label(s) + "/view:" + view + "/pieces:1", s, false);
+        // The same view at the middles of the segments (ObliqueSubSampling off).
+        s.pieces = false;
         s.parts = false;
         Register(scene, Label(s) + "/view:" + view + "/parts:0", s, false);
       }

@@ -259,8 +259,10 @@ public:
    * piece at its middle (default off). Along a ray the interpolant has a kink at each face, and
    * next to voxels of opacity 1 the extinction -ln(1 - alpha) changes its slope there by much, so
    * a part sampled once across a face misses it: the concentric rings of a perspective view from
-   * inside opaque tissue. On, the head seen from inside at one sample per voxel has about half the
-   * error, at 1.6 to 1.8 times the cost of the part-marched views (docs/performance.md). */
+   * inside opaque tissue. On, each part stays one sample (its records its pieces' weighted by their
+   * lengths, its transmittance the product of theirs), the head seen from inside at one sample per
+   * voxel has about half the error, at 1.3 to 1.65 times the cost of the part-marched views
+   * (docs/performance.md). */
   itkSetMacro(CellFacePieces, bool);
   itkGetConstMacro(CellFacePieces, bool);
   itkBooleanMacro(CellFacePieces);
@@ -553,6 +555,7 @@ private:
   {
     long next;
     RayCastDetail::RayAccumulation acc;
+    RayCastDetail::PartPiecesSoFar piecesSoFar;
   };
   using PausedRays = std::vector<std::pair<uint32_t, long>>; // pixel, the brick it needs next
   /** Marches the rays of \a pixels (offsets in the output's requested region) through the scene's

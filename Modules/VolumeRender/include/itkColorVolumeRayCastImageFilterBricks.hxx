@@ -328,10 +328,12 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRa
     RayCastDetail::RayMarchState state;
     state.next = states[p].next;
     state.acc = states[p].acc;
+    state.piecesSoFar = states[p].piecesSoFar;
     const bool stopped = m_Shading ? RayCastDetail::MarchPixel<true, VF16C>(m_Scene, pixel, state, false)
                                    : RayCastDetail::MarchPixel<false, VF16C>(m_Scene, pixel, state, false);
     states[p].next = state.next;
     states[p].acc = state.acc;
+    states[p].piecesSoFar = state.piecesSoFar;
     if (stopped)
     {
       paused->emplace_back(p, m_Cache.BrickOf(state.cell));
@@ -401,7 +403,8 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
   {
     itkExceptionMacro(<< "OutputSize " << m_OutputSize << " has too many pixels for rendering in bricks");
   }
-  std::vector<RayState> states(pixels, RayState{ std::numeric_limits<long>::min(), RayAccumulation{} });
+  std::vector<RayState> states(pixels,
+                               RayState{ std::numeric_limits<long>::min(), RayAccumulation{}, PartPiecesSoFar{} });
   std::vector<std::vector<uint32_t>> queues(size_t(m_Cache.GetNumberOfBricks()));
   const auto enqueue = [&](const PausedRays & paused) {
     for (const auto & ray : paused)

@@ -37,12 +37,13 @@ namespace RayCastDetail
  * Part P covers [P, P + 1] step / SubSamples of the ray; parts cut by the edge of D are sampled at
  * the middle of what remains, their opacity corrected for its length. With the scene's
  * cellFacePieces a part is also cut where it crosses the faces of cells, and each piece sampled at
- * its middle in its own cell (PartPieces). A piece's records depend on its part P and its place
- * in it alone, and compositing is one piece at a time, so a march paused at a piece whose cell
- * the scene's records do not serve and resumed in the window that serves it continues exactly
- * (any brick). Empty-space skipping passes over the segments that start and end in an empty
- * block, and over a whole segment whose cells all lie in transparent 2^3-cell groups (their
- * opacity is exactly 0): bit-identical. */
+ * its middle in its own cell (PartPieces); the part stays one sample, its records its pieces'
+ * weighted by their lengths and its transmittance the product of theirs. A piece's records depend
+ * on its part P and its place in it alone, so a march paused at a piece whose cell the scene's
+ * records do not serve (with what the part's pieces before gave, RayMarchState::piecesSoFar) and
+ * resumed in the window that serves it continues exactly (any brick). Empty-space skipping passes over the segments
+ * that start and end in an empty block, and over a whole segment whose cells all lie in transparent 2^3-cell groups
+ * (their opacity is exactly 0): bit-identical. */
 
 /** Whether the segments of \a ray (of \a step mm) span at most one voxel along every index axis. */
 ITK_COLORVOLUME_ALWAYS_INLINE bool
@@ -179,17 +180,60 @@ SegmentCellsTransparent(const RayCastEmptySpaceMap & map, const long a[3], const
   return true;
 }
 
-/** The pieces of one segment's parts (up to four per part: a part is cut where it crosses the
- * faces of cells, at most one per axis): their records (eight channels with shading; else the first
- * four), and for each whether it is not a whole part (cut by a face or by the edge of D: then its
- * length in opacity unit distances). */
+/** One segment's parts: their records (eight channels with shading; else the first four), and for
+ * each whether it is cut (by the faces of cells or by the edge of D: then its records are its
+ * pieces' weighted by their lengths and its opacity is 1 - 2^log2Keep, the product of its pieces'
+ * transmittances). The log2 of its pieces' transmittances are taken together once the batch is
+ * filled (Flush: eight at a time, vectorised), each piece's term added to its part's in order. */
 struct PartBatch
 {
-  static constexpr int Capacity = 4 * SubSamples;
+  static constexpr int Capacity = SubSamples;
+  static constexpr int MaxPending = 4 * Capacity; // (up to four pieces a part)
   alignas(32) float record[Capacity][8];
-  double cutLength[Capacity];
+  double log2Keep[Capacity];
   bool cut[Capacity];
   int count;
+  // The pieces whose term is pending: 1 - alpha (<= 0 where alpha is 1), length (opacity unit
+  // distances), part.
+  alignas(64) double pendingKeep[MaxPending];
+  double pendingLength[MaxPending];
+  int pendingPart[MaxPending];
+  int pending;
+
+  /** A piece of part \a part whose records' alpha is \a alphaRecord (> 0, in units of \a
+   * alphaUnit), \a length opacity unit distances long (> 0). */
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  AddPiece(int part, float alphaRecord, float alphaUnit, double length)
+  {
+    pendingKeep[pending] = 1.0 - std::min(double(alphaRecord * alphaUnit), 1.0);
+    pendingLength[pending] = length;
+    pendingPart[pending] = part;
+    ++pending;
+  }
+
+  /** Adds each pending piece's length times log2(1 - alpha) (FastLog2 in double: every dispatch
+   * level the same bits; -infinity where alpha is 1) to its part's log2Keep, in order. */
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  Flush()
+  {
+    for (int from = 0; from < pending; from += 8)
+    {
+      alignas(64) double logs[8];
+      ITK_COLORVOLUME_INDEPENDENT_ITERATIONS
+      for (int i = 0; i < 8; ++i)
+      {
+        const double keep = from + i < pending ? pendingKeep[from + i] : 1.0;
+        logs[i] = ColorVolumeMath::FastLog2(keep > 0.0 ? keep : 1.0);
+      }
+      const int n = std::min(8, pending - from);
+      for (int i = 0; i < n; ++i)
+      {
+        log2Keep[pendingPart[from + i]] +=
+          pendingKeep[from + i] > 0.0 ? pendingLength[from + i] * logs[i] : -std::numeric_limits<double>::infinity();
+      }
+    }
+    pending = 0;
+  }
 };
 
 /** What PartMarch's batches need of a ray: its parts, their length (mm and opacity unit
@@ -303,11 +347,221 @@ PartResumeOf(long next)
   return { next >> 2, static_cast<int>(next & 3) }; // (an arithmetic shift: the floor for parts < 0)
 }
 
-/** Fills \a batch with the records of the pieces of the parts of segment [.., \a segmentEnd)
- * from part \a k (its piece \a piece), each sampled at its middle, up to the ray's last part or
- * the first piece whose cell the records do not serve (then \a paused is set and \a state says
- * where to resume); returns the part after the batch's last and sets \a any when a piece has a
- * corner of opacity. */
+/** What sampling one point of a part found. */
+enum class PointSample
+{
+  Transparent, // outside the records' cells, or in a cell whose corners all have alpha 0: records 0
+  Material,
+  Unserved // in a cell the records do not serve
+};
+
+/** The records at the point \a q (index space) of padded cell \a cell at fractions \a f (\a inside:
+ * in the records' cells) into \a out, the corners of its cell loaded into \a corners when the
+ * records serve it. */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE PointSample
+SamplePartPoint(const RayCastScene & scene,
+                const MarchConstants & mc,
+                bool fetchAcross,
+                const double q[3],
+                bool inside,
+                const long cell[3],
+                const float f[3],
+                CellCorners<VShading> & corners,
+                float out[8])
+{
+  const Float8 zero{};
+  if (!inside)
+  {
+    std::memcpy(out, &zero, sizeof(zero));
+    return PointSample::Transparent;
+  }
+  if (cell[0] != corners.cell[0] || cell[1] != corners.cell[1] || cell[2] != corners.cell[2])
+  {
+    if (!scene.records->Serves(cell))
+    {
+      return PointSample::Unserved;
+    }
+    if (mc.prefetch && fetchAcross)
+    {
+      PrefetchAcross<VShading>(scene, q);
+    }
+    corners.template Load<VF16C>(*scene.records, cell);
+  }
+  if (!(corners.maxAlpha > 0.0f))
+  {
+    std::memcpy(out, &zero, sizeof(zero)); // every corner transparent
+    return PointSample::Transparent;
+  }
+  typename CellCorners<VShading>::Record r;
+  corners.At(f, r);
+  std::memcpy(out, &r, sizeof(r));
+  return PointSample::Material;
+}
+
+/** Where part \a next of a ray lies: its middle (index space), its cell and fractions there, its
+ * length in opacity unit distances, and (\a VPieces) where it crosses the faces of cells, its
+ * start, end and pieces between them (PartPieces; 1 piece otherwise). */
+struct PartPlace
+{
+  bool whole;
+  double length;
+  double mid[3];
+  long midCell[3];
+  float midF[3];
+  bool midInside;
+  int pieces;
+  double start[3], end[3], u[5];
+};
+
+/** PartPlace of part \a next; false when the ray has no piece of it. */
+template <bool VPieces>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+PlacePart(const RayCastScene & scene,
+          const RayCastRay & ray,
+          const MarchConstants & mc,
+          const PartGeometry & g,
+          long next,
+          PartPlace & p)
+{
+  p.whole = g.parts.IsWhole(next);
+  // The part's middle (index space) and length in opacity unit distances; where it crosses the
+  // faces of cells also its start and end and its pieces between them.
+  p.length = g.partOverUnit;
+  p.pieces = 1;
+  if (p.whole)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      p.mid[a] = g.base[a] + double(next) * g.partAxis[a];
+    }
+  }
+  else
+  {
+    const double s0 = std::max(double(next) * g.partStep, ray.t0);
+    const double s1 = std::min(double(next + 1) * g.partStep, ray.t1);
+    if (!(s1 > s0))
+    {
+      return false; // (no piece of the ray)
+    }
+    p.length = (s1 - s0) / scene.sampling.unitDistance;
+    const double t = 0.5 * (s0 + s1);
+    for (int a = 0; a < 3; ++a)
+    {
+      p.mid[a] = ray.o[a] + t * ray.d[a] - mc.lo[a];
+      p.start[a] = ray.o[a] + s0 * ray.d[a] - mc.lo[a];
+      p.end[a] = ray.o[a] + s1 * ray.d[a] - mc.lo[a];
+    }
+  }
+  p.midInside = CellOf(mc, p.mid, p.midCell, p.midF);
+  if constexpr (!VPieces)
+  {
+    // (one piece: the part's middle)
+  }
+  else if (p.whole)
+  {
+    // Whether the part may cross a face (its pieces are found exactly below).
+    bool crosses = !p.midInside;
+    for (int a = 0; a < 3; ++a)
+    {
+      crosses = crosses || p.midF[a] < g.halfExtent[a] || p.midF[a] > 1.0f - g.halfExtent[a];
+    }
+    if (crosses)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        p.start[a] = g.origin[a] + double(next) * g.partAxis[a];
+        p.end[a] = p.start[a] + g.partAxis[a];
+      }
+      p.pieces = PartPieces(p.start, p.end, p.u);
+    }
+  }
+  else
+  {
+    p.pieces = PartPieces(p.start, p.end, p.u);
+  }
+  return true;
+}
+
+/** Samples the pieces of the part \a part placed at \a place (more than one) from \a piece (after
+ * a pause inside the part, from what \a state's pieces so far gave) into \a batch's next entry:
+ * their records weighted by their lengths, their transmittances' log2 pending; false when a piece's
+ * cell is not served (\a state then says where to resume, with the pieces before it). */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+SamplePieces(const RayCastScene & scene,
+             const MarchConstants & mc,
+             bool fetchAcross,
+             const PartPlace & place,
+             long part,
+             int piece,
+             CellCorners<VShading> & corners,
+             PartBatch & batch,
+             RayMarchState & state,
+             bool & any)
+{
+  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
+  constexpr int Channels = VShading ? 8 : 4;
+  float sum[8];
+  if (piece > 0)
+  {
+    std::copy(state.piecesSoFar.record, state.piecesSoFar.record + 8, sum);
+    batch.log2Keep[batch.count] = state.piecesSoFar.log2Keep;
+    any = any || sum[0] > 0.0f;
+  }
+  else
+  {
+    std::fill(sum, sum + 8, 0.0f);
+    batch.log2Keep[batch.count] = 0.0;
+  }
+  for (; piece < place.pieces; ++piece)
+  {
+    const double m = 0.5 * (place.u[piece] + place.u[piece + 1]);
+    double q[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      q[a] = place.start[a] + m * (place.end[a] - place.start[a]);
+    }
+    long cell[3];
+    float f[3];
+    const bool inside = CellOf(mc, q, cell, f);
+    float r[8];
+    const PointSample sampled =
+      SamplePartPoint<VShading, VF16C>(scene, mc, fetchAcross, q, inside, cell, f, corners, r);
+    if (sampled == PointSample::Unserved)
+    {
+      batch.Flush();
+      std::copy(sum, sum + 8, state.piecesSoFar.record);
+      state.piecesSoFar.log2Keep = batch.log2Keep[batch.count];
+      state.next = 4 * part + piece;
+      std::copy(cell, cell + 3, state.cell);
+      return false;
+    }
+    const double fraction = place.u[piece + 1] - place.u[piece];
+    if (sampled == PointSample::Material && fraction > 0.0)
+    {
+      const float w = static_cast<float>(fraction);
+      for (int c = 0; c < Channels; ++c)
+      {
+        sum[c] += w * r[c];
+      }
+      if (r[0] > 0.0f)
+      {
+        batch.AddPiece(batch.count, r[0], alphaUnit, place.length * fraction);
+      }
+      any = true;
+    }
+  }
+  std::memcpy(batch.record[batch.count], sum, sizeof(sum));
+  return true;
+}
+
+/** Fills \a batch with the records of the parts of segment [.., \a segmentEnd) from part \a k (its
+ * piece \a piece, with \a state's pieces so far), up to the ray's last part or the first point
+ * whose cell the records do not serve (then \a paused is set and \a state says where to resume);
+ * returns the part after the batch's last and sets \a any when a part has a corner of opacity.
+ * A part sampled once is sampled at its middle; a part cut by the faces of cells (\a VPieces) at
+ * the middle of each piece, its records the pieces' weighted by their lengths. */
 template <bool VShading, bool VF16C, bool VPieces>
 ITK_COLORVOLUME_ALWAYS_INLINE long
 FillPartBatch(const RayCastScene & scene,
@@ -324,154 +578,60 @@ FillPartBatch(const RayCastScene & scene,
               bool & paused,
               bool & any)
 {
+  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
   const RaySegments & parts = g.parts;
-  const double partStep = g.partStep;
-  const RayCastVoxelRecords & records = *scene.records;
-  const Float8 zero{};
   batch.count = 0;
+  batch.pending = 0;
   any = false;
   long next = k;
   const long last = std::min(parts.last, segmentEnd - 1);
   for (; next <= last; ++next, piece = 0)
   {
-    const bool whole = parts.IsWhole(next);
-    // The part's middle (index space) and length in opacity unit distances; where it crosses the
-    // faces of cells also its start and end and its pieces between them.
-    double mid[3], start[3], end[3], u[5];
-    double length = g.partOverUnit;
-    int pieces = 1;
-    if (whole)
+    PartPlace place;
+    if (!PlacePart<VPieces>(scene, ray, mc, g, next, place))
     {
-      for (int a = 0; a < 3; ++a)
-      {
-        mid[a] = g.base[a] + double(next) * g.partAxis[a];
-      }
+      continue; // (no piece of the ray)
     }
-    else
+    const bool whole = place.whole;
+    float * out = batch.record[batch.count];
+    if (place.pieces == 1)
     {
-      const double s0 = std::max(double(next) * partStep, ray.t0);
-      const double s1 = std::min(double(next + 1) * partStep, ray.t1);
-      if (!(s1 > s0))
+      const PointSample sampled = SamplePartPoint<VShading, VF16C>(
+        scene, mc, fetchAcross, place.mid, place.midInside, place.midCell, place.midF, corners, out);
+      if (sampled == PointSample::Unserved)
       {
-        continue; // (no piece of the ray)
+        batch.Flush();
+        state.next = 4 * next;
+        std::copy(place.midCell, place.midCell + 3, state.cell);
+        paused = true;
+        return next;
       }
-      length = (s1 - s0) / scene.sampling.unitDistance;
-      const double t = 0.5 * (s0 + s1);
-      for (int a = 0; a < 3; ++a)
+      batch.cut[batch.count] = !whole;
+      batch.log2Keep[batch.count] = 0.0;
+      if (!whole && out[0] > 0.0f)
       {
-        mid[a] = ray.o[a] + t * ray.d[a] - mc.lo[a];
-        start[a] = ray.o[a] + s0 * ray.d[a] - mc.lo[a];
-        end[a] = ray.o[a] + s1 * ray.d[a] - mc.lo[a];
+        batch.AddPiece(batch.count, out[0], alphaUnit, place.length);
       }
-    }
-    long midCell[3];
-    float midF[3];
-    const bool midInside = CellOf(mc, mid, midCell, midF);
-    if constexpr (!VPieces)
-    {
-      // (one piece: the part's middle)
-    }
-    else if (whole)
-    {
-      // Whether the part may cross a face (its pieces are found exactly below).
-      bool crosses = !midInside;
-      for (int a = 0; a < 3; ++a)
-      {
-        crosses = crosses || midF[a] < g.halfExtent[a] || midF[a] > 1.0f - g.halfExtent[a];
-      }
-      if (crosses)
-      {
-        for (int a = 0; a < 3; ++a)
-        {
-          start[a] = g.origin[a] + double(next) * g.partAxis[a];
-          end[a] = start[a] + g.partAxis[a];
-        }
-        pieces = PartPieces(start, end, u);
-      }
-    }
-    else
-    {
-      pieces = PartPieces(start, end, u);
-    }
-    for (; piece < pieces; ++piece)
-    {
-      long cell[3];
-      float f[3];
-      bool inside = midInside;
-      double q[3];
-      if (pieces == 1)
-      {
-        std::copy(mid, mid + 3, q);
-        std::copy(midCell, midCell + 3, cell);
-        std::copy(midF, midF + 3, f);
-      }
-      else
-      {
-        const double m = 0.5 * (u[piece] + u[piece + 1]);
-        for (int a = 0; a < 3; ++a)
-        {
-          q[a] = start[a] + m * (end[a] - start[a]);
-        }
-        inside = CellOf(mc, q, cell, f);
-      }
-      float * out = batch.record[batch.count];
-      batch.cut[batch.count] = !whole || pieces > 1;
-      batch.cutLength[batch.count] = pieces == 1 ? length : length * (u[piece + 1] - u[piece]);
-      if (!inside)
-      {
-        std::memcpy(out, &zero, sizeof(zero));
-        ++batch.count;
-        continue;
-      }
-      if (cell[0] != corners.cell[0] || cell[1] != corners.cell[1] || cell[2] != corners.cell[2])
-      {
-        if (!records.Serves(cell))
-        {
-          state.next = 4 * next + piece;
-          std::copy(cell, cell + 3, state.cell);
-          paused = true;
-          return next;
-        }
-        if (mc.prefetch && fetchAcross)
-        {
-          PrefetchAcross<VShading>(scene, q);
-        }
-        corners.template Load<VF16C>(records, cell);
-      }
-      if (!(corners.maxAlpha > 0.0f))
-      {
-        std::memcpy(out, &zero, sizeof(zero)); // every corner transparent
-        ++batch.count;
-        continue;
-      }
-      typename CellCorners<VShading>::Record r;
-      corners.At(f, r);
-      std::memcpy(out, &r, sizeof(r));
-      any = true;
+      any = any || sampled == PointSample::Material;
       ++batch.count;
+      continue;
     }
+    // The pieces, from \a piece (after a pause inside the part, with what the pieces before gave).
+    if (!SamplePieces<VShading, VF16C>(scene, mc, fetchAcross, place, next, piece, corners, batch, state, any))
+    {
+      paused = true;
+      return next;
+    }
+    batch.cut[batch.count] = true;
+    ++batch.count;
   }
+  batch.Flush();
   return next;
 }
 
-/** The opacity of a piece of \a length opacity unit distances (not a whole part) whose records'
- * alpha is \a alphaRecord (> 0) in units of \a alphaUnit: 1 - (1 - alpha)^length by FastLog2 and
- * FastExp2 in double (within 1e-15 of the power in absolute terms, every dispatch level the same
- * bits), 1 where alpha is. */
-ITK_COLORVOLUME_ALWAYS_INLINE float
-PieceOpacity(float alphaRecord, float alphaUnit, double length)
-{
-  const double keep = 1.0 - std::min(double(alphaRecord * alphaUnit), 1.0);
-  if (!(keep > 0.0))
-  {
-    return 1.0f;
-  }
-  return static_cast<float>(1.0 - ColorVolumeMath::FastExp2(length * ColorVolumeMath::FastLog2(keep)));
-}
-
-/** Composites \a batch's pieces front to back into \a acc: their opacity and lit term four lanes
- * at a time, a piece that is not a whole part with its own length. True when the ray reached \a
- * threshold (it is then completed with the color of its last piece with material). */
+/** Composites \a batch's parts front to back into \a acc: their opacity and lit term four lanes
+ * at a time, a cut part's opacity 1 - 2^log2Keep. True when the ray reached \a threshold (it is
+ * then completed with the color of its last part with material). */
 template <bool VShading>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 CompositePartBatch(const PartBatch & batch,
@@ -481,7 +641,6 @@ CompositePartBatch(const PartBatch & batch,
                    float threshold,
                    RayAccumulation & acc)
 {
-  constexpr float alphaUnit = VShading ? 1.0f / HalfScale : 1.0f;
   const auto lane = [&](int c, int from) {
     return Float4{
       batch.record[from][c], batch.record[from + 1][c], batch.record[from + 2][c], batch.record[from + 3][c]
@@ -513,7 +672,8 @@ CompositePartBatch(const PartBatch & batch,
     float ratio = half[j >> 2].ratio[j & 3];
     if (batch.cut[j])
     {
-      a = PieceOpacity(alphaRecord, alphaUnit, batch.cutLength[j]);
+      // (2^-infinity: FastExp2 clamps to 2^-1022, and a is 1)
+      a = static_cast<float>(1.0 - ColorVolumeMath::FastExp2(batch.log2Keep[j]));
       ratio = a / alphaRecord;
     }
     const float lit = half[j >> 2].lit[j & 3];

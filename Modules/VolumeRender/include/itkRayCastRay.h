@@ -110,10 +110,19 @@ struct RayAccumulation
  * volume or reached the termination threshold), and where it stopped otherwise: the padded cell
  * of its next sample, outside the window it was marched in. A march resumed in the window that
  * serves that cell continues exactly as if it had not stopped. */
+/** What a part march paused inside a part (at a piece after its first) keeps of the pieces before:
+ * their length-weighted records and the log2 of their transmittance (PartMarch). */
+struct PartPiecesSoFar
+{
+  float record[8]{};
+  double log2Keep{ 0.0 };
+};
+
 struct RayMarchState
 {
   long next{ std::numeric_limits<long>::min() };
   RayAccumulation acc;
+  PartPiecesSoFar piecesSoFar;
   bool done{ false };
   long cell[3]{};
 };
