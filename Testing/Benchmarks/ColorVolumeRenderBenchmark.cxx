@@ -328,7 +328,11 @@ BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
   state.counters["shading"] = settings.shading;
   state.counters["shadows"] = settings.shadows;
   SetErrorCounters(state, caster->GetOutput(), reference);
-  MaybeWrite(caster->GetOutput(), sceneName + "_" + Label(settings) + "_threads" + std::to_string(threads));
+  // (named by every setting that changes the image, so that the views do not overwrite each other)
+  MaybeWrite(caster->GetOutput(),
+             sceneName + "_" + Label(settings) + (settings.view.empty() ? "" : "_" + settings.view) +
+               (settings.parts ? "" : "_parts0") + (settings.pieces ? "_pieces1" : "") +
+               (settings.size ? "_size" + std::to_string(settings.size) : "") + "_threads" + std::to_string(threads));
 }
 
 #ifdef COLORVOL_HAVE_VTK
