@@ -334,8 +334,9 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
         # parts cut at the faces of cells, CellFacePieces, another point each).
         for scene in ("phantom512x512x64", "vhp-head"):
             for shade in (1, 0):
-                for pieces, suffix, label in (("", "", "other views (1 spv)"),
-                                              ("pieces:1/", "_pieces", "other views, cell-face pieces (1 spv)")):
+                for pieces, suffix, label in (("", "", "other views (1 spv; from inside in pieces by default)"),
+                                              ("pieces:1/", "_pieces", "other views, cell-face pieces (1 spv)"),
+                                              ("pieces:0/", "_whole", "from inside, whole parts (1 spv)")):
                     rows = find(rc, r"^RayCast/%s/spv:1/ert:0.99/skip:1/shade:%d/shadows:0/view:[a-z]+/%sthreads:1/"
                                 % (scene, shade, pieces))
                     if rows:
@@ -343,10 +344,10 @@ plot '%s' using 1:2 with points pt 7 ps 1.2, '' using 1:2:3 with labels offset 0
                         with open(dat, "w") as f:
                             for r in rows:
                                 view = re.search(r"/view:([a-z]+)/", r["name"]).group(1)
-                                f.write('%g %g "%s"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), view + (" +p" if pieces else "")))
+                                f.write('%g %g "%s"\n' % (max(r.get("rmse_x255", 0), 1e-3), ms(r), view + {"": "", "pieces:1/": " +p", "pieces:0/": " -p"}[pieces]))
                         series.append("'%s' using 1:2 with points pt %d ps 1.2 title '%s, shading %s, %s', "
                                       "'' using 1:2:3 with labels offset 1,-0.5 font ',7' notitle"
-                                      % (dat, (5 if shade else 4) + (2 if pieces else 0), scene, "on" if shade else "off", label))
+                                      % (dat, (5 if shade else 4) + {"": 0, "pieces:1/": 2, "pieces:0/": 4}[pieces], scene, "on" if shade else "off", label))
         vtk = find(rc, r"^VTKFixedPointRayCast/.*threads:1/")
         extra = ""
         for v in vtk:

@@ -22,7 +22,7 @@ target_include_directories(colorvol_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Position-independent: the Python module (Wrapping/Python) links it too.
 set_target_properties(colorvol_commands PROPERTIES UNITY_BUILD ${COLORVOL_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 0
   POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(colorvol_commands PUBLIC ColorVol::VolumeRender ColorVol::ColorVolumeIO)
+target_link_libraries(colorvol_commands PUBLIC ColorVolRayCastInstances ColorVol::ColorVolumeIO)
 
 # colorvol view: cpp-httplib (Debian's libcpp-httplib-dev) is its HTTP server; its page (view/) is
 # built into the tool.

@@ -31,8 +31,10 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
   --oblique-parts on|off   rays off the axes sampled at the middles of eight parts of each
                            segment (default on), or at the segments' middles (off: 2.5-4x
                            faster, several times the error)
-  --face-pieces on|off     each part also cut where it crosses a cell's face (default off): about
-                           half the error of a view from inside opaque tissue, 1.3-1.65x the time
+  --face-pieces MODE       on, off or auto (default: on when a perspective camera's eye lies
+                           inside the volume): each part also cut where it crosses a cell's
+                           face, about half the error of a view from inside opaque tissue at
+                           1.3-1.65x the time
   --crop X0,Y0,Z0,X1,Y1,Z1 render only this index box
   --clip PX,PY,PZ,NX,NY,NZ keep the half-space the normal points into (up to 6)
   --memory-budget SIZE     most memory for the voxel records and a stack's decoded slices (at

@@ -65,7 +65,14 @@ SetCamera(const Arguments & a, TCaster * caster)
   caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));
   caster->SetShadows(OnOff("--shadows", a.Get("--shadows", "off")));
   caster->SetObliqueSubSampling(OnOff("--oblique-parts", a.Get("--oblique-parts", "on")));
-  caster->SetCellFacePieces(OnOff("--face-pieces", a.Get("--face-pieces", "off")));
+  const std::string pieces = a.Get("--face-pieces", "auto");
+  if (pieces != "auto" && pieces != "on" && pieces != "off")
+  {
+    throw UsageError("--face-pieces expects on, off or auto, got '" + pieces + "'");
+  }
+  caster->SetCellFacePieces(pieces == "auto" ? TCaster::CellFacePiecesEnum::EyeInside
+                            : pieces == "on" ? TCaster::CellFacePiecesEnum::On
+                                             : TCaster::CellFacePiecesEnum::Off);
 }
 
 /** --crop and --clip (absent: none). */

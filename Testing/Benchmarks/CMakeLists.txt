@@ -33,7 +33,7 @@ colorvol_add_benchmark(ColorVolumeOpacityBenchmark ColorVol::ColorVolume ColorVo
 target_include_directories(ColorVolumeOpacityBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/ColorVolume)
 colorvol_add_benchmark(ColorVolumeRenderBenchmark ColorVol::VolumeRender)
 target_include_directories(ColorVolumeRenderBenchmark PRIVATE ${PROJECT_SOURCE_DIR}/Testing/ColorVolume)
-target_link_libraries(ColorVolumeRenderBenchmark PRIVATE ColorVol::ColorVolumeIO)
+target_link_libraries(ColorVolumeRenderBenchmark PRIVATE ColorVolRayCastInstances ColorVol::ColorVolumeIO)
 if(NOT DEFINED COLORVOL_SHARED_DATA_DIR)
   set(COLORVOL_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
 endif()

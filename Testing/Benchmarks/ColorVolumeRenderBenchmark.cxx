@@ -122,7 +122,8 @@ struct Settings
   unsigned int size{ 0 }; // output size; 0: the scene's
   std::string view;       // "" (along the scene's axis), "oblique", "perspective" or "inside"
   bool parts{ true };     // ObliqueSubSampling
-  bool pieces{ false };   // CellFacePieces
+  // CellFacePieces (the default: EyeInside)
+  FloatCaster::CellFacePiecesEnum pieces{ FloatCaster::CellFacePiecesEnum::EyeInside };
 };
 
 FloatCaster::Pointer
@@ -331,7 +332,10 @@ BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
   // (named by every setting that changes the image, so that the views do not overwrite each other)
   MaybeWrite(caster->GetOutput(),
              sceneName + "_" + Label(settings) + (settings.view.empty() ? "" : "_" + settings.view) +
-               (settings.parts ? "" : "_parts0") + (settings.pieces ? "_pieces1" : "") +
+               (settings.parts ? "" : "_parts0") +
+               (settings.pieces == FloatCaster::CellFacePiecesEnum::On    ? "_pieces1"
+                : settings.pieces == FloatCaster::CellFacePiecesEnum::Off ? "_pieces0"
+                                                                          : "") +
                (settings.size ? "_size" + std::to_string(settings.size) : "") + "_threads" + std::to_string(threads));
 }
 
@@ -551,14 +555,20 @@ main(int argc, char ** argv)
           s.view = view;
           Register(scene, Label(s) + "/view:" + view, s, false);
         }
-        // The same view with the parts cut at the faces of cells (CellFacePieces on).
+        // The same view with the parts cut at the faces of cells (CellFacePieces on; by default
+        // only from inside), and from inside with whole parts (off).
         Settings s = base;
         s.shading = shading;
         s.view = view;
-        s.pieces = true;
+        s.pieces = FloatCaster::CellFacePiecesEnum::On;
         Register(scene, Label(s) + "/view:" + view + "/pieces:1", s, false);
+        if (std::string(view) == "inside")
+        {
+          s.pieces = FloatCaster::CellFacePiecesEnum::Off;
+          Register(scene, Label(s) + "/view:" + view + "/pieces:0", s, false);
+        }
         // The same view at the middles of the segments (ObliqueSubSampling off).
-        s.pieces = false;
+        s.pieces = FloatCaster::CellFacePiecesEnum::Off;
         s.parts = false;
         Register(scene, Label(s) + "/view:" + view + "/parts:0", s, false);
       }

@@ -2,7 +2,7 @@
 # was built for. They compare the bindings with the C++ filters (ColorVolPythonReference, the tool)
 # and with NumPy formulas; files go into the build tree.
 add_executable(ColorVolPythonReference ColorVolPythonReference.cxx)
-target_link_libraries(ColorVolPythonReference PRIVATE ColorVol::VolumeRender ColorVol::ColorVolume)
+target_link_libraries(ColorVolPythonReference PRIVATE ColorVolRayCastInstances ColorVol::ColorVolume)
 
 file(MAKE_DIRECTORY ${COLORVOL_TEST_OUTPUT_DIR}/pytest)
 file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)

@@ -128,6 +128,21 @@ def test_bricks_threads_and_streams_give_the_same_bits(scene):
     assert not numpy.array_equal(colorvol.render(volume, alpha, view=(1, 0.4, -0.2), size=64), whole)
 
 
+def test_face_pieces_by_default_only_with_the_eye_inside(scene):
+    volume, alpha = scene
+    # The eye 4 mm from the centre of the 40 x 32 x 32 mm phantom: inside, so the default (auto)
+    # cuts the parts at the faces of cells as face_pieces=True does.
+    inside = dict(view=(1, 0.4, 0.2), size=64, perspective=True, camera_distance=4.0, view_angle=70.0)
+    auto = colorvol.render(volume, alpha, **inside)
+    numpy.testing.assert_array_equal(auto, colorvol.render(volume, alpha, face_pieces=True, **inside))
+    assert not numpy.array_equal(auto, colorvol.render(volume, alpha, face_pieces=False, **inside))
+    # From outside (the default distance) it keeps whole parts.
+    outside = dict(view=(1, 0.4, 0.2), size=64, perspective=True)
+    auto = colorvol.render(volume, alpha, **outside)
+    numpy.testing.assert_array_equal(auto, colorvol.render(volume, alpha, face_pieces=False, **outside))
+    assert not numpy.array_equal(auto, colorvol.render(volume, alpha, face_pieces=True, **outside))
+
+
 def test_a_written_png_holds_straight_color(tmp_path):
     from PIL import Image
 

@@ -4,4 +4,4 @@ colorvol_add_gtest(itkColorVolumeRayCastImageFilterGTest
   ColorVolumeRenderRegressionGTest.cxx
   ColorVolumeRayCastBricksGTest.cxx
   ColorVolumeRayCastPartsGTest.cxx)
-target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVol::VolumeRender ColorVol::ColorVolumeIO)
+target_link_libraries(itkColorVolumeRayCastImageFilterGTest PRIVATE ColorVolRayCastInstances ColorVol::ColorVolumeIO)

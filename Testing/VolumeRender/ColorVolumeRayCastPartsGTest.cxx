@@ -208,7 +208,7 @@ TEST(ColorVolumeRayCastParts, PartsCompositedFrontToBackGiveTheWholeRendering)
   // rounds differently: a few ulps of 1 per part a ray crosses (up to 15 here), so early
   // termination off, within 1e-5 (1/400 of an 8-bit code). With it (0.99) each part stops on its
   // own: within 1 - 0.99 per component. Negative control: the parts back to front differ by far
-  // more.
+  // more. Whole parts (CellFacePieces off; see CellFacePiecesAcrossPartsStayClose).
   const Phantom8 p = TexturedBall8();
   for (const auto & scene : PartScenes())
   {
@@ -220,6 +220,7 @@ TEST(ColorVolumeRayCastParts, PartsCompositedFrontToBackGiveTheWholeRendering)
           scene.set(c);
           c->SetShading(shading);
           c->SetEarlyRayTerminationThreshold(threshold);
+          c->CellFacePiecesOff();
         };
         auto whole = Caster8::New();
         whole->SetColorImage(p.color);
@@ -239,6 +240,41 @@ TEST(ColorVolumeRayCastParts, PartsCompositedFrontToBackGiveTheWholeRendering)
           EXPECT_GT(MaxDifference(ComposeParts(p, set, 16, true), expected), 0.05) << scene.name;
         }
       }
+    }
+  }
+}
+
+TEST(ColorVolumeRayCastParts, CellFacePiecesAcrossPartsStayClose)
+{
+  // With CellFacePieces a sample (a part of a segment) cut by the faces of cells is one sample in
+  // one render, its pieces' records weighted by their lengths; cut by the face between two
+  // PartialRegions it is two, each region's pieces composited on their own. So the parts
+  // composited front to back are close to the whole rendering, not the same: within 0.0125 per
+  // component (3.2 codes of 8 bits) on this textured ball seen from inside, early termination off.
+  const Phantom8 p = TexturedBall8();
+  for (const auto & scene : PartScenes())
+  {
+    if (scene.name != "perspective inside")
+    {
+      continue;
+    }
+    for (const bool shading : { true, false })
+    {
+      const auto set = [&](Caster8 * c) {
+        scene.set(c);
+        c->SetShading(shading);
+        c->SetEarlyRayTerminationThreshold(1.0);
+        c->CellFacePiecesOn();
+      };
+      auto whole = Caster8::New();
+      whole->SetColorImage(p.color);
+      whole->SetOpacityImage(p.alpha);
+      set(whole);
+      const auto expected = Update(whole);
+      const double difference = MaxDifference(ComposeParts(p, set, 16), expected);
+      std::cout << scene.name << (shading ? ", shaded" : "") << ": parts in pieces within " << difference << "\n";
+      EXPECT_LE(difference, 0.0125) << scene.name << (shading ? ", shaded" : "");
+      EXPECT_GT(MaxDifference(ComposeParts(p, set, 16, true), expected), 0.05) << "back to front (the control)";
     }
   }
 }

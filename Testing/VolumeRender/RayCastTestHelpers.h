@@ -24,6 +24,7 @@ using OutImage = itk::Image<RGBAF, 2>;
 using Caster = itk::ColorVolumeRayCastImageFilter<ColorImage, AlphaImage, OutImage>;
 using View = itk::ColorVolumeRayCastImageFilterEnums::View;
 using Projection = itk::ColorVolumeRayCastImageFilterEnums::Projection;
+using CellFacePieces = itk::ColorVolumeRayCastImageFilterEnums::CellFacePieces;
 using Vec = itk::Vector<double, 3>;
 
 inline Vec

@@ -68,7 +68,7 @@ ExpectObliqueSkippingBitIdentical(Caster * caster,
         caster->SetSampleDistance(step);
         EXPECT_TRUE(SkippingChangesNothing(caster))
           << "direction " << direction << (perspective ? " perspective" : "") << " step " << step
-          << (caster->GetCellFacePieces() ? " cell-face pieces" : "");
+          << " cell-face pieces " << caster->GetCellFacePieces();
       }
     }
   }
@@ -581,8 +581,10 @@ TEST(ColorVolumeRayCastImageFilter, CellFacePiecesFollowTheKinksNextToOpaqueVoxe
       auto fine = ColorVolumeTest::DeepCopy(caster->GetOutput());
       caster->ObliqueSubSamplingOn();
       caster->SetSampleDistance(1.0);
+      caster->CellFacePiecesOff();
       caster->Update();
-      const double partsError = RenderRMSE(caster->GetOutput(), fine.GetPointer());
+      auto whole = ColorVolumeTest::DeepCopy(caster->GetOutput());
+      const double partsError = RenderRMSE(whole.GetPointer(), fine.GetPointer());
       caster->CellFacePiecesOn();
       caster->Update();
       auto pieces = ColorVolumeTest::DeepCopy(caster->GetOutput());
@@ -590,6 +592,27 @@ TEST(ColorVolumeRayCastImageFilter, CellFacePiecesFollowTheKinksNextToOpaqueVoxe
       std::cout << label << ": RMSE " << piecesError << " in pieces, " << partsError << " in whole parts\n";
       EXPECT_GT(partsError, 1e-4) << label << ": a hard case for whole parts";
       EXPECT_LT(piecesError, (inside ? 0.7 : 0.9) * partsError) << label;
+      // The default cuts the parts only where the eye lies inside the volume (here 5 mm from the
+      // centre of a 24 x 22 x 20 mm box); the same view from the default distance, outside, keeps
+      // whole parts.
+      caster->SetCellFacePieces(CellFacePieces::EyeInside);
+      caster->Update();
+      EXPECT_TRUE(ColorVolumeTest::BitIdentical(caster->GetOutput(), (inside ? pieces : whole).GetPointer())) << label;
+      if (inside)
+      {
+        caster->SetCameraDistance(0.0); // (just outside the bounding sphere)
+        caster->Update();
+        auto outside = ColorVolumeTest::DeepCopy(caster->GetOutput());
+        caster->CellFacePiecesOff();
+        caster->Update();
+        EXPECT_TRUE(ColorVolumeTest::BitIdentical(caster->GetOutput(), outside.GetPointer())) << label;
+        caster->CellFacePiecesOn();
+        caster->Update();
+        EXPECT_FALSE(ColorVolumeTest::BitIdentical(caster->GetOutput(), outside.GetPointer()))
+          << label << ": pieces seen from outside (the control)";
+        caster->SetCameraDistance(5.0);
+      }
+      caster->CellFacePiecesOn();
 
       ExpectSameBitsEverywhere(caster, pieces.GetPointer(), label);
     }

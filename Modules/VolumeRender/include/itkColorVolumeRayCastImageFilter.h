@@ -167,6 +167,7 @@ public:
   using OutputComponentType = typename OutputPixelType::ValueType;
   using ProjectionEnum = ColorVolumeRayCastImageFilterEnums::Projection;
   using ViewEnum = ColorVolumeRayCastImageFilterEnums::View;
+  using CellFacePiecesEnum = ColorVolumeRayCastImageFilterEnums::CellFacePieces;
   using VectorType = Vector<double, 3>;
   using PointType = Point<double, 3>;
   using RegionType = typename ColorImageType::RegionType;
@@ -255,16 +256,24 @@ public:
   itkSetMacro(ObliqueSubSampling, bool);
   itkGetConstMacro(ObliqueSubSampling, bool);
   itkBooleanMacro(ObliqueSubSampling);
-  /** With ObliqueSubSampling, cut each part where it crosses the faces of cells and sample each
-   * piece at its middle (default off). Along a ray the interpolant has a kink at each face, and
-   * next to voxels of opacity 1 the extinction -ln(1 - alpha) changes its slope there by much, so
-   * a part sampled once across a face misses it: the concentric rings of a perspective view from
-   * inside opaque tissue. On, each part stays one sample (its records its pieces' weighted by their
-   * lengths, its transmittance the product of theirs), the head seen from inside at one sample per
-   * voxel has about half the error, at 1.3 to 1.65 times the cost of the part-marched views
-   * (docs/performance.md). */
-  itkSetMacro(CellFacePieces, bool);
-  itkGetConstMacro(CellFacePieces, bool);
+  /** With ObliqueSubSampling, where to cut each part where it crosses the faces of cells and
+   * sample each piece at its middle: Off, On, or EyeInside (the default: when a perspective
+   * camera's eye lies inside the rendered box, CropRegion's if set). Along a ray the interpolant
+   * has a kink at each face, and next to voxels of opacity 1 the extinction -ln(1 - alpha) changes
+   * its slope there by much, so a part sampled once across a face misses it: the concentric rings
+   * of a perspective view from inside opaque tissue, where the voxels next to the eye cover many
+   * pixels each and the error does not average out. Cut, each part stays one sample (its records
+   * its pieces' weighted by their lengths, its transmittance the product of theirs): the head seen
+   * from inside at one sample per voxel has about half the error, at 1.3 to 1.65 times the cost of
+   * whole parts; views from outside are within 0.5/255 without it (docs/performance.md).
+   * SetCellFacePieces(bool) and CellFacePiecesOn/Off() set On or Off. */
+  itkSetEnumMacro(CellFacePieces, CellFacePiecesEnum);
+  itkGetEnumMacro(CellFacePieces, CellFacePiecesEnum);
+  void
+  SetCellFacePieces(bool on)
+  {
+    this->SetCellFacePieces(on ? CellFacePiecesEnum::On : CellFacePiecesEnum::Off);
+  }
   itkBooleanMacro(CellFacePieces);
   /** RGBA in [0, 1] (for 8-bit output) shown where rays do not reach full opacity. */
   itkSetMacro(Background, BackgroundType);
@@ -430,7 +439,9 @@ public:
    * composite the parts): the parts of a partition, composited front to back with the over
    * operator (GetBrickRegionsFrontToBack), give the whole rendering but for float rounding and
    * each part's own early ray termination (within 1 - EarlyRayTerminationThreshold per component;
-   * 1 turns it off). For a render split across processes or machines (colorvol.dask.render).
+   * 1 turns it off); with CellFacePieces, where a sample is cut by the faces between two parts
+   * (two samples then, one in each: within 0.0125 per component on the tested ball seen from
+   * inside). For a render split across processes or machines (colorvol.dask.render).
    * Needs BrickSize > 0 and integer color (float color's scale is found over the whole render
    * region); not with shadows (they read every brick). */
   void
@@ -572,6 +583,23 @@ private:
       self->template MarchRays<VF16C>(pixels, count, states, paused);
     }
   };
+  /** Every brick's alpha for the shadow rays (in the view rays' \a order of the bricks, so that the
+   * cache keeps the first ones they visit), unless already held for \a key; returns the fraction of
+   * the progress this took (0.5, or 0 when held). */
+  float
+  ShadowAlphaByBricks(const RayCastDetail::RayCastVoxelRecords & layout,
+                      const std::vector<long> & order,
+                      const RayCastDetail::RayCastVoxelRecords::Key & key,
+                      float colorScale);
+  /** Marches \a rays (sorted here) through brick \a id (transparent outside PartialRegion); those
+   * that leave it for another brick they may still meet go to \a paused. */
+  void
+  MarchThroughBrick(long id,
+                    const RayCastDetail::RayCastVoxelRecords::Key & key,
+                    float colorScale,
+                    std::vector<uint32_t> & rays,
+                    RayState * states,
+                    PausedRays & paused);
   /** MarchRays for \a count rays on the work units, in chunks. */
   void
   MarchRaysInParallel(const uint32_t * pixels, size_t count, RayState * states, PausedRays & paused);
@@ -611,7 +639,7 @@ private:
   double m_EarlyRayTerminationThreshold{ 0.99 };
   bool m_EmptySpaceSkipping{ true };
   bool m_ObliqueSubSampling{ true };
-  bool m_CellFacePieces{ false };
+  CellFacePiecesEnum m_CellFacePieces{ CellFacePiecesEnum::EyeInside };
   BackgroundType m_Background{ BackgroundType::Filled(0.0) };
   bool m_Shading{ true };
   bool m_Shadows{ false };
@@ -654,6 +682,20 @@ private:
 
 #ifndef ITK_MANUAL_INSTANTIATION
 #  include "itkColorVolumeRayCastImageFilter.hxx"
+#endif
+
+#ifdef COLORVOL_RAYCAST_EXTERN_INSTANCES
+// The project's own programs link the two common instances compiled once (the CMake target
+// ColorVolRayCastInstances); any other instance is compiled where it is used, as without this.
+namespace itk
+{
+extern template class ColorVolumeRayCastImageFilter<Image<RGBPixel<unsigned char>, 3>,
+                                                    Image<float, 3>,
+                                                    Image<RGBAPixel<float>, 2>>;
+extern template class ColorVolumeRayCastImageFilter<Image<RGBPixel<float>, 3>,
+                                                    Image<float, 3>,
+                                                    Image<RGBAPixel<float>, 2>>;
+} // end namespace itk
 #endif
 
 #endif

@@ -281,7 +281,9 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::UpdateS
   scene.shading = m_Shading;
   scene.emptySpaceSkipping = m_EmptySpaceSkipping;
   scene.obliqueSubSampling = m_ObliqueSubSampling;
-  scene.cellFacePieces = m_CellFacePieces;
+  scene.cellFacePieces = m_CellFacePieces == CellFacePiecesEnum::On ||
+                         (m_CellFacePieces == CellFacePiecesEnum::EyeInside && scene.camera.perspective &&
+                          scene.camera.EyeInside(scene.lo, scene.hi));
   scene.earlyRayTerminationThreshold = m_EarlyRayTerminationThreshold;
 
   // One tile to the right, in index space, for the prefetching. Where a pixel step moves along
@@ -658,7 +660,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::PrintSe
   os << indent << "EarlyRayTerminationThreshold: " << m_EarlyRayTerminationThreshold << std::endl;
   os << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "On" : "Off") << std::endl;
   os << indent << "ObliqueSubSampling: " << (m_ObliqueSubSampling ? "On" : "Off") << std::endl;
-  os << indent << "CellFacePieces: " << (m_CellFacePieces ? "On" : "Off") << std::endl;
+  os << indent << "CellFacePieces: " << m_CellFacePieces << std::endl;
   os << indent << "Background: " << m_Background << std::endl;
   os << indent << "Shading: " << (m_Shading ? "On" : "Off") << std::endl;
   os << indent << "Shadows: " << (m_Shadows ? "On" : "Off") << std::endl;

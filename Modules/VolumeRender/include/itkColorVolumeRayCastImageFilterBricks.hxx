@@ -375,6 +375,75 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchRa
 }
 
 template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+float
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::ShadowAlphaByBricks(
+  const RayCastDetail::RayCastVoxelRecords & layout,
+  const std::vector<long> & order,
+  const RayCastDetail::RayCastVoxelRecords::Key & key,
+  float colorScale)
+{
+  if (!m_ShadowAlpha.Holds(key))
+  {
+    m_ShadowAlpha.Reset(layout, m_Scene.lo, key);
+    for (size_t i = 0; i < order.size(); ++i)
+    {
+      this->CheckAbort();
+      m_ShadowAlpha.Add(*this->AcquireBrick(order[i], key, colorScale));
+      this->UpdateProgress(0.5f * float(i + 1) / float(order.size() + 1));
+    }
+    m_ShadowAlpha.Complete();
+    m_Scene.shadowAlpha = &m_ShadowAlpha;
+    return 0.5f;
+  }
+  m_Scene.shadowAlpha = &m_ShadowAlpha;
+  return 0.0f;
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
+void
+ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::MarchThroughBrick(
+  long id,
+  const RayCastDetail::RayCastVoxelRecords::Key & key,
+  float colorScale,
+  std::vector<uint32_t> & rays,
+  RayState * states,
+  PausedRays & paused)
+{
+  using namespace RayCastDetail;
+  // Outside PartialRegion a brick reads as transparent, its inputs never requested.
+  std::unique_ptr<RayCastVoxelRecords> transparent;
+  if (this->RendersBrick(id))
+  {
+    m_Scene.records = this->AcquireBrick(id, key, colorScale);
+  }
+  else
+  {
+    transparent = m_Cache.MakeBrick(id);
+    transparent->UseZeros(m_Cache.Zeros(), key, colorScale);
+    m_Scene.records = transparent.get();
+  }
+  std::sort(rays.begin(), rays.end()); // neighbouring rays read neighbouring records
+  this->MarchRaysInParallel(rays.data(), rays.size(), states, paused);
+  m_Scene.records = nullptr;
+  for (const auto & ray : paused)
+  {
+    if (ray.second == id)
+    {
+      itkExceptionMacro(<< "a ray stopped in brick " << id << " at a cell that brick serves");
+    }
+  }
+  if (m_UsePartialRegion && this->RendersBrick(id))
+  {
+    // A ray leaving the (convex) part never returns to it: what follows reads as transparent.
+    paused.erase(
+      std::remove_if(paused.begin(),
+                     paused.end(),
+                     [this](const std::pair<uint32_t, long> & ray) { return !this->RendersBrick(ray.second); }),
+      paused.end());
+  }
+}
+
+template <typename TColorImage, typename TOpacityImage, typename TOutputImage>
 void
 ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderBricks()
 {
@@ -433,23 +502,7 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
   const std::vector<long> order = m_Cache.VisibilityOrder(m_Scene.camera.perspective, eye, direction);
   // Shadows: every brick's alpha first, whole, in the order the view rays then visit the bricks
   // (the cache keeps the first ones it builds for them).
-  float progressDone = 0.0f;
-  if (shadows)
-  {
-    if (!m_ShadowAlpha.Holds(key))
-    {
-      m_ShadowAlpha.Reset(layout, m_Scene.lo, key);
-      for (size_t i = 0; i < order.size(); ++i)
-      {
-        this->CheckAbort();
-        m_ShadowAlpha.Add(*this->AcquireBrick(order[i], key, colorScale));
-        this->UpdateProgress(0.5f * float(i + 1) / float(order.size() + 1));
-      }
-      m_ShadowAlpha.Complete();
-      progressDone = 0.5f;
-    }
-    m_Scene.shadowAlpha = &m_ShadowAlpha;
-  }
+  const float progressDone = shadows ? this->ShadowAlphaByBricks(layout, order, key, colorScale) : 0.0f;
   std::vector<size_t> rank(order.size());
   for (size_t i = 0; i < order.size(); ++i)
   {
@@ -467,40 +520,13 @@ ColorVolumeRayCastImageFilter<TColorImage, TOpacityImage, TOutputImage>::RenderB
         continue;
       }
       this->CheckAbort();
-      // Outside PartialRegion a brick reads as transparent, its inputs never requested.
-      std::unique_ptr<RayCastVoxelRecords> transparent;
-      if (this->RendersBrick(id))
-      {
-        m_Scene.records = this->AcquireBrick(id, key, colorScale);
-      }
-      else
-      {
-        transparent = m_Cache.MakeBrick(id);
-        transparent->UseZeros(m_Cache.Zeros(), key, colorScale);
-        m_Scene.records = transparent.get();
-      }
       std::vector<uint32_t> rays;
       rays.swap(queue);
-      std::sort(rays.begin(), rays.end()); // neighbouring rays read neighbouring records
       PausedRays paused;
-      this->MarchRaysInParallel(rays.data(), rays.size(), states.data(), paused);
-      m_Scene.records = nullptr;
+      this->MarchThroughBrick(id, key, colorScale, rays, states.data(), paused);
       for (const auto & ray : paused)
       {
-        if (ray.second == id)
-        {
-          itkExceptionMacro(<< "a ray stopped in brick " << id << " at a cell that brick serves");
-        }
         again = again || rank[size_t(ray.second)] < i; // a ray back toward the eye (not in a valid order)
-      }
-      if (m_UsePartialRegion && this->RendersBrick(id))
-      {
-        // A ray leaving the (convex) part never returns to it: what follows reads as transparent.
-        paused.erase(
-          std::remove_if(paused.begin(),
-                         paused.end(),
-                         [this](const std::pair<uint32_t, long> & ray) { return !this->RendersBrick(ray.second); }),
-          paused.end());
       }
       enqueue(paused);
       this->UpdateProgress(progressDone + (1.0f - progressDone) * float(i + 1) / float(order.size() + 1));

@@ -36,6 +36,15 @@ public:
     Superior,
     Inferior
   };
+  /** Where the parts of ObliqueSubSampling are also cut at the faces of cells (the filter's
+   * CellFacePieces): never, always, or (the default) when a perspective camera's eye lies inside
+   * the rendered box, the view whose error the cut removes (docs/performance.md). */
+  enum class CellFacePieces : uint8_t
+  {
+    Off,
+    On,
+    EyeInside
+  };
 };
 
 inline std::ostream &
@@ -52,6 +61,14 @@ operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::View va
   const char * names[] = { "Anterior", "Posterior", "Left", "Right", "Superior", "Inferior" };
   const auto i = static_cast<unsigned int>(value);
   return out << "itk::ColorVolumeRayCastImageFilterEnums::View::" << (i < 6 ? names[i] : "INVALID");
+}
+
+inline std::ostream &
+operator<<(std::ostream & out, const ColorVolumeRayCastImageFilterEnums::CellFacePieces value)
+{
+  const char * names[] = { "Off", "On", "EyeInside" };
+  const auto i = static_cast<unsigned int>(value);
+  return out << "itk::ColorVolumeRayCastImageFilterEnums::CellFacePieces::" << (i < 3 ? names[i] : "INVALID");
 }
 } // end namespace itk
 

@@ -208,6 +208,24 @@ struct RayCastCamera
     return depth > 0.0 || !perspective;
   }
 
+  /** Whether the eye lies within the voxels \a lo to \a hi (indices relative to the largest
+   * region's start, each voxel reaching half a voxel beyond its centre). */
+  bool
+  EyeInside(const long lo[3], const long hi[3]) const
+  {
+    const double rel[3] = { eye[0] - origin[0], eye[1] - origin[1], eye[2] - origin[2] };
+    double index[3];
+    MatVec(physicalToIndex, rel, index);
+    for (int k = 0; k < 3; ++k)
+    {
+      if (!(index[k] >= double(lo[k]) - 0.5 && index[k] <= double(hi[k]) + 0.5))
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
   /** One pixel to the right, in index space: exact for orthographic views, the direction rays
    * move in from pixel to pixel for perspective ones. */
   void

@@ -288,7 +288,8 @@ def _render_options(keywords):
     options["--shading"] = [_on_off(get("shading", True))]
     options["--shadows"] = [_on_off(get("shadows", False))]
     options["--oblique-parts"] = [_on_off(get("oblique_parts", True))]
-    options["--face-pieces"] = [_on_off(get("face_pieces", False))]
+    pieces = get("face_pieces", "auto")
+    options["--face-pieces"] = ["auto" if isinstance(pieces, str) and pieces == "auto" else _on_off(pieces)]
     if get("crop") is not None:
         options["--crop"] = [",".join(str(int(c)) for c in get("crop"))]
     if get("clip"):
@@ -321,7 +322,7 @@ def render(
     shading=True,
     shadows=False,
     oblique_parts=True,
-    face_pieces=False,
+    face_pieces="auto",
     specular=None,
     specular_power=None,
     crop=None,
