@@ -337,20 +337,97 @@ ViewSession::SetOpacityOptions(const Arguments & a)
   }
 }
 
+void
+ViewSession::AbortRunning()
+{
+  // The render in flight stops at its next check of ITK's abort flag (its threads check it as
+  // they finish rows or bricks; only the updating thread sends progress events).
+  std::lock_guard<std::mutex> running(m_RunningMutex);
+  for (itk::ProcessObject * filter : m_Running)
+  {
+    filter->AbortGenerateDataOn();
+  }
+}
+
+void
+ViewSession::MakeCoarse(RenderCaster * caster) const
+{
+  // Fewer pixels and half the samples: the same view, about 2 f^2 times faster.
+  auto size = caster->GetOutputSize();
+  for (unsigned int k = 0; k < 2; ++k)
+  {
+    size[k] = std::max<itk::SizeValueType>(1, size[k] / m_CoarseFactor);
+  }
+  caster->SetOutputSize(size);
+  const auto spacing = m_Job->GetImage()->GetSpacing();
+  const double smallest = std::min({ spacing[0], spacing[1], spacing[2] });
+  caster->SetSampleDistance(2.0 * (caster->GetSampleDistance() > 0.0 ? caster->GetSampleDistance() : smallest));
+}
+
+/** While it lives, a newer request than \a ticket aborts the session's caster and opacity filter
+ * (ITK's abort, set by that request and by these progress observers, which also catch a request
+ * that came as a filter started), and each opacity run is counted; its end removes the observers
+ * and clears the abort flags. The caster is aborted per band of rows or between bricks, the
+ * opacity filter per brick or whole: the next update after an abort computes what was cut short
+ * again. */
+class ViewSession::AbortWatch
+{
+public:
+  AbortWatch(ViewSession & session, uint64_t ticket) : m_Session(session)
+  {
+    RenderJob & job = *session.m_Job;
+    const std::vector<itk::ProcessObject *> filters = { job.GetCaster(), job.GetOpacityFilter() };
+    {
+      std::lock_guard<std::mutex> running(session.m_RunningMutex);
+      session.m_Running = filters;
+    }
+    for (itk::ProcessObject * filter : filters)
+    {
+      filter->SetAbortGenerateData(false);
+      const std::function<void()> check = [&session, ticket, filter] {
+        if (session.m_Latest.load() != ticket)
+        {
+          filter->AbortGenerateDataOn();
+        }
+      };
+      m_Tags.emplace_back(filter,
+                          filter->AddObserver(itk::ProgressEvent(),
+                                              std::function<void(const itk::EventObject &)>(
+                                                [check](const itk::EventObject &) { check(); })));
+    }
+    m_Tags.emplace_back(
+      job.GetOpacityFilter(),
+      job.GetOpacityFilter()->AddObserver(itk::StartEvent(),
+                                          std::function<void(const itk::EventObject &)>(
+                                            [&session](const itk::EventObject &) { ++session.m_OpacityRuns; })));
+  }
+  ~AbortWatch()
+  {
+    {
+      std::lock_guard<std::mutex> running(m_Session.m_RunningMutex);
+      m_Session.m_Running.clear();
+    }
+    for (const auto & t : m_Tags)
+    {
+      t.first->RemoveObserver(t.second);
+      t.first->SetAbortGenerateData(false);
+    }
+  }
+  AbortWatch(const AbortWatch &) = delete;
+  AbortWatch &
+  operator=(const AbortWatch &) = delete;
+
+private:
+  ViewSession & m_Session;
+  std::vector<std::pair<itk::ProcessObject *, unsigned long>> m_Tags;
+};
+
 ViewSession::Frame
 ViewSession::Render(const ViewParameters & p, bool coarse)
 {
   const Arguments a = this->Parse(p);
   const uint64_t ticket = ++m_Latest;
-  {
-    // The render in flight stops at its next check of ITK's abort flag (its threads check it as
-    // they finish rows or bricks; only the updating thread sends progress events).
-    std::lock_guard<std::mutex> running(m_RunningMutex);
-    for (itk::ProcessObject * filter : m_Running)
-    {
-      filter->AbortGenerateDataOn();
-    }
-  }
+  this->AbortRunning();
   std::lock_guard<std::mutex> lock(m_Mutex);
   if (ticket != m_Latest)
   {
@@ -374,81 +451,31 @@ ViewSession::Render(const ViewParameters & p, bool coarse)
   }
   if (coarse)
   {
-    // Fewer pixels and half the samples: the same view, about 2 f^2 times faster.
-    auto size = caster->GetOutputSize();
-    for (unsigned int k = 0; k < 2; ++k)
+    this->MakeCoarse(caster);
+  }
+  {
+    const AbortWatch watch(*this, ticket);
+    if (ticket != m_Latest)
     {
-      size[k] = std::max<itk::SizeValueType>(1, size[k] / m_CoarseFactor);
+      throw Superseded();
     }
-    caster->SetOutputSize(size);
-    const auto spacing = m_Job->GetImage()->GetSpacing();
-    const double smallest = std::min({ spacing[0], spacing[1], spacing[2] });
-    caster->SetSampleDistance(2.0 * (caster->GetSampleDistance() > 0.0 ? caster->GetSampleDistance() : smallest));
-  }
-  // A newer request aborts this one: ITK's abort, set by that request and by this one's progress
-  // observers (which also catch a request that came as a filter started).
-  std::vector<std::pair<itk::ProcessObject *, unsigned long>> tags;
-  // The caster (per band of rows, between bricks) and the opacity filter (an opacity of the whole
-  // volume, or a brick's): the next update after an abort computes what was cut short again.
-  const std::vector<itk::ProcessObject *> filters = { caster, m_Job->GetOpacityFilter() };
-  {
-    std::lock_guard<std::mutex> running(m_RunningMutex);
-    m_Running = filters;
-  }
-  for (itk::ProcessObject * filter : filters)
-  {
-    filter->SetAbortGenerateData(false);
-    const std::function<void()> check = [this, ticket, filter] {
-      if (m_Latest.load() != ticket)
-      {
-        filter->AbortGenerateDataOn();
-      }
-    };
-    tags.emplace_back(filter,
-                      filter->AddObserver(
-                        itk::ProgressEvent(),
-                        std::function<void(const itk::EventObject &)>([check](const itk::EventObject &) { check(); })));
-  }
-  // How often the opacity is computed (a brick of it, or the whole): reported with the frame.
-  tags.emplace_back(m_Job->GetOpacityFilter(),
-                    m_Job->GetOpacityFilter()->AddObserver(itk::StartEvent(),
-                                                           std::function<void(const itk::EventObject &)>(
-                                                             [this](const itk::EventObject &) { ++m_OpacityRuns; })));
-  const auto removeObservers = [this, &tags] {
+    try
     {
-      std::lock_guard<std::mutex> running(m_RunningMutex);
-      m_Running.clear();
+      caster->UpdateLargestPossibleRegion(); // the frame's size changes from request to request
     }
-    for (const auto & t : tags)
+    catch (const itk::ProcessAborted &)
     {
-      t.first->RemoveObserver(t.second);
-      t.first->SetAbortGenerateData(false);
+      // An update that threw leaves the pipeline's filters marked as updating, so that the next
+      // Update would return at once with the old image: ITK's ResetPipeline clears that.
+      caster->ResetPipeline();
+      throw Superseded();
     }
-  };
-  if (ticket != m_Latest)
-  {
-    removeObservers();
-    throw Superseded();
+    catch (const itk::ExceptionObject & e)
+    {
+      caster->ResetPipeline();
+      throw BadRequest(itk::ImageFileChecks::OneLine(e));
+    }
   }
-  try
-  {
-    caster->UpdateLargestPossibleRegion(); // the frame's size changes from request to request
-  }
-  catch (const itk::ProcessAborted &)
-  {
-    // An update that threw leaves the pipeline's filters marked as updating, so that the next
-    // Update would return at once with the old image: ITK's ResetPipeline clears that.
-    caster->ResetPipeline();
-    removeObservers();
-    throw Superseded();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    caster->ResetPipeline();
-    removeObservers();
-    throw BadRequest(itk::ImageFileChecks::OneLine(e));
-  }
-  removeObservers();
   frame.renderMilliseconds =
     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   frame.png = itk::EncodeRendering(caster->GetOutput(), "frame.png", coarse ? 1 : 0);

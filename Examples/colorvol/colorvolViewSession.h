@@ -77,6 +77,14 @@ public:
   Info() const;
 
 private:
+  class AbortWatch;
+  /** Aborts the render in flight (at its next check of ITK's abort flag). */
+  void
+  AbortRunning();
+  /** A coarse frame of the view set on \a caster: the pixels divided by m_CoarseFactor along
+   * each side, twice the sample distance. */
+  void
+  MakeCoarse(RenderCaster * caster) const;
   /** The command line of \a p as colorvol render's arguments (argv[0] "colorvol"). */
   std::vector<std::string>
   CommandArguments(const ViewParameters & p) const;
