@@ -343,6 +343,110 @@ struct FaceBlocks
   }
 };
 
+/** Where a sub-sampled march paused: at piece \a k, in cell \a c along the face's axis. */
+ITK_COLORVOLUME_ALWAYS_INLINE void
+PauseAt(const FaceRay & face, long k, long c, RayMarchState & state)
+{
+  state.next = k;
+  state.cell[face.axis] = c;
+  state.cell[face.minor[0]] = face.cell[0];
+  state.cell[face.minor[1]] = face.cell[1];
+}
+
+/** Composites the piece [\a sA, \a sB) (ray parameters) of a segment clipped to D, or beyond it,
+ * into \a acc: its ends wherever they are (\a start already holds the records at \a sA when \a
+ * startAt is \a sA), its parts' length what remains of them; \a startAt becomes the piece's end
+ * and \a start and \a end swap. True when the ray reached its threshold. */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+CompositeClippedPiece(const RayCastScene & scene,
+                      const RayCastRay & ray,
+                      const MarchConstants & mc,
+                      const FaceRay & face,
+                      long n,
+                      const RayCastLighting & lighting,
+                      double pieceStart,
+                      double pieceEnd,
+                      double & startAt,
+                      float *& start,
+                      float *& end,
+                      RayAccumulation & acc)
+{
+  const double sA = std::max(pieceStart, ray.t0);
+  const double sB = std::min(pieceEnd, ray.t1);
+  if (!(sB > sA))
+  {
+    return false;
+  }
+  if (!(startAt == sA))
+  {
+    FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sA, start);
+  }
+  FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sB, end);
+  startAt = sB;
+  // (a cell of a longer segment holds SubSamples / n of its parts)
+  const double partsHere = double(SubSamples / n);
+  const SubSampleParts clippedParts{ false, 0, (sB - sA) / (partsHere * scene.sampling.unitDistance) };
+  const bool stopped = (start[0] > 0.0f || end[0] > 0.0f) &&
+                       (n == 1 ? CompositeSubSamples<VShading>(start, end, clippedParts, lighting, mc, acc)
+                               : CompositeCellParts<VShading>(start, end, n, clippedParts, lighting, mc, acc));
+  std::swap(start, end);
+  return stopped;
+}
+
+/** With m segments per cell: the records on the two planes of the last cell read (once per cell),
+ * and the ends of a segment between them. */
+struct CellPlanes
+{
+  alignas(32) float planes[2][8];
+  float * nearPlane = planes[0];
+  float * farPlane = planes[1];
+  long of = std::numeric_limits<long>::min();
+
+  CellPlanes() = default;
+  CellPlanes(const CellPlanes &) = delete;
+  CellPlanes &
+  operator=(const CellPlanes &) = delete;
+
+  /** The records at the ends of part \a part of \a m of cell \a cellK, between its planes \a pA
+   * and \a pB, into \a start (when \a needStart) and \a end. */
+  template <bool VShading, bool VF16C>
+  ITK_COLORVOLUME_ALWAYS_INLINE void
+  Ends(const FaceRay & face,
+       long cellK,
+       long pA,
+       long pB,
+       long part,
+       long m,
+       bool needStart,
+       float * start,
+       float * end)
+  {
+    if (of != cellK)
+    {
+      if (of == cellK - 1)
+      {
+        std::swap(nearPlane, farPlane); // the last cell's far plane is this one's near plane
+      }
+      else
+      {
+        FacePlane<VShading, VF16C>(face, pA, nearPlane);
+      }
+      FacePlane<VShading, VF16C>(face, pB, farPlane);
+      of = cellK;
+    }
+    const float u0 = float(part) / float(m), u1 = float(part + 1) / float(m);
+    for (int c = 0; c < 8; ++c)
+    {
+      if (needStart)
+      {
+        start[c] = part == 0 ? nearPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u0;
+      }
+      end[c] = part + 1 == m ? farPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u1;
+    }
+  }
+};
+
 /** The sub-sampled march of an aligned ray with \a m segments per voxel or \a n voxels per
  * segment and a face (see SubSamples above). It marches by pieces q: with n = 1 the segments,
  * segment q lying in the cell between planes plane0 + sigma floor(q / m) and the next, whose four
@@ -381,10 +485,7 @@ SubSampledMarch(const RayCastScene & scene,
   const long from = std::max(segments.first * n, state.next);
   const long lastPiece = segments.last * n + n - 1;
   FaceBlocks blocks(scene, face, from);
-  alignas(32) float planes[2][8]; // the records on the two planes of cell planesOf
-  float * nearPlane = planes[0];
-  float * farPlane = planes[1];
-  long planesOf = std::numeric_limits<long>::min();
+  CellPlanes planes;
   // The window's cells along the axis; segments of cells outside the grid read its first or last.
   const int axis = face.axis;
   const long cellLo = scene.records->GetCellLo()[axis], cellHi = scene.records->GetCellHi()[axis];
@@ -397,10 +498,7 @@ SubSampledMarch(const RayCastScene & scene,
       const long c = std::min(std::max(cellOfK, 0L), lastCell);
       if (!face.base || c < cellLo || c >= cellHi)
       {
-        state.next = k;
-        state.cell[axis] = c;
-        state.cell[face.minor[0]] = face.cell[0];
-        state.cell[face.minor[1]] = face.cell[1];
+        PauseAt(face, k, c, state);
         paused = true;
         break;
       }
@@ -408,27 +506,18 @@ SubSampledMarch(const RayCastScene & scene,
     // (the piece's segment; floor division)
     if (!segments.IsWhole(n == 1 ? k : (k >= 0 ? k / n : -((n - 1 - k) / n))))
     {
-      // A piece of a segment clipped to D (or beyond it): its ends wherever they are.
-      const double sA = std::max(double(k) * pieceStep, ray.t0);
-      const double sB = std::min(double(k + 1) * pieceStep, ray.t1);
-      if (!(sB > sA))
-      {
-        continue;
-      }
-      if (!(startAt == sA))
-      {
-        FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sA, start);
-      }
-      FaceSample<VShading, VF16C>(*scene.records, face, ray, mc, sB, end);
-      startAt = sB;
-      // (a cell of a longer segment holds SubSamples / n of its parts)
-      const double partsHere = double(SubSamples / n);
-      const SubSampleParts clippedParts{ false, 0, (sB - sA) / (partsHere * scene.sampling.unitDistance) };
-      const bool stopped = (start[0] > 0.0f || end[0] > 0.0f) &&
-                           (n == 1 ? CompositeSubSamples<VShading>(start, end, clippedParts, lighting, mc, acc)
-                                   : CompositeCellParts<VShading>(start, end, n, clippedParts, lighting, mc, acc));
-      std::swap(start, end);
-      if (stopped)
+      if (CompositeClippedPiece<VShading, VF16C>(scene,
+                                                 ray,
+                                                 mc,
+                                                 face,
+                                                 n,
+                                                 lighting,
+                                                 double(k) * pieceStep,
+                                                 double(k + 1) * pieceStep,
+                                                 startAt,
+                                                 start,
+                                                 end,
+                                                 acc))
       {
         break;
       }
@@ -459,29 +548,7 @@ SubSampledMarch(const RayCastScene & scene,
     }
     else
     {
-      // m segments per cell: the cell's two planes once, the ends between them.
-      if (planesOf != cellK)
-      {
-        if (planesOf == cellK - 1)
-        {
-          std::swap(nearPlane, farPlane); // the last cell's far plane is this one's near plane
-        }
-        else
-        {
-          FacePlane<VShading, VF16C>(face, pA, nearPlane);
-        }
-        FacePlane<VShading, VF16C>(face, pB, farPlane);
-        planesOf = cellK;
-      }
-      const float u0 = float(part) / float(m), u1 = float(part + 1) / float(m);
-      for (int c = 0; c < 8; ++c)
-      {
-        if (!(startAt == sA))
-        {
-          start[c] = part == 0 ? nearPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u0;
-        }
-        end[c] = part + 1 == m ? farPlane[c] : nearPlane[c] + (farPlane[c] - nearPlane[c]) * u1;
-      }
+      planes.template Ends<VShading, VF16C>(face, cellK, pA, pB, part, m, !(startAt == sA), start, end);
     }
     startAt = sA + pieceStep;
     if (!(start[0] > 0.0f) && !(end[0] > 0.0f))
