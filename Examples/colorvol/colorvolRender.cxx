@@ -25,6 +25,10 @@ const char * const RenderHelp = R"(usage: colorvol render IN -o OUT.png [options
   --size N | WxH           output size (default 512)
   --zoom Z                 default 1 (the whole volume fits)
   --perspective            perspective projection (default orthographic)
+  --view-angle DEG         perspective: the vertical view angle (default 30)
+  --camera-distance MM     perspective: the eye's distance from the volume's centre along the view
+                           (default 0: just outside the volume's bounding sphere; less puts the
+                           eye inside)
   --sample-distance MM     default: the smallest spacing
   --shading on|off         ambient + diffuse shading (default on)
   --shadows on|off         shadows (default off)

@@ -10,14 +10,29 @@
 
 namespace colorvol
 {
-const std::vector<std::string> RenderOptions = { "--tf",      "--scale",   "--exponent",      "--view",
-                                                 "--up",      "--size",    "--zoom",          "--sample-distance",
-                                                 "--shading", "--shadows", "--oblique-parts", "--face-pieces",
-                                                 "--crop",    "--clip",    "--memory-budget", "--brick-size",
+const std::vector<std::string> RenderOptions = { "--tf",
+                                                 "--scale",
+                                                 "--exponent",
+                                                 "--view",
+                                                 "--up",
+                                                 "--size",
+                                                 "--zoom",
+                                                 "--view-angle",
+                                                 "--camera-distance",
+                                                 "--sample-distance",
+                                                 "--shading",
+                                                 "--shadows",
+                                                 "--oblique-parts",
+                                                 "--face-pieces",
+                                                 "--crop",
+                                                 "--clip",
+                                                 "--memory-budget",
+                                                 "--brick-size",
                                                  "--mask" };
 const std::vector<std::string> RenderFlags = { "--perspective", "--quiet" };
 
-/** --view, --up, --size, --zoom, --perspective, --sample-distance, --shading, --shadows,
+/** --view, --up, --size, --zoom, --perspective, --view-angle, --camera-distance, --sample-distance, --shading,
+ * --shadows,
  * --oblique-parts, --face-pieces: each one absent sets its default, so that a caster set again for another view
  * (colorvol view) is the caster colorvol render would set up for it. */
 template <typename TCaster>
@@ -60,6 +75,9 @@ SetCamera(const Arguments & a, TCaster * caster)
   caster->SetZoom(a.Has("--zoom") ? Number("--zoom", a.Get("--zoom")) : 1.0);
   caster->SetProjection(a.Has("--perspective") ? TCaster::ProjectionEnum::Perspective
                                                : TCaster::ProjectionEnum::Orthographic);
+  // (checked by the caster, which names the parameter and the value)
+  caster->SetViewAngle(a.Has("--view-angle") ? Number("--view-angle", a.Get("--view-angle")) : 30.0);
+  caster->SetCameraDistance(a.Has("--camera-distance") ? Number("--camera-distance", a.Get("--camera-distance")) : 0.0);
   // 0: the smallest spacing.
   caster->SetSampleDistance(a.Has("--sample-distance") ? Number("--sample-distance", a.Get("--sample-distance")) : 0.0);
   caster->SetShading(OnOff("--shading", a.Get("--shading", "on")));

@@ -242,6 +242,22 @@ TEST(colorvol, RenderEveryTransferFunction)
   EXPECT_FALSE(ColorVolumeTest::BitIdentical(parts.GetPointer(), pieces.GetPointer()));
   EXPECT_TRUE(ColorVolumeTest::BitIdentical(parts.GetPointer(), whole.GetPointer()));
   ExpectFailure(oblique + "cli_oblique_bad.png --face-pieces 2", 2, "--face-pieces");
+  // The eye inside the volume (--camera-distance 2): by default (auto) its parts are cut at the
+  // faces of cells, as with --face-pieces on; off differs.
+  const std::string inside = "render '" + in +
+                             "' --view 1,0.3,-0.4 --perspective --view-angle 70 --camera-distance 2 --size 32 --quiet "
+                             "--background blue -o ";
+  ASSERT_EQ(RunColorvol(inside + "cli_inside_auto.png").code, 0);
+  ASSERT_EQ(RunColorvol(inside + "cli_inside_on.png --face-pieces on").code, 0);
+  ASSERT_EQ(RunColorvol(inside + "cli_inside_off.png --face-pieces off").code, 0);
+  using RGBA8 = itk::Image<itk::RGBAPixel<unsigned char>, 2>;
+  auto insideAuto = ColorVolumeTest::ReadImage<RGBA8>(Out("cli_inside_auto.png"));
+  EXPECT_TRUE(ColorVolumeTest::BitIdentical(insideAuto.GetPointer(),
+                                            ColorVolumeTest::ReadImage<RGBA8>(Out("cli_inside_on.png")).GetPointer()));
+  EXPECT_FALSE(ColorVolumeTest::BitIdentical(
+    insideAuto.GetPointer(), ColorVolumeTest::ReadImage<RGBA8>(Out("cli_inside_off.png")).GetPointer()));
+  ExpectFailure(inside + "cli_inside_bad.png --view-angle 180", 1, "ViewAngle");
+  ExpectFailure(inside + "cli_inside_bad.png --camera-distance -1", 1, "CameraDistance");
 }
 
 TEST(colorvol, OpacityWritesFeatureVolumes)
