@@ -12,8 +12,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace
 {
@@ -235,4 +238,173 @@ TEST(OpacityFilters, ThreadAndStreamInvariance3D)
   auto fresh = itk::ComponentOpacityImageFilter<LuvImage>::New();
   fresh->SetInput(luv->GetOutput());
   ColorVolumeTest::ExpectProgressReported(fresh.GetPointer());
+}
+
+namespace
+{
+/** Scales and exponents for the table power: the benchmark's, Fig. 11a's, small and large
+ * exponents, a scale that puts 1 / scale above float's range. */
+const std::pair<double, double> TablePowerCases[] = { { 0.02, 1.5 }, { 1.0, 1.2 }, { 0.37, 0.3 },
+                                                      { 2.5, 2.5 },  { 3.0, 4.5 }, { 1e-40, 0.7 } };
+
+/** Floats over (0, t) (t the smallest float whose scaled value reaches 1), log-uniform. */
+std::vector<float>
+RandomInside(double scale, size_t n, unsigned int seed)
+{
+  std::mt19937 random(seed);
+  const double top = std::min(std::log2(1.0 / scale), 127.9);
+  std::uniform_real_distribution<double> exponent(-149.0, top);
+  std::vector<float> x(n);
+  for (auto & v : x)
+  {
+    v = static_cast<float>(std::exp2(exponent(random)));
+  }
+  return x;
+}
+} // namespace
+
+TEST(OpacityTransferPower, TablesWithinTheirWindowOfTheExactPower)
+{
+  // The tables' double value (as the vector lanes compute it) within the stated window of the
+  // exact power in long double, for every accepted and rejected value alike; and the window is
+  // not loose: with a 256th of it the same comparison fails.
+  for (const auto & c : TablePowerCases)
+  {
+    const itk::ColorVolumeMath::OpacityTransferPower power(c.first, c.second);
+    ASSERT_TRUE(power.IsUsable()) << c.first << " ^ " << c.second;
+    ASSERT_LE(power.GetWindow(), 0x1p-32);
+    const auto x = RandomInside(c.first, 200000, 7);
+    double worst = 0.0;
+    size_t rejected = 0, checked = 0;
+    for (float v : x)
+    {
+      const long double a = static_cast<long double>(v) * static_cast<long double>(c.first);
+      if (!(a < 1.0L))
+      {
+        continue;
+      }
+      const long double exact = std::pow(a, static_cast<long double>(c.second));
+      bool reject = false;
+      const double value = power.Evaluate(v, reject);
+      if (exact < 0x1p-126L)
+      {
+        EXPECT_TRUE(reject) << v; // float's subnormals round elsewhere: FastPow's
+        continue;
+      }
+      rejected += reject;
+      ++checked;
+      const double relative = static_cast<double>(std::fabs(static_cast<long double>(value) - exact) / exact);
+      worst = std::max(worst, relative);
+      ASSERT_LE(relative, power.GetWindow()) << v << " * " << c.first << " ^ " << c.second;
+    }
+    EXPECT_GT(checked, size_t(20000));
+    EXPECT_GT(worst, power.GetWindow() / 256.0) << "the window is far looser than the error";
+    if (c.second == 1.5)
+    {
+      // The documented rate of the rounding test (about one in 4,500), which the speed rests on.
+      EXPECT_LT(double(rejected) / double(checked), 1e-3);
+    }
+  }
+  // Out of the tables' domain: the filters keep FastPow's loop.
+  EXPECT_FALSE(itk::ColorVolumeMath::OpacityTransferPower(0.5, 1.0).IsUsable());
+  EXPECT_FALSE(itk::ColorVolumeMath::OpacityTransferPower(0.5, 7.0).IsUsable()); // the series converges slowly
+  EXPECT_FALSE(itk::ColorVolumeMath::OpacityTransferPower(0.0, 1.5).IsUsable());
+  EXPECT_FALSE(itk::ColorVolumeMath::OpacityTransferPower(1e300, 1.5).IsUsable());
+}
+
+TEST(OpacityTransferPower, LinesTheSameFloatsAsThePower)
+{
+  // TransferLine (the filters' line: the tables on AVX-512) against the functor's own power for
+  // every voxel, bit for bit: lines of 1 to 1,500 values (vector bodies, tails, several
+  // chunks), in place and not, the hard values among random ones (0, -0, NaN, +-Inf,
+  // subnormals, t and its neighbours, values whose power is subnormal or underflows).
+  namespace M = itk::ColorVolumeMath;
+  const bool tables = M::GetInstructionSet() == M::InstructionSet::AVX512;
+  for (const auto & c : TablePowerCases)
+  {
+    itk::Functor::OpacityTransfer<float, float> functor;
+    functor.SetScale(c.first);
+    functor.SetExponent(c.second);
+    const float t = static_cast<float>(1.0 / c.first);
+    const float hard[] = { 0.0f,
+                           -0.0f,
+                           std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           -1.0f,
+                           1e-45f,
+                           1e-40f,
+                           0x1p-126f,
+                           std::nextafter(0x1p-126f, 0.0f),
+                           t,
+                           std::nextafter(t, 0.0f),
+                           std::nextafter(t, HUGE_VALF),
+                           std::numeric_limits<float>::max(),
+                           1.0f };
+    for (size_t length :
+         { size_t(1), size_t(15), size_t(16), size_t(17), size_t(511), size_t(512), size_t(513), size_t(1500) })
+    {
+      auto x = RandomInside(c.first, length, static_cast<unsigned int>(length));
+      for (size_t i = 0; i < sizeof(hard) / sizeof(hard[0]) && i * 7 < length; ++i)
+      {
+        x[i * 7] = hard[i];
+      }
+      std::vector<float> out(length), inPlace = x;
+      functor.TransferLine(x.data(), out.data(), length);
+      functor.TransferLine(inPlace.data(), inPlace.data(), length);
+      for (size_t i = 0; i < length; ++i)
+      {
+        const float expected = functor(x[i]);
+        ASSERT_EQ(0, std::memcmp(&expected, &out[i], sizeof(float)))
+          << x[i] << " * " << c.first << " ^ " << c.second << ": " << out[i] << " against " << expected;
+        ASSERT_EQ(0, std::memcmp(&expected, &inPlace[i], sizeof(float))) << x[i] << " in place";
+      }
+    }
+  }
+  if (!tables)
+  {
+    GTEST_SKIP() << "no AVX-512 here: the lines above took FastPow's loop";
+  }
+  // Many values whose powers are normal floats (alpha * scale above 2^-84), so that the rounding
+  // test rejects some (about 900 of 4 million): each rejected lane is recomputed, and every
+  // value is the functor's.
+  const itk::ColorVolumeMath::OpacityTransferPower power(0.02, 1.5);
+  std::vector<float> x(size_t(1) << 22);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> exponent(-84.0 + std::log2(50.0), std::log2(50.0));
+  for (auto & v : x)
+  {
+    v = static_cast<float>(std::exp2(exponent(random)));
+  }
+  std::vector<float> out(x.size());
+  size_t recomputed = 0;
+  power.Run(x.data(), out.data(), x.size(), [&recomputed](float a) {
+    ++recomputed;
+    return itk::Functor::OpacityTransfer<float, float>::Power(static_cast<double>(a), 0.02, 1.5);
+  });
+  EXPECT_GT(recomputed, size_t(100));
+  EXPECT_LT(recomputed, x.size() / 1000);
+  itk::Functor::OpacityTransfer<float, float> functor;
+  functor.SetScale(0.02);
+  functor.SetExponent(1.5);
+  size_t differ = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+  {
+    const float expected = functor(x[i]);
+    differ += std::memcmp(&expected, &out[i], sizeof(float)) != 0;
+  }
+  EXPECT_EQ(differ, size_t(0));
+  // Negative control: tables for an exponent 1e-9 off give other floats for some values, so the
+  // bit comparison above can fail.
+  const itk::ColorVolumeMath::OpacityTransferPower off(0.02, 1.5 * (1.0 + 1e-9));
+  off.Run(x.data(), out.data(), x.size(), [](float a) {
+    return itk::Functor::OpacityTransfer<float, float>::Power(static_cast<double>(a), 0.02, 1.5 * (1.0 + 1e-9));
+  });
+  differ = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+  {
+    const float expected = functor(x[i]);
+    differ += std::memcmp(&expected, &out[i], sizeof(float)) != 0;
+  }
+  EXPECT_GT(differ, size_t(100));
 }

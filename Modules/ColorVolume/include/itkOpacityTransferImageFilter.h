@@ -9,11 +9,13 @@
 
 #include "itkColorVolumeFastMath.h"
 #include "itkColorVolumeImageFilter.h"
+#include "itkOpacityTransferPower.h"
 #include "itkImageScanlineIterator.h"
 #include "itkTotalProgressReporter.h"
 #include "itkUnaryFunctorImageFilter.h"
 
 #include <cmath>
+#include <type_traits>
 
 namespace itk
 {
@@ -26,7 +28,8 @@ namespace Functor
  * gives 1; NaN input gives 0 (transparent), +Inf gives 1. The power is
  * ColorVolumeMath::FastPow in double precision (rounded to a float output, the float nearest
  * to the exact power but for values within 1e-13 of a tie; see there), written branch-free so
- * that OpacityTransferImageFilter's loop over a line vectorises.
+ * that a line's loop vectorises. TransferLine, the filters' line, takes float lines on AVX-512
+ * from ColorVolumeMath::OpacityTransferPower's tables: the same floats, faster.
  * \ingroup ColorVolume
  */
 template <typename TInput, typename TOutput>
@@ -48,6 +51,7 @@ public:
   SetScale(double s)
   {
     m_Scale = s;
+    m_Power = ColorVolumeMath::OpacityTransferPower(m_Scale, m_Exponent);
   }
   double
   GetScale() const
@@ -58,6 +62,7 @@ public:
   SetExponent(double e)
   {
     m_Exponent = e;
+    m_Power = ColorVolumeMath::OpacityTransferPower(m_Scale, m_Exponent);
   }
   double
   GetExponent() const
@@ -105,9 +110,34 @@ public:
     }
   };
 
+  /** out[i] = (*this)(in[i]) for i < n (\a in may be \a out): the line kernels on the
+   * dispatched level, or for float lines on AVX-512 OpacityTransferPower's (the same floats). */
+  void
+  TransferLine(const TInput * in, TOutput * out, size_t n) const
+  {
+    if (m_Exponent == 1.0)
+    {
+      ColorVolumeMath::Dispatch<LineKernel<false>>(in, out, n, m_Scale, m_Exponent);
+      return;
+    }
+#if ITK_COLORVOLUME_DISPATCH
+    if constexpr (std::is_same<TInput, float>::value && std::is_same<TOutput, float>::value)
+    {
+      if (m_Power.IsUsable() && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+      {
+        const double scale = m_Scale, exponent = m_Exponent;
+        m_Power.Run(in, out, n, [scale, exponent](float a) { return Power(static_cast<double>(a), scale, exponent); });
+        return;
+      }
+    }
+#endif
+    ColorVolumeMath::DispatchWide<LineKernel<true>>(in, out, n, m_Scale, m_Exponent);
+  }
+
 private:
   double m_Scale{ 1.0 };
   double m_Exponent{ 1.0 };
+  ColorVolumeMath::OpacityTransferPower m_Power;
 };
 } // end namespace Functor
 
@@ -198,7 +228,6 @@ protected:
       return;
     }
     const FunctorType & functor = this->GetFunctor();
-    const double scale = functor.GetScale(), exponent = functor.GetExponent();
     const TInputImage * input = this->GetInput();
     TOutputImage * output = this->GetOutput();
     TotalProgressReporter progress(this, output->GetRequestedRegion().GetNumberOfPixels());
@@ -207,14 +236,7 @@ protected:
       [&](const typename TOutputImage::IndexType & index, size_t n) {
         const auto * src = input->GetBufferPointer() + input->ComputeOffset(index);
         auto * dst = output->GetBufferPointer() + output->ComputeOffset(index);
-        if (exponent == 1.0)
-        {
-          ColorVolumeMath::Dispatch<typename FunctorType::template LineKernel<false>>(src, dst, n, scale, exponent);
-        }
-        else
-        {
-          ColorVolumeMath::DispatchWide<typename FunctorType::template LineKernel<true>>(src, dst, n, scale, exponent);
-        }
+        functor.TransferLine(src, dst, n);
         progress.Completed(n);
       },
       input,

@@ -325,17 +325,7 @@ private:
          const RingGeometry & luv,
          Scratch & s) const
   {
-    const double scale = m_Transfer.GetScale(), exponent = m_Transfer.GetExponent();
-    if (exponent == 1.0)
-    {
-      ColorVolumeMath::Dispatch<typename TransferFunctorType::template LineKernel<false>>(
-        static_cast<const OutputPixelType *>(out), out, n, scale, exponent);
-    }
-    else
-    {
-      ColorVolumeMath::DispatchWide<typename TransferFunctorType::template LineKernel<true>>(
-        static_cast<const OutputPixelType *>(out), out, n, scale, exponent);
-    }
+    m_Transfer.TransferLine(out, out, n);
     if (!m_Suppress)
     {
       return;
