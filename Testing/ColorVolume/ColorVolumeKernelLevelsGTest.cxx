@@ -144,6 +144,51 @@ TEST(ColorVolumeKernelLevels, LuvConversion)
     EXPECT_EQ(0, std::memcmp(ownF.data(), pieces.data(), ownF.size() * sizeof(LuvF))) << "VBMI " << vbmi;
   }
   M::SetAVX512VBMIAllowed(true);
+  // Float input, sRGB and a gamma curve (both through the curve table; on AVX-512 a kernel on
+  // interleaved pixels, which leaves 16 pixels with a value the table does not cover, such as
+  // 1e30, to the portable loop): the baseline's bits on every level, in pieces of every length
+  // and alignment, and with streaming stores.
+  {
+    itk::Functor::RGBToLuv<RGBF, LuvF> gamma;
+    gamma.SetProfile(itk::ColorProfile::NTSC1953(2.2));
+    std::vector<RGBF> floats(1u << 18);
+    std::uniform_real_distribution<float> unit(-0.1f, 1.2f);
+    for (auto & p : floats)
+    {
+      p.Set(unit(rng), unit(rng), unit(rng));
+    }
+    for (size_t i = 0; i < 40; ++i)
+    {
+      floats[i * 997][i % 3] = i % 2 ? 1e30f : std::numeric_limits<float>::quiet_NaN();
+    }
+    for (const bool srgb : { true, false })
+    {
+      itk::Functor::RGBToLuv<RGBF, LuvF> functor;
+      if (!srgb)
+      {
+        functor = gamma;
+      }
+      std::vector<LuvF> base(floats.size()), level(floats.size()), own(floats.size());
+      M::SetInstructionSetLimit(M::InstructionSet::Baseline);
+      functor.Convert(floats.data(), base.data(), floats.size());
+      M::SetInstructionSetLimit(M::InstructionSet::AVX512);
+      functor.Convert(floats.data(), own.data(), floats.size());
+      EXPECT_EQ(0, std::memcmp(base.data(), own.data(), base.size() * sizeof(LuvF)))
+        << (srgb ? "sRGB" : "gamma") << " on " << M::InstructionSetName(M::GetInstructionSet());
+      for (const bool streaming : { false, true })
+      {
+        functor.SetStreamingStores(streaming);
+        std::fill(level.begin(), level.end(), LuvF(-1.0f));
+        for (size_t start = 0, length = 1; start < floats.size(); start += length, length = length % 1999 + 7)
+        {
+          const size_t m = std::min(length, floats.size() - start);
+          functor.Convert(floats.data() + start, level.data() + start, m);
+        }
+        EXPECT_EQ(0, std::memcmp(base.data(), level.data(), base.size() * sizeof(LuvF)))
+          << (srgb ? "sRGB" : "gamma") << " in pieces, streaming " << streaming;
+      }
+    }
+  }
   // Negative control: the comparison sees a one-ulp change.
   levelF = baseF;
   levelF[12345][1] = std::nextafter(levelF[12345][1], 1e9f);

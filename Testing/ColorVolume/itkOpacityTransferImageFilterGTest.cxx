@@ -266,8 +266,9 @@ RandomInside(double scale, size_t n, unsigned int seed)
 TEST(OpacityTransferPower, TablesWithinTheirWindowOfTheExactPower)
 {
   // The tables' double value (as the vector lanes compute it) within the stated window of the
-  // exact power in long double, for every accepted and rejected value alike; and the window is
-  // not loose: with a 256th of it the same comparison fails.
+  // exact power in long double for every normal alpha and normal result, the test's accepted
+  // values and rejected ones alike; and the window is not loose: the largest error is more than
+  // a 256th of it.
   for (const auto & c : TablePowerCases)
   {
     const itk::ColorVolumeMath::OpacityTransferPower power(c.first, c.second);
@@ -286,9 +287,10 @@ TEST(OpacityTransferPower, TablesWithinTheirWindowOfTheExactPower)
       const long double exact = std::pow(a, static_cast<long double>(c.second));
       bool reject = false;
       const double value = power.Evaluate(v, reject);
-      if (exact < 0x1p-126L)
+      if (exact < 0x1p-126L || v < 0x1p-126f)
       {
-        EXPECT_TRUE(reject) << v; // float's subnormals round elsewhere: FastPow's
+        // Float's subnormals (results or alphas) are FastPow's.
+        EXPECT_TRUE(reject) << v;
         continue;
       }
       rejected += reject;

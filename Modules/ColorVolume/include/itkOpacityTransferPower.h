@@ -23,20 +23,24 @@ namespace ColorVolumeMath
  * 16 lanes of AVX-512: the same floats as FastPow in double rounded to float, from tables
  * instead of a logarithm and an exponential.
  *
- * For alpha = 2^(E - 1023) m (E the biased exponent of alpha as a double, m in [1, 2)) the
- * power is P1[E mod 16] P2[E div 16] C[j] (1 + r)^exponent: P1 and P2 the powers of the
- * binades (16 consecutive groups of 16 binades below 1 / scale, so 256 binades in all), j the
- * top four bits of m, C[j] = (1 / invc[j])^exponent and r = m invc[j] - 1, exact (|r| <= 2^-5),
- * and (1 + r)^exponent by its binomial series to r^5. Each table entry is computed once in long
- * double and is within half an ulp of its double; the series' remainder is bounded at
- * construction from the exponent's binomial coefficients. Its relative error (Window: remainder,
- * roundings and FastPow's own error bound of 1e-13) makes a rounding test: a value farther than
- * the window from every midpoint between two floats rounds to the same float as the exact power
- * and as FastPow; a value within it (about one in 4,500 for exponent 1.5), rounded to float's
- * subnormals or its smallest normal, or of an alpha below the tables' 256 binades, is recomputed
- * by FastPow after the line's vector loop. So the line is bit-identical to OpacityTransfer::Power
- * on every lane, and costs four permutes, nine multiplies or multiply-adds and a few integer
- * operations per eight values instead of FastPow's ~40 operations and a division.
+ * For alpha = 2^(E - 127) m (E its biased float exponent, m in [1, 2)) the power is
+ * P1[E mod 16] P2[E div 16] C[j] (1 + r)^exponent: P1 and P2 the powers of the binades (16 x 16:
+ * every normal float), j the top four bits of m, C[j] = (1 / invc[j])^exponent and
+ * r = m invc[j] - 1, exact in double (|r| <= 2^-5), and (1 + r)^exponent by its binomial series
+ * to r^5. Each table entry is computed once in long double and is within half an ulp of its
+ * double; the series' remainder is bounded at construction from the exponent's binomial
+ * coefficients, relative to (1 - max |r|)^exponent. That relative error, with the roundings and
+ * FastPow's own bound of 1e-13, is the Window of a rounding test: a value farther than the window
+ * from every midpoint between two floats rounds to the same float as the exact power and as
+ * FastPow; a value within it (about one in 4,500 for exponent 1.5), a result in float's
+ * subnormals or at its smallest normal, or a subnormal or infinite alpha is recomputed by FastPow
+ * after the line's vector loop. Every positive alpha takes the tables and the clamp to 1 (from
+ * alpha * scale >= 1 on, the tables' power is 1 or more, or within rounding of 1); zero, negative
+ * and NaN alphas give 0. So the line is bit-identical to OpacityTransfer::Power on every lane. The
+ * 16 lanes go as eight even and eight odd ones, each 64-bit lane holding an even lane's float in
+ * its low half and an odd one's in its high half: shifts give the table indices and m as a double
+ * without a conversion. Per eight values: four permutes, nine multiplies or multiply-adds, five
+ * shifts and logic operations, against FastPow's ~40 operations and a division.
  *
  * Usable for scale in [2^-900, 2^900] and an exponent != 1 whose window is at most 2^-32 (the
  * series converges fast enough: every exponent up to about 4.5, for instance); otherwise callers
@@ -69,24 +73,20 @@ public:
     {
       t = std::nextafter(t, 0.0f);
     }
-    m_Threshold = t;
-    // The binades: the largest inside alpha's biased exponent as a double gives the top group.
-    const double largest = static_cast<double>(std::nextafter(t, 0.0f));
-    if (!(largest > 0.0))
+    if (!(std::nextafter(t, 0.0f) >= 0x1p-126f))
     {
-      m_Usable = false; // no alpha is inside: every value is 0 or 1
+      m_Usable = false; // no normal alpha is inside: nothing for the tables
       return;
     }
-    const int top = std::ilogb(largest) + 1023;
-    const int groupTop = top >> 4, groupLow = groupTop - 15;
-    m_LowestCovered = groupLow * 16 - 1023 > -150 ? static_cast<float>(std::ldexp(1.0, groupLow * 16 - 1023)) : 0.0f;
+    // The binades: alpha = 2^(E - 127) m with E its biased float exponent, 1 to 254 (subnormal
+    // alphas are rejected), E = 16 g + l: P1[l] = 2^(exponent l), P2[g] = (scale 2^(16 g - 127))^exponent.
     for (int l = 0; l < 16; ++l)
     {
       m_P1[l] = static_cast<double>(std::exp2(e * l));
     }
-    for (int g = groupLow; g <= groupTop; ++g)
+    for (int g = 0; g < 16; ++g)
     {
-      m_P2[g & 15] = static_cast<double>(std::pow(std::ldexp(static_cast<long double>(scale), 16 * g - 1023), e));
+      m_P2[g] = static_cast<double>(std::pow(std::ldexp(static_cast<long double>(scale), 16 * g - 127), e));
     }
     // The intervals of m and the series of (1 + r)^exponent.
     double rMax = 0.0;
@@ -141,11 +141,10 @@ public:
   double
   Evaluate(float x, bool & rejected) const
   {
-    const double d = static_cast<double>(x);
-    uint64_t b;
-    std::memcpy(&b, &d, sizeof(b));
-    const unsigned int binade = (b >> 52) & 15u, group = (b >> 56) & 15u, interval = (b >> 48) & 15u;
-    const uint64_t mBits = (b & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+    uint32_t b;
+    std::memcpy(&b, &x, sizeof(b));
+    const unsigned int binade = (b >> 23) & 15u, group = (b >> 27) & 15u, interval = (b >> 19) & 15u;
+    const uint64_t mBits = (static_cast<uint64_t>(b & 0x007fffffu) << 29) | 0x3ff0000000000000ULL;
     double m;
     std::memcpy(&m, &mBits, sizeof(m));
     const double r = std::fma(m, m_InvC[interval], -1.0);
@@ -157,8 +156,9 @@ public:
     const double power = (m_P1[binade] * m_P2[group]) * (m_C[interval] * q);
     uint64_t p;
     std::memcpy(&p, &power, sizeof(p));
-    const uint64_t distance = (p + (m_WindowUnits - (uint64_t(1) << 28))) & ((uint64_t(1) << 29) - 1);
-    rejected = distance <= 2 * m_WindowUnits || !(static_cast<float>(power) > 0x1p-126f) || x < m_LowestCovered;
+    const uint32_t distance = (static_cast<uint32_t>(p) + static_cast<uint32_t>(m_WindowUnits - (uint64_t(1) << 28))) &
+                              ((uint32_t(1) << 29) - 1);
+    rejected = distance <= 2 * m_WindowUnits || !(static_cast<float>(power) > 0x1p-126f) || x < 0x1p-126f;
     return power;
   }
 
@@ -194,7 +194,6 @@ private:
   {
     __m512d p1[2], p2[2], invc[2], c[2], series[5];
     __m512i offset, span;
-    __m512 threshold, lowest;
   };
 
   ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
@@ -211,24 +210,26 @@ private:
     {
       t.series[k] = _mm512_set1_pd(m_Series[k]);
     }
-    t.offset = _mm512_set1_epi64(static_cast<int64_t>(m_WindowUnits) - (1LL << 28));
-    t.span = _mm512_set1_epi64(static_cast<int64_t>(2 * m_WindowUnits + 1));
-    t.threshold = _mm512_set1_ps(m_Threshold);
-    t.lowest = _mm512_set1_ps(m_LowestCovered);
+    t.offset = _mm512_set1_epi32(static_cast<int>(static_cast<uint32_t>(m_WindowUnits - (uint64_t(1) << 28))));
+    t.span = _mm512_set1_epi32(static_cast<int>(2 * m_WindowUnits));
   }
 
-  /** Evaluate on eight lanes. */
+  /** Evaluate on the even (\a VOdd false) or odd lanes of 16 floats' bits \a w: each 64-bit lane
+   * holds an even lane's bits in its low half and an odd lane's in its high half, so that shifts
+   * of the 64-bit lanes give the indices (vpermt2pd reads the index's low four bits: E mod 16,
+   * E div 16, m's top four bits) and m as a double without a conversion. */
+  template <bool VOdd>
   ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512d
-  HalfPower(const Tables & t, __m256 x) const
+  HalfPower(const Tables & t, __m512i w) const
   {
-    const __m512i b = _mm512_castpd_si512(_mm512_cvtps_pd(x));
-    // vpermt2pd reads the index's low four bits: E mod 16, E div 16 mod 16, m's top four bits.
-    const __m512i binade = _mm512_srli_epi64(b, 52);
-    const __m512i group = _mm512_srli_epi64(b, 56);
-    const __m512i interval = _mm512_srli_epi64(b, 48);
-    // m = (b & mantissa) | bits of 1.0: (A & B) | C is the ternary function 0xEA.
+    constexpr unsigned int shift = VOdd ? 32 : 0;
+    const __m512i binade = _mm512_srli_epi64(w, 23 + shift);
+    const __m512i group = _mm512_srli_epi64(w, 27 + shift);
+    const __m512i interval = _mm512_srli_epi64(w, 19 + shift);
+    // m = (mantissa << 29) | bits of 1.0: (A & B) | C is the ternary function 0xEA.
+    const __m512i mantissa = VOdd ? _mm512_srli_epi64(w, 3) : _mm512_slli_epi64(w, 29);
     const __m512d m = _mm512_castsi512_pd(_mm512_ternarylogic_epi64(
-      b, _mm512_set1_epi64(0x000fffffffffffffLL), _mm512_set1_epi64(0x3ff0000000000000LL), 0xEA));
+      mantissa, _mm512_set1_epi64(0x000fffffe0000000LL), _mm512_set1_epi64(0x3ff0000000000000LL), 0xEA));
     const __m512d one = _mm512_set1_pd(1.0);
     const __m512d r = _mm512_fmsub_pd(m, _mm512_permutex2var_pd(t.invc[0], interval, t.invc[1]), one);
     __m512d q = _mm512_fmadd_pd(t.series[4], r, t.series[3]);
@@ -239,25 +240,6 @@ private:
     const __m512d scaleOfBinade =
       _mm512_mul_pd(_mm512_permutex2var_pd(t.p1[0], binade, t.p1[1]), _mm512_permutex2var_pd(t.p2[0], group, t.p2[1]));
     return _mm512_mul_pd(scaleOfBinade, _mm512_mul_pd(_mm512_permutex2var_pd(t.c[0], interval, t.c[1]), q));
-  }
-
-  /** The rounding test of eight powers: the float rounding point is bit 29 of the double, a
-   * midpoint where its low 29 bits are 2^28; a power within the window's units of one has the
-   * sign bit of its lane set. (Valid for a power in float's normal range, which the callers
-   * check on the rounded value; a power at or above 1 rounds to 1, as the exact power, below 1
-   * by less than the window, does.) */
-  ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512i
-  Ties(const Tables & t, __m512d power) const
-  {
-    const __m512i distance =
-      _mm512_and_si512(_mm512_add_epi64(_mm512_castpd_si512(power), t.offset), _mm512_set1_epi64((1LL << 29) - 1));
-    return _mm512_sub_epi64(distance, t.span);
-  }
-
-  ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
-  Rounded(__m512d low, __m512d high) const
-  {
-    return _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(low)), _mm512_cvtpd_ps(high), 1);
   }
 
   /** 16 values at \a i of the chunk, of which \a lanes are stored; the rejected ones appended to
@@ -272,12 +254,18 @@ private:
         uint32_t * where,
         unsigned int & rejected) const
   {
-    const __mmask16 opaque = _mm512_cmp_ps_mask(x, t.threshold, _CMP_GE_OQ);
-    const __mmask16 inside = _mm512_kandn(opaque, _mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_GT_OQ));
-    const __m512d low = HalfPower(t, _mm512_castps512_ps256(x));
-    const __m512d high = HalfPower(t, _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(x), 1)));
-    const __m512 power = Rounded(low, high);
-    const __m512 y = _mm512_mask_blend_ps(inside, _mm512_maskz_mov_ps(opaque, _mm512_set1_ps(1.0f)), power);
+    // Every positive alpha takes the tables: from t on (alpha * scale >= 1) their power is at
+    // least 1 (or within rounding of it; +Inf where the binade's power overflows), which the
+    // clamp to 1 makes 1. Zero, negative and NaN alphas give 0.
+    const __mmask16 positive = _mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_GT_OQ);
+    const __m512i w = _mm512_castps_si512(x);
+    const __m512d even = HalfPower<false>(t, w);
+    const __m512d odd = HalfPower<true>(t, w);
+    // The lanes in order again: the rounded floats, and the low 32 bits of the doubles.
+    const __m512i order = _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+    const __m512 power = _mm512_permutex2var_ps(
+      _mm512_castps256_ps512(_mm512_cvtpd_ps(even)), order, _mm512_castps256_ps512(_mm512_cvtpd_ps(odd)));
+    const __m512 y = _mm512_maskz_min_ps(positive, power, _mm512_set1_ps(1.0f));
     if (lanes == 0xffff)
     {
       _mm512_storeu_ps(out, y);
@@ -286,13 +274,22 @@ private:
     {
       _mm512_mask_storeu_ps(out, lanes, y);
     }
-    // Rejected: near a midpoint, rounded to float's subnormals or to its smallest normal (whose
-    // double may lie in the binade below), or an alpha below the tables' binades.
-    const __mmask16 tie = _mm512_kunpackb(_mm512_movepi64_mask(Ties(t, high)), _mm512_movepi64_mask(Ties(t, low)));
+    // The rounding test: the float rounding point is bit 29 of the double, a midpoint where its
+    // low 29 bits are 2^28; a power within the window's units of one is rejected. (Valid for a
+    // power in float's normal range, checked below on the rounded value; a power at or above 1
+    // rounds to 1, as the exact power, below 1 by less than the window, does.)
+    const __m512i lowHalves =
+      _mm512_permutex2var_epi32(_mm512_castpd_si512(even),
+                                _mm512_setr_epi32(0, 16, 2, 18, 4, 20, 6, 22, 8, 24, 10, 26, 12, 28, 14, 30),
+                                _mm512_castpd_si512(odd));
+    const __m512i distance = _mm512_and_si512(_mm512_add_epi32(lowHalves, t.offset), _mm512_set1_epi32((1 << 29) - 1));
+    const __mmask16 tie = _mm512_mask_cmple_epu32_mask(positive, distance, t.span);
+    // Also rejected: rounded to float's subnormals or to its smallest normal (whose double may
+    // lie in the binade below), or a subnormal or infinite alpha (vfpclassps: denormal 0x20,
+    // +Inf 0x08), whose bits are not 2^(E - 127) m.
     const __mmask16 again =
-      _mm512_kand(inside,
-                  _mm512_kor(_mm512_kor(tie, _mm512_cmp_ps_mask(power, _mm512_set1_ps(0x1p-126f), _CMP_LE_OQ)),
-                             _mm512_cmp_ps_mask(x, t.lowest, _CMP_LT_OQ)));
+      _mm512_kor(_mm512_kor(tie, _mm512_mask_cmp_ps_mask(positive, power, _mm512_set1_ps(0x1p-126f), _CMP_LE_OQ)),
+                 _mm512_mask_fpclass_ps_mask(positive, x, 0x28));
     if (again != 0)
     {
       const __m512i lanes16 = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
@@ -331,8 +328,6 @@ private:
   double m_InvC[16]{};
   double m_C[16]{};
   double m_Series[5]{};
-  float m_Threshold{ 0.0f };
-  float m_LowestCovered{ 0.0f };
   double m_Window{ 1.0 };
   uint64_t m_WindowUnits{ 0 };
   bool m_Usable{ false };
