@@ -61,23 +61,6 @@ public:
       return;
     }
     const long double e = exponent;
-    // The smallest float t with double(t) * scale >= 1: alpha is inside (0, 1) after scaling
-    // exactly when 0 < alpha < t, as OpacityTransfer::Power decides in double.
-    const auto atLeastOne = [scale](float x) { return static_cast<double>(x) * scale >= 1.0; };
-    float t = static_cast<float>(1.0 / scale);
-    while (std::isfinite(t) && !atLeastOne(t))
-    {
-      t = std::nextafter(t, HUGE_VALF);
-    }
-    while (t > 0.0f && atLeastOne(std::nextafter(t, 0.0f)))
-    {
-      t = std::nextafter(t, 0.0f);
-    }
-    if (!(std::nextafter(t, 0.0f) >= 0x1p-126f))
-    {
-      m_Usable = false; // no normal alpha is inside: nothing for the tables
-      return;
-    }
     // The binades: alpha = 2^(E - 127) m with E its biased float exponent, 1 to 254 (subnormal
     // alphas are rejected), E = 16 g + l: P1[l] = 2^(exponent l), P2[g] = (scale 2^(16 g - 127))^exponent.
     for (int l = 0; l < 16; ++l)
