@@ -144,13 +144,14 @@ TEST(ColorVolumeKernelLevels, LuvConversion)
     EXPECT_EQ(0, std::memcmp(ownF.data(), pieces.data(), ownF.size() * sizeof(LuvF))) << "VBMI " << vbmi;
   }
   M::SetAVX512VBMIAllowed(true);
-  // Float input, sRGB and a gamma curve (both through the curve table; on AVX-512 a kernel on
-  // interleaved pixels, which leaves 16 pixels with a value the table does not cover, such as
-  // 1e30, to the portable loop): the baseline's bits on every level, in pieces of every length
+  // Float input, sRGB, a gamma curve and a profile whose quotients saturate (all through the curve
+  // table; on AVX-512 ConvertFloatAVX512, whose curve line leaves the values the table does not
+  // cover, such as 1e30, to FastPow): the baseline's bits on every level, in pieces of every length
   // and alignment, and with streaming stores.
   {
-    itk::Functor::RGBToLuv<RGBF, LuvF> gamma;
+    itk::Functor::RGBToLuv<RGBF, LuvF> gamma, general;
     gamma.SetProfile(itk::ColorProfile::NTSC1953(2.2));
+    general.SetProfile(UnboundedProfile());
     std::vector<RGBF> floats(1u << 18);
     std::uniform_real_distribution<float> unit(-0.1f, 1.2f);
     for (auto & p : floats)
@@ -161,12 +162,13 @@ TEST(ColorVolumeKernelLevels, LuvConversion)
     {
       floats[i * 997][i % 3] = i % 2 ? 1e30f : std::numeric_limits<float>::quiet_NaN();
     }
-    for (const bool srgb : { true, false })
+    for (const int profile : { 0, 1, 2 })
     {
+      const char * const profileName[] = { "sRGB", "gamma", "saturating" };
       itk::Functor::RGBToLuv<RGBF, LuvF> functor;
-      if (!srgb)
+      if (profile > 0)
       {
-        functor = gamma;
+        functor = profile == 1 ? gamma : general;
       }
       std::vector<LuvF> base(floats.size()), level(floats.size()), own(floats.size());
       M::SetInstructionSetLimit(M::InstructionSet::Baseline);
@@ -174,7 +176,20 @@ TEST(ColorVolumeKernelLevels, LuvConversion)
       M::SetInstructionSetLimit(M::InstructionSet::AVX512);
       functor.Convert(floats.data(), own.data(), floats.size());
       EXPECT_EQ(0, std::memcmp(base.data(), own.data(), base.size() * sizeof(LuvF)))
-        << (srgb ? "sRGB" : "gamma") << " on " << M::InstructionSetName(M::GetInstructionSet());
+        << profileName[profile] << " on " << M::InstructionSetName(M::GetInstructionSet());
+      if (profile == 2)
+      {
+        // The saturating profile reaches its clamp: u* = L* times the largest quotient.
+        const float qmax = static_cast<float>(13.0 * itk::Functor::RGBToLuv<RGBF, LuvF>::ChromaticitySaturation);
+        size_t saturated = 0;
+        for (const LuvF & luv : base)
+        {
+          const bool clamped = std::fabs(luv[1]) == luv[0] * qmax || std::fabs(luv[2]) == luv[0] * qmax;
+          saturated += luv[0] > 0.0f && clamped ? 1 : 0;
+        }
+        EXPECT_GT(saturated, 0u);
+        std::cout << saturated << " pixels of the saturating profile at the quotients' clamp" << std::endl;
+      }
       for (const bool streaming : { false, true })
       {
         functor.SetStreamingStores(streaming);
@@ -185,7 +200,7 @@ TEST(ColorVolumeKernelLevels, LuvConversion)
           functor.Convert(floats.data() + start, level.data() + start, m);
         }
         EXPECT_EQ(0, std::memcmp(base.data(), level.data(), base.size() * sizeof(LuvF)))
-          << (srgb ? "sRGB" : "gamma") << " in pieces, streaming " << streaming;
+          << profileName[profile] << " in pieces, streaming " << streaming;
       }
     }
   }

@@ -62,8 +62,7 @@ public:
       const int biased = 120 + static_cast<int>(low3) + (low3 < 2 ? 8 : 0);
       const double binade = std::ldexp(1.0, biased - 127);
       const double start = binade * (1.0 + 0.25 * double(i & 3u));
-      const double c = start + binade * 0.125;
-      m_Center[i] = static_cast<float>(c); // exact: 3 significant bits
+      const double c = start + binade * 0.125; // exact in float: CenterBits of every v of the interval
       // f(c + d) = A (1 + d / (c + offset))^gamma, A = f(c): coefficient j is A binom(gamma, j) / (c + offset)^j.
       const double base = c + offset;
       const double a = std::pow(base / (1.0 + offset), gamma);
@@ -125,7 +124,10 @@ public:
     uint32_t bits;
     std::memcpy(&bits, &v, sizeof(bits));
     const unsigned int i = (bits >> 21) & 31u;
-    const float d = v - m_Center[i];
+    const uint32_t centerBits = CenterBits(bits);
+    float c;
+    std::memcpy(&c, &centerBits, sizeof(c));
+    const float d = v - c;
     float q = m_Coefficient[Degree - 2][i];
     for (unsigned int j = Degree - 2; j > 0; --j)
     {
@@ -136,17 +138,28 @@ public:
     return std::fma(m_SlopeHigh[i], d, w) + m_High[i];
   }
 
+  /** The bits of the center of v's interval from v's \a bits: v's sign, exponent and first two
+   * mantissa bits (the interval), then the third mantissa bit set (the middle of the quarter
+   * binade). For v in [Lower, Upper) it is the center the coefficients were expanded about; for
+   * other v a float that callers select around. */
+  static constexpr uint32_t CenterMask = 0xffe00000u;
+  static constexpr uint32_t CenterBit = 0x00100000u;
+  static ITK_COLORVOLUME_ALWAYS_INLINE uint32_t
+  CenterBits(uint32_t bits)
+  {
+    return (bits & CenterMask) | CenterBit;
+  }
+
 #if ITK_COLORVOLUME_DISPATCH
   /** The table's columns in registers, two per column, for EvaluateAVX512. */
   struct Registers
   {
-    __m512 center[2], high[2], low[2], slopeHigh[2], slopeLow[2], coefficient[Degree - 1][2];
+    __m512 high[2], low[2], slopeHigh[2], slopeLow[2], coefficient[Degree - 1][2];
   };
 
   ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
   Load(Registers & r) const
   {
-    LoadPair(r.center, m_Center);
     LoadPair(r.high, m_High);
     LoadPair(r.low, m_Low);
     LoadPair(r.slopeHigh, m_SlopeHigh);
@@ -157,21 +170,45 @@ public:
     }
   }
 
-  /** Evaluate on 16 lanes: the same operations in the same order, hence the same bits. */
-  static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
-  EvaluateAVX512(const Registers & r, __m512 v)
+  /** Evaluate on \a W vectors of 16 lanes \a v into \a f: the same operations in the same order,
+   * hence the same bits. Each step is written for the W vectors in turn: the chain of seven
+   * multiply-adds is long, and independent vectors side by side keep the scheduler fed. */
+  template <int W>
+  static ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
+  EvaluateAVX512(const Registers & r, const __m512 * v, __m512 * f)
   {
-    // vpermt2ps reads the index's low five bits: bits 21-25 of v.
-    const __m512i i = _mm512_srli_epi32(_mm512_castps_si512(v), 21);
-    const __m512 d = _mm512_sub_ps(v, Lookup(r.center, i));
-    __m512 q = Lookup(r.coefficient[Degree - 2], i);
+    __m512i i[W];
+    __m512 d[W], q[W];
+    for (int w = 0; w < W; ++w)
+    {
+      // vpermt2ps reads the index's low five bits: bits 21-25 of v.
+      const __m512i bits = _mm512_castps_si512(v[w]);
+      i[w] = _mm512_srli_epi32(bits, 21);
+      // CenterBits by one ternary-logic operation: (bits & CenterMask) | CenterBit (truth table 0xea).
+      const __m512 c = _mm512_castsi512_ps(
+        _mm512_ternarylogic_epi32(bits, _mm512_set1_epi32(int(CenterMask)), _mm512_set1_epi32(int(CenterBit)), 0xea));
+      d[w] = _mm512_sub_ps(v[w], c);
+      q[w] = Lookup(r.coefficient[Degree - 2], i[w]);
+    }
     for (unsigned int j = Degree - 2; j > 0; --j)
     {
-      q = _mm512_fmadd_ps(q, d, Lookup(r.coefficient[j - 1], i));
+      for (int w = 0; w < W; ++w)
+      {
+        q[w] = _mm512_fmadd_ps(q[w], d[w], Lookup(r.coefficient[j - 1], i[w]));
+      }
     }
-    const __m512 u = _mm512_fmadd_ps(q, d, Lookup(r.slopeLow, i));
-    const __m512 w = _mm512_fmadd_ps(u, d, Lookup(r.low, i));
-    return _mm512_add_ps(_mm512_fmadd_ps(Lookup(r.slopeHigh, i), d, w), Lookup(r.high, i));
+    for (int w = 0; w < W; ++w)
+    {
+      q[w] = _mm512_fmadd_ps(q[w], d[w], Lookup(r.slopeLow, i[w]));
+    }
+    for (int w = 0; w < W; ++w)
+    {
+      q[w] = _mm512_fmadd_ps(q[w], d[w], Lookup(r.low, i[w]));
+    }
+    for (int w = 0; w < W; ++w)
+    {
+      f[w] = _mm512_add_ps(_mm512_fmadd_ps(Lookup(r.slopeHigh, i[w]), d[w], q[w]), Lookup(r.high, i[w]));
+    }
   }
 
 private:
@@ -192,7 +229,6 @@ private:
   double m_Gamma;
   double m_Offset;
   bool m_Accurate{ false };
-  alignas(64) float m_Center[Intervals]{};
   alignas(64) float m_High[Intervals]{};
   alignas(64) float m_Low[Intervals]{};
   alignas(64) float m_SlopeHigh[Intervals]{};

@@ -9,15 +9,18 @@
 
 #include "itkColorVolumeFastMath.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
 namespace itk
 {
-/** The hand-vectorised AVX-512 kernels of Functor::RGBToLuv::Convert for 8-bit input and float
- * output under a bounded profile (Functor::RGBToLuv::IsBounded): the same operations in the same
- * order as the functor's portable loop on the AVX-512 level (LinearToLuv<true, true>), hence the
- * same bits. The functor chooses between them (ColorVolumeMath::UseAVX512VBMI).
+/** The hand-vectorised AVX-512 kernels of Functor::RGBToLuv::Convert: for 8-bit input and float
+ * output under a bounded profile (Functor::RGBToLuv::IsBounded; the functor chooses between two by
+ * ColorVolumeMath::UseAVX512VBMI), and for float input and output through the transfer curve's
+ * table (ConvertFloatAVX512). Each does the same operations in the same order as the functor's
+ * portable loop on the AVX-512 level (LinearToLuv<true, true> and LinearToLuv<false, false>),
+ * hence the same bits.
  * \ingroup ColorVolume
  */
 namespace RGBToLuvKernels
@@ -58,6 +61,24 @@ CbrtUnit16(const __m512 * tableA, const __m512 * tableB, __m512 x)
   return _mm512_fmadd_ps(_mm512_mul_ps(c0, p), e, c0);
 }
 
+/** ColorVolumeMath::FastCbrt (float) on 16 lanes: the same operations in the same order, hence
+ * the same bits (the float conversion rounds to nearest, the integer one truncates, as the casts
+ * do). */
+ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE __m512
+Cbrt16(__m512 x)
+{
+  const __m512 third = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_castps_si512(x)), _mm512_set1_ps(1.0f / 3.0f));
+  __m512 y = _mm512_castsi512_ps(_mm512_sub_epi32(_mm512_set1_epi32(0x54a21d2a), _mm512_cvttps_epi32(third)));
+  const __m512 one = _mm512_set1_ps(1.0f);
+  __m512 e = _mm512_fnmadd_ps(_mm512_mul_ps(x, y), _mm512_mul_ps(y, y), one);
+  __m512 p = _mm512_fmadd_ps(e, _mm512_set1_ps(2.0f / 9.0f), _mm512_set1_ps(1.0f / 3.0f));
+  y = _mm512_fmadd_ps(_mm512_mul_ps(y, p), e, y);
+  const __m512 c0 = _mm512_mul_ps(_mm512_mul_ps(x, y), y);
+  e = _mm512_fnmadd_ps(c0, y, one);
+  p = _mm512_fmadd_ps(e, _mm512_set1_ps(5.0f / 9.0f), _mm512_set1_ps(2.0f / 3.0f));
+  return _mm512_fmadd_ps(_mm512_mul_ps(c0, p), e, c0);
+}
+
 /** The constants of LuvOf16, kept in registers across the AVX-512 kernels' loops: the
  * broadcast matrix rows, the interleaving permutes (KernelIndices) and the cube root's table. */
 struct Constants16
@@ -66,6 +87,8 @@ struct Constants16
   __m512i fromLu[3], fromV[3];
   __mmask16 vLanes[3];
   __m512 cbrtA[2], cbrtB[2];
+  __m512i fromAB[3], fromC[3];
+  __mmask16 cLanes[3];
 };
 
 /** The table lookup of 32 lanes of 16-bit byte values (0..255), as the high and the low 16 bits
@@ -126,6 +149,95 @@ LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q, bool str
   }
 }
 
+/** LinearToLuv<false, false> of \a W groups of 16 float pixels (any profile: d = 0 gives u* = v* =
+ * 0, the quotients 13 nu / d and 13 nv / d saturate at +-\a qmax), then their interleaved store
+ * at \a q (48 W floats) as in LuvOf16, group 0 with streaming stores if \a streamFirst, the others
+ * if \a stream. t is finite here (linear light of clamped input), so max(t, epsilon) is the
+ * portable select; its cube root is FastCbrtUnit, and FastCbrt in the lanes where it is 2 or more
+ * (computed only when a lane is); the clamps are one vrangeps each (of q and qmax the one of
+ * smaller magnitude, with q's sign: min(max(q, -qmax), qmax)); the masked divisions give 0 where
+ * d = 0 as the portable selects do. Each step is written for the W groups in turn, the cube
+ * roots first: the chain from t to the store is long (some 60 cycles), and the groups' steps side
+ * by side keep the scheduler fed (1.15x faster for W = 4 than one group after the other). */
+template <int W>
+ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
+LuvGeneral(const Constants16 & k,
+           __m512 qmax,
+           const __m512 * R,
+           const __m512 * G,
+           const __m512 * B,
+           float * q,
+           bool stream,
+           bool streamFirst)
+{
+  const __m512 epsilon = _mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEEpsilon));
+  const __m512 two = _mm512_set1_ps(2.0f);
+  __m512 t[W], x[W], c[W];
+  __mmask16 large = 0;
+  for (int w = 0; w < W; ++w)
+  {
+    t[w] = Dot16(k.t, R[w], G[w], B[w]);
+    x[w] = _mm512_max_ps(t[w], epsilon);
+  }
+  for (int w = 0; w < W; ++w)
+  {
+    c[w] = CbrtUnit16(k.cbrtA, k.cbrtB, x[w]);
+    large |= _mm512_cmp_ps_mask(x[w], two, _CMP_GE_OQ);
+  }
+  if (large != 0)
+  {
+    for (int w = 0; w < W; ++w)
+    {
+      c[w] = _mm512_mask_mov_ps(c[w], _mm512_cmp_ps_mask(x[w], two, _CMP_GE_OQ), Cbrt16(x[w]));
+    }
+  }
+  __m512 qu[W], qv[W];
+  for (int w = 0; w < W; ++w)
+  {
+    const __m512 d = Dot16(k.d, R[w], G[w], B[w]);
+    const __mmask16 nonzero = _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_NEQ_UQ);
+    qu[w] = _mm512_range_ps(_mm512_maskz_div_ps(nonzero, Dot16(k.nu, R[w], G[w], B[w]), d), qmax, 0x02);
+    qv[w] = _mm512_range_ps(_mm512_maskz_div_ps(nonzero, Dot16(k.nv, R[w], G[w], B[w]), d), qmax, 0x02);
+  }
+  for (int w = 0; w < W; ++w)
+  {
+    const __mmask16 above = _mm512_cmp_ps_mask(t[w], epsilon, _CMP_GT_OQ);
+    const __m512 L = _mm512_mask_mul_ps(_mm512_fmadd_ps(_mm512_set1_ps(116.0f), c[w], _mm512_set1_ps(-16.0f)),
+                                        static_cast<__mmask16>(~above),
+                                        _mm512_set1_ps(static_cast<float>(ColorVolumeMath::CIEKappa)),
+                                        t[w]);
+    const __m512 u = _mm512_mul_ps(L, qu[w]);
+    const __m512 v = _mm512_mul_ps(L, qv[w]);
+    for (int j = 0; j < 3; ++j)
+    {
+      const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
+      const __m512 luv = _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v);
+      if (w == 0 ? streamFirst : stream)
+      {
+        _mm512_stream_ps(q + 48 * w + 16 * j, luv);
+      }
+      else
+      {
+        _mm512_storeu_ps(q + 48 * w + 16 * j, luv);
+      }
+    }
+  }
+}
+
+/** Two permutes per channel: the planar channels of the 16 interleaved float pixels at \a p. */
+ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
+Deinterleave16(const Constants16 & k, const float * p, __m512 & R, __m512 & G, __m512 & B)
+{
+  const __m512 a = _mm512_load_ps(p);
+  const __m512 b = _mm512_load_ps(p + 16);
+  const __m512 c = _mm512_load_ps(p + 32);
+  __m512 * channel[3] = { &R, &G, &B };
+  for (int h = 0; h < 3; ++h)
+  {
+    *channel[h] = _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(a, k.fromAB[h], b), k.cLanes[h], k.fromC[h], c);
+  }
+}
+
 /** The permute indices of ConvertEightBitAVX512, computed at compile time (the kernel is called
  * once per scanline: nothing is built per call but the broadcasts).
  * - word, shift: word lane w = 8 j + m (j: 128-bit lane, m < 8) carries pixel 4 j + m for m < 4
@@ -133,7 +245,10 @@ LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q, bool str
  *   Channel c of pixel p is byte 3 p + c: word (3 p + c) / 2 of the 96 bytes, shifted by 8 if odd.
  * - fromLu, fromV, vLanes: output vector j, lane i holds component (16 j + i) mod 3 of pixel
  *   (16 j + i) / 3: L* or u* by one two-source permute (index bit 4 picks u*), then v* into its
- *   lanes by a masked one. */
+ *   lanes by a masked one.
+ * - fromAB, fromC, cLanes: the inverse for 16 interleaved float pixels in three vectors a, b, c:
+ *   component j of pixel i (float 3 i + j) by a two-source permute of a and b, then from c into
+ *   the lanes whose float is beyond the first 32 by a masked one. */
 struct KernelIndices
 {
   alignas(64) uint16_t word[3][32]{};
@@ -141,6 +256,9 @@ struct KernelIndices
   alignas(64) int32_t fromLu[3][16]{};
   alignas(64) int32_t fromV[3][16]{};
   uint32_t vLanes[3]{};
+  alignas(64) int32_t fromAB[3][16]{};
+  alignas(64) int32_t fromC[3][16]{};
+  uint32_t cLanes[3]{};
   constexpr KernelIndices()
   {
     for (int c = 0; c < 3; ++c)
@@ -158,6 +276,11 @@ struct KernelIndices
         fromLu[c][i] = pixel + (component == 1 ? 16 : 0);
         fromV[c][i] = pixel;
         vLanes[c] |= (component == 2 ? 1u : 0u) << i;
+        // The inverse: component c of pixel i is float 3 i + c of three input vectors.
+        const int f = 3 * i + c;
+        fromAB[c][i] = f < 32 ? f : 0;
+        fromC[c][i] = f < 32 ? 0 : f - 32;
+        cLanes[c] |= (f < 32 ? 0u : 1u) << i;
       }
     }
   }
@@ -178,6 +301,9 @@ MakeConstants16(const LuvRows & rows)
     k.fromLu[c] = _mm512_load_si512(indices.fromLu[c]);
     k.fromV[c] = _mm512_load_si512(indices.fromV[c]);
     k.vLanes[c] = static_cast<__mmask16>(indices.vLanes[c]);
+    k.fromAB[c] = _mm512_load_si512(indices.fromAB[c]);
+    k.fromC[c] = _mm512_load_si512(indices.fromC[c]);
+    k.cLanes[c] = static_cast<__mmask16>(indices.cLanes[c]);
   }
   for (int h = 0; h < 2; ++h)
   {
@@ -342,6 +468,57 @@ ConvertEightBitVBMI(const LuvRows & rows, const EightBitTable & table, const uns
     _mm_sfence(); // the streaming stores are seen before the threads join
   }
   return 64 * steps;
+}
+
+/** Float RGB -> float L*u*v* on AVX-512, 16 pixels per step; returns how many pixels it converted
+ * (a multiple of 16; Convert does the rest). The functor's portable loop in blocks of 256 pixels
+ * (ConvertBlocks with LinearToLuv<false, false>), the same operations in the same order, hence the
+ * same bits: \a linearize(in, out, count) takes the block's interleaved components to linear
+ * light (the functor's LinearizeCurveLine: the curve table, FastPow where it does not cover a
+ * value), then each 16 pixels are de-interleaved by two permutes per channel, converted in
+ * registers (LuvGeneral) and interleaved into \a dst; with streaming stores if \a Stream
+ * (dst then at a 64-byte line), 16 pixels of every 256 stored normally as in ConvertEightBitVBMI. */
+template <bool Stream, typename TLinearize>
+ITK_COLORVOLUME_TARGET_AVX512 size_t
+ConvertFloatAVX512(const LuvRows & rows,
+                   float qmax,
+                   const TLinearize & linearize,
+                   const float * src,
+                   float * dst,
+                   size_t n)
+{
+  const Constants16 k = MakeConstants16(rows);
+  const __m512 quotientLimit = _mm512_set1_ps(qmax);
+  constexpr size_t Block = 256;
+  alignas(64) float linear[3 * Block];
+  const size_t total = n / 16 * 16;
+  for (size_t start = 0; start < total; start += Block)
+  {
+    const size_t m = std::min(Block, total - start);
+    linearize(src + 3 * start, linear, 3 * m);
+    // Four groups of 16 pixels at a time (LuvGeneral), the block's last groups one by one.
+    size_t j = 0;
+    for (; j + 64 <= m; j += 64)
+    {
+      __m512 R[4], G[4], B[4];
+      for (int w = 0; w < 4; ++w)
+      {
+        Deinterleave16(k, linear + 3 * j + 48 * w, R[w], G[w], B[w]);
+      }
+      LuvGeneral<4>(k, quotientLimit, R, G, B, dst + 3 * (start + j), Stream, Stream && j != 0);
+    }
+    for (; j < m; j += 16)
+    {
+      __m512 R, G, B;
+      Deinterleave16(k, linear + 3 * j, R, G, B);
+      LuvGeneral<1>(k, quotientLimit, &R, &G, &B, dst + 3 * (start + j), Stream, Stream && j != 0);
+    }
+  }
+  if constexpr (Stream)
+  {
+    _mm_sfence(); // the streaming stores are seen before the threads join
+  }
+  return total;
 }
 #endif
 } // end namespace RGBToLuvKernels

@@ -397,9 +397,10 @@ public:
   Convert(const TInput * in, TOutput * out, size_t n) const
   {
 #if ITK_COLORVOLUME_DISPATCH
-    if constexpr (HasEightBitAVX512Kernel)
+    if constexpr (HasEightBitAVX512Kernel || HasFloatCurveTable)
     {
-      if (m_Bounded && n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
+      const bool kernel = HasEightBitAVX512Kernel ? m_Bounded : m_PowerCurve != nullptr;
+      if (kernel && n >= 32 && ColorVolumeMath::GetInstructionSet() == ColorVolumeMath::InstructionSet::AVX512)
       {
         bool stream = false;
         if (m_StreamingStores && n >= 256)
@@ -421,21 +422,7 @@ public:
             n -= head;
           }
         }
-        const RGBToLuvKernels::LuvRows rows{ m_T, m_D, m_NU, m_NV };
-        const auto * src = reinterpret_cast<const unsigned char *>(in);
-        auto * dst = reinterpret_cast<float *>(out);
-        const RGBToLuvKernels::EightBitTable & table = *m_TableHalves;
-        size_t done;
-        if (ColorVolumeMath::UseAVX512VBMI())
-        {
-          done = stream ? RGBToLuvKernels::ConvertEightBitVBMI<true>(rows, table, src, dst, n)
-                        : RGBToLuvKernels::ConvertEightBitVBMI<false>(rows, table, src, dst, n);
-        }
-        else
-        {
-          done = stream ? RGBToLuvKernels::ConvertEightBitAVX512<true>(rows, table, src, dst, n)
-                        : RGBToLuvKernels::ConvertEightBitAVX512<false>(rows, table, src, dst, n);
-        }
+        const size_t done = stream ? this->ConvertAVX512<true>(in, out, n) : this->ConvertAVX512<false>(in, out, n);
         in += done;
         out += done;
         n -= done;
@@ -458,6 +445,42 @@ public:
   /** Whether Convert has a hand-vectorised AVX-512 kernel for this pixel pair (8-bit in, float out). */
   static constexpr bool HasEightBitAVX512Kernel =
     std::is_same<InputComponentType, unsigned char>::value && std::is_same<RealType, float>::value;
+
+#if ITK_COLORVOLUME_DISPATCH
+  /** Convert's AVX-512 kernel for this pixel pair (8-bit input under a bounded profile, or float
+   * input with a curve table): returns how many of the \a n pixels it converted. */
+  template <bool VStream>
+  size_t
+  ConvertAVX512(const TInput * in, TOutput * out, size_t n) const
+  {
+    const RGBToLuvKernels::LuvRows rows{ m_T, m_D, m_NU, m_NV };
+    auto * dst = reinterpret_cast<float *>(out);
+    if constexpr (HasEightBitAVX512Kernel)
+    {
+      const auto * src = reinterpret_cast<const unsigned char *>(in);
+      const RGBToLuvKernels::EightBitTable & table = *m_TableHalves;
+      return ColorVolumeMath::UseAVX512VBMI()
+               ? RGBToLuvKernels::ConvertEightBitVBMI<VStream>(rows, table, src, dst, n)
+               : RGBToLuvKernels::ConvertEightBitAVX512<VStream>(rows, table, src, dst, n);
+    }
+    else
+    {
+      const auto * src = reinterpret_cast<const float *>(in);
+      constexpr auto qmax = static_cast<float>(13.0 * ChromaticitySaturation);
+      const auto srgb = [this](const float * p, float * q, size_t count) {
+        this->LinearizeCurveLine<ColorProfileEnums::Transfer::SRGB>(p, q, count);
+      };
+      const auto gamma = [this](const float * p, float * q, size_t count) {
+        this->LinearizeCurveLine<ColorProfileEnums::Transfer::Gamma>(p, q, count);
+      };
+      if (m_Profile.GetTransfer() == ColorProfileEnums::Transfer::SRGB)
+      {
+        return RGBToLuvKernels::ConvertFloatAVX512<VStream>(rows, qmax, srgb, src, dst, n);
+      }
+      return RGBToLuvKernels::ConvertFloatAVX512<VStream>(rows, qmax, gamma, src, dst, n);
+    }
+  }
+#endif
 
   /** ConvertBlocks for ColorVolumeMath::Dispatch. */
   struct ConvertKernel
@@ -526,8 +549,9 @@ public:
 
   /** LinearToLuv with this functor's path: bounded or not, and where the AVX-512 kernels run (8-bit
    * input, float output, the AVX-512 level) FastCbrtUnit, as in the kernels (whose table lookups
-   * are one permute each). Everywhere else FastCbrt, as the compiler's gathers for the table are
-   * slower than its arithmetic there. The level is the one Dispatch runs
+   * are one permute each). Elsewhere FastCbrt, as the compiler's gathers for the table are
+   * slower than its arithmetic there, but for float input and output, which takes FastCbrtUnit
+   * below 2 on every level (see LinearToLuv). The level is the one Dispatch runs
    * (GetInstructionSet), so a run's kernel, head and tail agree. */
   ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearToLuvOf(const RealType * r,
@@ -559,7 +583,10 @@ public:
    * u* = 13 nu (L* / d), v* = 13 nv (L* / d), one division and two multiplies; and t < 2, so
    * that with \a UnitCbrt a float cube root is ColorVolumeMath::FastCbrtUnit (a table's first
    * guess, one step) instead of FastCbrt. Otherwise the quotients 13 nu / d, 13 nv / d saturate
-   * at +-13 ChromaticitySaturation and are multiplied by L*. */
+   * at +-13 ChromaticitySaturation and are multiplied by L*. For float input and output the cube
+   * root is FastCbrtUnit where t < 2 (every color up to twice the white's luminance: one
+   * permute-pair lookup on AVX-512, where ConvertFloatAVX512 takes FastCbrt only for a vector
+   * with a larger t) and FastCbrt beyond, on every level: both are within one ulp. */
   template <bool Bounded, bool UnitCbrt>
   ITK_COLORVOLUME_ALWAYS_INLINE void
   LinearToLuv(const RealType * __restrict r,
@@ -587,14 +614,21 @@ public:
       const RealType nv = std::fma(v2, B, std::fma(v1, G, v0 * R));
       // Plain selects on computed values. GCC if-converts (and so vectorises) this loop only
       // with -fno-trapping-math, which the ColorVolume target adds: IEEE results are unchanged.
+      const RealType x = t > eps ? t : eps;
       RealType c;
       if constexpr (Bounded && UnitCbrt && std::is_same<RealType, float>::value)
       {
-        c = ColorVolumeMath::FastCbrtUnit(t > eps ? t : eps); // t < 2 here
+        c = ColorVolumeMath::FastCbrtUnit(x); // t < 2 here
+      }
+      else if constexpr (HasFloatCurveTable)
+      {
+        // Float input and output: FastCbrtUnit where it applies (t < 2, every color up to twice
+        // the white's luminance), FastCbrt beyond; on every level.
+        c = x < RealType(2) ? ColorVolumeMath::FastCbrtUnit(x) : ColorVolumeMath::FastCbrt(x);
       }
       else
       {
-        c = ColorVolumeMath::FastCbrt(t > eps ? t : eps);
+        c = ColorVolumeMath::FastCbrt(x);
       }
       const RealType L = t > eps ? std::fma(RealType(116), c, RealType(-16)) : kappa * t;
       const bool zero = d == RealType(0);
