@@ -3,21 +3,24 @@
  *  RGB -> L*u*v*: itk::RGBToLuvImageFilter (8-bit and float input, float and double output) on 1
  *  and 2 threads against the memory-bandwidth bound measured in the same run, against OpenCV's
  *  cv::cvtColor(COLOR_RGB2Luv) on 8-bit and on float input, and the fast cube root against
- *  libm's. Every conversion reports its max and mean dE*uv against an exact double reference on
- *  the same voxels, so speed is always read beside error.
+ *  libm's; float input on the real head stack too. Every conversion reports its max and mean dE*uv against an exact
+ *double reference on the same voxels, so speed is always read beside error.
  *
  *=========================================================================*/
 #include "ColorVolumeBenchmarkCommon.h"
+#include "ColorVolumeHeadStack.h"
 
 #include "itkImage.h"
 #include "itkRGBPixel.h"
 #include "itkRGBToLuvImageFilter.h"
+#include "itksys/SystemTools.hxx"
 
 #ifdef COLORVOL_HAVE_OPENCV
 #  include <opencv2/core.hpp>
 #  include <opencv2/imgproc.hpp>
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -72,16 +75,16 @@ Input8()
 }
 
 /** max and mean dE*uv of \a luv (3 components per voxel, any layout via \a at) against the exact
- * double conversion of Input8(), on every 7th voxel. */
+ * double conversion of the \a voxels 8-bit colors \a in (Input8() by default), on every 7th voxel. */
 template <typename F>
 void
-SetErrorCounters(benchmark::State & state, F && at)
+SetErrorCounters(benchmark::State & state, F && at, const RGB8 * in = nullptr, size_t voxels = Voxels)
 {
   const itk::ColorProfile p = itk::ColorProfile::SRGB();
-  const RGB8 * in = Input8()->GetBufferPointer();
+  in = in != nullptr ? in : Input8()->GetBufferPointer();
   double worst = 0, sum = 0;
   size_t count = 0;
-  for (size_t i = 0; i < Voxels; i += 7)
+  for (size_t i = 0; i < voxels; i += 7)
   {
     const double rgb[3] = { p.ToLinear(in[i][0] / 255.0), p.ToLinear(in[i][1] / 255.0), p.ToLinear(in[i][2] / 255.0) };
     double luv[3];
@@ -132,6 +135,86 @@ BM_RGBToLuvImageFilter(benchmark::State & state)
       luv[c] = double(out[i][c]);
     }
   });
+}
+
+/** The real head stack (ColorVolumeTest::ReadHead, cropped to the head), repeated along z up to at
+ * least 256 x 256 x 128 voxels so that it does not fit the caches: its 8-bit colors (null without
+ * the shared data). */
+const itk::Image<RGB8, Dimension> *
+HeadTiled8()
+{
+  static const auto image = []() -> itk::Image<RGB8, Dimension>::Pointer {
+    const std::string folder = std::string(COLORVOL_SHARED_DATA_DIR) + "/vhp-head";
+    if (!itksys::SystemTools::FileExists(folder + "/1020.jpg"))
+    {
+      return nullptr;
+    }
+    const auto head = ColorVolumeTest::ReadHead(folder);
+    const auto size = head->GetLargestPossibleRegion().GetSize();
+    const size_t slice = size_t(size[0]) * size[1];
+    const size_t copies = (Voxels + slice * size[2] - 1) / (slice * size[2]);
+    auto tiled = itk::Image<RGB8, Dimension>::New();
+    tiled->SetRegions(itk::Image<RGB8, Dimension>::SizeType{ { size[0], size[1], size[2] * copies } });
+    tiled->Allocate();
+    for (size_t c = 0; c < copies; ++c)
+    {
+      std::copy(head->GetBufferPointer(),
+                head->GetBufferPointer() + slice * size[2],
+                tiled->GetBufferPointer() + c * slice * size[2]);
+    }
+    return tiled;
+  }();
+  return image.GetPointer();
+}
+
+/** Float RGB -> float L*u*v* on real tissue: HeadTiled8() as float (code / 255), as
+ * BM_RGBToLuvImageFilter<RGBF, LuvF> measures the random colors. */
+void
+BM_RGBToLuvImageFilter_HeadFloat(benchmark::State & state)
+{
+  using InImage = itk::Image<RGBF, Dimension>;
+  using OutImage = itk::Image<LuvF, Dimension>;
+  const auto * head8 = HeadTiled8();
+  if (head8 == nullptr)
+  {
+    state.SkipWithError("vhp-head not found under COLORVOL_SHARED_DATA_DIR");
+    return;
+  }
+  const size_t voxels = head8->GetLargestPossibleRegion().GetNumberOfPixels();
+  auto input = InImage::New();
+  input->SetRegions(head8->GetLargestPossibleRegion());
+  input->Allocate();
+  for (size_t i = 0; i < voxels; ++i)
+  {
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      input->GetBufferPointer()[i][c] = static_cast<float>(head8->GetBufferPointer()[i][c]) / 255.0f;
+    }
+  }
+  auto filter = itk::RGBToLuvImageFilter<InImage, OutImage>::New();
+  filter->SetInput(input);
+  UseThreads(filter, static_cast<unsigned int>(state.range(0)));
+  filter->Update();
+  for (auto _ : state)
+  {
+    filter->Modified();
+    filter->Update();
+    benchmark::DoNotOptimize(filter->GetOutput()->GetBufferPointer());
+  }
+  SetThroughputCounters(
+    state, double(voxels), double(sizeof(RGBF) + sizeof(LuvF)), static_cast<unsigned int>(state.range(0)));
+  const LuvF * out = filter->GetOutput()->GetBufferPointer();
+  SetErrorCounters(
+    state,
+    [out](size_t i, double * luv) {
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        luv[c] = double(out[i][c]);
+      }
+    },
+    head8->GetBufferPointer(),
+    voxels);
+  state.counters["voxels"] = double(voxels);
 }
 
 /** Functor::RGBToLuv<RGB8, LuvF>::Convert (streaming stores) on one thread with the dispatch capped at one level
@@ -355,6 +438,7 @@ BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGB8, LuvF)->COLORVOL_THREADS;
 BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGB8, LuvD)->COLORVOL_THREADS;
 BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGBF, LuvF)->COLORVOL_THREADS;
 BENCHMARK_TEMPLATE(BM_RGBToLuvImageFilter, RGBF, LuvD)->COLORVOL_THREADS;
+BENCHMARK(BM_RGBToLuvImageFilter_HeadFloat)->COLORVOL_THREADS;
 BENCHMARK(BM_RGBToLuv_StdCbrtLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RGBToLuv_u8ToFloat_Level)
   ->ArgName("level")
