@@ -112,6 +112,26 @@ Dot16(const __m512 * row, __m512 r, __m512 g, __m512 b)
   return _mm512_fmadd_ps(row[2], b, _mm512_fmadd_ps(row[1], g, _mm512_mul_ps(row[0], r)));
 }
 
+/** The 16 pixels' planar L*, u*, v* interleaved by two permutes per output vector and stored at \a q
+ * (48 floats; with streaming stores if \a stream, q then at a 64-byte line). */
+ITK_COLORVOLUME_TARGET_AVX512 ITK_COLORVOLUME_ALWAYS_INLINE void
+StoreInterleaved16(const Constants16 & k, __m512 L, __m512 u, __m512 v, float * q, bool stream)
+{
+  for (int j = 0; j < 3; ++j)
+  {
+    const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
+    const __m512 luv = _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v);
+    if (stream)
+    {
+      _mm512_stream_ps(q + 16 * j, luv);
+    }
+    else
+    {
+      _mm512_storeu_ps(q + 16 * j, luv);
+    }
+  }
+}
+
 /** LinearToLuv<true, true> of 16 pixels (m_Bounded: the kernels run only then), then their
  * interleaved store at \a q (48 floats; with streaming stores if \a stream, q then at a
  * 64-byte line). The cube root is taken of t itself: below epsilon (where the portable loop
@@ -134,19 +154,7 @@ LuvOf16(const Constants16 & k, __m512 R, __m512 G, __m512 B, float * q, bool str
   const __m512 s = _mm512_maskz_div_ps(nonzero, L, d);
   const __m512 u = _mm512_mul_ps(nu, s);
   const __m512 v = _mm512_mul_ps(nv, s);
-  for (int j = 0; j < 3; ++j)
-  {
-    const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
-    const __m512 luv = _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v);
-    if (stream)
-    {
-      _mm512_stream_ps(q + 16 * j, luv);
-    }
-    else
-    {
-      _mm512_storeu_ps(q + 16 * j, luv);
-    }
-  }
+  StoreInterleaved16(k, L, u, v, q, stream);
 }
 
 /** LinearToLuv<false, false> of \a W groups of 16 float pixels (any profile: d = 0 gives u* = v* =
@@ -208,19 +216,7 @@ LuvGeneral(const Constants16 & k,
                                         t[w]);
     const __m512 u = _mm512_mul_ps(L, qu[w]);
     const __m512 v = _mm512_mul_ps(L, qv[w]);
-    for (int j = 0; j < 3; ++j)
-    {
-      const __m512 lu = _mm512_permutex2var_ps(L, k.fromLu[j], u);
-      const __m512 luv = _mm512_mask_permutexvar_ps(lu, k.vLanes[j], k.fromV[j], v);
-      if (w == 0 ? streamFirst : stream)
-      {
-        _mm512_stream_ps(q + 48 * w + 16 * j, luv);
-      }
-      else
-      {
-        _mm512_storeu_ps(q + 48 * w + 16 * j, luv);
-      }
-    }
+    StoreInterleaved16(k, L, u, v, q + 48 * w, w == 0 ? streamFirst : stream);
   }
 }
 
