@@ -220,7 +220,10 @@ def main():
     if rc:
         md.append("## Ray caster: ms/frame against image error (reference: 64 samples per voxel, 16 with shadows, no early termination)\n")
         body = []
+        tissue = [r for r in rc if r["name"].startswith("RealTissueVsVTK/")]
         for r in rc:
+            if r in tissue:
+                continue
             if "error" in r:
                 body.append([r["name"], "skipped: " + r["error"], None, None, None, None])
                 continue
@@ -249,6 +252,20 @@ def main():
                 if ours and t == 1:
                     floors.append(("ray caster RMSE x 255 at 1 sample/voxel, shading %s" % ("on" if shade else "off"),
                                    "<= 1", ours.get("rmse_x255"), ours.get("rmse_x255", 99) <= 1.0))
+        if tissue:
+            md.append("- Real tissue (vhp-head's 512 x 304 slices resampled linearly to 1.32 x 1.32 x 1.25 mm, eq. 18 "
+                      "opacity, 512^2 along each index axis, our frame after each of VTK's; ms are means over the "
+                      "frames of the median repetition):\n")
+            body = []
+            for r in tissue:
+                if "error" in r:
+                    body.append([r["name"], "skipped: " + r["error"], None, None, None, None])
+                    continue
+                body.append([label(r), r.get("ours_ms"), r.get("vtk_ms"), r.get("ours_over_vtk"),
+                             r.get("nonzero_opacity"), r.get("mvoxels")])
+                floors.append(("ray caster / VTK on real tissue, " + label(r).replace("RealTissueVsVTK/head1.25mm/", ""),
+                               "<= 0.5", r.get("ours_over_vtk"), r.get("ours_over_vtk", 99) <= 0.5))
+            md.append(table(["benchmark", "ours ms", "VTK ms", "ours / VTK", "non-zero opacity", "Mvoxel"], body))
         if not find(rc, "VTK") and not [r for r in rc if "VTK" in r["name"]]:
             md.append("- VTK was not found at configure time: no peer in this run.\n")
 

@@ -19,6 +19,7 @@
 
 #include "itkImageFileWriter.h"
 #include "itkRGBAPixel.h"
+#include "itkSliceStackImageReader.h"
 
 #ifdef COLORVOL_HAVE_VTK
 #  include <vtkCamera.h>
@@ -112,6 +113,73 @@ HeadScene()
   return scene;
 }
 
+/** The real-tissue scene of the VTK comparison: the whole vhp-head slices (512 x 304, 1.32 mm, in
+ * LPS as ReadHead reads them, not cropped) resampled linearly along z from 5 mm to 1.25 mm (113
+ * slices, 17.6 Mvoxel), eq. 18 opacity on the L*u*v* gradient at its default scale with the white
+ * background transparent: anisotropic spacing, the smallest (1.25 mm, the default sample
+ * distance) no divisor of the in-plane 1.32 mm. */
+const Scene &
+ResampledHeadScene()
+{
+  static const Scene scene = [] {
+    using Reader = itk::SliceStackImageReader<RGBImage>;
+    auto reader = Reader::New();
+    reader->SetPattern(HeadFolder());
+    const double sp[3] = { 1.32, 1.32, 5.0 };
+    reader->SetOutputSpacing(Reader::SpacingType(sp));
+    RGBImage::DirectionType direction;
+    direction.SetIdentity();
+    direction(1, 1) = -1.0;
+    direction(2, 2) = -1.0;
+    reader->SetOutputDirection(direction);
+    reader->Update();
+    const RGBImage * slices = reader->GetOutput();
+    const auto in = slices->GetLargestPossibleRegion().GetSize();
+    constexpr double outZ = 1.25;
+    const auto planes = static_cast<itk::SizeValueType>(std::floor(double(in[2] - 1) * sp[2] / outZ)) + 1;
+    auto rgb = RGBImage::New();
+    rgb->SetRegions(RGBImage::SizeType{ { in[0], in[1], planes } });
+    RGBImage::SpacingType spacing = slices->GetSpacing();
+    spacing[2] = outZ;
+    rgb->SetSpacing(spacing);
+    rgb->SetOrigin(slices->GetOrigin());
+    rgb->SetDirection(slices->GetDirection());
+    rgb->Allocate();
+    const size_t plane = size_t(in[0]) * in[1];
+    for (size_t k = 0; k < planes; ++k)
+    {
+      // (linear between the two slices around z = k 1.25 mm, rounded to the nearest code)
+      const double z = double(k) * outZ / sp[2];
+      const size_t z0 = std::min(static_cast<size_t>(z), size_t(in[2]) - 1), z1 = std::min(z0 + 1, size_t(in[2]) - 1);
+      const double f = z - double(z0);
+      const auto * a = slices->GetBufferPointer() + z0 * plane;
+      const auto * b = slices->GetBufferPointer() + z1 * plane;
+      auto * out = rgb->GetBufferPointer() + k * plane;
+      for (size_t i = 0; i < plane; ++i)
+      {
+        for (unsigned int c = 0; c < 3; ++c)
+        {
+          out[i][c] = static_cast<unsigned char>(std::lround((1.0 - f) * a[i][c] + f * b[i][c]));
+        }
+      }
+    }
+    auto opacity = itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::New();
+    opacity->SetInput(rgb);
+    opacity->SetTransferFunction(
+      itk::PhotographicOpacityImageFilter<RGBImage, FloatImage>::TransferFunctionEnum::LuvDot18);
+    opacity->SuppressBackgroundOn();
+    opacity->SetBackgroundRGB(itk::RGBPixel<unsigned char>(static_cast<unsigned char>(255)));
+    opacity->Update();
+    Scene s;
+    s.rgb = rgb;
+    s.opacity = opacity->GetOutput();
+    s.opacity->DisconnectPipeline();
+    s.top = false;
+    return s;
+  }();
+  return scene;
+}
+
 struct Settings
 {
   double samplesPerVoxel{ 1.0 }; // sample distance = smallest spacing / samplesPerVoxel
@@ -121,7 +189,9 @@ struct Settings
   bool shadows{ false };
   unsigned int size{ 0 }; // output size; 0: the scene's
   std::string view;       // "" (along the scene's axis), "oblique", "perspective" or "inside"
-  bool parts{ true };     // ObliqueSubSampling
+  bool preset{ false };   // along preset instead of the scene's axis
+  FloatCaster::ViewEnum presetView{ FloatCaster::ViewEnum::Left };
+  bool parts{ true }; // ObliqueSubSampling
   // CellFacePieces (the default: EyeInside)
   FloatCaster::CellFacePiecesEnum pieces{ FloatCaster::CellFacePiecesEnum::EyeInside };
 };
@@ -132,7 +202,7 @@ MakeCaster(const Scene & scene, const Settings & s, unsigned int threads)
   auto caster = FloatCaster::New();
   caster->SetColorImage(scene.rgb);
   caster->SetOpacityImage(scene.opacity);
-  caster->SetView(scene.top ? FloatCaster::ViewEnum::Superior : FloatCaster::ViewEnum::Left);
+  caster->SetView(s.preset ? s.presetView : scene.top ? FloatCaster::ViewEnum::Superior : FloatCaster::ViewEnum::Left);
   if (!s.view.empty())
   {
     // Tilted off the index axes (about 22 degrees): every ray crosses voxel planes of all three
@@ -340,15 +410,17 @@ BM_RayCast(benchmark::State & state, std::string sceneName, Settings settings)
 }
 
 #ifdef COLORVOL_HAVE_VTK
-/** The phantom scene as VTK sees it: RGBA unsigned char, alpha = opacity, spacing 1. */
+/** A scene as VTK sees it: RGBA unsigned char, alpha = opacity, the scene's spacing along its index
+ * axes (VTK's world is the index grid scaled; the direction's flips do not change what a view along
+ * an axis costs). */
 vtkSmartPointer<vtkImageData>
-PhantomAsVTK()
+SceneAsVTK(const Scene & scene)
 {
-  const Scene & scene = PhantomScene();
   const auto size = scene.rgb->GetLargestPossibleRegion().GetSize();
+  const auto & spacing = scene.rgb->GetSpacing();
   auto data = vtkSmartPointer<vtkImageData>::New();
   data->SetDimensions(int(size[0]), int(size[1]), int(size[2]));
-  data->SetSpacing(1, 1, 1);
+  data->SetSpacing(spacing[0], spacing[1], spacing[2]);
   data->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
   auto * out = static_cast<unsigned char *>(data->GetScalarPointer());
   const auto * rgb = scene.rgb->GetBufferPointer();
@@ -364,6 +436,50 @@ PhantomAsVTK()
   return data;
 }
 
+/** VTK's fixed-point caster on \a data (RGBA, IndependentComponentsOff, alpha as opacity per \a
+ * unitDistance mm, linear interpolation, samples \a sampleDistance mm apart, one ray per pixel), our
+ * lighting when \a shading (ambient 0.3 + diffuse 0.7, no specular term), in an off-screen 512 x 512
+ * window. */
+struct VTKRendering
+{
+  vtkNew<vtkPiecewiseFunction> opacity;
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
+  vtkNew<vtkVolume> volume;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindow> window;
+
+  VTKRendering(vtkImageData * data, bool shading, double sampleDistance, double unitDistance, unsigned int threads)
+  {
+    opacity->AddPoint(0, 0.0);
+    opacity->AddPoint(255, 1.0);
+    property->IndependentComponentsOff();
+    property->SetScalarOpacity(opacity);
+    property->SetScalarOpacityUnitDistance(unitDistance);
+    property->SetInterpolationTypeToLinear();
+    if (shading)
+    {
+      property->ShadeOn();
+      property->SetAmbient(0.3);
+      property->SetDiffuse(0.7);
+      property->SetSpecular(0.0);
+    }
+    mapper->SetInputData(data);
+    mapper->AutoAdjustSampleDistancesOff();
+    mapper->LockSampleDistanceToInputSpacingOff();
+    mapper->SetSampleDistance(sampleDistance);
+    mapper->SetImageSampleDistance(1.0);
+    mapper->SetNumberOfThreads(int(threads));
+    volume->SetMapper(mapper);
+    volume->SetProperty(property);
+    renderer->AddVolume(volume);
+    renderer->SetBackground(0, 0, 0);
+    window->SetOffScreenRendering(1);
+    window->SetSize(512, 512);
+    window->AddRenderer(renderer);
+  }
+};
+
 void
 BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
 {
@@ -373,40 +489,10 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
     state.SkipWithError("no X display: run under xvfb-run (scripts/run-benchmarks.sh does)");
     return;
   }
-  auto data = PhantomAsVTK();
-  vtkNew<vtkPiecewiseFunction> opacity;
-  opacity->AddPoint(0, 0.0);
-  opacity->AddPoint(255, 1.0);
-  vtkNew<vtkVolumeProperty> property;
-  property->IndependentComponentsOff();
-  property->SetScalarOpacity(opacity);
-  property->SetScalarOpacityUnitDistance(1.0);
-  property->SetInterpolationTypeToLinear();
-  if (shading)
-  {
-    // Our lighting: ambient 0.3 + diffuse 0.7 under a headlight, no specular term.
-    property->ShadeOn();
-    property->SetAmbient(0.3);
-    property->SetDiffuse(0.7);
-    property->SetSpecular(0.0);
-  }
-  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
-  mapper->SetInputData(data);
-  mapper->AutoAdjustSampleDistancesOff();
-  mapper->LockSampleDistanceToInputSpacingOff();
-  mapper->SetSampleDistance(1.0);
-  mapper->SetImageSampleDistance(1.0);
-  mapper->SetNumberOfThreads(int(threads));
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(property);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddVolume(volume);
-  renderer->SetBackground(0, 0, 0);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(512, 512);
-  window->AddRenderer(renderer);
+  VTKRendering vtk(SceneAsVTK(PhantomScene()), shading, 1.0, 1.0, threads);
+  vtkRenderer * renderer = vtk.renderer;
+  vtkRenderWindow * window = vtk.window;
+  vtkVolume * volume = vtk.volume;
   // Our camera for this scene (the superior view, 5% margin), so that VTK's image can be compared
   // pixel by pixel with our reference: the same focal point, view-up, and pixel size.
   Settings ours;
@@ -494,6 +580,85 @@ BM_VTKFixedPointRayCast(benchmark::State & state, bool shading)
   }
   MaybeWrite(image,
              std::string("vtk_phantom512x512x64_shade") + (shading ? "1" : "0") + "_threads" + std::to_string(threads));
+}
+
+/** Our caster against VTK's on the real-tissue scene (ResampledHeadScene), 512^2 along index axis
+ * \a axis (0: from the left, 1: anterior, 2: superior), samples \a sampleDistance mm apart, the same
+ * color and opacity, frames interleaved (ours after each of VTK's) as in BM_VTKFixedPointRayCast.
+ * Timing only: VTK's images are not scored (its lighting is its own, and without shading it lets
+ * the transparent background's color bleed into every rim: 19.6/255 on the phantom). */
+void
+BM_RealTissueVsVTK(benchmark::State & state, int axis, double sampleDistance, bool shading)
+{
+  const unsigned int threads = static_cast<unsigned int>(state.range(0));
+  if (!std::getenv("DISPLAY"))
+  {
+    state.SkipWithError("no X display: run under xvfb-run (scripts/run-benchmarks.sh does)");
+    return;
+  }
+  if (HeadFolder().empty())
+  {
+    state.SkipWithError("vhp-head not found under COLORVOL_SHARED_DATA_DIR");
+    return;
+  }
+  const Scene & scene = ResampledHeadScene();
+  const auto & spacing = scene.rgb->GetSpacing();
+  const double smallest = std::min({ spacing[0], spacing[1], spacing[2] });
+  VTKRendering vtk(SceneAsVTK(scene), shading, sampleDistance, smallest, threads);
+  Settings ours;
+  ours.shading = shading;
+  ours.samplesPerVoxel = smallest / sampleDistance;
+  ours.preset = true;
+  ours.presetView = axis == 0   ? FloatCaster::ViewEnum::Left
+                    : axis == 1 ? FloatCaster::ViewEnum::Anterior
+                                : FloatCaster::ViewEnum::Superior;
+  auto caster = MakeCaster(scene, ours, threads);
+  caster->Update(); // builds its voxel records, outside the timing
+  const double pixelSize = caster->GetOutput()->GetSpacing()[0];
+  const auto size = scene.rgb->GetLargestPossibleRegion().GetSize();
+  double focal[3], position[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    focal[a] = 0.5 * (double(size[a]) - 1.0) * spacing[a];
+    position[a] = focal[a] + (a == axis ? 1000.0 : 0.0);
+  }
+  vtkCamera * camera = vtk.renderer->GetActiveCamera();
+  camera->ParallelProjectionOn();
+  camera->SetFocalPoint(focal);
+  camera->SetPosition(position);
+  camera->SetViewUp(0.0, axis == 2 ? 1.0 : 0.0, axis == 2 ? 0.0 : 1.0); // (z up, or y looking along z)
+  camera->SetParallelScale(0.5 * double(scene.size) * pixelSize);
+  vtk.renderer->ResetCameraClippingRange();
+  vtk.window->Render();
+  double vtkSeconds = 0.0, ourSeconds = 0.0;
+  for (auto _ : state)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    vtk.volume->Modified();
+    vtk.window->Render();
+    const auto t1 = std::chrono::steady_clock::now();
+    caster->Modified();
+    caster->Update();
+    const auto t2 = std::chrono::steady_clock::now();
+    vtkSeconds += std::chrono::duration<double>(t1 - t0).count();
+    ourSeconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double frames = double(state.iterations());
+  state.counters["ours_ms"] = 1e3 * ourSeconds / frames;
+  state.counters["vtk_ms"] = 1e3 * vtkSeconds / frames;
+  state.counters["ours_over_vtk"] = vtkSeconds > 0.0 ? ourSeconds / vtkSeconds : 0.0;
+  state.counters["threads"] = threads;
+  state.counters["shading"] = shading;
+  state.counters["sample_distance_mm"] = sampleDistance;
+  const size_t n = scene.opacity->GetBufferedRegion().GetNumberOfPixels();
+  state.counters["nonzero_opacity"] =
+    double(std::count_if(
+      scene.opacity->GetBufferPointer(), scene.opacity->GetBufferPointer() + n, [](float a) { return a > 0.0f; })) /
+    double(n);
+  state.counters["mvoxels"] = double(n) * 1e-6;
+  MaybeWrite(caster->GetOutput(),
+             "tissue_axis" + std::to_string(axis) + "_d" + std::to_string(int(std::lround(100 * sampleDistance))) +
+               "_shade" + (shading ? "1" : "0") + "_threads" + std::to_string(threads));
 }
 #endif
 
@@ -599,6 +764,25 @@ main(int argc, char ** argv)
       ->Arg(2)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
+  }
+  // Real tissue (the head resampled to 1.32 x 1.32 x 1.25 mm) along each axis, at the default
+  // sample distance (the smallest spacing) and at the in-plane spacing.
+  for (const int axis : { 0, 1, 2 })
+  {
+    for (const double d : { 1.25, 1.32 })
+    {
+      for (const bool shading : { false, true })
+      {
+        std::ostringstream name;
+        name << "RealTissueVsVTK/head1.25mm/axis:" << axis << "/d:" << d << "/shade:" << shading;
+        benchmark::RegisterBenchmark(name.str().c_str(), BM_RealTissueVsVTK, axis, d, shading)
+          ->ArgName("threads")
+          ->Arg(1)
+          ->Arg(2)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
+      }
+    }
   }
 #else
   std::cerr << "ColorVolumeRenderBenchmark: VTK (libvtk9-dev) was not found at configure time; the "

@@ -138,6 +138,15 @@ Scenes()
   along("two segments per voxel", View::Left, 0.5);
   along("two voxels per segment", View::Anterior, 2.5);
   along("eight voxels per segment", View::Left, 8.0);
+  // No whole fraction of the voxel along the ray (the axial part march), and with a clip plane.
+  along("0.9 voxel per segment", View::Left, 0.9);
+  scenes.push_back({ "0.7 voxel per segment, clipped", [](Caster * c) {
+                      c->SetView(View::Posterior);
+                      c->SetSampleDistance(0.875);
+                      itk::Point<double, 3> point;
+                      point[0] = 20.0, point[1] = 17.0, point[2] = 13.3;
+                      c->AddClipPlane(point, V(0.2, -1.0, 0.0));
+                    } });
   scenes.push_back({ "four voxels per segment, clipped", [](Caster * c) {
                       c->SetView(View::Inferior);
                       c->SetSampleDistance(6.0);

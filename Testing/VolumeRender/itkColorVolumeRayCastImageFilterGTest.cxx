@@ -917,6 +917,114 @@ TEST(ColorVolumeRayCastImageFilter, OpacityCorrectionForPowerOfTwoStepsMatchesTh
   EXPECT_FALSE(D::PowerOfTwoExponent(1.0 + 1e-9, k));
 }
 
+TEST(ColorVolumeRayCastImageFilter, AxialPartMarchSamplesWhatThePartMarchSamples)
+{
+  // Rays parallel to an axis whose sample distance is no whole fraction or multiple of the voxel
+  // along it (1.32 mm voxels, the default 1.25 mm samples, the smallest spacing) take the axial
+  // part march: the same points as the part march, from the cell's two voxel planes. The part
+  // march takes the same view turned 1e-7 rad off the axis (beyond the axial test's 1e-9), which
+  // moves every sample by less than 1e-5 voxel: the two images agree to float rounding.
+  const Phantom p =
+    MakePhantom({ { 31, 27, 23 } }, V(1.32, 1.32, 1.25), [](const itk::Index<3> & i, ColorF & c, float & a) {
+      const unsigned h = unsigned(i[0] * 73856093u) ^ unsigned(i[1] * 19349663u) ^ unsigned(i[2] * 83492791u);
+      const double x = i[0] - 15.0, y = i[1] - 13.0, z = i[2] - 11.0;
+      const double r = std::sqrt(x * x + y * y + z * z);
+      // a shell of textured tissue around a dense core (below 1: next to an opacity of 1 a part's
+      // opacity, 1 - (1 - alpha)^(1/8), turns on the last bits of the interpolated alpha, and two
+      // roundings of the same interpolant then differ by up to 4e-4 in the end)
+      a = float(r < 10.0 ? (r < 4.0 ? 0.95 : 0.1 + 0.3 * double(h % 7) / 7.0) : 0.0);
+      c = Color(0.3f + 0.6f * float(h % 11) / 11.0f, 0.2f + 0.02f * float(i[1]), 0.8f - 0.02f * float(i[2]));
+    });
+  auto caster = MakeCaster(p, 40);
+  // (no early termination: the axial march, like the sub-sampled one, stops at the end of a set of
+  // four parts where the part march stops at the part)
+  caster->SetEarlyRayTerminationThreshold(1.0);
+  for (const bool shading : { true, false })
+  {
+    caster->SetShading(shading);
+    for (const View view : { View::Left, View::Anterior, View::Posterior })
+    {
+      caster->SetView(view);
+      caster->SetSampleDistance(0.0);
+      caster->Update();
+      OutImage::Pointer axial = caster->GetOutput();
+      axial->DisconnectPipeline();
+      Vec d = caster->GetViewDirection();
+      d[2] += 1e-7;
+      caster->SetViewDirection(d);
+      caster->Update();
+      OutImage::Pointer tilted = caster->GetOutput();
+      tilted->DisconnectPipeline();
+      double largest = 0.0, sum = 0.0;
+      for (itk::ImageRegionConstIterator<OutImage> a(axial, axial->GetBufferedRegion()),
+           b(tilted, axial->GetBufferedRegion());
+           !a.IsAtEnd();
+           ++a, ++b)
+      {
+        for (unsigned int ch = 0; ch < 4; ++ch)
+        {
+          largest = std::max(largest, std::abs(double(a.Get()[ch]) - double(b.Get()[ch])));
+          sum += a.Get()[ch];
+        }
+      }
+      EXPECT_GT(sum, 50.0) << "the view shows the ball";
+      EXPECT_LT(largest, 2e-5) << (shading ? "shaded" : "unshaded") << ", view " << int(view);
+      EXPECT_TRUE(AllFinite(axial));
+      // Negative control: the segments' middles alone (ObliqueSubSampling off) differ by far more.
+      caster->SetView(view);
+      caster->ObliqueSubSamplingOff();
+      caster->Update();
+      double middles = 0.0;
+      for (itk::ImageRegionConstIterator<OutImage> a(axial, axial->GetBufferedRegion()),
+           b(caster->GetOutput(), axial->GetBufferedRegion());
+           !a.IsAtEnd();
+           ++a, ++b)
+      {
+        for (unsigned int ch = 0; ch < 4; ++ch)
+        {
+          middles = std::max(middles, std::abs(double(a.Get()[ch]) - double(b.Get()[ch])));
+        }
+      }
+      EXPECT_GT(middles, 100 * 2e-5) << (shading ? "shaded" : "unshaded") << ", view " << int(view);
+      caster->ObliqueSubSamplingOn();
+    }
+  }
+}
+
+TEST(ColorVolumeRayCastImageFilter, FastOpacityCorrectionIsTheNearestFloat)
+{
+  // CorrectOpacityFast (FastLog2 and FastExp2) against the double formula with expm1 and log1p, for
+  // the lengths clipped and non-power-of-two segments have: the float nearest the exact value (at
+  // most one ulp off, where the exact value lies within 2e-15 of a tie), from tiny opacities
+  // (where 1 - 2^y would cancel) to 1, never outside [0, 1].
+  namespace D = itk::RayCastDetail;
+  size_t checked = 0, ulpOff = 0;
+  for (const double length : { 1e-6, 0.013, 0.125, 0.3, 0.5, 0.947, 1.056, 1.32, 2.0, 3.7, 15.9 })
+  {
+    for (int i = 0; i <= 20000; ++i)
+    {
+      // Opacities spread over every binade from 2^-40 to 1, and the last floats below 1.
+      const float alpha = i < 19000 ? float(std::exp2(-40.0 * double(i) / 19000.0))
+                                    : std::nextafter(1.0f, 0.0f) - float(i - 19000) * 0x1p-24f;
+      const double exact = -std::expm1(length * std::log1p(-double(alpha)));
+      const float a = D::CorrectOpacityFast(alpha, length);
+      const float nearest = static_cast<float>(exact);
+      ASSERT_TRUE(a >= 0.0f && a <= 1.0f) << "alpha " << alpha << " length " << length;
+      ASSERT_LE(std::abs(a - nearest), std::nextafter(nearest, 2.0f) - nearest)
+        << "alpha " << alpha << " length " << length;
+      // within 4e-15 of the exact value (relative) before rounding: off by one only next to a tie
+      ASSERT_LE(std::abs(double(a) - exact), 0.5 * double(std::nextafter(nearest, 2.0f) - nearest) + 4e-15 * exact)
+        << "alpha " << alpha << " length " << length;
+      ulpOff += a != nearest;
+      ++checked;
+    }
+  }
+  EXPECT_LE(ulpOff, checked / 1000) << ulpOff << " of " << checked << " one ulp off";
+  EXPECT_EQ(D::CorrectOpacityFast(0.0f, 1.3), 0.0f);
+  EXPECT_EQ(D::CorrectOpacityFast(1.0f, 1.3), 1.0f);
+  EXPECT_EQ(D::CorrectOpacityFast(1.5f, 0.5), 1.0f);
+}
+
 namespace
 {
 /** Converts \a n (a multiple of 8) halves with HalvesToFloats<VF16C>, for the dispatch. */

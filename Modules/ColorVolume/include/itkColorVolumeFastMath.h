@@ -111,6 +111,26 @@ FastCbrt(double x)
   y = y * (y3 + 2.0 * x) / (2.0 * y3 + x);
   return y;
 }
+/** log2((1 + s) / (1 - s)) = (2 / ln 2) atanh(s) for |s| <= 0.172 by its series to s^21 (the
+ * first term left out is below 1e-17 of the sum): FastLog2's and FastLog2OnePlus's core. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+Log2AtanhSeries(double s)
+{
+  const double z = s * s;
+  double p = 1.0 / 21.0;
+  p = std::fma(p, z, 1.0 / 19.0);
+  p = std::fma(p, z, 1.0 / 17.0);
+  p = std::fma(p, z, 1.0 / 15.0);
+  p = std::fma(p, z, 1.0 / 13.0);
+  p = std::fma(p, z, 1.0 / 11.0);
+  p = std::fma(p, z, 1.0 / 9.0);
+  p = std::fma(p, z, 1.0 / 7.0);
+  p = std::fma(p, z, 1.0 / 5.0);
+  p = std::fma(p, z, 1.0 / 3.0);
+  const double t = s * 2.8853900817779268; // 2 / ln 2
+  return std::fma(t * z, p, t);
+}
+
 /** log2 of a positive, finite double \a x (subnormals included), as plain branch-free code that
  * vectorises: x = 2^k m with m in [sqrt(1/2), sqrt(2)) from x's bits, then
  * log2(m) = (2 / ln 2) atanh(s) with s = (m - 1) / (m + 1), |s| <= 0.172, by its series to s^21
@@ -135,19 +155,16 @@ FastLog2(double x)
   double m;
   std::memcpy(&m, &mBits, sizeof(m));
   const double s = (m - 1.0) / (m + 1.0); // m - 1 exact
-  const double z = s * s;
-  double p = 1.0 / 21.0;
-  p = std::fma(p, z, 1.0 / 19.0);
-  p = std::fma(p, z, 1.0 / 17.0);
-  p = std::fma(p, z, 1.0 / 15.0);
-  p = std::fma(p, z, 1.0 / 13.0);
-  p = std::fma(p, z, 1.0 / 11.0);
-  p = std::fma(p, z, 1.0 / 9.0);
-  p = std::fma(p, z, 1.0 / 7.0);
-  p = std::fma(p, z, 1.0 / 5.0);
-  p = std::fma(p, z, 1.0 / 3.0);
-  const double t = s * 2.8853900817779268; // 2 / ln 2
-  return std::fma(t * z, p, t) + k;
+  return Log2AtanhSeries(s) + k;
+}
+
+/** log2(1 + \a d) for d in [-0.29, 0.41] (1 + d in [sqrt(1/2), sqrt(2)]) from d itself, so that
+ * it stays relatively accurate where 1 + d would round (a small opacity's log2(1 - alpha)):
+ * s = d / (2 + d) and FastLog2's series. Relative error below 1e-15. Plain branch-free code. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+FastLog2OnePlus(double d)
+{
+  return Log2AtanhSeries(d / (2.0 + d));
 }
 
 /** 2^\a y for finite y, as plain branch-free code that vectorises: y = n + f with n the nearest

@@ -121,9 +121,9 @@ SegmentOpacity(const MarchConstants & mc, float alpha, bool whole, double length
   {
     return mc.unitSteps         ? alpha
            : mc.powerOfTwoSteps ? CorrectOpacityPowerOfTwo(alpha, mc.stepPower)
-                                : (alpha >= 1.0f ? 1.0f : -std::expm1(mc.stepExponent * std::log1p(-alpha)));
+                                : CorrectOpacityFast(alpha, mc.stepOverUnit);
   }
-  return static_cast<float>(CorrectOpacity(double(alpha), length / unitDistance));
+  return CorrectOpacityFast(alpha, length / unitDistance);
 }
 
 /** The sample of segment \a k in padded coordinates \a q, and the length of the segment inside D:

@@ -139,7 +139,6 @@ struct MarchConstants
   bool powerOfTwoSteps; // whole segments of 2^stepPower unit distances
   int stepPower;
   bool unitSteps;
-  float stepExponent;
   double lo[3];        // the padded records' first index (relative to the largest region)
   double cellLimit[3]; // the padded grid's last cell + 1
   bool prefetch;       // the ray crosses rows or slices (a quarter voxel or more per sample)
@@ -157,7 +156,6 @@ struct MarchConstants
     powerOfTwoSteps = scene.sampling.powerOfTwoSteps;
     stepPower = scene.sampling.stepPower;
     unitSteps = powerOfTwoSteps && stepPower == 0;
-    stepExponent = static_cast<float>(stepOverUnit);
     for (int a = 0; a < 3; ++a)
     {
       lo[a] = double(scene.lo[a] - RayCastVoxelRecords::PadLow);

@@ -7,6 +7,7 @@
 #ifndef itkRayCastRenderPixel_h
 #define itkRayCastRenderPixel_h
 
+#include "itkRayCastAxialPartMarch.h"
 #include "itkRayCastPartMarch.h"
 #include "itkRayCastGeneralMarch.h"
 #include "itkRayCastSubSampledMarch.h"
@@ -21,9 +22,9 @@ namespace RayCastDetail
  * background: 0 where the ray misses the volume). Rays without shadows or specular light that
  * run parallel to an index axis with a whole number of segments per voxel, or of 2, 4 or 8 voxels
  * per segment, take the sub-sampled march; other rays without them whose segments span at most a
- * voxel along each axis the part march (with the scene's obliqueSubSampling); all others the
- * general march. With \a fetchAcross the ray also prefetches
- * the records that the ray one tile to the right will read. VF16C: the caller is compiled for AVX2
+ * voxel along each axis the part march (with the scene's obliqueSubSampling), its axial form for
+ * the axis-parallel ones among them (without cell-face pieces); all others the general march. With \a fetchAcross the
+ * ray also prefetches the records that the ray one tile to the right will read. VF16C: the caller is compiled for AVX2
  * or AVX-512 (F16C). */
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
@@ -51,6 +52,16 @@ MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & s
   }
   else if (subSampled && scene.obliqueSubSampling && PartMarched(ray, scene.sampling.step))
   {
+    if (!scene.cellFacePieces && AxisParallel(ray, sliceAxis))
+    {
+      const MarchConstants constants(scene, ray);
+      const FaceRay face = MakeFaceRay(scene, ray, constants, sliceAxis);
+      if (face.column)
+      {
+        return AxialPartMarch<VShading, VF16C>(scene, ray, constants, face, state);
+      }
+      return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state); // (no sample: see above)
+    }
     return PartMarch<VShading, VF16C>(scene, ray, fetchAcross, state);
   }
   return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state);

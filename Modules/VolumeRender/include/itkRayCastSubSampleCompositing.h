@@ -90,12 +90,21 @@ MakeFourPartsOf(const Float4 u,
   }
   else
   {
-    for (int j = 0; j < 4; ++j)
+    if (parts.powerOfTwo)
     {
-      p.a[j] = parts.powerOfTwo ? CorrectOpacityPowerOfTwo(alpha[j], parts.power)
-                                : static_cast<float>(CorrectOpacity(double(alpha[j]), parts.overUnit));
-      p.ratio[j] = p.alphaRecord[j] > 0.0f ? p.a[j] / p.alphaRecord[j] : 0.0f;
+      for (int j = 0; j < 4; ++j)
+      {
+        p.a[j] = CorrectOpacityPowerOfTwo(alpha[j], parts.power);
+      }
     }
+    else
+    {
+      for (int j = 0; j < 4; ++j)
+      {
+        p.a[j] = CorrectOpacityFast(alpha[j], parts.overUnit);
+      }
+    }
+    p.ratio = p.alphaRecord > 0.0f ? p.a / p.alphaRecord : Float4{};
   }
   return p;
 }

@@ -61,6 +61,25 @@ struct FaceRay
   const char * across; // base of the ray one tile to the right (prefetch), or null
 };
 
+/** Whether \a ray runs parallel to an index axis (within 1e-9 of its direction), \a axis then that
+ * axis. */
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+AxisParallel(const RayCastRay & ray, int & axis)
+{
+  axis = 0;
+  for (int a = 1; a < 3; ++a)
+  {
+    axis = std::abs(ray.d[a]) > std::abs(ray.d[axis]) ? a : axis;
+  }
+  const double along = std::abs(ray.d[axis]);
+  bool parallel = along > 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    parallel = parallel && (a == axis || std::abs(ray.d[a]) <= 1e-9 * along);
+  }
+  return parallel;
+}
+
 /** Whether \a ray (without shadows or specular light) is parallel to an index axis with a
  * whole number of segments per voxel along it, or of 2, 4 or 8 voxels per segment; then its origin
  * is moved along it onto a voxel plane of that axis, \a sliceAxis is the axis, \a
@@ -69,16 +88,8 @@ ITK_COLORVOLUME_ALWAYS_INLINE bool
 AlignToVoxelPlanes(RayCastRay & ray, double step, int & sliceAxis, long & segmentsPerVoxel, long & voxelsPerSegment)
 {
   int & major = sliceAxis;
-  for (int a = 1; a < 3; ++a)
-  {
-    major = std::abs(ray.d[a]) > std::abs(ray.d[major]) ? a : major;
-  }
+  const bool axial = AxisParallel(ray, major);
   const double along = std::abs(ray.d[major]);
-  bool axial = along > 0.0;
-  for (int a = 0; a < 3; ++a)
-  {
-    axial = axial && (a == major || std::abs(ray.d[a]) <= 1e-9 * along);
-  }
   const double perVoxel = 1.0 / (along * step); // segments per voxel along the ray
   const double whole = std::round(perVoxel);
   const double perSegment = along * step; // voxels per segment

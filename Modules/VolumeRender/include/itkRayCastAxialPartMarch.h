@@ -1,0 +1,207 @@
+/*=========================================================================
+ *
+ *  ColorVol: ITK filters for volume rendering photographic color volumes.
+ *  Licensed under the Apache License, Version 2.0.
+ *
+ *=========================================================================*/
+#ifndef itkRayCastAxialPartMarch_h
+#define itkRayCastAxialPartMarch_h
+
+#include "itkRayCastSubSampledMarch.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace itk
+{
+namespace RayCastDetail
+{
+/** The axial part march: a ray parallel to an index axis whose sample distance is no whole
+ * fraction or multiple of the voxel along it (the default, the smallest spacing, seen along a
+ * larger one: 1.25 mm samples across 1.32 mm voxels), its segments spanning at most a voxel. The
+ * part march's samples, each segment's SubSamples parts at their middles, for the cost of the
+ * sub-sampled march: along such a ray the trilinear interpolant is linear inside each cell
+ * (between two voxel planes), so each part's records lie between the bilinear records of its
+ * cell's two planes (FaceRay, read once per cell), at the fraction of the cell where its middle
+ * lies. The parts whose middles lie in one cell are composited four at a time from the cell's
+ * start (MakeFourParts and CompositeFourParts, whose records are linear in the lanes' fractions),
+ * so a march paused at a cell the records do not serve, and resumed at the cell's first part in
+ * the window that serves it, groups them in the same way: any brick gives the same bits. Parts
+ * cut by the edge of D are composited alone at the middle of what remains, their opacity corrected
+ * for its length. Empty-space skipping passes over the cells of empty blocks, and every march over
+ * a cell whose two planes have alpha 0 (alpha >= 0 is linear between them: 0 all along), so that
+ * skipping changes no bit. */
+
+/** The bilinear records of a face ray's two most recent voxel planes (FacePlane), by plane. */
+struct FacePlaneCache
+{
+  alignas(32) float records[2][8];
+  long plane[2]{ std::numeric_limits<long>::min(), std::numeric_limits<long>::min() };
+
+  /** The records of plane \a p (read unless one of the two held is it). */
+  template <bool VShading, bool VF16C>
+  ITK_COLORVOLUME_ALWAYS_INLINE const float *
+  Get(const FaceRay & face, long p, int keep)
+  {
+    for (int i = 0; i < 2; ++i)
+    {
+      if (plane[i] == p)
+      {
+        return records[i];
+      }
+    }
+    const int slot = 1 - keep; // (never the slot of the other plane in use)
+    FacePlane<VShading, VF16C>(face, p, records[slot]);
+    plane[slot] = p;
+    return records[slot];
+  }
+
+  /** The slot that holds plane \a p (0 when neither does). */
+  int
+  SlotOf(long p) const
+  {
+    return plane[1] == p ? 1 : 0;
+  }
+};
+
+/** Marches \a ray (parallel to \a face's axis, segments of at most a voxel along it) from \a state as
+ * described above; true when it paused at a cell the records do not serve (\a state then holds
+ * the cell's first part and the cell), false when the ray is done. */
+template <bool VShading, bool VF16C>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+AxialPartMarch(const RayCastScene & scene,
+               const RayCastRay & ray,
+               const MarchConstants & mc,
+               const FaceRay & face,
+               RayMarchState & state)
+{
+  static_assert(SubSamples == 8, "parts of 2^-3 segments");
+  const double partStep = mc.step / SubSamples;
+  const RaySegments parts(ray, partStep);
+  const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 3, mc.stepOverUnit / SubSamples };
+  const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
+  RayAccumulation acc = state.acc;
+  const bool forward = face.slope > 0.0;
+  // The plane coordinate (padded) of part P's middle, the one expression every cell test uses.
+  const double qStep = partStep * face.slope;
+  const double qFirst = face.origin + 0.5 * qStep;
+  const auto middleOf = [&](long p) { return qFirst + double(p) * qStep; };
+  const int axis = face.axis;
+  const long cellLo = scene.records->GetCellLo()[axis], cellHi = scene.records->GetCellHi()[axis];
+  const long cells = long(mc.cellLimit[axis]);
+  // Empty-space blocks along the column (fixed along the other two axes).
+  constexpr long PadLow = RayCastVoxelRecords::PadLow;
+  const FaceBlocks blocks(scene, face, 0);
+  const long blockCount = blocks.use ? scene.emptySpace.GetCount(axis) : 0;
+  long occupiedBlock = std::numeric_limits<long>::min(); // the last block found occupied
+  FacePlaneCache planes;
+  bool paused = false;
+  long p = std::max(parts.first, state.next);
+  while (p <= parts.last)
+  {
+    const double q = middleOf(p);
+    if (!(q >= 0.0 && q < double(cells)))
+    {
+      ++p; // beyond the padded records: no opacity
+      continue;
+    }
+    const long c = static_cast<long>(q);
+    if (!face.base || c < cellLo || c >= cellHi)
+    {
+      PauseAt(face, p, c, state);
+      paused = true;
+      break;
+    }
+    // The parts whose middles lie in cell c: [p, end).
+    long end = p + 1;
+    while (end <= parts.last && static_cast<long>(std::max(middleOf(end), -1.0)) == c)
+    {
+      ++end;
+    }
+    if (blocks.use && c >= PadLow && ((c - PadLow) >> 3) < blockCount && ((c - PadLow) >> 3) != occupiedBlock)
+    {
+      long b[3];
+      b[axis] = (c - PadLow) >> 3;
+      b[face.minor[0]] = blocks.minor[0];
+      b[face.minor[1]] = blocks.minor[1];
+      if (scene.emptySpace.IsOccupied(b))
+      {
+        occupiedBlock = b[axis];
+      }
+      else
+      {
+        // Every cell of the block is transparent: on to the first part beyond it.
+        const double exitPlane = forward ? double(PadLow + 8 * (b[axis] + 1)) : double(PadLow + 8 * b[axis]);
+        long next = static_cast<long>(std::floor((exitPlane - qFirst) / qStep));
+        next = std::max(next, end);
+        while (next > end && (forward ? middleOf(next - 1) >= exitPlane : middleOf(next - 1) < exitPlane))
+        {
+          --next;
+        }
+        while (next <= parts.last && (forward ? middleOf(next) < exitPlane : middleOf(next) >= exitPlane))
+        {
+          ++next;
+        }
+        p = next;
+        continue;
+      }
+    }
+    // The cell's planes in the ray's order: entered at s0, left at s1; a middle at fraction u.
+    const long planeIn = forward ? c : c + 1, planeOut = forward ? c + 1 : c;
+    const float * s0 = planes.template Get<VShading, VF16C>(face, planeIn, planes.SlotOf(planeOut));
+    const int slot0 = planes.SlotOf(planeIn);
+    const float * s1 = planes.template Get<VShading, VF16C>(face, planeOut, slot0);
+    if (!(s0[0] > 0.0f) && !(s1[0] > 0.0f))
+    {
+      p = end;
+      continue; // alpha >= 0 is linear between the planes: 0 all along
+    }
+    const double fractionOrigin = forward ? double(c) : double(c + 1);
+    const auto fractionOf = [&](double middle) {
+      return static_cast<float>(forward ? middle - fractionOrigin : fractionOrigin - middle);
+    };
+    bool stopped = false;
+    while (p < end && !stopped)
+    {
+      if (!parts.IsWhole(p))
+      {
+        // A part cut by the edge of D: alone, at the middle of what remains of it.
+        const double sA = std::max(double(p) * partStep, ray.t0), sB = std::min(double(p + 1) * partStep, ray.t1);
+        ++p;
+        if (!(sB > sA))
+        {
+          continue;
+        }
+        // (its middle may lie just beyond the cell: the cell's records at its nearer plane)
+        const float u = std::min(std::max(fractionOf(face.origin + 0.5 * (sA + sB) * face.slope), 0.0f), 1.0f);
+        const SubSampleParts cut{ false, 0, (sB - sA) / scene.sampling.unitDistance };
+        const FourParts one = MakeFourParts<VShading>(
+          s0, s1, Float4{ u, 0.0f, 0.0f, 0.0f }, Float4{ 1.0f, 0.0f, 0.0f, 0.0f }, cut, lighting);
+        stopped = CompositeFourParts(s0, s1, one, mc, acc);
+        continue;
+      }
+      // Up to four whole parts of the cell.
+      Float4 u{}, live{};
+      int n = 0;
+      for (; n < 4 && p < end && parts.IsWhole(p); ++n, ++p)
+      {
+        u[n] = fractionOf(middleOf(p));
+        live[n] = 1.0f;
+      }
+      const FourParts four = MakeFourParts<VShading>(s0, s1, u, live, wholeParts, lighting);
+      stopped = CompositeFourParts(s0, s1, four, mc, acc);
+    }
+    if (stopped)
+    {
+      break;
+    }
+  }
+  state.acc = acc;
+  state.done = !paused;
+  return paused;
+}
+} // namespace RayCastDetail
+} // end namespace itk
+
+#endif
