@@ -87,6 +87,23 @@ AxialPartMarch(const RayCastScene & scene,
   const double qStep = partStep * face.slope;
   const double qFirst = face.origin + 0.5 * qStep;
   const auto middleOf = [&](long p) { return qFirst + double(p) * qStep; };
+  // The first part from \a from whose middle lies beyond \a plane in the ray's order (at or past it
+  // going forward, before it going back): estimated, then settled by middleOf itself, so that it
+  // is the part the cell tests give whatever the estimate.
+  const double inverseQStep = 1.0 / qStep;
+  const auto firstBeyond = [&](double plane, long from) {
+    const auto beyond = [&](long p) { return forward ? middleOf(p) >= plane : middleOf(p) < plane; };
+    long next = std::max(from, static_cast<long>(std::ceil((plane - qFirst) * inverseQStep)));
+    while (next > from && beyond(next - 1))
+    {
+      --next;
+    }
+    while (next <= parts.last && !beyond(next))
+    {
+      ++next;
+    }
+    return next;
+  };
   const int axis = face.axis;
   const long cellLo = scene.records->GetCellLo()[axis], cellHi = scene.records->GetCellHi()[axis];
   const long cells = long(mc.cellLimit[axis]);
@@ -114,11 +131,7 @@ AxialPartMarch(const RayCastScene & scene,
       break;
     }
     // The parts whose middles lie in cell c: [p, end).
-    long end = p + 1;
-    while (end <= parts.last && static_cast<long>(std::max(middleOf(end), -1.0)) == c)
-    {
-      ++end;
-    }
+    const long end = firstBeyond(forward ? double(c + 1) : double(c), p + 1);
     if (blocks.use && c >= PadLow && ((c - PadLow) >> 3) < blockCount && ((c - PadLow) >> 3) != occupiedBlock)
     {
       long b[3];
@@ -131,19 +144,25 @@ AxialPartMarch(const RayCastScene & scene,
       }
       else
       {
-        // Every cell of the block is transparent: on to the first part beyond it.
-        const double exitPlane = forward ? double(PadLow + 8 * (b[axis] + 1)) : double(PadLow + 8 * b[axis]);
-        long next = static_cast<long>(std::floor((exitPlane - qFirst) / qStep));
-        next = std::max(next, end);
-        while (next > end && (forward ? middleOf(next - 1) >= exitPlane : middleOf(next - 1) < exitPlane))
+        // Every cell of the block is transparent, and of the empty blocks after it whose first
+        // cell the records serve (a bricked render knows only those blocks): on to the first part
+        // beyond them.
+        for (;;)
         {
-          --next;
+          const long nb = b[axis] + (forward ? 1 : -1);
+          const long firstCell = PadLow + 8 * nb + (forward ? 0 : 7);
+          if (!(nb >= 0 && nb < blockCount && firstCell >= cellLo && firstCell < cellHi))
+          {
+            break;
+          }
+          b[axis] = nb;
+          if (scene.emptySpace.IsOccupied(b))
+          {
+            b[axis] -= forward ? 1 : -1;
+            break;
+          }
         }
-        while (next <= parts.last && (forward ? middleOf(next) < exitPlane : middleOf(next) >= exitPlane))
-        {
-          ++next;
-        }
-        p = next;
+        p = firstBeyond(forward ? double(PadLow + 8 * (b[axis] + 1)) : double(PadLow + 8 * b[axis]), end);
         continue;
       }
     }
