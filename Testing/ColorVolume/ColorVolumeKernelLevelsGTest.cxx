@@ -418,7 +418,7 @@ TEST(ColorVolumeKernelLevels, GradientDotProducts)
 TEST(ColorVolumeKernelLevels, RayCaster)
 {
   // Every march of the ray caster on every level: general (oblique, trilinear), shaded with a
-  // specular term, the axis-parallel sub-sampled march with a clip plane, shadows, and a
+  // specular term, the axial (axis-parallel) march with a clip plane, shadows, and a
   // perspective view with the cut-away; anisotropic spacing throughout.
   using namespace RayCastTest;
   const Phantom phantom =
@@ -441,7 +441,7 @@ TEST(ColorVolumeKernelLevels, RayCaster)
         c->SetSpecularCoefficient(0.4);
         c->SetSampleDistance(0.7);
       } },
-    { "sub-sampled clipped",
+    { "axial clipped",
       [](Caster * c) {
         c->SetView(View::Anterior);
         c->ShadingOn();

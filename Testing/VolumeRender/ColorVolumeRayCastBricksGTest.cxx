@@ -110,8 +110,8 @@ Render(Caster * caster)
   return out;
 }
 
-/** The scenes the bricks must reproduce: anatomical views (the sub-sampled march, at one and at
- * two segments per voxel), oblique, perspective outside and inside the volume, crops and clip
+/** The scenes the bricks must reproduce: anatomical views (the axial march, on the voxel planes at
+ * one and at two segments per voxel, and off them), oblique, perspective outside and inside the volume, crops and clip
  * planes that cut bricks, with and without shading. */
 struct Scene
 {
@@ -138,8 +138,10 @@ Scenes()
   along("two segments per voxel", View::Left, 0.5);
   along("two voxels per segment", View::Anterior, 2.5);
   along("eight voxels per segment", View::Left, 8.0);
-  // No whole fraction of the voxel along the ray (the axial part march), and with a clip plane.
+  // No whole fraction or multiple of the voxel along the ray (the axial march off the voxel
+  // planes), and with a clip plane.
   along("0.9 voxel per segment", View::Left, 0.9);
+  along("2.7 voxels per segment", View::Superior, 2.7 * 1.5);
   scenes.push_back({ "0.7 voxel per segment, clipped", [](Caster * c) {
                       c->SetView(View::Posterior);
                       c->SetSampleDistance(0.875);

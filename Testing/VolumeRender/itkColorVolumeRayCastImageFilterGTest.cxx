@@ -15,9 +15,11 @@
 #include "ColorVolumeTestHelpers.h"
 #include "RayCastTestHelpers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <vector>
@@ -377,7 +379,8 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
   // voxel at the segments' middles does not resolve. Along an index axis (no shadows or specular,
   // shaded or not) the caster composites each segment as eight samples, their records
   // interpolated between the segment's ends (exact there: the trilinear interpolant is linear
-  // along an axis-parallel ray inside a cell). Against the 1/16-voxel reference that is several
+  // along an axis-parallel ray inside a cell), at any sample distance up to 8 voxels. Against the
+  // 1/16-voxel reference that is several
   // times closer than the same render through the general path (taken here by a specular
   // coefficient too small to add light, or without shading by a view 1e-7 off the axis with
   // ObliqueSubSampling off).
@@ -404,7 +407,11 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
                           Case{ View::Superior, 2.0, false, true },
                           Case{ View::Left, 4.0, true, true },
                           Case{ View::Anterior, 2.0, false, false },
-                          Case{ View::Inferior, 8.0, true, false } })
+                          Case{ View::Inferior, 8.0, true, false },
+                          // segments of no whole number of voxels (off the voxel planes): the same march
+                          Case{ View::Left, 1.37, false, true },
+                          Case{ View::Posterior, 2.6, true, false },
+                          Case{ View::Superior, 0.77, true, true } })
   {
     auto caster = MakeCaster(p, 40);
     caster->SetView(k.view);
@@ -443,9 +450,9 @@ TEST(ColorVolumeRayCastImageFilter, SubSampledSegmentsAlongAnAxisMatchTheFineRef
     caster->ObliqueSubSamplingOn();
     caster->SetView(k.view);
     // The two references are the same model: they agree to far less than the general error (the
-    // sub-sampled one is near the fine references' own).
+    // axial one is near the fine references' own).
     std::cout << "view " << k.view << " step " << k.step << (k.shading ? " shaded" : " unshaded") << ": RMSE "
-              << subSampledError << " sub-sampled, " << generalError << " general\n";
+              << subSampledError << " axial, " << generalError << " general\n";
     EXPECT_LT(RenderRMSE(fine.GetPointer(), fineGeneral.GetPointer()), 0.25 * generalError)
       << "view " << k.view << " step " << k.step;
     EXPECT_LT(subSampledError, 0.1 * generalError) << "view " << k.view << " step " << k.step;
@@ -936,8 +943,8 @@ TEST(ColorVolumeRayCastImageFilter, AxialPartMarchSamplesWhatThePartMarchSamples
       c = Color(0.3f + 0.6f * float(h % 11) / 11.0f, 0.2f + 0.02f * float(i[1]), 0.8f - 0.02f * float(i[2]));
     });
   auto caster = MakeCaster(p, 40);
-  // (no early termination: the axial march, like the sub-sampled one, stops at the end of a set of
-  // four parts where the part march stops at the part)
+  // (no early termination: the axial march stops at the end of a set of four parts where the part
+  // march stops at the part)
   caster->SetEarlyRayTerminationThreshold(1.0);
   for (const bool shading : { true, false })
   {
@@ -1023,6 +1030,48 @@ TEST(ColorVolumeRayCastImageFilter, FastOpacityCorrectionIsTheNearestFloat)
   EXPECT_EQ(D::CorrectOpacityFast(0.0f, 1.3), 0.0f);
   EXPECT_EQ(D::CorrectOpacityFast(1.0f, 1.3), 1.0f);
   EXPECT_EQ(D::CorrectOpacityFast(1.5f, 0.5), 1.0f);
+}
+
+TEST(ColorVolumeRayCastImageFilter, FourPartsOpacityCorrectionIsWithinAFewUlps)
+{
+  // CorrectOpacity4 (float, four lanes: the parts of non-power-of-two and cut lengths) against the
+  // double formula with expm1 and log1p, on CorrectOpacityFast's cases: relative error below 2^-20
+  // everywhere, small opacities included (where 1 - alpha rounds to 1 in float and 1 - 2^y would
+  // cancel), never outside [0, 1]; the worst case found and the median error reported.
+  namespace D = itk::RayCastDetail;
+  double worst = 0.0;
+  std::vector<double> errors;
+  for (const double length : { 1e-6, 0.013, 0.125, 0.132, 0.3, 0.5, 0.947, 1.056, 1.32, 2.0, 3.7, 15.9 })
+  {
+    for (int i = 0; i <= 20000; i += 4)
+    {
+      D::Float4 alpha;
+      for (int j = 0; j < 4; ++j)
+      {
+        const int c = i + j;
+        alpha[j] = c < 19000 ? float(std::exp2(-40.0 * double(c) / 19000.0))
+                             : std::nextafter(1.0f, 0.0f) - float(c - 19000) * 0x1p-24f;
+      }
+      const D::Float4 a = D::CorrectOpacity4(alpha, float(length));
+      for (int j = 0; j < 4; ++j)
+      {
+        const double e = -std::expm1(double(float(length)) * std::log1p(-double(alpha[j])));
+        ASSERT_TRUE(a[j] >= 0.0f && a[j] <= 1.0f) << "alpha " << alpha[j] << " length " << length;
+        const double relative = std::abs(double(a[j]) - e) / e;
+        ASSERT_LE(relative, 0x1p-20) << "alpha " << alpha[j] << " length " << length << ": " << a[j] << " for " << e;
+        worst = std::max(worst, relative);
+        errors.push_back(relative);
+      }
+    }
+  }
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  std::cout << "CorrectOpacity4: worst relative error " << worst << ", median " << errors[errors.size() / 2] << " over "
+            << errors.size() << " cases\n";
+  const D::Float4 ends = D::CorrectOpacity4(D::Float4{ 0.0f, 1.0f, 1.5f, 0.5f }, 1.3f);
+  EXPECT_EQ(ends[0], 0.0f);
+  EXPECT_EQ(ends[1], 1.0f);
+  EXPECT_EQ(ends[2], 1.0f);
+  EXPECT_NEAR(ends[3], 1.0 - std::pow(0.5, double(1.3f)), 1e-7);
 }
 
 namespace

@@ -68,18 +68,18 @@ namespace itk
  * Sub-sampled segments: color, opacity and the lit term change from voxel to voxel in textured
  * tissue, and emission-absorption is not linear in them, which one sample per segment at its
  * middle does not resolve. Without shadows or specular light (shaded or not), a ray parallel to
- * an index axis (the anatomical views of an unrotated volume, orthographic; within 1e-9) with a
- * whole number of segments per voxel along it, or 2, 4 or 8 voxels per segment, has its sample
- * grid moved (by less than a step) so that the segments' ends lie on voxel planes: each segment
- * (or each cell of a longer one) then lies in one cell, where the trilinear interpolant is linear
- * along the ray, so the records at its two ends give them anywhere between exactly. Each segment
- * is composited as SubSamples (8) samples at the middles of its eighths, their opacity corrected
- * for an eighth of the segment, lit and composited as above: the result of eight times the
- * samples for the cost of one interpolation per segment or cell, and one sample per voxel reads
- * each voxel plane's four records once (docs/performance.md has the
+ * an index axis (the anatomical views of an unrotated volume, orthographic; within 1e-9) whose
+ * segments span at most 8 voxels along it is marched cell by cell (itkRayCastAxialPartMarch.h):
+ * along it the trilinear interpolant is linear inside each cell, so the bilinear records of the
+ * cell's two voxel planes give it anywhere between exactly. Each segment is composited as
+ * SubSamples (8) samples at the middles of its eighths, their opacity corrected for an eighth of
+ * the segment, lit and composited as above: the result of eight times the samples for the cost of
+ * two bilinear records per cell. With a whole number of segments per voxel, or 2, 4 or 8 voxels per
+ * segment, the sample grid is moved (by less than a step) onto the voxel planes, so that each
+ * eighth lies in one cell; at other sample distances (the default, the smallest spacing, along a
+ * larger one) the rays take the same march with ObliqueSubSampling (docs/performance.md has the
  * errors against a 1/16-voxel reference, and the times). Other rays without shadows or specular
- * light (oblique, perspective, from inside the volume, or along an axis at a sample distance that
- * is no whole fraction or multiple of the spacing) whose segments span at most one voxel along
+ * light (oblique, perspective, from inside the volume) whose segments span at most one voxel along
  * each axis (one sample per voxel or more) are marched part by part (ObliqueSubSampling, default
  * on; itkRayCastPartMarch.h): along them the interpolant has kinks where the ray crosses a cell's
  * side and curves between, so each of a segment's SubSamples parts is sampled exactly at its
@@ -87,8 +87,11 @@ namespace itk
  * the parts' opacity and lit term are computed as above and the parts composited one by one. That
  * costs 2.5 to 4 times one sample per segment and has about a tenth of its error
  * (docs/performance.md); ObliqueSubSamplingOff (a coarse interactive frame) samples the middles of
- * the segments, as do rays with shadows or specular light and rays of fewer samples per voxel.
- * Segments clipped by the volume or a clip plane are sub-sampled between their clipped ends.
+ * their segments (and of the axis-parallel ones not on the voxel planes), as do rays with shadows
+ * or specular light, oblique rays of fewer samples per voxel and axis-parallel ones of more than 8
+ * voxels per segment.
+ * A part cut by the edge of the volume or a clip plane is sampled at the middle of what remains of
+ * it, its opacity corrected for that length.
  *
  * Cut-aways: a crop box (SetCropRegion in index space or SetCropBox in physical space; only what
  * lies inside is rendered, as if the outside had opacity 0), up to 6 clip planes (each keeps
@@ -135,8 +138,8 @@ namespace itk
  * The parts live in headers of their own (namespace RayCastDetail): the camera
  * (itkRayCastCamera.h), the voxel records and their cache key (itkRayCastVoxelRecords.h), the
  * empty-space map, the half-float codec, the opacity correction, the lighting, the clip planes,
- * and the marches: general (itkRayCastGeneralMarch.h), axis-parallel sub-sampled
- * (itkRayCastSubSampledMarch.h) and shadows (itkRayCastShadowMarch.h). This class keeps the
+ * and the marches: general (itkRayCastGeneralMarch.h), part (itkRayCastPartMarch.h), axial
+ * (itkRayCastAxialPartMarch.h, on itkRayCastFaceRay.h) and shadows (itkRayCastShadowMarch.h). This class keeps the
  * parameters, the pipeline methods and the scheduling of the tiles.
  *
  * \ingroup VolumeRender

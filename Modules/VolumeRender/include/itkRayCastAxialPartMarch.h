@@ -7,7 +7,7 @@
 #ifndef itkRayCastAxialPartMarch_h
 #define itkRayCastAxialPartMarch_h
 
-#include "itkRayCastSubSampledMarch.h"
+#include "itkRayCastFaceRay.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +17,14 @@ namespace itk
 {
 namespace RayCastDetail
 {
-/** The axial part march: a ray parallel to an index axis whose sample distance is no whole
- * fraction or multiple of the voxel along it (the default, the smallest spacing, seen along a
- * larger one: 1.25 mm samples across 1.32 mm voxels), its segments spanning at most a voxel. The
- * part march's samples, each segment's SubSamples parts at their middles, for the cost of the
- * sub-sampled march: along such a ray the trilinear interpolant is linear inside each cell
- * (between two voxel planes), so each part's records lie between the bilinear records of its
+/** The axial march: a ray parallel to an index axis (the anatomical views of an unrotated volume,
+ * orthographic), its segments spanning at most SubSamples voxels along it, at any sample distance
+ * (the default, the smallest spacing, seen along a larger one: 1.25 mm samples across 1.32 mm
+ * voxels; with a whole number of segments per voxel, or 2, 4 or 8 voxels per segment, its sample
+ * grid is on the voxel planes, AlignToVoxelPlanes, and each part lies in one cell). Each segment's
+ * SubSamples parts are sampled at their middles, as the part march samples them, for the cost of
+ * two bilinear records per cell: along such a ray the trilinear interpolant is linear inside each
+ * cell (between two voxel planes), so each part's records lie between the bilinear records of its
  * cell's two planes (FaceRay, read once per cell), at the fraction of the cell where its middle
  * lies. The parts whose middles lie in one cell are composited four at a time from the cell's
  * start (MakeFourParts and CompositeFourParts, whose records are linear in the lanes' fractions),
@@ -65,15 +67,17 @@ struct FacePlaneCache
   }
 };
 
-/** Marches \a ray (parallel to \a face's axis, segments of at most a voxel along it) from \a state as
- * described above; true when it paused at a cell the records do not serve (\a state then holds
- * the cell's first part and the cell), false when the ray is done. */
+/** Marches \a ray (parallel to \a face's axis, parts of at most a voxel along it) from \a state as
+ * described above, with \a fetchAcross prefetching what the ray one tile to the right reads; true
+ * when it paused at a cell the records do not serve (\a state then holds the cell's first part and
+ * the cell), false when the ray is done. */
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 AxialPartMarch(const RayCastScene & scene,
                const RayCastRay & ray,
                const MarchConstants & mc,
                const FaceRay & face,
+               bool fetchAcross,
                RayMarchState & state)
 {
   static_assert(SubSamples == 8, "parts of 2^-3 segments");
@@ -109,10 +113,11 @@ AxialPartMarch(const RayCastScene & scene,
   const long cells = long(mc.cellLimit[axis]);
   // Empty-space blocks along the column (fixed along the other two axes).
   constexpr long PadLow = RayCastVoxelRecords::PadLow;
-  const FaceBlocks blocks(scene, face, 0);
+  const FaceBlocks blocks(scene, face);
   const long blockCount = blocks.use ? scene.emptySpace.GetCount(axis) : 0;
   long occupiedBlock = std::numeric_limits<long>::min(); // the last block found occupied
   FacePlaneCache planes;
+  const bool across = mc.prefetch && fetchAcross && face.across;
   bool paused = false;
   long p = std::max(parts.first, state.next);
   while (p <= parts.last)
@@ -171,6 +176,13 @@ AxialPartMarch(const RayCastScene & scene,
     const float * s0 = planes.template Get<VShading, VF16C>(face, planeIn, planes.SlotOf(planeOut));
     const int slot0 = planes.SlotOf(planeIn);
     const float * s1 = planes.template Get<VShading, VF16C>(face, planeOut, slot0);
+    if (across)
+    {
+      // (the records the ray one tile to the right reads at this plane: see PrefetchAcross)
+      const char * at = face.across + size_t(planeOut - face.planeLo) * face.planeStride;
+      __builtin_prefetch(at);
+      __builtin_prefetch(at + face.offsets[2]);
+    }
     if (!(s0[0] > 0.0f) && !(s1[0] > 0.0f))
     {
       p = end;

@@ -30,8 +30,8 @@ namespace RayCastDetail
  * an eighth of a segment: square roots, no exp or log) and lit term are computed four lanes at a
  * time, and the parts are composited front to back one by one. So a ray in any direction gets
  * SubSamples times the samples for 2.5 to 4 times the cost of one sample per segment (the
- * axis-parallel sub-sampled march, which needs one interpolation per segment, costs a third to a
- * fourth of it; docs/performance.md).
+ * axial march, which needs two bilinear records per cell, costs a third to a fourth of it;
+ * docs/performance.md).
  *
  * Part P covers [P, P + 1] step / SubSamples of the ray; parts cut by the edge of D are sampled at
  * the middle of what remains, their opacity corrected for its length. With the scene's

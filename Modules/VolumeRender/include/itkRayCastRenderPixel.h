@@ -10,7 +10,6 @@
 #include "itkRayCastAxialPartMarch.h"
 #include "itkRayCastPartMarch.h"
 #include "itkRayCastGeneralMarch.h"
-#include "itkRayCastSubSampledMarch.h"
 
 namespace itk
 {
@@ -20,12 +19,13 @@ namespace RayCastDetail
  * of the scene's records' window (\a state says where, and a march resumed there continues it
  * exactly), false when it is done (\a state.acc is then its premultiplied RGBA before the
  * background: 0 where the ray misses the volume). Rays without shadows or specular light that
- * run parallel to an index axis with a whole number of segments per voxel, or of 2, 4 or 8 voxels
- * per segment, take the sub-sampled march; other rays without them whose segments span at most a
- * voxel along each axis the part march (with the scene's obliqueSubSampling), its axial form for
- * the axis-parallel ones among them (without cell-face pieces); all others the general march. With \a fetchAcross the
- * ray also prefetches the records that the ray one tile to the right will read. VF16C: the caller is compiled for AVX2
- * or AVX-512 (F16C). */
+ * run parallel to an index axis with segments of at most SubSamples voxels along it take the
+ * axial march: those with a whole number of segments per voxel, or 2, 4 or 8 voxels per segment,
+ * always, their sample grid moved onto the voxel planes (AlignToVoxelPlanes); the others with the
+ * scene's obliqueSubSampling and without cell-face pieces. Other rays without them whose segments
+ * span at most a voxel along each axis take the part march (with obliqueSubSampling); all others
+ * the general march. With \a fetchAcross the ray also prefetches the records that the ray one tile
+ * to the right will read. VF16C: the caller is compiled for AVX2 or AVX-512 (F16C). */
 template <bool VShading, bool VF16C>
 ITK_COLORVOLUME_ALWAYS_INLINE bool
 MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & state, bool fetchAcross)
@@ -36,32 +36,25 @@ MarchPixel(const RayCastScene & scene, const Index<2> & pixel, RayMarchState & s
     state.done = true;
     return false;
   }
-  int sliceAxis = 0;
-  long segmentsPerVoxel = 0, voxelsPerSegment = 0;
-  const bool subSampled = !VShading || (!scene.lighting.shadows && !scene.lighting.specularOn);
-  if (subSampled && AlignToVoxelPlanes(ray, scene.sampling.step, sliceAxis, segmentsPerVoxel, voxelsPerSegment))
+  const bool parts = !VShading || (!scene.lighting.shadows && !scene.lighting.specularOn);
+  int axis = 0;
+  if (parts && AxisParallel(ray, axis) && AxialMarched(ray, axis, scene.sampling.step))
   {
-    const MarchConstants constants(scene, ray);
-    const FaceRay face = MakeFaceRay(scene, ray, constants, sliceAxis);
-    if (face.column)
-    {
-      return SubSampledMarch<VShading, VF16C>(
-        scene, ray, constants, face, segmentsPerVoxel, voxelsPerSegment, fetchAcross, state);
-    }
-    // The ray's column lies outside the padded records: the general march finds no sample either.
-  }
-  else if (subSampled && scene.obliqueSubSampling && PartMarched(ray, scene.sampling.step))
-  {
-    if (!scene.cellFacePieces && AxisParallel(ray, sliceAxis))
+    const bool aligned = AlignToVoxelPlanes(ray, axis, scene.sampling.step);
+    if (aligned || (scene.obliqueSubSampling && !scene.cellFacePieces))
     {
       const MarchConstants constants(scene, ray);
-      const FaceRay face = MakeFaceRay(scene, ray, constants, sliceAxis);
+      const FaceRay face = MakeFaceRay(scene, ray, constants, axis);
       if (face.column)
       {
-        return AxialPartMarch<VShading, VF16C>(scene, ray, constants, face, state);
+        return AxialPartMarch<VShading, VF16C>(scene, ray, constants, face, fetchAcross, state);
       }
-      return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state); // (no sample: see above)
+      // (the ray's column lies outside the padded records: the general march finds no sample either)
+      return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state);
     }
+  }
+  if (parts && scene.obliqueSubSampling && PartMarched(ray, scene.sampling.step))
+  {
     return PartMarch<VShading, VF16C>(scene, ray, fetchAcross, state);
   }
   return GeneralMarch<VShading, VF16C>(scene, ray, fetchAcross, state);

@@ -15,7 +15,7 @@ namespace itk
 {
 namespace RayCastDetail
 {
-/** The parts each segment of the sub-sampled march (itkRayCastSubSampledMarch.h) is composited
+/** The parts each segment of the part marches (itkRayCastPartMarch.h, itkRayCastAxialPartMarch.h) is composited
  * as, at their middles, two sets of four lanes. */
 constexpr unsigned int SubSamples = 8;
 
@@ -99,10 +99,7 @@ MakeFourPartsOf(const Float4 u,
     }
     else
     {
-      for (int j = 0; j < 4; ++j)
-      {
-        p.a[j] = CorrectOpacityFast(alpha[j], parts.overUnit);
-      }
+      p.a = CorrectOpacity4(alpha, static_cast<float>(parts.overUnit));
     }
     p.ratio = p.alphaRecord > 0.0f ? p.a / p.alphaRecord : Float4{};
   }
@@ -176,51 +173,6 @@ CompositeFourParts(const float s0[8],
   return false;
 }
 
-/** Composites one segment of a sub-sampled ray between the records \a s0 and \a s1 at its ends:
- * SubSamples samples at the middles of equal parts of the segment, four at a time
- * (CompositeFourParts). True when the ray reached the termination threshold. */
-template <bool VShading>
-ITK_COLORVOLUME_ALWAYS_INLINE bool
-CompositeSubSamples(const float s0[8],
-                    const float s1[8],
-                    const SubSampleParts & parts,
-                    const RayCastLighting & lighting,
-                    const MarchConstants & mc,
-                    RayAccumulation & ray)
-{
-  static_assert(SubSamples == 8, "two sets of four lanes");
-  constexpr float h = 1.0f / (2 * SubSamples);
-  const Float4 ones = { 1.0f, 1.0f, 1.0f, 1.0f };
-  const FourParts front = MakeFourParts<VShading>(s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, ones, parts, lighting);
-  const FourParts back =
-    MakeFourParts<VShading>(s0, s1, Float4{ 9 * h, 11 * h, 13 * h, 15 * h }, ones, parts, lighting);
-  return CompositeFourParts(s0, s1, front, mc, ray) || CompositeFourParts(s0, s1, back, mc, ray);
-}
-
-/** Composites one cell of a segment of \a n (2, 4 or 8) cells between the records \a s0 and \a
- * s1 on its planes: the SubSamples / n parts of the segment's SubSamples that lie in it, at their
- * middles (MakeFourParts, CompositeFourParts). True when the ray reached the termination threshold. */
-template <bool VShading>
-ITK_COLORVOLUME_ALWAYS_INLINE bool
-CompositeCellParts(const float s0[8],
-                   const float s1[8],
-                   long n,
-                   const SubSampleParts & parts,
-                   const RayCastLighting & lighting,
-                   const MarchConstants & mc,
-                   RayAccumulation & ray)
-{
-  static_assert(SubSamples == 8, "4, 2 or 1 parts per cell");
-  constexpr float h = 1.0f / 8;
-  const FourParts p =
-    n == 2 ? MakeFourParts<VShading>(
-               s0, s1, Float4{ h, 3 * h, 5 * h, 7 * h }, Float4{ 1.0f, 1.0f, 1.0f, 1.0f }, parts, lighting)
-    : n == 4 ? MakeFourParts<VShading>(
-                 s0, s1, Float4{ 0.25f, 0.75f, 0.0f, 0.0f }, Float4{ 1.0f, 1.0f, 0.0f, 0.0f }, parts, lighting)
-             : MakeFourParts<VShading>(
-                 s0, s1, Float4{ 0.5f, 0.0f, 0.0f, 0.0f }, Float4{ 1.0f, 0.0f, 0.0f, 0.0f }, parts, lighting);
-  return CompositeFourParts(s0, s1, p, mc, ray);
-}
 } // namespace RayCastDetail
 } // end namespace itk
 
