@@ -67,6 +67,111 @@ struct FacePlaneCache
   }
 };
 
+/** The parts of an axial march along its face's axis: part P's middle at plane coordinate
+ * MiddleOf(P) (padded), the one expression every cell test uses. */
+struct AxialParts
+{
+  double first, step, inverseStep;
+  long last; // the ray's last part
+  bool forward;
+
+  AxialParts(const FaceRay & face, double partStep, long lastPart)
+    : first(face.origin + 0.5 * partStep * face.slope), step(partStep * face.slope),
+      inverseStep(1.0 / (partStep * face.slope)), last(lastPart), forward(face.slope > 0.0)
+  {}
+
+  double
+  MiddleOf(long p) const
+  {
+    return first + double(p) * step;
+  }
+
+  /** The first part from \a from whose middle lies beyond \a plane in the ray's order (at or past
+   * it going forward, before it going back): estimated, then settled by MiddleOf itself, so that it
+   * is the part the cell tests give whatever the estimate. */
+  long
+  FirstBeyond(double plane, long from) const
+  {
+    const auto beyond = [&](long p) { return forward ? MiddleOf(p) >= plane : MiddleOf(p) < plane; };
+    long next = std::max(from, static_cast<long>(std::ceil((plane - first) * inverseStep)));
+    while (next > from && beyond(next - 1))
+    {
+      --next;
+    }
+    while (next <= last && !beyond(next))
+    {
+      ++next;
+    }
+    return next;
+  }
+};
+
+/** From the empty block \a b (index along \a face's axis, in a column of \a count blocks) the last
+ * of the run of empty blocks after it in the ray's order whose first cell lies in [\a cellLo,
+ * \a cellHi) (a bricked render knows only those blocks). */
+ITK_COLORVOLUME_ALWAYS_INLINE long
+LastEmptyBlock(const RayCastScene & scene,
+               const FaceRay & face,
+               const FaceBlocks & blocks,
+               long b,
+               bool forward,
+               long count,
+               long cellLo,
+               long cellHi)
+{
+  constexpr long PadLow = RayCastVoxelRecords::PadLow;
+  long index[3];
+  index[face.minor[0]] = blocks.minor[0];
+  index[face.minor[1]] = blocks.minor[1];
+  for (;;)
+  {
+    const long nb = b + (forward ? 1 : -1);
+    const long firstCell = PadLow + 8 * nb + (forward ? 0 : 7);
+    if (!(nb >= 0 && nb < count && firstCell >= cellLo && firstCell < cellHi))
+    {
+      return b;
+    }
+    index[face.axis] = nb;
+    if (scene.emptySpace.IsOccupied(index))
+    {
+      return b;
+    }
+    b = nb;
+  }
+}
+
+/** Composites part \a p of \a ray, cut by the edge of D, between its cell's plane records \a s0 and
+ * \a s1 (\a u0 the plane coordinate of s0, \a forward the ray's order): alone, at the middle of what
+ * remains of it, its opacity corrected for that length. True when the ray reached its threshold. */
+template <bool VShading>
+ITK_COLORVOLUME_ALWAYS_INLINE bool
+CompositeCutPart(const RayCastScene & scene,
+                 const RayCastRay & ray,
+                 const FaceRay & face,
+                 const MarchConstants & mc,
+                 const RayCastLighting & lighting,
+                 const float * s0,
+                 const float * s1,
+                 double u0,
+                 bool forward,
+                 long p,
+                 double partStep,
+                 RayAccumulation & acc)
+{
+  const double sA = std::max(double(p) * partStep, ray.t0), sB = std::min(double(p + 1) * partStep, ray.t1);
+  if (!(sB > sA))
+  {
+    return false;
+  }
+  // (its middle may lie just beyond the cell: the cell's records at its nearer plane)
+  const double middle = face.origin + 0.5 * (sA + sB) * face.slope;
+  const float u = std::min(std::max(static_cast<float>(forward ? middle - u0 : u0 - middle), 0.0f), 1.0f);
+  const SubSampleParts cut{ false, 0, (sB - sA) / scene.sampling.unitDistance };
+  const FourParts one =
+    MakeFourParts<VShading>(s0, s1, Float4{ u, 0.0f, 0.0f, 0.0f }, Float4{ 1.0f, 0.0f, 0.0f, 0.0f }, cut, lighting);
+  return CompositeFourParts(s0, s1, one, mc, acc);
+}
+
 /** Marches \a ray (parallel to \a face's axis, parts of at most a voxel along it) from \a state as
  * described above, with \a fetchAcross prefetching what the ray one tile to the right reads; true
  * when it paused at a cell the records do not serve (\a state then holds the cell's first part and
@@ -83,31 +188,11 @@ AxialPartMarch(const RayCastScene & scene,
   static_assert(SubSamples == 8, "parts of 2^-3 segments");
   const double partStep = mc.step / SubSamples;
   const RaySegments parts(ray, partStep);
+  const AxialParts middles(face, partStep, parts.last);
   const SubSampleParts wholeParts{ mc.powerOfTwoSteps, mc.stepPower - 3, mc.stepOverUnit / SubSamples };
   const RayCastLighting lighting = scene.lighting; // a local copy: its floats stay in registers
   RayAccumulation acc = state.acc;
-  const bool forward = face.slope > 0.0;
-  // The plane coordinate (padded) of part P's middle, the one expression every cell test uses.
-  const double qStep = partStep * face.slope;
-  const double qFirst = face.origin + 0.5 * qStep;
-  const auto middleOf = [&](long p) { return qFirst + double(p) * qStep; };
-  // The first part from \a from whose middle lies beyond \a plane in the ray's order (at or past it
-  // going forward, before it going back): estimated, then settled by middleOf itself, so that it
-  // is the part the cell tests give whatever the estimate.
-  const double inverseQStep = 1.0 / qStep;
-  const auto firstBeyond = [&](double plane, long from) {
-    const auto beyond = [&](long p) { return forward ? middleOf(p) >= plane : middleOf(p) < plane; };
-    long next = std::max(from, static_cast<long>(std::ceil((plane - qFirst) * inverseQStep)));
-    while (next > from && beyond(next - 1))
-    {
-      --next;
-    }
-    while (next <= parts.last && !beyond(next))
-    {
-      ++next;
-    }
-    return next;
-  };
+  const bool forward = middles.forward;
   const int axis = face.axis;
   const long cellLo = scene.records->GetCellLo()[axis], cellHi = scene.records->GetCellHi()[axis];
   const long cells = long(mc.cellLimit[axis]);
@@ -118,11 +203,11 @@ AxialPartMarch(const RayCastScene & scene,
   long occupiedBlock = std::numeric_limits<long>::min(); // the last block found occupied
   FacePlaneCache planes;
   const bool across = mc.prefetch && fetchAcross && face.across;
-  bool paused = false;
+  bool paused = false, stopped = false;
   long p = std::max(parts.first, state.next);
-  while (p <= parts.last)
+  while (p <= parts.last && !stopped)
   {
-    const double q = middleOf(p);
+    const double q = middles.MiddleOf(p);
     if (!(q >= 0.0 && q < double(cells)))
     {
       ++p; // beyond the padded records: no opacity
@@ -136,40 +221,23 @@ AxialPartMarch(const RayCastScene & scene,
       break;
     }
     // The parts whose middles lie in cell c: [p, end).
-    const long end = firstBeyond(forward ? double(c + 1) : double(c), p + 1);
-    if (blocks.use && c >= PadLow && ((c - PadLow) >> 3) < blockCount && ((c - PadLow) >> 3) != occupiedBlock)
+    const long end = middles.FirstBeyond(forward ? double(c + 1) : double(c), p + 1);
+    const long block = (c - PadLow) >> 3;
+    if (blocks.use && c >= PadLow && block < blockCount && block != occupiedBlock)
     {
       long b[3];
-      b[axis] = (c - PadLow) >> 3;
+      b[axis] = block;
       b[face.minor[0]] = blocks.minor[0];
       b[face.minor[1]] = blocks.minor[1];
-      if (scene.emptySpace.IsOccupied(b))
+      if (!scene.emptySpace.IsOccupied(b))
       {
-        occupiedBlock = b[axis];
-      }
-      else
-      {
-        // Every cell of the block is transparent, and of the empty blocks after it whose first
-        // cell the records serve (a bricked render knows only those blocks): on to the first part
-        // beyond them.
-        for (;;)
-        {
-          const long nb = b[axis] + (forward ? 1 : -1);
-          const long firstCell = PadLow + 8 * nb + (forward ? 0 : 7);
-          if (!(nb >= 0 && nb < blockCount && firstCell >= cellLo && firstCell < cellHi))
-          {
-            break;
-          }
-          b[axis] = nb;
-          if (scene.emptySpace.IsOccupied(b))
-          {
-            b[axis] -= forward ? 1 : -1;
-            break;
-          }
-        }
-        p = firstBeyond(forward ? double(PadLow + 8 * (b[axis] + 1)) : double(PadLow + 8 * b[axis]), end);
+        // Every cell of the block and of the run of empty blocks after it is transparent: on to
+        // the first part beyond them.
+        const long last = LastEmptyBlock(scene, face, blocks, block, forward, blockCount, cellLo, cellHi);
+        p = middles.FirstBeyond(forward ? double(PadLow + 8 * (last + 1)) : double(PadLow + 8 * last), end);
         continue;
       }
+      occupiedBlock = block;
     }
     // The cell's planes in the ray's order: entered at s0, left at s1; a middle at fraction u.
     const long planeIn = forward ? c : c + 1, planeOut = forward ? c + 1 : c;
@@ -188,44 +256,25 @@ AxialPartMarch(const RayCastScene & scene,
       p = end;
       continue; // alpha >= 0 is linear between the planes: 0 all along
     }
-    const double fractionOrigin = forward ? double(c) : double(c + 1);
-    const auto fractionOf = [&](double middle) {
-      return static_cast<float>(forward ? middle - fractionOrigin : fractionOrigin - middle);
-    };
-    bool stopped = false;
+    const double u0 = double(planeIn);
     while (p < end && !stopped)
     {
       if (!parts.IsWhole(p))
       {
-        // A part cut by the edge of D: alone, at the middle of what remains of it.
-        const double sA = std::max(double(p) * partStep, ray.t0), sB = std::min(double(p + 1) * partStep, ray.t1);
+        stopped = CompositeCutPart<VShading>(scene, ray, face, mc, lighting, s0, s1, u0, forward, p, partStep, acc);
         ++p;
-        if (!(sB > sA))
-        {
-          continue;
-        }
-        // (its middle may lie just beyond the cell: the cell's records at its nearer plane)
-        const float u = std::min(std::max(fractionOf(face.origin + 0.5 * (sA + sB) * face.slope), 0.0f), 1.0f);
-        const SubSampleParts cut{ false, 0, (sB - sA) / scene.sampling.unitDistance };
-        const FourParts one = MakeFourParts<VShading>(
-          s0, s1, Float4{ u, 0.0f, 0.0f, 0.0f }, Float4{ 1.0f, 0.0f, 0.0f, 0.0f }, cut, lighting);
-        stopped = CompositeFourParts(s0, s1, one, mc, acc);
         continue;
       }
       // Up to four whole parts of the cell.
       Float4 u{}, live{};
-      int n = 0;
-      for (; n < 4 && p < end && parts.IsWhole(p); ++n, ++p)
+      for (int n = 0; n < 4 && p < end && parts.IsWhole(p); ++n, ++p)
       {
-        u[n] = fractionOf(middleOf(p));
+        const double middle = middles.MiddleOf(p);
+        u[n] = static_cast<float>(forward ? middle - u0 : u0 - middle);
         live[n] = 1.0f;
       }
       const FourParts four = MakeFourParts<VShading>(s0, s1, u, live, wholeParts, lighting);
       stopped = CompositeFourParts(s0, s1, four, mc, acc);
-    }
-    if (stopped)
-    {
-      break;
     }
   }
   state.acc = acc;
