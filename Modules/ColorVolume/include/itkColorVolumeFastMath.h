@@ -167,10 +167,31 @@ FastLog2OnePlus(double d)
   return Log2AtanhSeries(d / (2.0 + d));
 }
 
+/** (2^\a f - 1) / \a f for |f| <= 1/2 by the Taylor series of 2^f to f^13 (the first term left out
+ * is below 2e-16 of the sum): FastExp2's core, and 2^f - 1 = f Exp2MinusOneOver(f) without the
+ * cancellation of 2^f - 1 near 0. */
+ITK_COLORVOLUME_ALWAYS_INLINE double
+Exp2MinusOneOver(double f)
+{
+  // (ln 2)^k / k!, k = 13 ... 1
+  double p = 1.3691488853904124e-12;
+  p = std::fma(p, f, 2.5678435993488203e-11);
+  p = std::fma(p, f, 4.4455382718708114e-10);
+  p = std::fma(p, f, 7.0549116208011233e-09);
+  p = std::fma(p, f, 1.0178086009239699e-07);
+  p = std::fma(p, f, 1.3215486790144309e-06);
+  p = std::fma(p, f, 1.5252733804059841e-05);
+  p = std::fma(p, f, 1.5403530393381609e-04);
+  p = std::fma(p, f, 1.3333558146428443e-03);
+  p = std::fma(p, f, 9.6181291076284772e-03);
+  p = std::fma(p, f, 5.5504108664821580e-02);
+  p = std::fma(p, f, 2.4022650695910071e-01);
+  return std::fma(p, f, 6.9314718055994531e-01);
+}
+
 /** 2^\a y for finite y, as plain branch-free code that vectorises: y = n + f with n the nearest
- * integer (f in [-1/2, 1/2]), 2^f by its Taylor series to f^13 (the first term left out is below
- * 2e-16 of the sum), times 2^n from n's bits. y is clamped to [-1022, 1023] first, so the result
- * is a normal double: 2^-1022 stands for every smaller value (0 once rounded to float). Relative
+ * integer (f in [-1/2, 1/2]), 2^f = 1 + f Exp2MinusOneOver(f), times 2^n from n's bits. y is clamped to [-1022, 1023]
+ * first, so the result is a normal double: 2^-1022 stands for every smaller value (0 once rounded to float). Relative
  * error below 3e-16. */
 ITK_COLORVOLUME_ALWAYS_INLINE double
 FastExp2(double y)
@@ -185,22 +206,7 @@ FastExp2(double y)
   const uint64_t scaleBits = (bits + 1023ULL) << 52;
   double scale;
   std::memcpy(&scale, &scaleBits, sizeof(scale));
-  // (ln 2)^k / k!
-  double p = 1.3691488853904124e-12;
-  p = std::fma(p, f, 2.5678435993488203e-11);
-  p = std::fma(p, f, 4.4455382718708114e-10);
-  p = std::fma(p, f, 7.0549116208011233e-09);
-  p = std::fma(p, f, 1.0178086009239699e-07);
-  p = std::fma(p, f, 1.3215486790144309e-06);
-  p = std::fma(p, f, 1.5252733804059841e-05);
-  p = std::fma(p, f, 1.5403530393381609e-04);
-  p = std::fma(p, f, 1.3333558146428443e-03);
-  p = std::fma(p, f, 9.6181291076284772e-03);
-  p = std::fma(p, f, 5.5504108664821580e-02);
-  p = std::fma(p, f, 2.4022650695910071e-01);
-  p = std::fma(p, f, 6.9314718055994531e-01);
-  p = std::fma(p, f, 1.0);
-  return p * scale;
+  return std::fma(Exp2MinusOneOver(f), f, 1.0) * scale;
 }
 
 /** x^e = 2^(e log2 x) for positive finite \a x and finite \a e with |e log2 x| <= 1022 (outside,

@@ -77,22 +77,8 @@ CorrectOpacityFast(float alpha, double lengthOverUnit)
   const double log2Keep = alpha < 0.25f ? ColorVolumeMath::FastLog2OnePlus(-double(alpha))
                                         : ColorVolumeMath::FastLog2(keep > 0.0 ? keep : 1.0);
   const double y = lengthOverUnit * log2Keep;
-  // 2^y - 1 = sum (y ln 2)^k / k!, k = 1 ... 13 (the first term left out is below 1e-17 of the sum
-  // for |y| <= 1/2)
-  double q = 1.3691488853904124e-12;
-  q = std::fma(q, y, 2.5678435993488203e-11);
-  q = std::fma(q, y, 4.4455382718708114e-10);
-  q = std::fma(q, y, 7.0549116208011233e-09);
-  q = std::fma(q, y, 1.0178086009239699e-07);
-  q = std::fma(q, y, 1.3215486790144309e-06);
-  q = std::fma(q, y, 1.5252733804059841e-05);
-  q = std::fma(q, y, 1.5403530393381609e-04);
-  q = std::fma(q, y, 1.3333558146428443e-03);
-  q = std::fma(q, y, 9.6181291076284772e-03);
-  q = std::fma(q, y, 5.5504108664821580e-02);
-  q = std::fma(q, y, 2.4022650695910071e-01);
-  q = std::fma(q, y, 6.9314718055994531e-01);
-  const double a = y > -0.5 ? -(q * y) : 1.0 - ColorVolumeMath::FastExp2(y);
+  // 2^y - 1 = y Exp2MinusOneOver(y) for |y| <= 1/2, without cancellation
+  const double a = y > -0.5 ? -(ColorVolumeMath::Exp2MinusOneOver(y) * y) : 1.0 - ColorVolumeMath::FastExp2(y);
   return alpha >= 1.0f ? 1.0f : static_cast<float>(a);
 }
 
